@@ -1,0 +1,1 @@
+//! The sot runtime: robot model, rigid-body dynamics, hierarchical QP solver, and backends.
