@@ -12,6 +12,7 @@ mod explain;
 mod fmt;
 mod hqp;
 mod model;
+mod schedule;
 mod sim;
 
 /// The sot compiler: check, format, compile and run whole-body motion pieces for humanoid robots.
@@ -38,6 +39,9 @@ enum Command {
     Hqp(hqp::Command),
     /// Run the built-in physics simulator open loop.
     Sim(sim::Args),
+    /// Inspect compiled schedules.
+    #[command(subcommand)]
+    Schedule(schedule::Command),
 }
 
 /// Parses the command line and runs the chosen subcommand.
@@ -50,5 +54,6 @@ pub fn main() -> ExitCode {
         Command::Model(command) => model::run(command),
         Command::Hqp(command) => hqp::run(command),
         Command::Sim(args) => sim::run(args),
+        Command::Schedule(command) => schedule::run(command),
     }
 }

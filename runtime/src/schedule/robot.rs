@@ -1,0 +1,82 @@
+//! The robot a schedule is compiled against, and the resolved names of its frames and joints.
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+/// The robot: where its URDF is, which version of it, and how its base moves.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Robot {
+    /// Path of the URDF, relative to the schedule file, with `/` separators.
+    pub urdf: String,
+    /// SHA-256 of the URDF's bytes, 64 lowercase hexadecimal digits (see [`content_hash`]).
+    pub sha256: String,
+    /// How the base is attached to the world.
+    pub base: RobotBase,
+}
+
+/// How the robot's root link is attached to the world.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RobotBase {
+    /// The root link is welded to the world.
+    Fixed,
+    /// The root link moves freely (6 unactuated degrees of freedom).
+    FreeFlyer,
+}
+
+/// A frame of the robot model: its name and its index in the model, resolved by the compiler.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameRef {
+    /// The frame's name in the URDF (a link name, or the name of a fixed frame).
+    pub name: String,
+    /// The frame's index in the model (`FrameId`), which must agree with the schedule's table.
+    pub index: u32,
+}
+
+/// A joint of the robot model: its name and its index in the model, resolved by the compiler.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointRef {
+    /// The joint's name in the URDF.
+    pub name: String,
+    /// The joint's index in the model (`JointId`), which must agree with the schedule's table.
+    pub index: u32,
+}
+
+/// The content hash the schedule uses for files it refers to: SHA-256, as 64 lowercase
+/// hexadecimal digits.
+pub fn content_hash(bytes: &[u8]) -> String {
+    let digest = Sha256::digest(bytes);
+    let mut text = String::with_capacity(64);
+    for byte in digest {
+        text.push(char::from_digit(u32::from(byte >> 4), 16).unwrap_or('0'));
+        text.push(char::from_digit(u32::from(byte & 0xf), 16).unwrap_or('0'));
+    }
+    text
+}
+
+/// Whether `text` has the form of a [`content_hash`]: 64 lowercase hexadecimal digits.
+pub fn is_content_hash(text: &str) -> bool {
+    text.len() == 64
+        && text
+            .bytes()
+            .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn content_hash_matches_the_sha256_test_vector() {
+        // FIPS 180-2, appendix B.1: SHA-256("abc").
+        assert_eq!(
+            content_hash(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+        assert!(is_content_hash(&content_hash(b"")));
+        assert!(!is_content_hash("ABC"));
+    }
+}

@@ -1,0 +1,249 @@
+//! The loader's checks: every rule of the format that a well-formed schedule obeys.
+//!
+//! Checked, in order: the control period and horizon; the robot's hash; the frame and joint
+//! tables; the phases (first at 0, contiguous, non-empty, the last ending at the horizon); the
+//! contents of each phase (contacts, tasks, limits, references, indices against the tables);
+//! the transitions (sorted, on phase boundaries, agreeing with the phases around them, not
+//! overlapping for the same item); and that every change between consecutive phases is
+//! explained by a transition.
+
+mod generator;
+mod phase;
+mod transitions;
+
+use std::collections::BTreeMap;
+
+use super::error::ScheduleError;
+use super::robot::{is_content_hash, FrameRef, JointRef};
+use super::{Schedule, MAX_CONTROL_PERIOD, MIN_CONTROL_PERIOD};
+use phase::check_phase;
+use transitions::{check_changes_explained, check_transitions};
+
+/// The deepest time expression the loader accepts.
+pub const MAX_EXPRESSION_DEPTH: usize = 32;
+
+/// Checks `schedule` against every rule of the format.
+pub fn validate(schedule: &Schedule) -> Result<(), ScheduleError> {
+    let period = schedule.control_period;
+    if !(MIN_CONTROL_PERIOD..=MAX_CONTROL_PERIOD).contains(&period) {
+        return Err(out_of_range(
+            "control_period",
+            period,
+            &format!("between {MIN_CONTROL_PERIOD} s and {MAX_CONTROL_PERIOD} s"),
+        ));
+    }
+    positive("horizon", schedule.horizon)?;
+    if !is_content_hash(&schedule.robot.sha256) {
+        return Err(ScheduleError::BadHash {
+            at: "robot.sha256".into(),
+            value: schedule.robot.sha256.clone(),
+        });
+    }
+    if schedule.robot.urdf.is_empty() {
+        return Err(invalid(
+            "robot.urdf",
+            "the path is empty",
+            "give the URDF's path",
+        ));
+    }
+    let tables = Tables::new(schedule)?;
+    check_phase_times(schedule)?;
+    for (index, phase) in schedule.phases.iter().enumerate() {
+        check_phase(schedule, &tables, index, phase)?;
+    }
+    check_transitions(schedule)?;
+    check_changes_explained(schedule)?;
+    Ok(())
+}
+
+pub(super) fn out_of_range(at: &str, value: f64, expected: &str) -> ScheduleError {
+    ScheduleError::OutOfRange {
+        at: at.into(),
+        value,
+        expected: expected.into(),
+    }
+}
+
+pub(super) fn invalid(at: &str, reason: &str, help: &str) -> ScheduleError {
+    ScheduleError::Invalid {
+        at: at.into(),
+        reason: reason.into(),
+        help: help.into(),
+    }
+}
+
+pub(super) fn finite(at: &str, value: f64) -> Result<(), ScheduleError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(out_of_range(at, value, "a finite number"))
+    }
+}
+
+pub(super) fn positive(at: &str, value: f64) -> Result<(), ScheduleError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(out_of_range(at, value, "greater than zero"))
+    }
+}
+
+pub(super) fn non_negative(at: &str, value: f64) -> Result<(), ScheduleError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(out_of_range(at, value, "at least zero"))
+    }
+}
+
+/// The frame and joint tables, by name.
+pub(super) struct Tables {
+    frames: BTreeMap<String, u32>,
+    joints: BTreeMap<String, u32>,
+}
+
+impl Tables {
+    fn new(schedule: &Schedule) -> Result<Tables, ScheduleError> {
+        let frames = table(
+            "frames",
+            "frame",
+            schedule.frames.iter().map(|f| (&f.name, f.index)),
+        )?;
+        let joints = table(
+            "joints",
+            "joint",
+            schedule.joints.iter().map(|j| (&j.name, j.index)),
+        )?;
+        Ok(Tables { frames, joints })
+    }
+
+    pub(super) fn frame(&self, at: &str, frame: &FrameRef) -> Result<(), ScheduleError> {
+        lookup(
+            at,
+            "frame",
+            "the `frames` table",
+            &self.frames,
+            &frame.name,
+            frame.index,
+        )
+    }
+
+    pub(super) fn joint(&self, at: &str, joint: &JointRef) -> Result<(), ScheduleError> {
+        lookup(
+            at,
+            "joint",
+            "the `joints` table",
+            &self.joints,
+            &joint.name,
+            joint.index,
+        )
+    }
+}
+
+pub(super) fn table<'a>(
+    at: &str,
+    what: &'static str,
+    entries: impl Iterator<Item = (&'a String, u32)>,
+) -> Result<BTreeMap<String, u32>, ScheduleError> {
+    let mut map = BTreeMap::new();
+    let mut previous: Option<u32> = None;
+    for (position, (name, index)) in entries.enumerate() {
+        if previous.is_some_and(|previous| index <= previous) {
+            return Err(ScheduleError::UnsortedTable { at: at.into() });
+        }
+        previous = Some(index);
+        if map.insert(name.clone(), index).is_some() {
+            return Err(ScheduleError::DuplicateName {
+                at: format!("{at}[{position}]"),
+                what,
+                name: name.clone(),
+            });
+        }
+    }
+    Ok(map)
+}
+
+pub(super) fn lookup(
+    at: &str,
+    what: &'static str,
+    place: &str,
+    map: &BTreeMap<String, u32>,
+    name: &str,
+    index: u32,
+) -> Result<(), ScheduleError> {
+    match map.get(name) {
+        None => Err(ScheduleError::UnknownName {
+            at: at.into(),
+            what,
+            name: name.into(),
+            place: place.into(),
+        }),
+        Some(&expected) if expected != index => Err(ScheduleError::BadIndex {
+            at: at.into(),
+            what,
+            name: name.into(),
+            index,
+            expected,
+        }),
+        Some(_) => Ok(()),
+    }
+}
+
+fn check_phase_times(schedule: &Schedule) -> Result<(), ScheduleError> {
+    let phases = &schedule.phases;
+    let Some(first) = phases.first() else {
+        return Err(ScheduleError::NoPhases);
+    };
+    if first.start != 0.0 {
+        return Err(ScheduleError::PhaseNotAtZero { start: first.start });
+    }
+    for (index, phase) in phases.iter().enumerate() {
+        let at = format!("phases[{index}]");
+        finite(&format!("{at}.start"), phase.start)?;
+        finite(&format!("{at}.end"), phase.end)?;
+        if phase.end < phase.start {
+            return Err(ScheduleError::NegativeDuration {
+                at,
+                duration: phase.end - phase.start,
+            });
+        }
+        if phase.end == phase.start {
+            return Err(ScheduleError::EmptyPhase {
+                index,
+                start: phase.start,
+            });
+        }
+        if index > 0 {
+            let previous = &phases[index - 1];
+            if phase.start < previous.start {
+                return Err(ScheduleError::PhasesOutOfOrder {
+                    index,
+                    start: phase.start,
+                    previous_start: previous.start,
+                });
+            }
+            if phase.start < previous.end {
+                return Err(ScheduleError::PhasesOverlap {
+                    index,
+                    start: phase.start,
+                    previous_end: previous.end,
+                });
+            }
+            if phase.start > previous.end {
+                return Err(ScheduleError::PhaseGap {
+                    index,
+                    start: phase.start,
+                    previous_end: previous.end,
+                });
+            }
+        }
+    }
+    let end = phases[phases.len() - 1].end;
+    if end != schedule.horizon {
+        return Err(ScheduleError::HorizonMismatch {
+            end,
+            horizon: schedule.horizon,
+        });
+    }
+    Ok(())
+}
