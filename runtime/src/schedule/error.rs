@@ -155,7 +155,7 @@ pub enum ScheduleError {
         horizon: f64,
     },
     /// A frame or joint reference disagrees with the schedule's table.
-    #[error("`{at}` names {what} `{name}` with index {index}, but the schedule's table gives it index {expected}")]
+    #[error("`{at}` names {what} `{name}` with index {index}, but the `{what}s` table gives it index {expected}")]
     #[diagnostic(
         code(sot::schedule::bad_index),
         help("compile the piece again so every index comes from the same robot model")
@@ -265,7 +265,7 @@ pub enum ScheduleError {
     #[error("at {time} s, {what} `{name}` {change} without a transition")]
     #[diagnostic(
         code(sot::schedule::unexplained_change),
-        help("add a transition at {time} s for `{name}`, so the change is blended")
+        help("add a transition for `{name}` {edge} at {time} s, so the change is blended")
     )]
     UnexplainedChange {
         /// The phase boundary, in seconds.
@@ -276,6 +276,8 @@ pub enum ScheduleError {
         name: String,
         /// What happens to it, like `appears in level 2`.
         change: String,
+        /// `starting` for an appearance, `ending` for a disappearance.
+        edge: &'static str,
     },
     /// A transition does not match the phases around it.
     #[error("`transitions[{index}]` ({description}) {reason}")]

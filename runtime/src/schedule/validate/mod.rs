@@ -213,15 +213,17 @@ fn check_phase_times(schedule: &Schedule) -> Result<(), ScheduleError> {
                 start: phase.start,
             });
         }
+        if index > 0 && phase.start < phases[index - 1].start {
+            return Err(ScheduleError::PhasesOutOfOrder {
+                index,
+                start: phase.start,
+                previous_start: phases[index - 1].start,
+            });
+        }
+    }
+    for (index, phase) in phases.iter().enumerate() {
         if index > 0 {
             let previous = &phases[index - 1];
-            if phase.start < previous.start {
-                return Err(ScheduleError::PhasesOutOfOrder {
-                    index,
-                    start: phase.start,
-                    previous_start: previous.start,
-                });
-            }
             if phase.start < previous.end {
                 return Err(ScheduleError::PhasesOverlap {
                     index,

@@ -213,13 +213,16 @@ pub(super) fn check_changes_explained(schedule: &Schedule) -> Result<(), Schedul
                 .iter()
                 .any(|transition| transition.end == time && matches(&transition.change))
         };
-        let unexplained =
-            |what: &'static str, name: &str, change: String| ScheduleError::UnexplainedChange {
+        let unexplained = |what: &'static str, name: &str, change: String| {
+            let appears = change.starts_with("appears") || change == "is made";
+            ScheduleError::UnexplainedChange {
                 time,
                 what,
                 name: name.into(),
                 change,
-            };
+                edge: if appears { "starting" } else { "ending" },
+            }
+        };
         for &(name, level) in tasks_after.difference(&tasks_before) {
             let explained = starts(&|change| match change {
                 Change::InsertTask { task, level: l } => task == name && *l == level,

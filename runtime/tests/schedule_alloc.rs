@@ -1,0 +1,102 @@
+//! The schedule's control-cycle work allocates nothing: phase lookup, entering a phase
+//! (resolving `initial`, refitting splines), activation factors, contact force bounds and
+//! reference evaluation, counted by a counting global allocator over a whole piece.
+
+mod schedule_support;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use sot_runtime::schedule::eval::{ReferenceSample, References};
+use sot_runtime::schedule::sampled::Trajectories;
+use sot_runtime::schedule::timeline::Timeline;
+use sot_runtime::schedule::Schedule;
+
+use schedule_support::{fixture_text, fixtures};
+
+/// Counts allocations while `COUNTING` is set.
+struct CountingAllocator;
+
+static COUNTING: AtomicBool = AtomicBool::new(false);
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
+
+#[test]
+fn running_a_whole_schedule_allocates_nothing() {
+    let schedule = Schedule::from_json_str(&fixture_text("yoga.schedule.json")).expect("valid");
+    let trajectories = Trajectories::load(&schedule, &fixtures()).expect("loads");
+    let mut references = References::new(&schedule, &trajectories).expect("compiles");
+    let timeline = Timeline::new(&schedule);
+    let mut samples: Vec<Vec<ReferenceSample>> = (0..schedule.phases.len())
+        .map(|phase| {
+            (0..references.instance_count(phase))
+                .map(|instance| ReferenceSample::new(references.dim(phase, instance)))
+                .collect()
+        })
+        .collect();
+    let steps = (schedule.horizon / schedule.control_period).round() as usize;
+    let mut checksum = 0.0;
+    let mut entered = usize::MAX;
+
+    COUNTING.store(true, Ordering::SeqCst);
+    for step in 0..=steps {
+        let t = step as f64 * schedule.control_period;
+        let phase = timeline.phase_at(t);
+        if phase != entered {
+            references.enter_phase(phase, |instance, out| out.fill(0.01 * instance as f64));
+            entered = phase;
+        }
+        for (position, contact) in schedule.phases[phase].contacts.iter().enumerate() {
+            let bounds = timeline
+                .contact_activation(phase, position)
+                .force_bounds(contact.normal_force, t);
+            checksum += bounds.max;
+        }
+        for (instance, sample) in samples[phase].iter_mut().enumerate() {
+            let alpha = timeline.task_activation(phase, instance).factor(t);
+            references.evaluate(phase, instance, t, sample);
+            checksum +=
+                alpha.value * sample.value.iter().sum::<f64>() + sample.d2.iter().sum::<f64>();
+        }
+    }
+    COUNTING.store(false, Ordering::SeqCst);
+
+    assert!(checksum.is_finite());
+    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), 0, "the cycle allocated");
+
+    // The counter does see allocations: a fresh sample allocates its three vectors.
+    COUNTING.store(true, Ordering::SeqCst);
+    let fresh = std::hint::black_box(ReferenceSample::new(3));
+    COUNTING.store(false, Ordering::SeqCst);
+    assert_eq!(fresh.value.len(), 3);
+    assert_eq!(
+        ALLOCATIONS.load(Ordering::SeqCst),
+        3,
+        "three vectors were allocated"
+    );
+}

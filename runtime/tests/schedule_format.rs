@@ -1,0 +1,360 @@
+//! The schedule's text form: deterministic serialisation, round trips, and the loader's typed
+//! errors on malformed documents.
+
+mod schedule_support;
+
+use proptest::prelude::*;
+use serde_json::{json, Value};
+use sot_runtime::schedule::{Schedule, ScheduleError, SCHEMA_VERSION};
+
+use schedule_support::{fixture_text, random_schedule};
+
+/// Number of seeded random schedules in the round-trip test.
+const RANDOM_SCHEDULES: u64 = 300;
+
+fn yoga() -> Value {
+    serde_json::from_str(&fixture_text("yoga.schedule.json")).expect("fixture is JSON")
+}
+
+fn load(value: &Value) -> Result<Schedule, ScheduleError> {
+    Schedule::from_json_str(&serde_json::to_string_pretty(value).expect("serialisable"))
+}
+
+fn error_of(value: &Value) -> ScheduleError {
+    load(value).expect_err("the mutated schedule must be refused")
+}
+
+#[test]
+fn the_fixtures_are_in_canonical_form() {
+    for name in ["yoga.schedule.json", "hop_flight.schedule.json"] {
+        let text = fixture_text(name);
+        let schedule = Schedule::from_json_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(schedule.schema_version, SCHEMA_VERSION);
+        assert_eq!(schedule.to_json_string(), text, "{name} is not canonical");
+    }
+}
+
+#[test]
+fn random_schedules_validate_and_round_trip_byte_identically() {
+    for seed in 0..RANDOM_SCHEDULES {
+        let schedule = random_schedule(seed);
+        schedule
+            .validate()
+            .unwrap_or_else(|error| panic!("seed {seed}: {error}"));
+        let text = schedule.to_json_string();
+        let back = Schedule::from_json_str(&text).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        assert_eq!(back, schedule, "seed {seed}: value changed");
+        assert_eq!(back.to_json_string(), text, "seed {seed}: bytes changed");
+        assert_eq!(
+            schedule.to_json_string(),
+            text,
+            "seed {seed}: not deterministic"
+        );
+    }
+}
+
+#[test]
+fn floats_are_written_in_shortest_round_trip_form() {
+    let mut value = yoga();
+    value["control_period"] = json!(0.001);
+    value["phases"][0]["contacts"][0]["friction"] = json!(0.1 + 0.2);
+    let text = load(&value).expect("valid").to_json_string();
+    assert!(text.contains("\"control_period\": 0.001,"), "{text}");
+    assert!(text.contains("\"friction\": 0.30000000000000004,"));
+}
+
+#[test]
+fn another_version_is_refused_before_any_other_check() {
+    let mut value = yoga();
+    value["schema_version"] = json!(SCHEMA_VERSION + 1);
+    value["phases"] = json!("not even phases");
+    assert_eq!(
+        error_of(&value),
+        ScheduleError::UnknownVersion {
+            found: (SCHEMA_VERSION + 1).to_string(),
+            supported: SCHEMA_VERSION
+        }
+    );
+    value["schema_version"] = json!("1");
+    assert!(matches!(
+        error_of(&value),
+        ScheduleError::UnknownVersion { .. }
+    ));
+    value
+        .as_object_mut()
+        .expect("object")
+        .remove("schema_version");
+    assert_eq!(error_of(&value), ScheduleError::MissingVersion);
+}
+
+#[test]
+fn a_frame_index_that_disagrees_with_the_table_is_a_bad_index() {
+    let mut value = yoga();
+    value["phases"][3]["levels"][2]["tasks"][0]["feature"]["frame"]["index"] = json!(7);
+    match error_of(&value) {
+        ScheduleError::BadIndex {
+            at,
+            name,
+            index,
+            expected,
+            ..
+        } => {
+            assert_eq!(at, "phases[3].levels[2].tasks[0].feature");
+            assert_eq!((name.as_str(), index, expected), ("r_sole", 7, 34));
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[test]
+fn a_joint_missing_from_the_table_is_an_unknown_name() {
+    let mut value = yoga();
+    value["phases"][0]["levels"][4]["tasks"][1]["feature"]["joints"][0]["name"] = json!("waist");
+    assert!(matches!(
+        error_of(&value),
+        ScheduleError::UnknownName { what: "joint", .. }
+    ));
+}
+
+#[test]
+fn phases_out_of_order_overlapping_or_with_gaps_are_refused() {
+    let mut swapped = yoga();
+    let phases = swapped["phases"].as_array_mut().expect("array");
+    phases.swap(1, 2);
+    assert_eq!(
+        error_of(&swapped),
+        ScheduleError::PhasesOutOfOrder {
+            index: 2,
+            start: 2.0,
+            previous_start: 2.1
+        }
+    );
+    let mut reversed = yoga();
+    reversed["phases"][2]["start"] = json!(1.0);
+    reversed["phases"][2]["end"] = json!(1.5);
+    assert!(matches!(
+        error_of(&reversed),
+        ScheduleError::PhasesOutOfOrder { index: 2, .. }
+    ));
+    let mut overlap = yoga();
+    overlap["phases"][1]["start"] = json!(1.5);
+    assert_eq!(
+        error_of(&overlap),
+        ScheduleError::PhasesOverlap {
+            index: 1,
+            start: 1.5,
+            previous_end: 2.0
+        }
+    );
+    let mut gap = yoga();
+    gap["phases"][0]["end"] = json!(1.5);
+    assert_eq!(
+        error_of(&gap),
+        ScheduleError::PhaseGap {
+            index: 1,
+            start: 2.0,
+            previous_end: 1.5
+        }
+    );
+    let mut late = yoga();
+    late["phases"][0]["start"] = json!(0.5);
+    assert_eq!(
+        error_of(&late),
+        ScheduleError::PhaseNotAtZero { start: 0.5 }
+    );
+    let mut short = yoga();
+    short["horizon"] = json!(13.0);
+    assert!(matches!(
+        error_of(&short),
+        ScheduleError::HorizonMismatch { .. }
+    ));
+}
+
+#[test]
+fn negative_durations_are_refused() {
+    let mut phase = yoga();
+    phase["phases"][0]["end"] = json!(-1.0);
+    assert!(matches!(
+        error_of(&phase),
+        ScheduleError::NegativeDuration { at, .. } if at == "phases[0]"
+    ));
+    let mut transition = yoga();
+    transition["transitions"][2]["end"] = json!(2.5);
+    assert_eq!(
+        error_of(&transition),
+        ScheduleError::NegativeDuration {
+            at: "transitions[2]".into(),
+            duration: -0.5
+        }
+    );
+}
+
+#[test]
+fn a_change_without_a_transition_is_refused() {
+    let mut value = yoga();
+    value["transitions"]
+        .as_array_mut()
+        .expect("array")
+        .remove(1);
+    match error_of(&value) {
+        ScheduleError::UnexplainedChange { time, name, .. } => {
+            assert_eq!((time, name.as_str()), (2.1, "rfoot"));
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[test]
+fn transitions_must_agree_with_the_phases_around_them() {
+    let mut off_boundary = yoga();
+    off_boundary["transitions"][2]["end"] = json!(3.4);
+    assert!(matches!(
+        error_of(&off_boundary),
+        ScheduleError::BadTransition { index: 2, reason, .. } if reason.contains("not a phase boundary")
+    ));
+    let mut wrong_level = yoga();
+    wrong_level["transitions"][1]["change"]["level"] = json!(3);
+    assert!(matches!(
+        error_of(&wrong_level),
+        ScheduleError::BadTransition { index: 1, .. }
+    ));
+    let mut twice = yoga();
+    let copy = twice["transitions"][2].clone();
+    twice["transitions"]
+        .as_array_mut()
+        .expect("array")
+        .insert(3, copy);
+    assert!(matches!(
+        error_of(&twice),
+        ScheduleError::OverlappingTransitions {
+            first: 2,
+            second: 3,
+            ..
+        }
+    ));
+}
+
+#[test]
+fn feature_and_reference_dimensions_must_agree() {
+    let mut value = yoga();
+    value["phases"][0]["levels"][1]["tasks"][0]["reference"]["generator"]["knots"][1]["value"] =
+        json!([0.0, 0.1, 0.2]);
+    assert_eq!(
+        error_of(&value),
+        ScheduleError::DimensionMismatch {
+            at: "phases[0].levels[1].tasks[0].reference.generator.knots[1].value".into(),
+            expected: 2,
+            found: 3
+        }
+    );
+}
+
+#[test]
+fn physical_parameters_are_range_checked() {
+    for (path, bad) in [
+        ("/control_period", json!(0.0005)),
+        ("/phases/0/contacts/0/friction", json!(0.0)),
+        ("/phases/0/contacts/0/normal_force/max", json!(1.0)),
+        ("/phases/0/levels/1/tasks/0/weight", json!(0.0)),
+        ("/phases/0/levels/1/tasks/0/gains/kp", json!(-1.0)),
+        ("/phases/0/contacts/0/points", json!(2)),
+    ] {
+        let mut value = yoga();
+        *value.pointer_mut(path).expect("path exists") = bad;
+        assert!(
+            matches!(error_of(&value), ScheduleError::OutOfRange { .. }),
+            "{path}"
+        );
+    }
+}
+
+#[test]
+fn a_free_flyer_without_contacts_needs_a_declared_flight_phase() {
+    let mut value: Value =
+        serde_json::from_str(&fixture_text("hop_flight.schedule.json")).expect("JSON");
+    value["phases"][2]["flight"] = json!(false);
+    assert!(matches!(
+        error_of(&value),
+        ScheduleError::UndeclaredFlight { index: 2, .. }
+    ));
+}
+
+#[test]
+fn unknown_fields_and_bad_json_are_located() {
+    let mut value = yoga();
+    value["phases"][0]["colour"] = json!("red");
+    assert!(
+        matches!(error_of(&value), ScheduleError::Json { message, .. } if message.contains("unknown field `colour`"))
+    );
+    let error = Schedule::from_json_str("{\n  \"schema_version\": 1,\n  oops\n}").unwrap_err();
+    assert!(
+        matches!(
+            error,
+            ScheduleError::Json {
+                line: 3,
+                column: 3,
+                ..
+            }
+        ),
+        "{error:?}"
+    );
+}
+
+#[test]
+fn a_malformed_hash_is_refused() {
+    let mut value = yoga();
+    value["robot"]["sha256"] = json!("1234");
+    assert!(matches!(error_of(&value), ScheduleError::BadHash { .. }));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, rng_seed: proptest::test_runner::RngSeed::Fixed(5), ..ProptestConfig::default() })]
+
+    /// Cutting, duplicating or replacing bytes of a valid schedule never makes the loader panic.
+    #[test]
+    fn the_loader_never_panics_on_mutated_text(
+        cut in 0usize..4000,
+        length in 0usize..40,
+        replacement in "[\\[\\]{}\":,0-9a-z.\\-e ]{0,8}",
+    ) {
+        let text = fixture_text("hop_flight.schedule.json");
+        let cut = cut.min(text.len());
+        let end = (cut + length).min(text.len());
+        let mutated = format!("{}{}{}", &text[..cut], replacement, &text[end..]);
+        let _ = Schedule::from_json_str(&mutated);
+    }
+
+    /// Replacing any number in a valid schedule by another never makes the loader panic.
+    #[test]
+    fn the_loader_never_panics_on_changed_numbers(which in 0usize..400, number in any::<f64>()) {
+        let text = fixture_text("hop_flight.schedule.json");
+        let mut value: Value = serde_json::from_str(&text).expect("JSON");
+        let mut count = 0;
+        replace_nth_number(&mut value, which, number, &mut count);
+        if let Ok(mutated) = serde_json::to_string(&value) {
+            let _ = Schedule::from_json_str(&mutated);
+        }
+    }
+}
+
+fn replace_nth_number(value: &mut Value, which: usize, number: f64, count: &mut usize) {
+    match value {
+        Value::Number(_) => {
+            if *count == which {
+                *value = serde_json::Number::from_f64(number).map_or(Value::Null, Value::Number);
+            }
+            *count += 1;
+        }
+        Value::Array(items) => {
+            for item in items {
+                replace_nth_number(item, which, number, count);
+            }
+        }
+        Value::Object(map) => {
+            for (_, item) in map.iter_mut() {
+                replace_nth_number(item, which, number, count);
+            }
+        }
+        _ => {}
+    }
+}
