@@ -463,3 +463,42 @@ fn activations_are_continuous_across_phase_boundaries() {
     assert_eq!(timeline.phase_at(12.0), timeline.phase_count() - 1);
     assert_eq!(timeline.phase_at(-1.0), 0);
 }
+
+#[test]
+fn a_move_between_levels_hands_the_task_over_smoothly() {
+    let text = fixture_text("move_between_levels.schedule.json");
+    let schedule = Schedule::from_json_str(&text).expect("valid");
+    let timeline = Timeline::new(&schedule);
+    // Phase 1 holds `look` in level 1 (instance 0, ramping out) and level 2 (instance 2,
+    // ramping in); `posture` is instance 1.
+    let (out, into) = (
+        timeline.task_activation(1, 0),
+        timeline.task_activation(1, 2),
+    );
+    assert_eq!(
+        out,
+        Activation::RampOut {
+            start: 1.0,
+            duration: 0.5
+        }
+    );
+    assert_eq!(
+        into,
+        Activation::RampIn {
+            start: 1.0,
+            duration: 0.5
+        }
+    );
+    assert_eq!(timeline.task_activation(1, 1), Activation::Steady);
+    for step in 0..=50 {
+        let t = 1.0 + step as f64 * 0.01;
+        let (a, b) = (out.factor(t), into.factor(t));
+        assert!(
+            (a.value + b.value - 1.0).abs() < EXACT_TOL,
+            "the weights sum to one at {t}"
+        );
+        assert!((a.d1 + b.d1).abs() < 1e-9 && (a.d2 + b.d2).abs() < 1e-6);
+    }
+    assert_eq!(timeline.task_activation(0, 0), Activation::Steady);
+    assert_eq!(timeline.task_activation(2, 1), Activation::Steady);
+}

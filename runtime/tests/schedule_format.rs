@@ -358,3 +358,65 @@ fn replace_nth_number(value: &mut Value, which: usize, number: f64, count: &mut 
         _ => {}
     }
 }
+
+#[test]
+fn moves_and_limit_switches_must_match_their_phases() {
+    let fixture = || -> Value {
+        serde_json::from_str(&fixture_text("move_between_levels.schedule.json")).expect("JSON")
+    };
+    assert!(load(&fixture()).is_ok());
+    let mut stays = fixture();
+    let look = stays["phases"][1]["levels"][1]["tasks"][0].clone();
+    stays["phases"][2]["levels"][1]["tasks"]
+        .as_array_mut()
+        .expect("array")
+        .push(look);
+    // Outside the move's window a task may be in one level only.
+    assert!(
+        matches!(
+            error_of(&stays),
+            ScheduleError::DuplicateName { what: "task", at, .. } if at == "phases[2].levels[2].tasks[1]"
+        ),
+        "{:?}",
+        error_of(&stays)
+    );
+    let mut gone = fixture();
+    for phase in 2..5 {
+        gone["phases"][phase]["levels"][2]["tasks"]
+            .as_array_mut()
+            .expect("array")
+            .pop();
+    }
+    assert!(
+        matches!(
+            error_of(&gone),
+            ScheduleError::BadTransition { index: 0, reason, .. } if reason.contains("in level 2 after it ends")
+        ),
+        "{:?}",
+        error_of(&gone)
+    );
+    let mut not_both = fixture();
+    not_both["phases"][1]["levels"][2]["tasks"]
+        .as_array_mut()
+        .expect("array")
+        .pop();
+    assert!(matches!(
+        error_of(&not_both),
+        ScheduleError::BadTransition { index: 0, reason, .. } if reason.contains("during its window")
+    ));
+    let mut twice_without_move = fixture();
+    twice_without_move["transitions"]
+        .as_array_mut()
+        .expect("array")
+        .remove(0);
+    assert!(matches!(
+        error_of(&twice_without_move),
+        ScheduleError::DuplicateName { what: "task", .. }
+    ));
+    let mut blended_limit = fixture();
+    blended_limit["transitions"][1]["end"] = json!(2.5);
+    assert!(matches!(
+        error_of(&blended_limit),
+        ScheduleError::BadTransition { index: 1, reason, .. } if reason.contains("limits switch instantly")
+    ));
+}

@@ -83,7 +83,7 @@ pub fn render(schedule: &Schedule, width: usize) -> String {
     );
     let _ = writeln!(
         out,
-        "model    {} frames, {} joints named",
+        "names    frames {}, joints {} (with their model indices)",
         schedule.frames.len(),
         schedule.joints.len()
     );
@@ -210,8 +210,8 @@ fn render_chart(schedule: &Schedule, timeline: &Timeline, width: usize, out: &mu
     }
     let _ = writeln!(
         out,
-        "legend: # task  = limit  / ramping in  \\ ramping out  ~ flight; one column is {} s",
-        horizon / width as f64
+        "legend: # task  = limit  / ramping in  \\ ramping out  ~ flight; one column ≈ {} s",
+        (horizon / width as f64 * 1e4).round() / 1e4
     );
 }
 
