@@ -5,7 +5,8 @@ mod schedule_support;
 
 use proptest::prelude::*;
 use serde_json::{json, Value};
-use sot_runtime::schedule::{Schedule, ScheduleError, SCHEMA_VERSION};
+use sot_runtime::schedule::robot::content_hash;
+use sot_runtime::schedule::{ModelMismatch, Schedule, ScheduleError, SCHEMA_VERSION};
 
 use schedule_support::{fixture_text, random_schedule};
 
@@ -26,7 +27,11 @@ fn error_of(value: &Value) -> ScheduleError {
 
 #[test]
 fn the_fixtures_are_in_canonical_form() {
-    for name in ["yoga.schedule.json", "hop_flight.schedule.json"] {
+    for name in [
+        "yoga.schedule.json",
+        "hop_flight.schedule.json",
+        "move_between_levels.schedule.json",
+    ] {
         let text = fixture_text(name);
         let schedule = Schedule::from_json_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(schedule.schema_version, SCHEMA_VERSION);
@@ -418,5 +423,46 @@ fn moves_and_limit_switches_must_match_their_phases() {
     assert!(matches!(
         error_of(&blended_limit),
         ScheduleError::BadTransition { index: 1, reason, .. } if reason.contains("limits switch instantly")
+    ));
+}
+
+#[test]
+fn the_schedule_is_checked_against_the_loaded_model() {
+    let mut schedule = load(&yoga()).expect("valid");
+    let urdf = b"<robot name=\"humanoid30\"/>";
+    schedule.robot.sha256 = content_hash(urdf);
+    let frame_of = |name: &str| {
+        schedule
+            .frames
+            .iter()
+            .find(|f| f.name == name)
+            .map(|f| f.index)
+    };
+    let joint_of = |name: &str| {
+        schedule
+            .joints
+            .iter()
+            .find(|j| j.name == name)
+            .map(|j| j.index)
+    };
+    assert_eq!(schedule.check_model(urdf, frame_of, joint_of), Ok(()));
+    assert!(matches!(
+        schedule.check_model(b"<robot/>", frame_of, joint_of),
+        Err(ModelMismatch::UrdfChanged { .. })
+    ));
+    let shifted = |name: &str| joint_of(name).map(|index| index + 1);
+    assert_eq!(
+        schedule.check_model(urdf, frame_of, shifted),
+        Err(ModelMismatch::IndexMismatch {
+            what: "joint",
+            name: "chest_yaw".into(),
+            index: 14,
+            found: "gives it index 15".into()
+        })
+    );
+    let no_gaze = |name: &str| frame_of(name).filter(|_| name != "gaze");
+    assert!(matches!(
+        schedule.check_model(urdf, no_gaze, joint_of),
+        Err(ModelMismatch::IndexMismatch { what: "frame", found, .. }) if found.contains("no frame")
     ));
 }

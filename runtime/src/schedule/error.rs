@@ -309,6 +309,41 @@ pub enum ScheduleError {
     },
 }
 
+/// Why a schedule does not fit the robot model the runtime loaded.
+#[derive(Debug, Clone, PartialEq, Eq, Error, Diagnostic)]
+pub enum ModelMismatch {
+    /// The URDF's bytes are not those the schedule was compiled against.
+    #[error("the URDF `{urdf}` changed since the schedule was compiled")]
+    #[diagnostic(
+        code(sot::schedule::urdf_changed),
+        help("compile the piece again with `sotc compile` against this URDF (the schedule expects SHA-256 {expected}, the file has {found})")
+    )]
+    UrdfChanged {
+        /// The URDF path from the schedule.
+        urdf: String,
+        /// The hash in the schedule.
+        expected: String,
+        /// The hash of the bytes given.
+        found: String,
+    },
+    /// A frame or joint of the schedule's tables is missing from the model or has another index.
+    #[error("the schedule's {what} `{name}` has index {index}, but the model {found}")]
+    #[diagnostic(
+        code(sot::schedule::index_mismatch),
+        help("compile the piece again against the model the runtime loads")
+    )]
+    IndexMismatch {
+        /// `frame` or `joint`.
+        what: &'static str,
+        /// The name.
+        name: String,
+        /// The index in the schedule.
+        index: u32,
+        /// What the model has instead, in words.
+        found: String,
+    },
+}
+
 impl ScheduleError {
     /// Converts a serde_json error on `text`, locating it as a span of `text`.
     pub fn json(text: &str, error: &serde_json::Error) -> ScheduleError {

@@ -36,7 +36,7 @@ pub mod validate;
 use serde::{Deserialize, Serialize};
 
 pub use contact::{Contact, ContactShape, ForceBounds};
-pub use error::ScheduleError;
+pub use error::{ModelMismatch, ScheduleError};
 pub use limit::{JointBounds, Limit, LimitKind};
 pub use reference::{Generator, Interpolation, Knot, KnotValue, Reference, TimeExpr};
 pub use robot::{FrameRef, JointRef, Robot, RobotBase};

@@ -3,6 +3,9 @@
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
+use super::error::ModelMismatch;
+use super::Schedule;
+
 /// The robot: where its URDF is, which version of it, and how its base moves.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -63,6 +66,59 @@ pub fn is_content_hash(text: &str) -> bool {
         && text
             .bytes()
             .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+}
+
+impl Schedule {
+    /// Checks the schedule against the robot model the runtime loaded, once at start-up: the
+    /// URDF's bytes must have the recorded hash, and every entry of the `frames` and `joints`
+    /// tables must have the same index in the model. `frame_index` and `joint_index` look a
+    /// name up in the model (`Model::frame_id`, `Model::joint_id`).
+    pub fn check_model<F, J>(
+        &self,
+        urdf: &[u8],
+        frame_index: F,
+        joint_index: J,
+    ) -> Result<(), ModelMismatch>
+    where
+        F: Fn(&str) -> Option<u32>,
+        J: Fn(&str) -> Option<u32>,
+    {
+        let found = content_hash(urdf);
+        if found != self.robot.sha256 {
+            return Err(ModelMismatch::UrdfChanged {
+                urdf: self.robot.urdf.clone(),
+                expected: self.robot.sha256.clone(),
+                found,
+            });
+        }
+        let frames = self.frames.iter().map(|f| (&f.name, f.index));
+        check_table("frame", frames, &frame_index)?;
+        let joints = self.joints.iter().map(|j| (&j.name, j.index));
+        check_table("joint", joints, &joint_index)?;
+        Ok(())
+    }
+}
+
+/// Checks one table of names and indices against a model lookup.
+fn check_table<'a>(
+    what: &'static str,
+    entries: impl Iterator<Item = (&'a String, u32)>,
+    lookup: &dyn Fn(&str) -> Option<u32>,
+) -> Result<(), ModelMismatch> {
+    for (name, index) in entries {
+        let found = match lookup(name) {
+            Some(model_index) if model_index == index => continue,
+            Some(model_index) => format!("gives it index {model_index}"),
+            None => format!("has no {what} of that name"),
+        };
+        return Err(ModelMismatch::IndexMismatch {
+            what,
+            name: name.clone(),
+            index,
+            found,
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]
