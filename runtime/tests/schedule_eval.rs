@@ -8,17 +8,18 @@ use sot_runtime::schedule::blend::{min_jerk_ramp, min_jerk_unit, Activation};
 use sot_runtime::schedule::eval::{ReferenceSample, References};
 use sot_runtime::schedule::jet::Jet;
 use sot_runtime::schedule::reference::RampLaw;
+use sot_runtime::schedule::robot::content_hash;
 use sot_runtime::schedule::sampled::{SampledTable, Trajectories, TrajectoryError};
 use sot_runtime::schedule::spline::Piecewise;
 use sot_runtime::schedule::timeline::Timeline;
-use sot_runtime::schedule::{ForceBounds, Interpolation, Schedule, TimeExpr};
+use sot_runtime::schedule::{ForceBounds, Generator, Interpolation, Schedule, TimeExpr};
 
 use schedule_support::{fixture_text, fixtures, Rng};
 
 /// Step of the central finite differences.
 const FD_STEP: f64 = 1e-5;
 /// Tolerance on first derivatives against finite differences, relative to the scale.
-const FD_TOL_D1: f64 = 1e-6;
+const FD_TOL_D1: f64 = 1e-4;
 /// Tolerance on second derivatives against finite differences, relative to the scale.
 const FD_TOL_D2: f64 = 1e-3;
 /// Tolerance on identities that hold up to rounding.
@@ -33,7 +34,7 @@ fn check_derivatives(what: &str, t: f64, jet_at: &dyn Fn(f64) -> Jet) {
     let scale1 = 1.0 + at.d1.abs();
     let scale2 = 1.0 + at.d2.abs();
     assert!(
-        (d1 - at.d1).abs() <= FD_TOL_D1 * scale1 * 100.0,
+        (d1 - at.d1).abs() <= FD_TOL_D1 * scale1,
         "{what} at {t}: d1 {} vs finite difference {d1}",
         at.d1
     );
@@ -501,4 +502,126 @@ fn a_move_between_levels_hands_the_task_over_smoothly() {
     }
     assert_eq!(timeline.task_activation(0, 0), Activation::Steady);
     assert_eq!(timeline.task_activation(2, 1), Activation::Steady);
+}
+
+/// Local times at which a generator may have a kink (knots, samples, ramp ends).
+fn kinks(generator: &Generator, samples: &[f64], out: &mut Vec<f64>) {
+    fn expression_kinks(expression: &TimeExpr, out: &mut Vec<f64>) {
+        match expression {
+            TimeExpr::Ramp {
+                start, duration, ..
+            } => out.extend([*start, start + duration]),
+            TimeExpr::Sum { terms: children } | TimeExpr::Product { factors: children } => {
+                for child in children {
+                    expression_kinks(child, out);
+                }
+            }
+            _ => {}
+        }
+    }
+    match generator {
+        Generator::Spline { knots, .. } => out.extend(knots.iter().map(|knot| knot.t)),
+        Generator::Sampled { .. } => out.extend_from_slice(samples),
+        Generator::Expression { components } => {
+            for component in components {
+                expression_kinks(component, out);
+            }
+        }
+        Generator::Offset { offset, .. } => kinks(offset, samples, out),
+        _ => {}
+    }
+}
+
+/// Every generator kind of random schedules (numbers within ±10) (constants, `initial`, splines of each law with
+/// `initial` knots, sampled trajectories, expressions, offsets) has derivatives that match
+/// finite differences of its value, away from knots.
+#[test]
+fn random_references_have_consistent_derivatives() {
+    let csv =
+        "t,c0,c1,c2,c3,c4,c5\n0,0,1,2,3,4,5\n0.7,1,0,2,-1,4,0\n1.5,0,2,1,3,-4,5\n2.5,2,1,0,3,4,1\n";
+    let samples = [0.0, 0.7, 1.5, 2.5];
+    let hash = content_hash(csv.as_bytes());
+    let mut rng = Rng::new(29);
+    let mut checked = 0;
+    for seed in 0..60 {
+        let mut schedule = schedule_support::moderate_random_schedule(seed);
+        for phase in &mut schedule.phases {
+            for level in &mut phase.levels {
+                for task in &mut level.tasks {
+                    let generator = match &mut task.reference.generator {
+                        Generator::Offset { offset, .. } => offset.as_mut(),
+                        other => other,
+                    };
+                    if let Generator::Sampled { sha256, .. } = generator {
+                        *sha256 = hash.clone();
+                    }
+                }
+            }
+        }
+        let mut trajectories = Trajectories::new();
+        trajectories
+            .insert_csv("data/track.csv", &hash, "t", csv)
+            .expect("valid CSV");
+        let mut references = References::new(&schedule, &trajectories).expect("compiles");
+        for (phase_index, phase) in schedule.phases.iter().enumerate() {
+            references.enter_phase(phase_index, |instance, out| {
+                for (component, value) in out.iter_mut().enumerate() {
+                    *value = 0.1 * (instance + component) as f64 - 0.3;
+                }
+            });
+            let tasks: Vec<_> = phase.levels.iter().flat_map(|l| l.tasks.iter()).collect();
+            for (instance, task) in tasks.iter().enumerate() {
+                let mut kink_times = Vec::new();
+                kinks(&task.reference.generator, &samples, &mut kink_times);
+                let mut since = vec![task.reference.since];
+                if let Generator::Offset { task: base, .. } = &task.reference.generator {
+                    let base = tasks.iter().find(|t| &t.name == base).expect("base");
+                    kinks(&base.reference.generator, &samples, &mut kink_times);
+                    since.push(base.reference.since);
+                }
+                let t = rng.range(phase.start, phase.end);
+                let near_kink = kink_times
+                    .iter()
+                    .any(|k| since.iter().any(|s| (t - s - k).abs() < 1e-3));
+                if near_kink {
+                    continue;
+                }
+                let dim = references.dim(phase_index, instance);
+                let mut sample = ReferenceSample::new(dim);
+                for component in 0..dim {
+                    let mut jet_at = |t: f64| {
+                        references.evaluate(phase_index, instance, t, &mut sample);
+                        Jet {
+                            value: sample.value[component],
+                            d1: sample.d1[component],
+                            d2: sample.d2[component],
+                        }
+                    };
+                    let (before, at, after) = (jet_at(t - FD_STEP), jet_at(t), jet_at(t + FD_STEP));
+                    let d1 = (after.value - before.value) / (2.0 * FD_STEP);
+                    let d2 = (after.d1 - before.d1) / (2.0 * FD_STEP);
+                    let scale = 1.0 + at.value.abs() + at.d1.abs() + at.d2.abs();
+                    let what =
+                        format!("seed {seed}, `{}`, component {component}, t {t}", task.name);
+                    assert!(
+                        at.value.is_finite() && at.d1.is_finite() && at.d2.is_finite(),
+                        "{what}: {at:?} from {:?}",
+                        task.reference.generator
+                    );
+                    assert!(
+                        (d1 - at.d1).abs() <= FD_TOL_D1 * scale,
+                        "{what}: d1 {} vs {d1}",
+                        at.d1
+                    );
+                    assert!(
+                        (d2 - at.d2).abs() <= FD_TOL_D2 * scale,
+                        "{what}: d2 {} vs {d2}",
+                        at.d2
+                    );
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 1000, "only {checked} components were checked");
 }

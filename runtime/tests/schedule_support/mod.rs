@@ -23,18 +23,33 @@ pub fn fixture_text(name: &str) -> String {
 }
 
 /// A xorshift64* generator: deterministic, seeded, dependency-free.
-pub struct Rng(u64);
+pub struct Rng {
+    state: u64,
+    /// Whether [`Rng::float`] may give tiny, huge and negative-zero values.
+    extreme: bool,
+}
 
 impl Rng {
     pub fn new(seed: u64) -> Rng {
-        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+        Rng {
+            state: seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
+            extreme: true,
+        }
+    }
+
+    /// A generator whose [`Rng::float`] stays within ±10.
+    pub fn moderate(seed: u64) -> Rng {
+        Rng {
+            extreme: false,
+            ..Rng::new(seed)
+        }
     }
 
     pub fn next_u64(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+        self.state ^= self.state >> 12;
+        self.state ^= self.state << 25;
+        self.state ^= self.state >> 27;
+        self.state.wrapping_mul(0x2545_F491_4F6C_DD1D)
     }
 
     /// Uniform in `[0, 1)` with a full 53-bit mantissa.
@@ -54,6 +69,9 @@ impl Rng {
 
     /// A finite float with an arbitrary mantissa, sometimes tiny, huge or negative zero.
     pub fn float(&mut self) -> f64 {
+        if !self.extreme {
+            return self.range(-10.0, 10.0);
+        }
         match self.below(8) {
             0 => -0.0,
             1 => self.range(-1.0, 1.0) * 1e-300,
@@ -154,7 +172,15 @@ pub fn random_generator(rng: &mut Rng, dim: usize, in_offset: bool) -> Generator
 /// A random valid schedule: a free-flyer with a left-foot contact throughout, a fixed set of
 /// tasks with random references and a random task inserted at a random boundary.
 pub fn random_schedule(seed: u64) -> Schedule {
-    let mut rng = Rng::new(seed);
+    random_schedule_from(Rng::new(seed))
+}
+
+/// [`random_schedule`] with numbers within ±10, for evaluation tests.
+pub fn moderate_random_schedule(seed: u64) -> Schedule {
+    random_schedule_from(Rng::moderate(seed))
+}
+
+fn random_schedule_from(mut rng: Rng) -> Schedule {
     let frames = vec![frame("l_sole", 3), frame("l_hand", 7), frame("gaze", 11)];
     let joints: Vec<JointRef> = (0..4)
         .map(|i| JointRef {
