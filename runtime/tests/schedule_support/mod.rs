@@ -4,6 +4,7 @@
 
 use std::path::PathBuf;
 
+use sot_runtime::schedule::jet::Jet;
 use sot_runtime::schedule::reference::{InitialMarker, RampLaw};
 use sot_runtime::schedule::robot::content_hash;
 use sot_runtime::schedule::{
@@ -11,6 +12,35 @@ use sot_runtime::schedule::{
     Interpolation, JointBounds, JointRef, Knot, KnotValue, Level, Limit, LimitKind, Phase,
     Reference, Robot, RobotBase, Schedule, Task, TimeExpr, Transition, SCHEMA_VERSION,
 };
+
+/// Step of the central finite differences.
+pub const FD_STEP: f64 = 1e-5;
+/// Tolerance on first derivatives against finite differences, relative to the scale.
+pub const FD_TOL_D1: f64 = 1e-4;
+/// Tolerance on second derivatives against finite differences, relative to the scale.
+pub const FD_TOL_D2: f64 = 1e-3;
+/// Tolerance on identities that hold up to rounding.
+pub const EXACT_TOL: f64 = 1e-12;
+
+/// Checks `jet_at(t)`'s derivatives against central differences of its value and first
+/// derivative.
+pub fn check_derivatives(what: &str, t: f64, jet_at: &dyn Fn(f64) -> Jet) {
+    let (before, at, after) = (jet_at(t - FD_STEP), jet_at(t), jet_at(t + FD_STEP));
+    let d1 = (after.value - before.value) / (2.0 * FD_STEP);
+    let d2 = (after.d1 - before.d1) / (2.0 * FD_STEP);
+    let scale1 = 1.0 + at.d1.abs();
+    let scale2 = 1.0 + at.d2.abs();
+    assert!(
+        (d1 - at.d1).abs() <= FD_TOL_D1 * scale1,
+        "{what} at {t}: d1 {} vs finite difference {d1}",
+        at.d1
+    );
+    assert!(
+        (d2 - at.d2).abs() <= FD_TOL_D2 * scale2,
+        "{what} at {t}: d2 {} vs finite difference {d2}",
+        at.d2
+    );
+}
 
 /// The directory of the hand-written schedules.
 pub fn fixtures() -> PathBuf {
