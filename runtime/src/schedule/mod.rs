@@ -6,7 +6,7 @@
 //!
 //! - [`robot`]: the robot and the resolved frame and joint names of its model;
 //! - [`contact`], [`task`], [`limit`]: what a phase holds;
-//! - [`reference`]: the reference generators of tasks;
+//! - [`reference`](mod@reference): the reference generators of tasks;
 //! - [`transition`]: the timed changes between phases and their blend laws;
 //! - [`validate`] and [`error`]: the loader's checks and its typed errors.
 //!
