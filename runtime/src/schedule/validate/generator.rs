@@ -4,7 +4,7 @@ use super::super::error::ScheduleError;
 use super::super::reference::{Generator, KnotValue, TimeExpr};
 use super::super::robot::is_content_hash;
 use super::super::Phase;
-use super::{finite, invalid, out_of_range, positive, MAX_EXPRESSION_DEPTH};
+use super::{finite, finite_item, invalid, out_of_range, positive, MAX_EXPRESSION_DEPTH};
 
 fn check_values(at: &str, values: &[f64], dim: usize) -> Result<(), ScheduleError> {
     if values.len() != dim {
@@ -15,7 +15,7 @@ fn check_values(at: &str, values: &[f64], dim: usize) -> Result<(), ScheduleErro
         });
     }
     for (component, value) in values.iter().enumerate() {
-        finite(&format!("{at}[{component}]"), *value)?;
+        finite_item(at, "", component, *value)?;
     }
     Ok(())
 }
@@ -58,7 +58,7 @@ pub(super) fn check_generator(
             }
             for (position, knot) in knots.iter().enumerate() {
                 let knot_at = format!("{at}.knots[{position}]");
-                finite(&format!("{knot_at}.t"), knot.t)?;
+                finite(&knot_at, "t", knot.t)?;
                 if position > 0 && knot.t <= knots[position - 1].t {
                     return Err(out_of_range(
                         &format!("{knot_at}.t"),
@@ -134,22 +134,22 @@ fn check_expression(at: &str, expression: &TimeExpr) -> Result<(), ScheduleError
         ));
     }
     match expression {
-        TimeExpr::Const { value } => finite(&format!("{at}.value"), *value),
+        TimeExpr::Const { value } => finite(at, "value", *value),
         TimeExpr::Time => Ok(()),
         TimeExpr::Sin {
             amplitude,
             frequency,
             phase,
         } => {
-            finite(&format!("{at}.amplitude"), *amplitude)?;
-            finite(&format!("{at}.frequency"), *frequency)?;
-            finite(&format!("{at}.phase"), *phase)
+            finite(at, "amplitude", *amplitude)?;
+            finite(at, "frequency", *frequency)?;
+            finite(at, "phase", *phase)
         }
         TimeExpr::Ramp {
             start, duration, ..
         } => {
-            finite(&format!("{at}.start"), *start)?;
-            positive(&format!("{at}.duration"), *duration)
+            finite(at, "start", *start)?;
+            positive(at, "duration", *duration)
         }
         TimeExpr::Sum { terms: children } | TimeExpr::Product { factors: children } => {
             if children.is_empty() {

@@ -32,7 +32,7 @@ pub fn validate(schedule: &Schedule) -> Result<(), ScheduleError> {
             &format!("between {MIN_CONTROL_PERIOD} s and {MAX_CONTROL_PERIOD} s"),
         ));
     }
-    positive("horizon", schedule.horizon)?;
+    positive("", "horizon", schedule.horizon)?;
     if !is_content_hash(&schedule.robot.sha256) {
         return Err(ScheduleError::BadHash {
             at: "robot.sha256".into(),
@@ -72,34 +72,63 @@ pub(super) fn invalid(at: &str, reason: &str, help: &str) -> ScheduleError {
     }
 }
 
-pub(super) fn finite(at: &str, value: f64) -> Result<(), ScheduleError> {
+/// The path `at.field`, or either part when the other is empty; built only for errors.
+fn join(at: &str, field: &str) -> String {
+    match (at.is_empty(), field.is_empty()) {
+        (true, _) => field.to_owned(),
+        (_, true) => at.to_owned(),
+        _ => format!("{at}.{field}"),
+    }
+}
+
+pub(super) fn finite(at: &str, field: &str, value: f64) -> Result<(), ScheduleError> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(out_of_range(at, value, "a finite number"))
+        Err(out_of_range(&join(at, field), value, "a finite number"))
     }
 }
 
-pub(super) fn positive(at: &str, value: f64) -> Result<(), ScheduleError> {
+/// [`finite`] for item `index` of the list `field`.
+pub(super) fn finite_item(
+    at: &str,
+    field: &str,
+    index: usize,
+    value: f64,
+) -> Result<(), ScheduleError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(out_of_range(
+            &format!("{}[{index}]", join(at, field)),
+            value,
+            "a finite number",
+        ))
+    }
+}
+
+pub(super) fn positive(at: &str, field: &str, value: f64) -> Result<(), ScheduleError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(out_of_range(at, value, "greater than zero"))
+        Err(out_of_range(&join(at, field), value, "greater than zero"))
     }
 }
 
-pub(super) fn non_negative(at: &str, value: f64) -> Result<(), ScheduleError> {
+pub(super) fn non_negative(at: &str, field: &str, value: f64) -> Result<(), ScheduleError> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(out_of_range(at, value, "at least zero"))
+        Err(out_of_range(&join(at, field), value, "at least zero"))
     }
 }
 
 /// The frame and joint tables, by name.
 pub(super) struct Tables {
-    frames: BTreeMap<String, u32>,
-    joints: BTreeMap<String, u32>,
+    /// Frame indices by name.
+    pub(super) frames: BTreeMap<String, u32>,
+    /// Joint indices by name.
+    pub(super) joints: BTreeMap<String, u32>,
 }
 
 impl Tables {
@@ -199,8 +228,8 @@ fn check_phase_times(schedule: &Schedule) -> Result<(), ScheduleError> {
     }
     for (index, phase) in phases.iter().enumerate() {
         let at = format!("phases[{index}]");
-        finite(&format!("{at}.start"), phase.start)?;
-        finite(&format!("{at}.end"), phase.end)?;
+        finite(&at, "start", phase.start)?;
+        finite(&at, "end", phase.end)?;
         if phase.end < phase.start {
             return Err(ScheduleError::NegativeDuration {
                 at,

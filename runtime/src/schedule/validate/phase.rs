@@ -11,7 +11,7 @@ use super::super::task::Feature;
 use super::super::transition::Change;
 use super::super::{Phase, Schedule};
 use super::generator::{check_generator, check_offset_base};
-use super::{finite, invalid, non_negative, out_of_range, positive, Tables};
+use super::{finite, finite_item, invalid, non_negative, out_of_range, positive, Tables};
 
 pub(super) fn check_phase(
     schedule: &Schedule,
@@ -61,11 +61,11 @@ pub(super) fn check_phase(
             }
             task_names.insert(&task.name, level_index);
             let dim = check_feature(tables, &format!("{at}.feature"), &task.feature, phase)?;
-            non_negative(&format!("{at}.gains.kp"), task.gains.kp)?;
-            non_negative(&format!("{at}.gains.kv"), task.gains.kv)?;
-            positive(&format!("{at}.weight"), task.weight)?;
+            non_negative(&at, "gains.kp", task.gains.kp)?;
+            non_negative(&at, "gains.kv", task.gains.kv)?;
+            positive(&at, "weight", task.weight)?;
             let since = task.reference.since;
-            finite(&format!("{at}.reference.since"), since)?;
+            finite(&at, "reference.since", since)?;
             if since > phase.start {
                 return Err(out_of_range(
                     &format!("{at}.reference.since"),
@@ -115,10 +115,10 @@ fn moving(schedule: &Schedule, phase: &Phase, task: &str) -> bool {
 
 fn check_contact(tables: &Tables, at: &str, contact: &Contact) -> Result<(), ScheduleError> {
     tables.frame(&format!("{at}.frame"), &contact.frame)?;
-    positive(&format!("{at}.friction"), contact.friction)?;
+    positive(at, "friction", contact.friction)?;
     let bounds = contact.normal_force;
-    non_negative(&format!("{at}.normal_force.min"), bounds.min)?;
-    finite(&format!("{at}.normal_force.max"), bounds.max)?;
+    non_negative(at, "normal_force.min", bounds.min)?;
+    finite(at, "normal_force.max", bounds.max)?;
     if bounds.max < bounds.min {
         return Err(out_of_range(
             &format!("{at}.normal_force.max"),
@@ -128,8 +128,8 @@ fn check_contact(tables: &Tables, at: &str, contact: &Contact) -> Result<(), Sch
     }
     match &contact.shape {
         ContactShape::Plane { size } => {
-            positive(&format!("{at}.shape.size[0]"), size[0])?;
-            positive(&format!("{at}.shape.size[1]"), size[1])?;
+            positive(&format!("{at}.shape.size[0]"), "", size[0])?;
+            positive(&format!("{at}.shape.size[1]"), "", size[1])?;
             if contact.points < 3 {
                 return Err(out_of_range(
                     &format!("{at}.points"),
@@ -205,7 +205,7 @@ fn check_feature(
     }
     if let Feature::Gaze { axis, .. } = feature {
         for (component, value) in axis.iter().enumerate() {
-            finite(&format!("{at}.axis[{component}]"), *value)?;
+            finite_item(at, "axis", component, *value)?;
         }
         if axis.iter().all(|value| *value == 0.0) {
             return Err(invalid(
@@ -243,14 +243,16 @@ fn check_joint_list(
         ));
     }
     for (position, joint) in joints.iter().enumerate() {
-        let joint_at = format!("{at}.joints[{position}]");
-        tables.joint(&joint_at, joint)?;
+        let joint_at = || format!("{at}.joints[{position}]");
+        if tables.joints.get(&joint.name) != Some(&joint.index) {
+            tables.joint(&joint_at(), joint)?;
+        }
         if joints[..position]
             .iter()
             .any(|other| other.name == joint.name)
         {
             return Err(ScheduleError::DuplicateName {
-                at: joint_at,
+                at: joint_at(),
                 what: "joint",
                 name: joint.name.clone(),
             });
@@ -283,8 +285,8 @@ fn check_limit(
                     }
                 }
                 for (position, (lo, hi)) in lower.iter().zip(upper).enumerate() {
-                    finite(&format!("{at}.kind.bounds.lower[{position}]"), *lo)?;
-                    finite(&format!("{at}.kind.bounds.upper[{position}]"), *hi)?;
+                    finite_item(at, "kind.bounds.lower", position, *lo)?;
+                    finite_item(at, "kind.bounds.upper", position, *hi)?;
                     if hi < lo {
                         return Err(out_of_range(
                             &format!("{at}.kind.bounds.upper[{position}]"),
@@ -312,10 +314,10 @@ fn check_limit(
             }
             for (position, (lo, hi)) in lower.iter().zip(upper).enumerate() {
                 if let Some(lo) = lo {
-                    finite(&format!("{at}.kind.lower[{position}]"), *lo)?;
+                    finite_item(at, "kind.lower", position, *lo)?;
                 }
                 if let Some(hi) = hi {
-                    finite(&format!("{at}.kind.upper[{position}]"), *hi)?;
+                    finite_item(at, "kind.upper", position, *hi)?;
                 }
                 if let (Some(lo), Some(hi)) = (lo, hi) {
                     if hi < lo {

@@ -47,8 +47,8 @@ pub(super) fn check_transitions(schedule: &Schedule) -> Result<(), ScheduleError
     let boundary = |time: f64| time == schedule.horizon || phases.iter().any(|p| p.start == time);
     for (index, transition) in schedule.transitions.iter().enumerate() {
         let at = format!("transitions[{index}]");
-        finite(&format!("{at}.start"), transition.start)?;
-        finite(&format!("{at}.end"), transition.end)?;
+        finite(&at, "start", transition.start)?;
+        finite(&at, "end", transition.end)?;
         if transition.duration() < 0.0 {
             return Err(ScheduleError::NegativeDuration {
                 at,
