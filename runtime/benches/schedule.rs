@@ -9,8 +9,9 @@ use sot_runtime::schedule::sampled::Trajectories;
 use sot_runtime::schedule::timeline::Timeline;
 use sot_runtime::schedule::Schedule;
 
-/// How many copies of the 12 s yoga schedule make the long piece (600 s).
-const COPIES: usize = 50;
+/// How many copies of the 12 s yoga schedule make the long piece: 756 s, 693 phases and 504
+/// transitions, more than the 500 events of the compile benchmark the issue asks for.
+const COPIES: usize = 63;
 
 fn main() {
     divan::main();
@@ -25,7 +26,7 @@ fn yoga() -> Schedule {
     Schedule::from_json_str(&text).expect("valid")
 }
 
-/// The yoga schedule repeated `COPIES` times back to back: 550 phases, 400 transitions.
+/// The yoga schedule repeated `COPIES` times back to back.
 fn long_piece() -> Schedule {
     let one = yoga();
     let mut long = one.clone();
