@@ -13,10 +13,12 @@
 //! The run-time side evaluates the format without allocating in the control cycle:
 //! [`jet`] (values with two derivatives), [`blend`] (the blend laws), [`time_expr`],
 //! [`spline`] (piecewise polynomials), [`sampled`] (CSV trajectories), [`eval`] (reference
-//! evaluation over phases), [`timeline`] (phase lookup and activation factors), and [`chart`]
+//! evaluation over phases), [`timeline`] (phase lookup and activation factors). [`build`] helps
+//! the lowering split a piece into phases, and [`chart`]
 //! renders the human timeline of `sotc schedule show`.
 
 pub mod blend;
+pub mod build;
 pub mod chart;
 pub mod contact;
 pub mod error;
