@@ -9,7 +9,7 @@ use sot_runtime::schedule::jet::Jet;
 use sot_runtime::schedule::reference::RampLaw;
 use sot_runtime::schedule::sampled::{SampledTable, Trajectories, TrajectoryError};
 use sot_runtime::schedule::spline::Piecewise;
-use sot_runtime::schedule::{ForceBounds, Interpolation, TimeExpr};
+use sot_runtime::schedule::{ForceBounds, Gains, Interpolation, Schedule, TimeExpr};
 
 use schedule_support::{check_derivatives, Rng, EXACT_TOL, FD_STEP};
 
@@ -249,4 +249,25 @@ fn csv_trajectories_are_checked_with_the_file_and_line() {
         .insert_csv("a.csv", &"0".repeat(64), "t", "t,x\n0,1\n")
         .unwrap_err();
     assert!(matches!(mismatch, TrajectoryError::HashMismatch { .. }));
+}
+
+#[test]
+fn critically_damped_gains_have_kv_twice_the_root_of_kp() {
+    let gains = Gains::critically_damped(100.0);
+    assert_eq!((gains.kp, gains.kv), (100.0, 20.0));
+}
+
+#[test]
+fn a_missing_trajectory_file_is_named_in_the_error() {
+    let text = schedule_support::fixture_text("yoga.schedule.json");
+    let schedule = Schedule::from_json_str(&text).expect("valid");
+    let error = Trajectories::load(&schedule, std::path::Path::new("no/such/dir")).unwrap_err();
+    assert!(matches!(&error, TrajectoryError::Io { file, .. } if file == "yoga_hands.csv"));
+    assert!(error
+        .to_string()
+        .starts_with("cannot read trajectory file `yoga_hands.csv`"));
+    let loaded = Trajectories::load(&schedule, &schedule_support::fixtures()).expect("loads");
+    let table = loaded.get("yoga_hands.csv", "t").expect("loaded");
+    assert_eq!(table.names(), ["t", "lx", "ly", "lz"]);
+    assert_eq!(table.len(), 11);
 }

@@ -33,6 +33,17 @@ pub struct Gains {
     pub kv: f64,
 }
 
+impl Gains {
+    /// Gains with `kv = 2 √kp`: critical damping of `ë = −kp e − kv ė`, the default when a piece
+    /// gives only `kp`.
+    pub fn critically_damped(kp: f64) -> Gains {
+        Gains {
+            kp,
+            kv: 2.0 * kp.sqrt(),
+        }
+    }
+}
+
 /// A named component of a 3D or 6D feature. Selections are lists of these, never bit masks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
