@@ -1,0 +1,379 @@
+//! The formatter: prints a parsed piece in canonical style, keeping every comment.
+//!
+//! Comments are placed at line granularity: a comment that ends a line of the source stays at
+//! the end of that line, and any other comment goes on its own line before the next item,
+//! property, level or timeline entry. At most one blank line is kept wherever the source had
+//! one. Formatting a formatted piece gives it back unchanged.
+
+use crate::ast::*;
+use crate::comments::Comment;
+use crate::parse::parse;
+use crate::syntax_error::SyntaxError;
+
+/// Lines longer than this put their `{ ... }` properties one per line.
+const MAX_WIDTH: usize = 100;
+/// One level of indentation.
+const INDENT: &str = "    ";
+
+/// Formats `source`, or returns its syntax errors (a piece that does not parse is left alone).
+pub fn format_source(source: &str) -> Result<String, Vec<SyntaxError>> {
+    let parsed = parse(source);
+    if !parsed.errors.is_empty() {
+        return Err(parsed.errors);
+    }
+    Ok(format_piece(&parsed.piece, &parsed.comments, source))
+}
+
+/// Formats a parsed piece; `comments` and `source` are those given by [`parse`].
+pub fn format_piece(piece: &Piece, comments: &[Comment], source: &str) -> String {
+    let mut printer = Printer {
+        out: String::new(),
+        source,
+        comments,
+        next_comment: 0,
+        last_end: 0,
+        indent: 0,
+    };
+    for item in &piece.items {
+        printer.item(item);
+    }
+    printer.comments_before(source.len() + 1);
+    if !printer.out.ends_with('\n') && !printer.out.is_empty() {
+        printer.out.push('\n');
+    }
+    printer.out
+}
+
+struct Printer<'a> {
+    out: String,
+    source: &'a str,
+    comments: &'a [Comment],
+    next_comment: usize,
+    /// End of the last source node or comment printed.
+    last_end: usize,
+    indent: usize,
+}
+
+impl Printer<'_> {
+    /// Starts a line for the node at source offset `start`: prints the comments before it and
+    /// a blank line if the source has one.
+    fn begin_line(&mut self, start: usize) {
+        self.comments_before(start);
+        self.blank_line_before(start);
+        self.push_indent();
+    }
+
+    fn push_indent(&mut self) {
+        for _ in 0..self.indent {
+            self.out.push_str(INDENT);
+        }
+    }
+
+    fn blank_line_before(&mut self, start: usize) {
+        if self.out.is_empty() || self.out.ends_with("{\n") || start <= self.last_end {
+            return;
+        }
+        if has_blank_line(&self.source[self.last_end..start]) && !self.out.ends_with("\n\n") {
+            self.out.push('\n');
+        }
+    }
+
+    fn comments_before(&mut self, position: usize) {
+        while let Some(comment) = self.comments.get(self.next_comment) {
+            if comment.span.start >= position {
+                break;
+            }
+            self.next_comment += 1;
+            let trailing = comment.span.start >= self.last_end
+                && !self.out.is_empty()
+                && !self.source[self.last_end..comment.span.start].contains('\n');
+            if trailing && self.out.ends_with('\n') {
+                self.out.pop();
+                self.out.push_str("  ");
+            } else {
+                self.blank_line_before(comment.span.start);
+                self.push_indent();
+            }
+            self.out.push_str(comment.text.trim_end());
+            self.out.push('\n');
+            self.last_end = self.last_end.max(comment.span.end);
+        }
+    }
+
+    fn end_line(&mut self, end: usize) {
+        self.out.push('\n');
+        self.last_end = self.last_end.max(end);
+    }
+
+    /// Whether a comment starts inside `start..end` of the source.
+    fn has_comment_within(&self, start: usize, end: usize) -> bool {
+        self.comments[self.next_comment..]
+            .iter()
+            .any(|comment| comment.span.start >= start && comment.span.start < end)
+    }
+
+    fn item(&mut self, item: &Item) {
+        self.comments_before(item.span.start);
+        self.blank_line_before(item.span.start);
+        for doc in &item.docs {
+            self.push_indent();
+            if doc.is_empty() {
+                self.out.push_str("##\n");
+            } else {
+                self.out.push_str("## ");
+                self.out.push_str(doc);
+                self.out.push('\n');
+            }
+        }
+        self.push_indent();
+        match &item.kind {
+            ItemKind::Use(use_item) => {
+                let mut line = format!("use {}", path_text(&use_item.path));
+                if let Some(names) = &use_item.names {
+                    let names: Vec<&str> = names.iter().map(|n| n.name.as_str()).collect();
+                    line.push_str(&format!("::{{{}}}", names.join(", ")));
+                }
+                if let Some(alias) = &use_item.alias {
+                    line.push_str(&format!(" as {alias}"));
+                }
+                self.out.push_str(&line);
+                self.end_line(item.span.end);
+            }
+            ItemKind::Robot(robot) => {
+                let head = format!("robot {} = urdf {}", robot.name, string_text(&robot.urdf.value));
+                let has_block = !robot.properties.is_empty();
+                self.with_properties(head, &robot.properties, has_block, item.span.end);
+            }
+            ItemKind::Let(binding) | ItemKind::Frame(binding) => {
+                let head = format!("{} {} = {}", item.keyword(), binding.name, expr_text(&binding.value));
+                self.out.push_str(&head);
+                self.end_line(item.span.end);
+            }
+            ItemKind::Contact(binding) | ItemKind::Task(binding) => {
+                let head = format!("{} {} = {}", item.keyword(), binding.name, expr_text(&binding.value));
+                self.with_properties(head, &binding.properties, binding.has_block, item.span.end);
+            }
+            ItemKind::Limit(limit) => {
+                let constraint = match &limit.constraint {
+                    Constraint::WithinUrdf { feature, .. } => {
+                        format!("{} within urdf", expr_text(feature))
+                    }
+                    Constraint::Within { feature, range } => {
+                        format!("{} within {}", expr_text(feature), expr_text(range))
+                    }
+                    Constraint::Compare { first, rest } => {
+                        let mut text = expr_text(first);
+                        for (comparison, operand) in rest {
+                            let symbol = match comparison {
+                                Comparison::AtMost => "<=",
+                                Comparison::AtLeast => ">=",
+                            };
+                            text.push_str(&format!(" {symbol} {}", expr_text(operand)));
+                        }
+                        text
+                    }
+                };
+                self.out.push_str(&format!("limit {} = {constraint}", limit.name));
+                self.end_line(item.span.end);
+            }
+            ItemKind::Stack(stack) => {
+                self.out.push_str(&format!("stack {} {{\n", stack.name));
+                self.last_end = stack.name.span.end;
+                self.indent += 1;
+                for level in &stack.levels {
+                    self.begin_line(level.span.start);
+                    let entries: Vec<String> = level
+                        .entries
+                        .iter()
+                        .map(|entry| match &entry.weight {
+                            Some(weight) => format!("{} weight {}", entry.name, expr_text(weight)),
+                            None => entry.name.to_string(),
+                        })
+                        .collect();
+                    self.out.push_str(&format!("level {}", entries.join(", ")));
+                    self.end_line(level.span.end);
+                }
+                self.close_block(item.span.end);
+            }
+            ItemKind::Timeline(timeline) => {
+                self.out.push_str("timeline {\n");
+                self.last_end = item.span.start + "timeline".len();
+                self.indent += 1;
+                for entry in &timeline.entries {
+                    self.begin_line(entry.span.start);
+                    let when = match &entry.when {
+                        When::At(time) => format!("at {}", expr_text(time)),
+                        When::During(from, to) => {
+                            format!("from {} to {}", expr_text(from), expr_text(to))
+                        }
+                    };
+                    let actions: Vec<String> = entry.actions.iter().map(action_text).collect();
+                    self.out.push_str(&format!("{when}: {}", actions.join("; ")));
+                    self.end_line(entry.span.end);
+                }
+                self.close_block(item.span.end);
+            }
+        }
+    }
+
+    fn close_block(&mut self, item_end: usize) {
+        self.comments_before(item_end.saturating_sub(1));
+        self.indent -= 1;
+        self.push_indent();
+        self.out.push('}');
+        self.end_line(item_end);
+    }
+
+    /// Prints `head` followed by its properties, inline when short and free of comments.
+    fn with_properties(&mut self, head: String, properties: &[Property], has_block: bool, end: usize) {
+        if !has_block {
+            self.out.push_str(&head);
+            self.end_line(end);
+            return;
+        }
+        let texts: Vec<String> = properties
+            .iter()
+            .map(|property| format!("{}: {}", property.key, expr_text(&property.value)))
+            .collect();
+        let block_start = properties.first().map_or(end, |property| property.span.start);
+        let inline = if texts.is_empty() {
+            format!("{head} {{}}")
+        } else {
+            format!("{head} {{ {} }}", texts.join(", "))
+        };
+        let width = self.indent * INDENT.len() + inline.chars().count();
+        if texts.is_empty() || (width <= MAX_WIDTH && !self.has_comment_within(block_start, end)) {
+            self.out.push_str(&inline);
+            self.end_line(end);
+            return;
+        }
+        self.out.push_str(&head);
+        self.out.push_str(" {\n");
+        self.indent += 1;
+        for (property, text) in properties.iter().zip(texts) {
+            self.begin_line(property.span.start);
+            self.out.push_str(&text);
+            self.out.push(',');
+            self.end_line(property.span.end);
+        }
+        self.close_block(end);
+    }
+}
+
+/// Whether `gap` (text between two nodes) holds a line with only whitespace.
+fn has_blank_line(gap: &str) -> bool {
+    let lines: Vec<&str> = gap.split('\n').collect();
+    lines.len() > 2 && lines[1..lines.len() - 1].iter().any(|line| line.trim().is_empty())
+}
+
+fn path_text(path: &[crate::span::Ident]) -> String {
+    let names: Vec<&str> = path.iter().map(|ident| ident.name.as_str()).collect();
+    names.join("::")
+}
+
+fn string_text(value: &str) -> String {
+    let mut out = String::with_capacity(value.len() + 2);
+    out.push('"');
+    for c in value.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            other => out.push(other),
+        }
+    }
+    out.push('"');
+    out
+}
+
+fn action_text(action: &Action) -> String {
+    let names = |names: &[crate::span::Ident]| {
+        let names: Vec<&str> = names.iter().map(|n| n.name.as_str()).collect();
+        names.join(", ")
+    };
+    let mut text = match &action.kind {
+        ActionKind::MakeContact(contacts) => format!("contact {}", names(contacts)),
+        ActionKind::Release(contacts) => format!("release {}", names(contacts)),
+        ActionKind::Insert { task, position } => match position {
+            Some(position) => format!("insert {task} {}", position_text(position)),
+            None => format!("insert {task}"),
+        },
+        ActionKind::Remove(task) => format!("remove {task}"),
+        ActionKind::Move { task, position } => format!("move {task} {}", position_text(position)),
+        ActionKind::Follow { task, reference } => {
+            format!("{task} follows {}", expr_text(reference))
+        }
+        ActionKind::SwitchStack(stack) => format!("stack {stack}"),
+        ActionKind::End => "end".to_string(),
+    };
+    if let Some(blend) = &action.blend {
+        text.push_str(&format!(" over {}", expr_text(blend)));
+    }
+    text
+}
+
+fn position_text(position: &Position) -> String {
+    match position {
+        Position::Before(task) => format!("before {task}"),
+        Position::After(task) => format!("after {task}"),
+        Position::With(task) => format!("with {task}"),
+        Position::AtLevel(index) => format!("at level {}", expr_text(index)),
+    }
+}
+
+/// Prints an expression on one line.
+pub fn expr_text(expr: &Expr) -> String {
+    let list = |items: &[Expr]| {
+        let items: Vec<String> = items.iter().map(expr_text).collect();
+        items.join(", ")
+    };
+    match &expr.kind {
+        ExprKind::Quantity { text, unit, .. } => match unit {
+            Some(unit) => format!("{text} {}", unit.text),
+            None => text.clone(),
+        },
+        ExprKind::String(value) => string_text(value),
+        ExprKind::Path(path) => path_text(path),
+        ExprKind::Initial => "initial".to_string(),
+        ExprKind::Field(base, name) => format!("{}.{name}", expr_text(base)),
+        ExprKind::Call(callee, arguments) => {
+            let arguments: Vec<String> = arguments
+                .iter()
+                .map(|argument| match &argument.name {
+                    Some(name) => format!("{name}: {}", expr_text(&argument.value)),
+                    None => expr_text(&argument.value),
+                })
+                .collect();
+            format!("{}({})", expr_text(callee), arguments.join(", "))
+        }
+        ExprKind::Tuple(items) => format!("({})", list(items)),
+        ExprKind::List(items) => format!("[{}]", list(items)),
+        ExprKind::Paren(inner) => format!("({})", expr_text(inner)),
+        ExprKind::Neg(inner) => format!("-{}", expr_text(inner)),
+        ExprKind::Binary(lhs, op, rhs) => {
+            format!("{} {} {}", expr_text(lhs), op.symbol(), expr_text(rhs))
+        }
+        ExprKind::Range(lo, hi) => format!("{} .. {}", expr_text(lo), expr_text(hi)),
+        ExprKind::Size(parts) => {
+            let parts: Vec<String> = parts.iter().map(expr_text).collect();
+            parts.join(" x ")
+        }
+        ExprKind::Spline {
+            interpolation,
+            keys,
+        } => {
+            let kind = interpolation
+                .as_ref()
+                .map_or(String::new(), |kind| format!(" {kind}"));
+            if keys.is_empty() {
+                return format!("spline{kind} {{}}");
+            }
+            let keys: Vec<String> = keys
+                .iter()
+                .map(|key| format!("{}: {}", expr_text(&key.time), expr_text(&key.value)))
+                .collect();
+            format!("spline{kind} {{ {} }}", keys.join(", "))
+        }
+    }
+}
