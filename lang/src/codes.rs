@@ -1,1 +1,267 @@
-//! x
+//! The registry of every diagnostic code of sot, with its long explanation.
+//!
+//! Every phase (syntax, checks, and the checks against the robot added later) takes its codes
+//! from this one list. A code is never reused; `sotc explain CODE` prints the explanation,
+//! which lives in `codes/CODE.md`.
+
+/// Whether a code is an error or a warning.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Severity {
+    /// The piece cannot be compiled.
+    Error,
+    /// The piece compiles, but probably does not do what its author means.
+    Warning,
+}
+
+impl Severity {
+    /// The severity as a word.
+    pub fn word(self) -> &'static str {
+        match self {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        }
+    }
+}
+
+/// One diagnostic code.
+#[derive(Clone, Copy, Debug)]
+pub struct Code {
+    /// The code, e.g. `E0102`.
+    pub code: &'static str,
+    /// Whether it is an error or a warning.
+    pub severity: Severity,
+    /// A few words naming the problem.
+    pub summary: &'static str,
+    /// The long explanation, in Markdown, with an example and its fix.
+    pub explanation: &'static str,
+}
+
+/// Every code, in order.
+pub const CODES: &[Code] = &[
+    Code {
+        code: "E0001",
+        severity: Severity::Error,
+        summary: "syntax error",
+        explanation: include_str!("codes/E0001.md"),
+    },
+    Code {
+        code: "E0002",
+        severity: Severity::Error,
+        summary: "unterminated string",
+        explanation: include_str!("codes/E0002.md"),
+    },
+    Code {
+        code: "E0003",
+        severity: Severity::Error,
+        summary: "unknown unit",
+        explanation: include_str!("codes/E0003.md"),
+    },
+    Code {
+        code: "E0004",
+        severity: Severity::Error,
+        summary: "number too large",
+        explanation: include_str!("codes/E0004.md"),
+    },
+    Code {
+        code: "E0101",
+        severity: Severity::Error,
+        summary: "duplicate name",
+        explanation: include_str!("codes/E0101.md"),
+    },
+    Code {
+        code: "E0102",
+        severity: Severity::Error,
+        summary: "undefined name",
+        explanation: include_str!("codes/E0102.md"),
+    },
+    Code {
+        code: "E0103",
+        severity: Severity::Error,
+        summary: "unknown function",
+        explanation: include_str!("codes/E0103.md"),
+    },
+    Code {
+        code: "E0104",
+        severity: Severity::Error,
+        summary: "wrong kind of name",
+        explanation: include_str!("codes/E0104.md"),
+    },
+    Code {
+        code: "E0105",
+        severity: Severity::Error,
+        summary: "unknown property",
+        explanation: include_str!("codes/E0105.md"),
+    },
+    Code {
+        code: "E0106",
+        severity: Severity::Error,
+        summary: "missing property",
+        explanation: include_str!("codes/E0106.md"),
+    },
+    Code {
+        code: "E0107",
+        severity: Severity::Error,
+        summary: "duplicate property",
+        explanation: include_str!("codes/E0107.md"),
+    },
+    Code {
+        code: "E0108",
+        severity: Severity::Error,
+        summary: "wrong arguments",
+        explanation: include_str!("codes/E0108.md"),
+    },
+    Code {
+        code: "E0109",
+        severity: Severity::Error,
+        summary: "cyclic definition",
+        explanation: include_str!("codes/E0109.md"),
+    },
+    Code {
+        code: "E0201",
+        severity: Severity::Error,
+        summary: "mismatched dimensions",
+        explanation: include_str!("codes/E0201.md"),
+    },
+    Code {
+        code: "E0202",
+        severity: Severity::Error,
+        summary: "wrong dimension",
+        explanation: include_str!("codes/E0202.md"),
+    },
+    Code {
+        code: "E0203",
+        severity: Severity::Error,
+        summary: "wrong type",
+        explanation: include_str!("codes/E0203.md"),
+    },
+    Code {
+        code: "E0204",
+        severity: Severity::Error,
+        summary: "unknown axes",
+        explanation: include_str!("codes/E0204.md"),
+    },
+    Code {
+        code: "E0205",
+        severity: Severity::Error,
+        summary: "unknown option",
+        explanation: include_str!("codes/E0205.md"),
+    },
+    Code {
+        code: "E0206",
+        severity: Severity::Error,
+        summary: "reference does not fit the task",
+        explanation: include_str!("codes/E0206.md"),
+    },
+    Code {
+        code: "E0207",
+        severity: Severity::Error,
+        summary: "not a constant",
+        explanation: include_str!("codes/E0207.md"),
+    },
+    Code {
+        code: "E0301",
+        severity: Severity::Error,
+        summary: "lower bound above upper bound",
+        explanation: include_str!("codes/E0301.md"),
+    },
+    Code {
+        code: "E0302",
+        severity: Severity::Error,
+        summary: "non-positive gain",
+        explanation: include_str!("codes/E0302.md"),
+    },
+    Code {
+        code: "E0303",
+        severity: Severity::Error,
+        summary: "non-positive parameter",
+        explanation: include_str!("codes/E0303.md"),
+    },
+    Code {
+        code: "E0304",
+        severity: Severity::Error,
+        summary: "mixed comparisons",
+        explanation: include_str!("codes/E0304.md"),
+    },
+    Code {
+        code: "E0401",
+        severity: Severity::Error,
+        summary: "timeline out of order",
+        explanation: include_str!("codes/E0401.md"),
+    },
+    Code {
+        code: "E0402",
+        severity: Severity::Error,
+        summary: "empty interval",
+        explanation: include_str!("codes/E0402.md"),
+    },
+    Code {
+        code: "E0403",
+        severity: Severity::Error,
+        summary: "overlapping transitions",
+        explanation: include_str!("codes/E0403.md"),
+    },
+    Code {
+        code: "E0404",
+        severity: Severity::Error,
+        summary: "spline keys out of order",
+        explanation: include_str!("codes/E0404.md"),
+    },
+    Code {
+        code: "E0405",
+        severity: Severity::Error,
+        summary: "entry after the end",
+        explanation: include_str!("codes/E0405.md"),
+    },
+    Code {
+        code: "E0406",
+        severity: Severity::Error,
+        summary: "second timeline",
+        explanation: include_str!("codes/E0406.md"),
+    },
+    Code {
+        code: "E0407",
+        severity: Severity::Error,
+        summary: "duplicate stack entry",
+        explanation: include_str!("codes/E0407.md"),
+    },
+    Code {
+        code: "W0001",
+        severity: Severity::Warning,
+        summary: "unused declaration",
+        explanation: include_str!("codes/W0001.md"),
+    },
+    Code {
+        code: "W0002",
+        severity: Severity::Warning,
+        summary: "instantaneous transition",
+        explanation: include_str!("codes/W0002.md"),
+    },
+];
+
+/// The code with this name, e.g. `lookup("E0102")`.
+pub fn lookup(code: &str) -> Option<&'static Code> {
+    CODES.iter().find(|candidate| candidate.code == code)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn codes_are_unique_and_sorted_within_their_severity() {
+        for pair in CODES.windows(2) {
+            assert!(pair[0].code != pair[1].code, "duplicate code {}", pair[0].code);
+            if pair[0].code[..1] == pair[1].code[..1] {
+                assert!(pair[0].code < pair[1].code, "{} before {}", pair[0].code, pair[1].code);
+            }
+        }
+    }
+
+    #[test]
+    fn severity_follows_the_prefix() {
+        for code in CODES {
+            let expected = if code.code.starts_with('W') { Severity::Warning } else { Severity::Error };
+            assert_eq!(code.severity, expected, "{}", code.code);
+        }
+    }
+}

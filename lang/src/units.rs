@@ -84,6 +84,24 @@ impl Dimension {
         }
     }
 
+    /// A plural noun for quantities of this dimension, e.g. "lengths".
+    pub fn plural(self) -> String {
+        let plural = match self {
+            Dimension::NONE => "plain numbers",
+            Dimension::LENGTH => "lengths",
+            Dimension::MASS => "masses",
+            Dimension::TIME => "durations",
+            Dimension::ANGLE => "angles",
+            Dimension::FREQUENCY => "frequencies",
+            Dimension::FORCE => "forces",
+            Dimension::TORQUE => "torques",
+            Dimension::VELOCITY => "velocities",
+            Dimension::ANGULAR_VELOCITY => "angular velocities",
+            _ => return format!("quantities in {self}"),
+        };
+        plural.to_string()
+    }
+
     /// An example quantity of this dimension, e.g. `5 cm`, when it has a common unit.
     pub fn example(self) -> Option<&'static str> {
         NAMED.iter().find(|named| named.0 == self).map(|named| named.2)

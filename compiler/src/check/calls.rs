@@ -1,0 +1,363 @@
+//! The built-in functions of sot and the checks of their arguments.
+
+use sot_lang::ast::{Argument, Expr, ExprKind};
+use sot_lang::suggest::did_you_mean;
+use sot_lang::units::Dimension;
+use sot_lang::{Ident, Span};
+
+use super::error::CheckError;
+use super::types::{Shape, TaskKind, Ty, Value};
+use super::Checker;
+
+/// Each built-in function with its signature, for help texts and suggestions.
+pub const BUILTINS: &[(&str, &str)] = &[
+    ("translate", "translate(x, y, z) with three lengths"),
+    ("rpy", "rpy(roll, pitch, yaw) with three angles"),
+    ("quat", "quat(w, x, y, z) with four plain numbers"),
+    ("plane", "plane(frame): a flat rectangular contact, 6D"),
+    ("point", "point(frame): a point contact, 3D"),
+    ("com", "com(axes: xy): the centre of mass along the named axes (default xyz)"),
+    ("placement", "placement(frame): position and orientation of a frame"),
+    ("position", "position(frame): position of a frame"),
+    ("orientation", "orientation(frame): orientation of a frame"),
+    ("posture", "posture(rb.joints) or posture(rb.joints(\"a\", \"b\"))"),
+    ("gaze", "gaze(frame, at: point): the frame looks at a point"),
+    ("angular_momentum", "angular_momentum(): the centroidal angular momentum"),
+    ("force", "force(contact): regularisation of a contact force"),
+    ("sin", "sin(x) with a plain number or an angle"),
+    ("cos", "cos(x) with a plain number or an angle"),
+    ("ramp", "ramp(start, duration): 0 before `start`, rising to 1 over `duration`"),
+    ("track", "track(\"file.csv\", columns: [\"x\", \"y\", \"z\"], time: \"t\")"),
+    ("mocap", "mocap(\"file.bvh\", joint: \"LeftHand\") or mocap(\"file.csv\", marker: \"LHAND\")"),
+    ("over", "over(contact): the point above the centre of a contact"),
+    ("distance", "distance(frame_a, frame_b): the distance between two frames"),
+    ("joint_position", "joint_position(joints): joint positions, an angle each"),
+    ("joint_velocity", "joint_velocity(joints): joint velocities"),
+    ("torque", "torque(joints): joint torques"),
+];
+
+/// The call arguments split into positional and named ones.
+struct Arguments<'e> {
+    positional: Vec<&'e Expr>,
+    named: Vec<(&'e Ident, &'e Expr)>,
+}
+
+impl Checker<'_> {
+    /// Infers a call, either a robot method `rb.link("x")` or a built-in function.
+    pub(crate) fn call(&mut self, callee: &Expr, arguments: &[Argument], span: Span) -> Value {
+        match &callee.kind {
+            ExprKind::Field(base, method) => self.method(base, method, arguments, span),
+            ExprKind::Path(path) if path.len() == 1 => self.builtin(&path[0], arguments, span),
+            _ => {
+                let callee_value = self.infer(callee);
+                self.wrong_type("a function name", &callee_value.ty, callee.span, None)
+            }
+        }
+    }
+
+    fn method(&mut self, base: &Expr, method: &Ident, arguments: &[Argument], span: Span) -> Value {
+        let base_value = self.infer(base);
+        if base_value.ty == Ty::Unknown {
+            return Value::unknown();
+        }
+        if base_value.ty != Ty::Robot {
+            return self.wrong_type("a robot before `.`", &base_value.ty, base.span, None);
+        }
+        let signature = "`rb.link(\"name\")`, `rb.frame(\"name\")` or `rb.joints(\"a\", \"b\")`";
+        match method.name.as_str() {
+            "link" | "frame" => {
+                let Some(args) = self.arguments(&method.name, arguments, 1..=1, &[], span, signature)
+                else {
+                    return Value::unknown();
+                };
+                self.expect_text(args.positional[0]);
+                Value::of(Ty::Frame)
+            }
+            "joints" => {
+                let Some(args) =
+                    self.arguments(&method.name, arguments, 0..=usize::MAX, &[], span, signature)
+                else {
+                    return Value::unknown();
+                };
+                for argument in args.positional {
+                    self.expect_text(argument);
+                }
+                Value::of(Ty::Joints)
+            }
+            other => {
+                let help = match did_you_mean(other, ["link", "frame", "joints"]) {
+                    Some(best) => format!("did you mean `{best}`? a robot has {signature}"),
+                    None => format!("a robot has {signature}"),
+                };
+                self.problems.push(CheckError::UnknownFunction {
+                    name: other.to_string(),
+                    span: method.span,
+                    help,
+                });
+                Value::unknown()
+            }
+        }
+    }
+
+    /// Splits the arguments and checks their number and names.
+    fn arguments<'e>(
+        &mut self,
+        function: &str,
+        arguments: &'e [Argument],
+        positional: std::ops::RangeInclusive<usize>,
+        named: &[&str],
+        span: Span,
+        signature: &str,
+    ) -> Option<Arguments<'e>> {
+        let mut split = Arguments {
+            positional: Vec::new(),
+            named: Vec::new(),
+        };
+        let mut ok = true;
+        for argument in arguments {
+            match &argument.name {
+                None => split.positional.push(&argument.value),
+                Some(name) => {
+                    if !named.contains(&name.name.as_str()) {
+                        let problem = format!("no argument named `{}`", name.name);
+                        let help = match did_you_mean(&name.name, named.iter().copied()) {
+                            Some(best) => format!("did you mean `{best}`? write {signature}"),
+                            None => format!("write {signature}"),
+                        };
+                        self.bad_arguments(function, problem, name.span, help);
+                        ok = false;
+                    } else if split.named.iter().any(|(seen, _)| seen.name == name.name) {
+                        let problem = format!("`{}` is given twice", name.name);
+                        self.bad_arguments(function, problem, name.span, format!("write {signature}"));
+                        ok = false;
+                    } else {
+                        split.named.push((name, &argument.value));
+                    }
+                }
+            }
+        }
+        if !positional.contains(&split.positional.len()) {
+            let (low, high) = (*positional.start(), *positional.end());
+            let count = if low == high {
+                format!("{low}")
+            } else if high == usize::MAX {
+                format!("at least {low}")
+            } else {
+                format!("{low} to {high}")
+            };
+            let problem = format!(
+                "takes {count} positional argument{}, found {}",
+                if high == 1 { "" } else { "s" },
+                split.positional.len()
+            );
+            self.bad_arguments(function, problem, span, format!("write {signature}"));
+            ok = false;
+        }
+        ok.then_some(split)
+    }
+
+    fn bad_arguments(&mut self, function: &str, problem: String, span: Span, help: String) {
+        self.problems.push(CheckError::BadArguments {
+            function: function.to_string(),
+            problem,
+            span,
+            help,
+        });
+    }
+
+    fn expect_text(&mut self, expr: &Expr) {
+        let value = self.infer(expr);
+        if !matches!(value.ty, Ty::Text | Ty::Unknown) {
+            self.wrong_type("a string in double quotes", &value.ty, expr.span, None);
+        }
+    }
+
+    /// Infers `expr` and reports it unless `accepts` its type.
+    pub(crate) fn expect(&mut self, expr: &Expr, accepts: fn(&Ty) -> bool, expected: &str) -> Value {
+        let value = self.infer(expr);
+        if value.ty == Ty::Unknown || accepts(&value.ty) {
+            value
+        } else {
+            self.wrong_type(expected, &value.ty, expr.span, None)
+        }
+    }
+
+    fn builtin(&mut self, name: &Ident, arguments: &[Argument], span: Span) -> Value {
+        let Some((_, signature)) = BUILTINS.iter().find(|builtin| builtin.0 == name.name) else {
+            let help = match did_you_mean(&name.name, BUILTINS.iter().map(|builtin| builtin.0)) {
+                Some(best) => format!("did you mean `{best}`?"),
+                None => "see `docs/language.md` for the functions of sot".to_string(),
+            };
+            self.problems.push(CheckError::UnknownFunction {
+                name: name.name.clone(),
+                span: name.span,
+                help,
+            });
+            for argument in arguments {
+                self.infer(&argument.value);
+            }
+            return Value::unknown();
+        };
+        let signature = format!("`{signature}`");
+        let function = name.name.as_str();
+        let (positional, named): (std::ops::RangeInclusive<usize>, &[&str]) = match function {
+            "translate" | "rpy" => (3..=3, &[]),
+            "quat" => (4..=4, &[]),
+            "com" => (0..=0, &["axes"]),
+            "gaze" => (1..=1, &["at"]),
+            "angular_momentum" => (0..=0, &[]),
+            "ramp" | "distance" => (2..=2, &[]),
+            "track" => (1..=1, &["columns", "time"]),
+            "mocap" => (1..=1, &["joint", "marker"]),
+            "joint_position" | "joint_velocity" | "torque" => (0..=1, &[]),
+            _ => (1..=1, &[]),
+        };
+        let Some(args) = self.arguments(function, arguments, positional, named, span, &signature)
+        else {
+            return Value::unknown();
+        };
+        let frame = |ty: &Ty| *ty == Ty::Frame;
+        let ty = match function {
+            "translate" | "rpy" | "quat" => {
+                let dimension = match function {
+                    "translate" => Dimension::LENGTH,
+                    "rpy" => Dimension::ANGLE,
+                    _ => Dimension::NONE,
+                };
+                for argument in &args.positional {
+                    self.expect_dimension(argument, dimension);
+                }
+                Ty::Offset
+            }
+            "plane" | "point" => {
+                self.expect(args.positional[0], frame, "a frame");
+                Ty::ContactShape
+            }
+            "com" => {
+                if let Some((_, axes)) = args.named.first() {
+                    self.axes(axes);
+                }
+                Ty::TaskKind(TaskKind::Com)
+            }
+            "placement" | "position" | "orientation" => {
+                self.expect(args.positional[0], frame, "a frame");
+                Ty::TaskKind(TaskKind::from_function(function).expect("a task function"))
+            }
+            "posture" => {
+                self.expect(args.positional[0], |ty| *ty == Ty::Joints, "a set of joints like `rb.joints`");
+                Ty::TaskKind(TaskKind::Posture)
+            }
+            "gaze" => {
+                self.expect(args.positional[0], frame, "a frame");
+                match args.named.first() {
+                    Some((_, target)) => {
+                        self.expect(
+                            target,
+                            |ty| matches!(ty, Ty::Frame | Ty::Vector(Dimension::LENGTH, 3)),
+                            "a point: a frame or three lengths",
+                        );
+                    }
+                    None => self.bad_arguments(
+                        function,
+                        "needs `at: point`".to_string(),
+                        span,
+                        format!("write {signature}"),
+                    ),
+                }
+                Ty::TaskKind(TaskKind::Gaze)
+            }
+            "angular_momentum" => Ty::TaskKind(TaskKind::AngularMomentum),
+            "force" => {
+                self.expect(args.positional[0], |ty| *ty == Ty::Contact, "a contact");
+                Ty::TaskKind(TaskKind::Force)
+            }
+            "sin" | "cos" => {
+                let value = self.expect(
+                    args.positional[0],
+                    |ty| matches!(ty, Ty::Quantity(Dimension::NONE | Dimension::ANGLE)),
+                    "a plain number or an angle",
+                );
+                let constant = value
+                    .constant
+                    .map(|x| if function == "sin" { x.sin() } else { x.cos() });
+                return Value {
+                    ty: Ty::Quantity(Dimension::NONE),
+                    constant,
+                };
+            }
+            "ramp" => {
+                for argument in &args.positional {
+                    self.expect_dimension(argument, Dimension::TIME);
+                }
+                Ty::Quantity(Dimension::NONE)
+            }
+            "track" | "mocap" => {
+                self.expect_text(args.positional[0]);
+                for (key, value) in &args.named {
+                    if key.name == "columns" {
+                        let list = self.infer(value);
+                        if !matches!(list.ty, Ty::List(ref element) if matches!(**element, Ty::Text | Ty::Unknown))
+                        {
+                            self.wrong_type("a list of column names like `[\"x\", \"y\"]`", &list.ty, value.span, None);
+                        }
+                    } else {
+                        self.expect_text(value);
+                    }
+                }
+                if function == "track" && !args.named.iter().any(|(key, _)| key.name == "columns") {
+                    self.bad_arguments(function, "needs `columns: [...]`".to_string(), span, format!("write {signature}"));
+                }
+                if function == "mocap" && args.named.is_empty() {
+                    self.bad_arguments(function, "needs `joint:` or `marker:`".to_string(), span, format!("write {signature}"));
+                }
+                Ty::Reference(Shape::Any)
+            }
+            "over" => {
+                self.expect(args.positional[0], |ty| *ty == Ty::Contact, "a contact");
+                Ty::Reference(Shape::Point)
+            }
+            "distance" => {
+                for argument in &args.positional {
+                    self.expect(argument, frame, "a frame");
+                }
+                Ty::Feature(Dimension::LENGTH)
+            }
+            _ => {
+                if let Some(joints) = args.positional.first() {
+                    self.expect(joints, |ty| *ty == Ty::Joints, "a set of joints like `rb.joints`");
+                }
+                let dimension = super::infer::JOINT_FEATURES
+                    .iter()
+                    .find(|feature| feature.0 == function)
+                    .map_or(Dimension::NONE, |feature| feature.1);
+                Ty::Feature(dimension)
+            }
+        };
+        Value::of(ty)
+    }
+
+    fn axes(&mut self, axes: &Expr) {
+        let ExprKind::Path(path) = &axes.kind else {
+            let value = self.infer(axes);
+            self.wrong_type("axes like `xy`", &value.ty, axes.span, None);
+            return;
+        };
+        let text: String = path.iter().map(|ident| ident.name.as_str()).collect();
+        let mut seen = [false; 3];
+        let valid = path.len() == 1
+            && !text.is_empty()
+            && text.chars().all(|axis| match axis {
+                'x' | 'y' | 'z' => {
+                    let index = (axis as u8 - b'x') as usize;
+                    !std::mem::replace(&mut seen[index], true)
+                }
+                _ => false,
+            });
+        if !valid {
+            self.problems.push(CheckError::UnknownAxes {
+                axes: text,
+                span: axes.span,
+            });
+        }
+    }
+}
