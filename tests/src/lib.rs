@@ -1,1 +1,156 @@
-//! Shared helpers for the end-to-end and golden tests of sot.
+//! Helpers of the end-to-end tests: the piece files, the snapshot text, and the annotations
+//! that ui tests write under the lines they expect diagnostics on.
+
+use std::path::{Path, PathBuf};
+
+use sot_compiler::report::{place, render_human, HumanStyle};
+use miette::Diagnostic;
+use sot_compiler::Problem;
+
+/// The root of the workspace.
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("the tests crate is in the workspace")
+        .to_path_buf()
+}
+
+/// The `.sot` files directly in `dir` (relative to the workspace root), sorted.
+pub fn sot_files(dir: &str) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(workspace_root().join(dir))
+        .unwrap_or_else(|error| panic!("cannot read `{dir}`: {error}"))
+        .map(|entry| entry.expect("a directory entry").path())
+        .filter(|path| path.extension().is_some_and(|ext| ext == "sot"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// Every piece of the repository: the examples and the ui tests.
+pub fn all_pieces() -> Vec<PathBuf> {
+    let mut files = sot_files("examples");
+    files.extend(sot_files("tests/ui/ok"));
+    files.extend(sot_files("tests/ui/err"));
+    files
+}
+
+/// The diagnostics of a piece as people read them: miette without colour at width 80.
+pub fn rendered(problems: &[Problem], virtual_name: &str, source: &str) -> String {
+    let style = HumanStyle {
+        color: false,
+        width: 80,
+    };
+    render_human(problems, virtual_name, source, style)
+}
+
+/// The snapshot text of a piece: its source, then its diagnostics.
+pub fn snapshot_text(problems: &[Problem], virtual_name: &str, source: &str) -> String {
+    format!(
+        "----- SOURCE\n{}\n----- DIAGNOSTICS\n{}",
+        source.trim_end(),
+        rendered(problems, virtual_name, source).trim_end()
+    )
+}
+
+/// An expected diagnostic: where its primary span starts, its severity and its code.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Expectation {
+    /// 1-based line of the start of the primary span.
+    pub line: usize,
+    /// 1-based column (in characters) of that start; 1 and 2 are both written `#^`.
+    pub column: usize,
+    /// `error` or `warning`.
+    pub severity: String,
+    /// The code, e.g. `E0102`.
+    pub code: String,
+}
+
+/// The annotations of a ui file: comment lines like `#      ^^^ error[E0102]: message`, which
+/// point at the columns of the nearest line above that is not an annotation.
+pub fn annotations(source: &str) -> Vec<Expectation> {
+    let mut expectations = Vec::new();
+    let mut target_line = 0;
+    for (index, line) in source.lines().enumerate() {
+        let Some(marker) = annotation(line) else {
+            target_line = index + 1;
+            continue;
+        };
+        let (column, severity, code) = marker;
+        expectations.push(Expectation {
+            line: target_line,
+            column: column.max(2),
+            severity,
+            code,
+        });
+    }
+    expectations.sort();
+    expectations
+}
+
+fn annotation(line: &str) -> Option<(usize, String, String)> {
+    let rest = line.strip_prefix('#')?;
+    let blanks = rest.len() - rest.trim_start_matches(' ').len();
+    let after = &rest[blanks..];
+    if !after.starts_with('^') {
+        return None;
+    }
+    let column = blanks + 2;
+    let after = after.trim_start_matches('^').trim_start();
+    let (severity, after) = after.split_once('[')?;
+    let (code, _) = after.split_once(']')?;
+    Some((column, severity.to_string(), code.to_string()))
+}
+
+/// The diagnostics of a checked piece in the form of [`Expectation`]s.
+pub fn found(problems: &[Problem], source: &str) -> Vec<Expectation> {
+    let mut found: Vec<Expectation> = problems
+        .iter()
+        .map(|problem| {
+            let start = place(source, problem.span().start);
+            Expectation {
+                line: start.line,
+                column: start.column.max(2),
+                severity: if problem.is_error() { "error" } else { "warning" }.to_string(),
+                code: problem.code().map(|code| code.to_string()).unwrap_or_default(),
+            }
+        })
+        .collect();
+    found.sort();
+    found
+}
+
+/// A `Debug` dump of an AST with every span (`@start..end`) removed.
+pub fn without_spans(debug: &str) -> String {
+    let mut out = String::with_capacity(debug.len());
+    let mut chars = debug.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c == '@' && chars.peek().is_some_and(char::is_ascii_digit) {
+            while chars.peek().is_some_and(|c| c.is_ascii_digit() || *c == '.') {
+                chars.next();
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn annotations_point_at_the_line_above() {
+        let source = "let a = 5 cm + 2 s\n#       ^^^^ error[E0201]: x\n#^ warning[W0001]: y\n";
+        let found = annotations(source);
+        assert_eq!(found.len(), 2);
+        assert_eq!((found[0].line, found[0].column), (1, 2));
+        assert_eq!(found[1].column, 9);
+        assert_eq!(found[1].code, "E0201");
+    }
+
+    #[test]
+    fn spans_are_removed_from_debug_dumps() {
+        assert_eq!(without_spans("a@1..20 b@3..4"), "a b");
+    }
+}

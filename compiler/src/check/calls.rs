@@ -9,31 +9,31 @@ use super::error::CheckError;
 use super::types::{Shape, TaskKind, Ty, Value};
 use super::Checker;
 
-/// Each built-in function with its signature, for help texts and suggestions.
-pub const BUILTINS: &[(&str, &str)] = &[
-    ("translate", "translate(x, y, z) with three lengths"),
-    ("rpy", "rpy(roll, pitch, yaw) with three angles"),
-    ("quat", "quat(w, x, y, z) with four plain numbers"),
-    ("plane", "plane(frame): a flat rectangular contact, 6D"),
-    ("point", "point(frame): a point contact, 3D"),
-    ("com", "com(axes: xy): the centre of mass along the named axes (default xyz)"),
-    ("placement", "placement(frame): position and orientation of a frame"),
-    ("position", "position(frame): position of a frame"),
-    ("orientation", "orientation(frame): orientation of a frame"),
-    ("posture", "posture(rb.joints) or posture(rb.joints(\"a\", \"b\"))"),
-    ("gaze", "gaze(frame, at: point): the frame looks at a point"),
-    ("angular_momentum", "angular_momentum(): the centroidal angular momentum"),
-    ("force", "force(contact): regularisation of a contact force"),
-    ("sin", "sin(x) with a plain number or an angle"),
-    ("cos", "cos(x) with a plain number or an angle"),
-    ("ramp", "ramp(start, duration): 0 before `start`, rising to 1 over `duration`"),
-    ("track", "track(\"file.csv\", columns: [\"x\", \"y\", \"z\"], time: \"t\")"),
-    ("mocap", "mocap(\"file.bvh\", joint: \"LeftHand\") or mocap(\"file.csv\", marker: \"LHAND\")"),
-    ("over", "over(contact): the point above the centre of a contact"),
-    ("distance", "distance(frame_a, frame_b): the distance between two frames"),
-    ("joint_position", "joint_position(joints): joint positions, an angle each"),
-    ("joint_velocity", "joint_velocity(joints): joint velocities"),
-    ("torque", "torque(joints): joint torques"),
+/// Each built-in function: name, signature and what it takes, for help texts and suggestions.
+pub const BUILTINS: &[(&str, &str, &str)] = &[
+    ("translate", "translate(x, y, z)", "three lengths"),
+    ("rpy", "rpy(roll, pitch, yaw)", "three angles"),
+    ("quat", "quat(w, x, y, z)", "four plain numbers"),
+    ("plane", "plane(frame)", "the sole frame of a flat rectangular contact"),
+    ("point", "point(frame)", "the frame of a point contact"),
+    ("com", "com(axes: xy)", "the axes of the centre of mass (default `xyz`)"),
+    ("placement", "placement(frame)", "the frame whose pose is controlled"),
+    ("position", "position(frame)", "the frame whose position is controlled"),
+    ("orientation", "orientation(frame)", "the frame whose orientation is controlled"),
+    ("posture", "posture(rb.joints)", "all joints, or a subset `rb.joints(\"a\", \"b\")`"),
+    ("gaze", "gaze(frame, at: point)", "a frame and the point it looks at"),
+    ("angular_momentum", "angular_momentum()", "no argument"),
+    ("force", "force(contact)", "the contact whose force is regularised"),
+    ("sin", "sin(x)", "a plain number or an angle"),
+    ("cos", "cos(x)", "a plain number or an angle"),
+    ("ramp", "ramp(start, duration)", "two durations; it rises from 0 to 1"),
+    ("track", "track(\"file.csv\", columns: [\"x\"], time: \"t\")", "a CSV file, its columns and its time column"),
+    ("mocap", "mocap(\"file.bvh\", joint: \"LeftHand\")", "a BVH file and a `joint:`, or a marker CSV and a `marker:`"),
+    ("above", "above(contact, ...)", "one or more contacts; the point above their centre"),
+    ("distance", "distance(frame_a, frame_b)", "two frames"),
+    ("joint_position", "joint_position(joints)", "optionally a set of joints"),
+    ("joint_velocity", "joint_velocity(joints)", "optionally a set of joints"),
+    ("torque", "torque(joints)", "optionally a set of joints"),
 ];
 
 /// The call arguments split into positional and named ones.
@@ -183,7 +183,8 @@ impl Checker<'_> {
     }
 
     fn builtin(&mut self, name: &Ident, arguments: &[Argument], span: Span) -> Value {
-        let Some((_, signature)) = BUILTINS.iter().find(|builtin| builtin.0 == name.name) else {
+        let Some((_, signature, takes)) = BUILTINS.iter().find(|builtin| builtin.0 == name.name)
+        else {
             let help = match did_you_mean(&name.name, BUILTINS.iter().map(|builtin| builtin.0)) {
                 Some(best) => format!("did you mean `{best}`?"),
                 None => "see `docs/language.md` for the functions of sot".to_string(),
@@ -198,7 +199,7 @@ impl Checker<'_> {
             }
             return Value::unknown();
         };
-        let signature = format!("`{signature}`");
+        let signature = format!("`{signature}` with {takes}");
         let function = name.name.as_str();
         let (positional, named): (std::ops::RangeInclusive<usize>, &[&str]) = match function {
             "translate" | "rpy" => (3..=3, &[]),
@@ -207,6 +208,7 @@ impl Checker<'_> {
             "gaze" => (1..=1, &["at"]),
             "angular_momentum" => (0..=0, &[]),
             "ramp" | "distance" => (2..=2, &[]),
+            "above" => (1..=usize::MAX, &[]),
             "track" => (1..=1, &["columns", "time"]),
             "mocap" => (1..=1, &["joint", "marker"]),
             "joint_position" | "joint_velocity" | "torque" => (0..=1, &[]),
@@ -312,8 +314,10 @@ impl Checker<'_> {
                 }
                 Ty::Reference(Shape::Any)
             }
-            "over" => {
-                self.expect(args.positional[0], |ty| *ty == Ty::Contact, "a contact");
+            "above" => {
+                for contact in &args.positional {
+                    self.expect(contact, |ty| *ty == Ty::Contact, "a contact");
+                }
                 Ty::Reference(Shape::Point)
             }
             "distance" => {

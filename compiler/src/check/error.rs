@@ -200,7 +200,7 @@ pub enum CheckError {
         /// The word.
         value: String,
         /// Where it is written.
-        #[label("not a {what}")]
+        #[label("unknown {what}")]
         span: Span,
         /// The choices.
         #[help]

@@ -169,12 +169,19 @@ impl Checker<'_> {
         if let Some(points) = properties.get("points") {
             let value = self.expect_dimension(&points.value, Dimension::NONE);
             let count = value.constant.unwrap_or(1.0);
-            if count.fract() != 0.0 || count < 1.0 {
+            if count < 1.0 {
                 self.problems.push(CheckError::NonPositiveParameter {
                     what: "the number of contact points".to_string(),
                     span: points.value.span,
                     value: format!("{count}"),
                     help: "use a whole number of points, e.g. `points: 4`".to_string(),
+                });
+            } else if count.fract() != 0.0 {
+                self.problems.push(CheckError::WrongType {
+                    expected: "a whole number of points".to_string(),
+                    found: format!("`{count}`"),
+                    span: points.value.span,
+                    help: Some("use a whole number of points, e.g. `points: 4`".to_string()),
                 });
             }
         }

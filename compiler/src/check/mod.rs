@@ -53,7 +53,11 @@ pub fn check_piece(piece: &Piece) -> Vec<CheckError> {
         checker.item(item);
     }
     checker.timeline();
-    checker.unused();
+    // An unused name is often the consequence of an error (a misspelt use), so the warning
+    // waits until the errors are fixed.
+    if checker.problems.is_empty() {
+        checker.unused();
+    }
     let mut problems = checker.problems;
     problems.sort_by_key(CheckError::span);
     problems

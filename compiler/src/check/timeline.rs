@@ -173,7 +173,14 @@ impl Checker<'_> {
             Position::AtLevel(index) => {
                 let value = self.expect_dimension(index, Dimension::NONE);
                 if let Some(level) = value.constant {
-                    if level < 1.0 || level.fract() != 0.0 {
+                    if level.fract() != 0.0 {
+                        self.problems.push(CheckError::WrongType {
+                            expected: "a whole level number".to_string(),
+                            found: format!("`{level}`"),
+                            span: index.span,
+                            help: Some("number the levels 1, 2, 3 from the highest priority".to_string()),
+                        });
+                    } else if level < 1.0 {
                         self.problems.push(CheckError::NonPositiveParameter {
                             what: "a level number".to_string(),
                             span: index.span,

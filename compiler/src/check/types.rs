@@ -57,7 +57,7 @@ impl TaskKind {
     pub fn accepted_references(self) -> &'static str {
         match self {
             TaskKind::Com | TaskKind::Position | TaskKind::Gaze => {
-                "a point: lengths `(x, y, z)`, a frame, `over(contact)`, `initial` plus an offset, a spline or a trajectory"
+                "a point: lengths `(x, y, z)`, a frame, `above(contact)`, `initial` plus an offset, a spline or a trajectory"
             }
             TaskKind::Placement => {
                 "a pose: a frame, `translate(...)` and `rpy(...)`, `initial` plus an offset, a spline or a trajectory"

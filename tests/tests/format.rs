@@ -1,0 +1,62 @@
+//! The formatter over every example and ui piece: formatting keeps the AST (up to spans) and
+//! every comment, and formatting twice changes nothing. Examples are already formatted.
+
+use sot_lang::comments::scan_comments;
+use sot_lang::format::format_source;
+use sot_tests::without_spans;
+
+fn comment_texts(source: &str) -> Vec<String> {
+    let mut texts: Vec<String> = scan_comments(source)
+        .into_iter()
+        .map(|comment| comment.text.trim_end().to_string())
+        .collect();
+    texts.sort();
+    texts
+}
+
+#[test]
+fn formatting_keeps_the_ast_and_the_comments_and_is_idempotent() {
+    let mut formatted_count = 0;
+    for path in sot_tests::all_pieces() {
+        let source = std::fs::read_to_string(&path).expect("a readable piece");
+        let name = path.display();
+        let Ok(formatted) = format_source(&source) else {
+            assert!(!sot_lang::parse(&source).errors.is_empty());
+            continue;
+        };
+        formatted_count += 1;
+        let before = sot_lang::parse(&source);
+        let after = sot_lang::parse(&formatted);
+        assert!(after.errors.is_empty(), "{name}: the formatted text does not parse:\n{formatted}");
+        assert_eq!(
+            without_spans(&format!("{:#?}", before.piece.items)),
+            without_spans(&format!("{:#?}", after.piece.items)),
+            "{name}: formatting changed the AST"
+        );
+        assert_eq!(comment_texts(&source), comment_texts(&formatted), "{name}: comments changed");
+        let again = format_source(&formatted).expect("formatted text parses");
+        assert_eq!(formatted, again, "{name}: formatting is not idempotent");
+    }
+    assert!(formatted_count >= 30, "only {formatted_count} pieces were formatted");
+}
+
+#[test]
+fn examples_and_ok_pieces_are_formatted() {
+    let mut files = sot_tests::sot_files("examples");
+    files.extend(sot_tests::sot_files("tests/ui/ok"));
+    for path in files {
+        let source = std::fs::read_to_string(&path).expect("a readable piece");
+        let formatted = format_source(&source).expect("the piece parses");
+        assert_eq!(source, formatted, "{} is not formatted: run `sotc fmt`", path.display());
+    }
+}
+
+#[test]
+fn formatting_normalises_layout_but_not_meaning() {
+    let messy = "task  com=com( axes:xy ){kp:30,#gain\nref:initial}   # trailing\n\n\n\nlet a=5cm\n";
+    let formatted = format_source(messy).expect("parses");
+    assert_eq!(
+        formatted,
+        "task com = com(axes: xy) {\n    kp: 30,  #gain\n    ref: initial,\n}  # trailing\n\nlet a = 5 cm\n"
+    );
+}
