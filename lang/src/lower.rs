@@ -269,84 +269,7 @@ impl Lowerer {
     pub fn expr(&mut self, pair: P<'_>) -> Expr {
         let span = self.span(&pair);
         match pair.as_rule() {
-            Rule::expr => {
-                let mut parts = children(pair);
-                let lo = self.expr(parts.next().expect("operand"));
-                match parts.next() {
-                    Some(hi) => Expr {
-                        kind: ExprKind::Range(Box::new(lo), Box::new(self.expr(hi))),
-                        span,
-                    },
-                    None => lo,
-                }
-            }
-            Rule::size => {
-                let mut parts: Vec<Expr> = children(pair).map(|p| self.expr(p)).collect();
-                if parts.len() == 1 {
-                    parts.pop().expect("one operand")
-                } else {
-                    Expr {
-                        kind: ExprKind::Size(parts),
-                        span,
-                    }
-                }
-            }
-            Rule::sum | Rule::product => {
-                let mut parts = children(pair);
-                let mut lhs = self.expr(parts.next().expect("operand"));
-                while let (Some(op), Some(rhs)) = (parts.next(), parts.next()) {
-                    let op = match op.as_str() {
-                        "+" => BinaryOp::Add,
-                        "-" => BinaryOp::Sub,
-                        "*" => BinaryOp::Mul,
-                        _ => BinaryOp::Div,
-                    };
-                    let rhs = self.expr(rhs);
-                    let span = lhs.span.to(rhs.span);
-                    lhs = Expr {
-                        kind: ExprKind::Binary(Box::new(lhs), op, Box::new(rhs)),
-                        span,
-                    };
-                }
-                lhs
-            }
-            Rule::unary => {
-                let mut negations = Vec::new();
-                let mut operand = None;
-                for part in children(pair) {
-                    if part.as_rule() == Rule::neg {
-                        negations.push(self.span(&part).start);
-                    } else {
-                        operand = Some(self.expr(part));
-                    }
-                }
-                let mut expr = operand.expect("unary operand");
-                for start in negations.into_iter().rev() {
-                    let span = Span::new(start, expr.span.end);
-                    expr = Expr {
-                        kind: ExprKind::Neg(Box::new(expr)),
-                        span,
-                    };
-                }
-                expr
-            }
-            Rule::postfix => {
-                let mut parts = children(pair);
-                let mut expr = self.expr(parts.next().expect("primary"));
-                for suffix in parts {
-                    let end = self.span(&suffix).end;
-                    let span = Span::new(expr.span.start, end);
-                    let kind = if suffix.as_rule() == Rule::field {
-                        let name = self.ident(children(suffix).next().expect("field name"));
-                        ExprKind::Field(Box::new(expr), name)
-                    } else {
-                        let arguments = children(suffix).map(|a| self.argument(a)).collect();
-                        ExprKind::Call(Box::new(expr), arguments)
-                    };
-                    expr = Expr { kind, span };
-                }
-                expr
-            }
+            Rule::expr => self.operator_chain(pair),
             Rule::quantity => self.quantity(pair),
             Rule::string => {
                 let literal = self.string(pair);
@@ -401,6 +324,67 @@ impl Lowerer {
             }
             other => unreachable!("not an expression rule: {other:?}"),
         }
+    }
+
+    /// Lowers the flat operand and operator sequence of an `expr` by precedence.
+    fn operator_chain(&mut self, pair: P<'_>) -> Expr {
+        let span = self.span(&pair);
+        let mut sides: Vec<Expr> = Vec::new();
+        let mut operands: Vec<Expr> = Vec::new();
+        let mut operators: Vec<BinaryOp> = Vec::new();
+        let mut sizes: Vec<usize> = Vec::new();
+        let mut negations: Vec<usize> = Vec::new();
+        let mut current: Option<Expr> = None;
+        for part in pair.into_inner() {
+            match part.as_rule() {
+                Rule::neg => negations.push(part.as_span().start() + self.offset),
+                Rule::infix | Rule::p_range => {
+                    operands.push(negated(current.take(), &mut negations));
+                    match part.as_str() {
+                        ".." => {
+                            sides.push(group_by_precedence(
+                                std::mem::take(&mut operands),
+                                std::mem::take(&mut operators),
+                                std::mem::take(&mut sizes),
+                            ));
+                        }
+                        "x" => sizes.push(operators.len()),
+                        "+" => operators.push(BinaryOp::Add),
+                        "-" => operators.push(BinaryOp::Sub),
+                        "*" => operators.push(BinaryOp::Mul),
+                        _ => operators.push(BinaryOp::Div),
+                    }
+                }
+                Rule::field | Rule::call => {
+                    let base = current.take().expect("a suffix follows an operand");
+                    let end = self.span(&part).end;
+                    let suffix_span = Span::new(base.span.start, end);
+                    let kind = if part.as_rule() == Rule::field {
+                        let name = self.ident(children(part).next().expect("field name"));
+                        ExprKind::Field(Box::new(base), name)
+                    } else {
+                        let arguments = children(part).map(|a| self.argument(a)).collect();
+                        ExprKind::Call(Box::new(base), arguments)
+                    };
+                    current = Some(Expr {
+                        kind,
+                        span: suffix_span,
+                    });
+                }
+                _ => current = Some(self.expr(part)),
+            }
+        }
+        operands.push(negated(current.take(), &mut negations));
+        sides.push(group_by_precedence(operands, operators, sizes));
+        if sides.len() == 2 {
+            let hi = sides.pop().expect("upper bound");
+            let lo = sides.pop().expect("lower bound");
+            return Expr {
+                kind: ExprKind::Range(Box::new(lo), Box::new(hi)),
+                span,
+            };
+        }
+        sides.pop().expect("one side")
     }
 
     fn argument(&mut self, pair: P<'_>) -> Argument {
@@ -497,4 +481,76 @@ fn comment_start(line: &str) -> Option<usize> {
         }
     }
     None
+}
+
+/// Wraps an operand in the negations written before it (the innermost is the last one).
+fn negated(operand: Option<Expr>, negations: &mut Vec<usize>) -> Expr {
+    let mut expr = operand.expect("an operand");
+    for start in negations.drain(..).rev() {
+        let span = Span::new(start, expr.span.end);
+        expr = Expr {
+            kind: ExprKind::Neg(Box::new(expr)),
+            span,
+        };
+    }
+    expr
+}
+
+/// Groups operands joined by `operators` (and by `x` after the operator indices in `sizes`):
+/// `*` and `/` bind tighter than `+` and `-`, which bind tighter than `x`. All are left
+/// associative.
+fn group_by_precedence(operands: Vec<Expr>, operators: Vec<BinaryOp>, sizes: Vec<usize>) -> Expr {
+    let mut parts: Vec<Expr> = Vec::new();
+    let mut terms: Vec<(Option<BinaryOp>, Expr)> = Vec::new();
+    let mut operands = operands.into_iter();
+    let mut current = operands.next().expect("an operand");
+    let mut operator_index = 0;
+    let mut size_breaks = sizes.into_iter().peekable();
+    let mut pending_op: Option<BinaryOp> = None;
+    for rhs in operands {
+        if size_breaks.peek() == Some(&operator_index) {
+            size_breaks.next();
+            terms.push((pending_op.take(), current));
+            parts.push(fold_terms(std::mem::take(&mut terms)));
+            current = rhs;
+            continue;
+        }
+        let op = operators[operator_index];
+        operator_index += 1;
+        match op {
+            BinaryOp::Mul | BinaryOp::Div => current = binary(current, op, rhs),
+            BinaryOp::Add | BinaryOp::Sub => {
+                terms.push((pending_op.replace(op), current));
+                current = rhs;
+            }
+        }
+    }
+    terms.push((pending_op, current));
+    parts.push(fold_terms(terms));
+    if parts.len() == 1 {
+        return parts.pop().expect("one part");
+    }
+    let span = parts[0].span.to(parts[parts.len() - 1].span);
+    Expr {
+        kind: ExprKind::Size(parts),
+        span,
+    }
+}
+
+/// Folds `a + b - c` from the left; each term carries the operator before it.
+fn fold_terms(terms: Vec<(Option<BinaryOp>, Expr)>) -> Expr {
+    let mut terms = terms.into_iter();
+    let (_, mut sum) = terms.next().expect("a term");
+    for (op, term) in terms {
+        sum = binary(sum, op.unwrap_or(BinaryOp::Add), term);
+    }
+    sum
+}
+
+fn binary(lhs: Expr, op: BinaryOp, rhs: Expr) -> Expr {
+    let span = lhs.span.to(rhs.span);
+    Expr {
+        kind: ExprKind::Binary(Box::new(lhs), op, Box::new(rhs)),
+        span,
+    }
 }

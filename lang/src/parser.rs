@@ -45,7 +45,6 @@ pub(crate) fn is_token(rule: Rule) -> bool {
             | Rule::p_rbracket
             | Rule::p_dot
             | Rule::p_range
-            | Rule::p_times
             | Rule::p_quote
             | Rule::EOI
     )

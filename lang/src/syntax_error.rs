@@ -98,10 +98,15 @@ impl SyntaxError {
                 InputLocation::Pos(position) => position,
                 InputLocation::Span((start, _)) => start,
             };
-        let positives: Vec<Rule> = match &error.variant {
+        let mut positives: Vec<Rule> = match &error.variant {
             ErrorVariant::ParsingError { positives, .. } => positives.clone(),
             ErrorVariant::CustomError { .. } => Vec::new(),
         };
+        // Every operand may start with `-`: the start of an operand reads "an expression".
+        if positives.contains(&Rule::neg) {
+            positives.retain(|rule| !OPERAND_STARTS.contains(rule));
+            positives.push(Rule::expr);
+        }
         if positives.contains(&Rule::p_quote) {
             let line_start = source[..position].rfind('\n').map_or(0, |index| index + 1);
             let quote = source[line_start..position]
@@ -168,11 +173,6 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
         Rule::blend => "`over` and a duration like `200 ms`",
         Rule::time => "a time like `2 s`",
         Rule::expr
-        | Rule::size
-        | Rule::sum
-        | Rule::product
-        | Rule::unary
-        | Rule::postfix
         | Rule::tuple
         | Rule::paren
         | Rule::list
@@ -181,7 +181,7 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
         Rule::field => "`.`",
         Rule::call => "`(`",
         Rule::argument => "an argument",
-        Rule::add_op | Rule::mul_op => "an operator",
+        Rule::infix => "an operator",
         Rule::neg => "`-`",
         Rule::quantity | Rule::number => "a number",
         Rule::unit | Rule::unit_atom => "a unit",
@@ -228,11 +228,28 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
         Rule::p_rbracket => "`]`",
         Rule::p_dot => "`.`",
         Rule::p_range => "`..`",
-        Rule::p_times => "`x`",
         Rule::p_quote => "`\"`",
         _ => return None,
     })
 }
+
+/// Rules that can start an operand of an expression.
+const OPERAND_STARTS: &[Rule] = &[
+    Rule::neg,
+    Rule::quantity,
+    Rule::number,
+    Rule::string,
+    Rule::kw_initial,
+    Rule::spline,
+    Rule::kw_spline,
+    Rule::tuple,
+    Rule::paren,
+    Rule::list,
+    Rule::path,
+    Rule::ident,
+    Rule::p_lparen,
+    Rule::p_lbracket,
+];
 
 /// Rules that start a top-level item.
 const ITEM_KEYWORDS: &[Rule] = &[
