@@ -14,7 +14,9 @@ const ENTRIES: usize = 1200;
 fn ten_minute_piece() -> String {
     let mut piece = String::new();
     piece.push_str("## A generated ten-minute piece for the benchmark of `sotc check`.\n");
-    piece.push_str("robot rb = urdf \"../models/humanoid30/humanoid30.urdf\" { base: free_flyer }\n\n");
+    piece.push_str(
+        "robot rb = urdf \"../models/humanoid30/humanoid30.urdf\" { base: free_flyer }\n\n",
+    );
     for index in 0..TASKS {
         let _ = writeln!(piece, "let amplitude_{index} = {} cm", 1 + index % 7);
     }
@@ -40,7 +42,8 @@ fn ten_minute_piece() -> String {
             10 + index % 5
         );
     }
-    piece.push_str("limit joints = joint_position within urdf\nlimit torque = torque within urdf\n");
+    piece
+        .push_str("limit joints = joint_position within urdf\nlimit torque = torque within urdf\n");
     piece.push_str("stack main {\n    level joints, torque\n    level com\n");
     for chunk in (0..TASKS).collect::<Vec<_>>().chunks(8) {
         let names: Vec<String> = chunk
@@ -68,20 +71,29 @@ fn main() {
     let lines = piece.lines().count();
     assert!(lines >= 5000, "the piece has {lines} lines");
     let checked = sot_compiler::check_source(&piece);
-    assert!(checked.problems.is_empty(), "the generated piece must check clean: {:?}", checked.problems.first());
+    assert!(
+        checked.problems.is_empty(),
+        "the generated piece must check clean: {:?}",
+        checked.problems.first()
+    );
     let events: usize = checked
         .piece
         .items
         .iter()
         .map(|item| match &item.kind {
-            sot_lang::ast::ItemKind::Timeline(timeline) => {
-                timeline.entries.iter().map(|entry| entry.actions.len()).sum()
-            }
+            sot_lang::ast::ItemKind::Timeline(timeline) => timeline
+                .entries
+                .iter()
+                .map(|entry| entry.actions.len())
+                .sum(),
             _ => 0,
         })
         .sum();
     assert!(events >= 500, "the piece has {events} events");
-    println!("generated piece: {lines} lines, {events} timeline events, {} bytes", piece.len());
+    println!(
+        "generated piece: {lines} lines, {events} timeline events, {} bytes",
+        piece.len()
+    );
     divan::main();
 }
 

@@ -35,7 +35,10 @@ impl Problem {
 
     /// Whether the problem is an error (and not a warning).
     pub fn is_error(&self) -> bool {
-        !matches!(self.severity(), Some(miette::Severity::Warning | miette::Severity::Advice))
+        !matches!(
+            self.severity(),
+            Some(miette::Severity::Warning | miette::Severity::Advice)
+        )
     }
 }
 

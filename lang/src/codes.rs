@@ -250,9 +250,18 @@ mod tests {
     #[test]
     fn codes_are_unique_and_sorted_within_their_severity() {
         for pair in CODES.windows(2) {
-            assert!(pair[0].code != pair[1].code, "duplicate code {}", pair[0].code);
+            assert!(
+                pair[0].code != pair[1].code,
+                "duplicate code {}",
+                pair[0].code
+            );
             if pair[0].code[..1] == pair[1].code[..1] {
-                assert!(pair[0].code < pair[1].code, "{} before {}", pair[0].code, pair[1].code);
+                assert!(
+                    pair[0].code < pair[1].code,
+                    "{} before {}",
+                    pair[0].code,
+                    pair[1].code
+                );
             }
         }
     }
@@ -260,7 +269,11 @@ mod tests {
     #[test]
     fn severity_follows_the_prefix() {
         for code in CODES {
-            let expected = if code.code.starts_with('W') { Severity::Warning } else { Severity::Error };
+            let expected = if code.code.starts_with('W') {
+                Severity::Warning
+            } else {
+                Severity::Error
+            };
             assert_eq!(code.severity, expected, "{}", code.code);
         }
     }

@@ -140,17 +140,31 @@ impl Printer<'_> {
                 self.end_line(item.span.end);
             }
             ItemKind::Robot(robot) => {
-                let head = format!("robot {} = urdf {}", robot.name, string_text(&robot.urdf.value));
+                let head = format!(
+                    "robot {} = urdf {}",
+                    robot.name,
+                    string_text(&robot.urdf.value)
+                );
                 let has_block = !robot.properties.is_empty();
                 self.with_properties(head, &robot.properties, has_block, item.span.end);
             }
             ItemKind::Let(binding) | ItemKind::Frame(binding) => {
-                let head = format!("{} {} = {}", item.keyword(), binding.name, expr_text(&binding.value));
+                let head = format!(
+                    "{} {} = {}",
+                    item.keyword(),
+                    binding.name,
+                    expr_text(&binding.value)
+                );
                 self.out.push_str(&head);
                 self.end_line(item.span.end);
             }
             ItemKind::Contact(binding) | ItemKind::Task(binding) => {
-                let head = format!("{} {} = {}", item.keyword(), binding.name, expr_text(&binding.value));
+                let head = format!(
+                    "{} {} = {}",
+                    item.keyword(),
+                    binding.name,
+                    expr_text(&binding.value)
+                );
                 self.with_properties(head, &binding.properties, binding.has_block, item.span.end);
             }
             ItemKind::Limit(limit) => {
@@ -173,7 +187,8 @@ impl Printer<'_> {
                         text
                     }
                 };
-                self.out.push_str(&format!("limit {} = {constraint}", limit.name));
+                self.out
+                    .push_str(&format!("limit {} = {constraint}", limit.name));
                 self.end_line(item.span.end);
             }
             ItemKind::Stack(stack) => {
@@ -208,7 +223,8 @@ impl Printer<'_> {
                         }
                     };
                     let actions: Vec<String> = entry.actions.iter().map(action_text).collect();
-                    self.out.push_str(&format!("{when}: {}", actions.join("; ")));
+                    self.out
+                        .push_str(&format!("{when}: {}", actions.join("; ")));
                     self.end_line(entry.span.end);
                 }
                 self.close_block(item.span.end);
@@ -225,7 +241,13 @@ impl Printer<'_> {
     }
 
     /// Prints `head` followed by its properties, inline when short and free of comments.
-    fn with_properties(&mut self, head: String, properties: &[Property], has_block: bool, end: usize) {
+    fn with_properties(
+        &mut self,
+        head: String,
+        properties: &[Property],
+        has_block: bool,
+        end: usize,
+    ) {
         if !has_block {
             self.out.push_str(&head);
             self.end_line(end);
@@ -235,7 +257,9 @@ impl Printer<'_> {
             .iter()
             .map(|property| format!("{}: {}", property.key, expr_text(&property.value)))
             .collect();
-        let block_start = properties.first().map_or(end, |property| property.span.start);
+        let block_start = properties
+            .first()
+            .map_or(end, |property| property.span.start);
         let inline = if texts.is_empty() {
             format!("{head} {{}}")
         } else {
@@ -263,7 +287,10 @@ impl Printer<'_> {
 /// Whether `gap` (text between two nodes) holds a line with only whitespace.
 fn has_blank_line(gap: &str) -> bool {
     let lines: Vec<&str> = gap.split('\n').collect();
-    lines.len() > 2 && lines[1..lines.len() - 1].iter().any(|line| line.trim().is_empty())
+    lines.len() > 2
+        && lines[1..lines.len() - 1]
+            .iter()
+            .any(|line| line.trim().is_empty())
 }
 
 fn path_text(path: &[crate::span::Ident]) -> String {

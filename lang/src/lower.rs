@@ -28,7 +28,10 @@ impl Lowerer {
     fn span(&self, pair: &P<'_>) -> Span {
         let span = pair.as_span();
         let length = trimmed_length(pair.as_str());
-        Span::new(span.start() + self.offset, span.start() + length + self.offset)
+        Span::new(
+            span.start() + self.offset,
+            span.start() + length + self.offset,
+        )
     }
 
     fn ident(&self, pair: P<'_>) -> Ident {
@@ -208,7 +211,9 @@ impl Lowerer {
         for part in children(pair) {
             match part.as_rule() {
                 Rule::ident => names.push(self.ident(part)),
-                Rule::blend => blend = Some(self.expr_of_time(children(part).next().expect("time"))),
+                Rule::blend => {
+                    blend = Some(self.expr_of_time(children(part).next().expect("time")))
+                }
                 Rule::position => position = Some(self.position(part)),
                 Rule::kw_end => {}
                 _ => reference = Some(self.expr(part)),

@@ -49,8 +49,7 @@ pub fn parse(source: &str) -> Parsed {
                 match SotParser::parse(Rule::single_item, chunk) {
                     Ok(mut pairs) => {
                         let single = pairs.next().expect("the single item rule");
-                        if let Some(pair) = single.into_inner().find(|p| p.as_rule() != Rule::EOI)
-                        {
+                        if let Some(pair) = single.into_inner().find(|p| p.as_rule() != Rule::EOI) {
                             items.push(lowerer.item(pair));
                         }
                     }
@@ -130,8 +129,7 @@ fn item_chunks(source: &str) -> Vec<(usize, usize)> {
 fn starts_item(text: &str) -> bool {
     ITEM_KEYWORDS.iter().any(|keyword| {
         text.starts_with(keyword)
-            && !text[keyword.len()..]
-                .starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_')
+            && !text[keyword.len()..].starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_')
     })
 }
 

@@ -4,7 +4,10 @@
 ///
 /// A candidate is close enough when its edit distance is at most a third of the longer name
 /// (at least 1). Ties go to the first candidate, so callers pass candidates in a stable order.
-pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
     let mut best: Option<(usize, &str)> = None;
     for candidate in candidates {
         if candidate == name {

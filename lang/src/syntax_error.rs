@@ -172,12 +172,9 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
         Rule::position => "a position (`before`, `after`, `with` or `at level`)",
         Rule::blend => "`over` and a duration like `200 ms`",
         Rule::time => "a time like `2 s`",
-        Rule::expr
-        | Rule::tuple
-        | Rule::paren
-        | Rule::list
-        | Rule::spline
-        | Rule::kw_initial => "an expression",
+        Rule::expr | Rule::tuple | Rule::paren | Rule::list | Rule::spline | Rule::kw_initial => {
+            "an expression"
+        }
         Rule::field => "`.`",
         Rule::call => "`(`",
         Rule::argument => "an argument",

@@ -43,7 +43,12 @@ impl Dimension {
 
     /// Creates a dimension from its exponents of length, mass, time and angle.
     pub const fn new(length: i8, mass: i8, time: i8, angle: i8) -> Self {
-        Dimension { length, mass, time, angle }
+        Dimension {
+            length,
+            mass,
+            time,
+            angle,
+        }
     }
 
     /// The dimension of a product.
@@ -104,7 +109,10 @@ impl Dimension {
 
     /// An example quantity of this dimension, e.g. `5 cm`, when it has a common unit.
     pub fn example(self) -> Option<&'static str> {
-        NAMED.iter().find(|named| named.0 == self).map(|named| named.2)
+        NAMED
+            .iter()
+            .find(|named| named.0 == self)
+            .map(|named| named.2)
     }
 }
 
@@ -119,7 +127,11 @@ const NAMED: &[(Dimension, &str, &str)] = &[
     (Dimension::FORCE, "a force", "50 N"),
     (Dimension::TORQUE, "a torque", "10 Nm"),
     (Dimension::VELOCITY, "a velocity", "0.5 m/s"),
-    (Dimension::ANGULAR_VELOCITY, "an angular velocity", "2 rad/s"),
+    (
+        Dimension::ANGULAR_VELOCITY,
+        "an angular velocity",
+        "2 rad/s",
+    ),
 ];
 
 impl fmt::Display for Dimension {

@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use sot_compiler::report::{place, render_human, HumanStyle};
 use miette::Diagnostic;
+use sot_compiler::report::{place, render_human, HumanStyle};
 use sot_compiler::Problem;
 
 /// The root of the workspace.
@@ -110,8 +110,16 @@ pub fn found(problems: &[Problem], source: &str) -> Vec<Expectation> {
             Expectation {
                 line: start.line,
                 column: start.column.max(2),
-                severity: if problem.is_error() { "error" } else { "warning" }.to_string(),
-                code: problem.code().map(|code| code.to_string()).unwrap_or_default(),
+                severity: if problem.is_error() {
+                    "error"
+                } else {
+                    "warning"
+                }
+                .to_string(),
+                code: problem
+                    .code()
+                    .map(|code| code.to_string())
+                    .unwrap_or_default(),
             }
         })
         .collect();
@@ -125,7 +133,10 @@ pub fn without_spans(debug: &str) -> String {
     let mut chars = debug.chars().peekable();
     while let Some(c) = chars.next() {
         if c == '@' && chars.peek().is_some_and(char::is_ascii_digit) {
-            while chars.peek().is_some_and(|c| c.is_ascii_digit() || *c == '.') {
+            while chars
+                .peek()
+                .is_some_and(|c| c.is_ascii_digit() || *c == '.')
+            {
                 chars.next();
             }
         } else {

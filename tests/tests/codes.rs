@@ -23,8 +23,13 @@ fn every_code_has_a_ui_test_and_every_tested_code_is_registered() {
     for path in sot_tests::sot_files("tests/ui/err") {
         let source = std::fs::read_to_string(&path).expect("a readable piece");
         for expectation in sot_tests::annotations(&source) {
-            let code = lookup(&expectation.code)
-                .unwrap_or_else(|| panic!("{} announces unknown code {}", path.display(), expectation.code));
+            let code = lookup(&expectation.code).unwrap_or_else(|| {
+                panic!(
+                    "{} announces unknown code {}",
+                    path.display(),
+                    expectation.code
+                )
+            });
             let severity = match code.severity {
                 Severity::Error => "error",
                 Severity::Warning => "warning",

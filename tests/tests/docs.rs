@@ -28,6 +28,10 @@ fn the_first_example_checks_clean_and_every_block_parses() {
     assert!(first.problems.is_empty(), "{:?}", first.problems);
     for block in &blocks {
         let parsed = sot_lang::parse(block);
-        assert!(parsed.errors.is_empty(), "a block does not parse: {:?}\n{block}", parsed.errors);
+        assert!(
+            parsed.errors.is_empty(),
+            "a block does not parse: {:?}\n{block}",
+            parsed.errors
+        );
     }
 }

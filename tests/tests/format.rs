@@ -27,17 +27,27 @@ fn formatting_keeps_the_ast_and_the_comments_and_is_idempotent() {
         formatted_count += 1;
         let before = sot_lang::parse(&source);
         let after = sot_lang::parse(&formatted);
-        assert!(after.errors.is_empty(), "{name}: the formatted text does not parse:\n{formatted}");
+        assert!(
+            after.errors.is_empty(),
+            "{name}: the formatted text does not parse:\n{formatted}"
+        );
         assert_eq!(
             without_spans(&format!("{:#?}", before.piece.items)),
             without_spans(&format!("{:#?}", after.piece.items)),
             "{name}: formatting changed the AST"
         );
-        assert_eq!(comment_texts(&source), comment_texts(&formatted), "{name}: comments changed");
+        assert_eq!(
+            comment_texts(&source),
+            comment_texts(&formatted),
+            "{name}: comments changed"
+        );
         let again = format_source(&formatted).expect("formatted text parses");
         assert_eq!(formatted, again, "{name}: formatting is not idempotent");
     }
-    assert!(formatted_count >= 30, "only {formatted_count} pieces were formatted");
+    assert!(
+        formatted_count >= 30,
+        "only {formatted_count} pieces were formatted"
+    );
 }
 
 #[test]
@@ -47,13 +57,19 @@ fn examples_and_ok_pieces_are_formatted() {
     for path in files {
         let source = std::fs::read_to_string(&path).expect("a readable piece");
         let formatted = format_source(&source).expect("the piece parses");
-        assert_eq!(source, formatted, "{} is not formatted: run `sotc fmt`", path.display());
+        assert_eq!(
+            source,
+            formatted,
+            "{} is not formatted: run `sotc fmt`",
+            path.display()
+        );
     }
 }
 
 #[test]
 fn formatting_normalises_layout_but_not_meaning() {
-    let messy = "task  com=com( axes:xy ){kp:30,#gain\nref:initial}   # trailing\n\n\n\nlet a=5cm\n";
+    let messy =
+        "task  com=com( axes:xy ){kp:30,#gain\nref:initial}   # trailing\n\n\n\nlet a=5cm\n";
     let formatted = format_source(messy).expect("parses");
     assert_eq!(
         formatted,

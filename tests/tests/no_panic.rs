@@ -12,7 +12,10 @@ fn run_pipeline(source: &str) {
     let _ = sot_compiler::report::render_json(&checked.problems, "fuzz.sot", source);
     if let Ok(formatted) = sot_lang::format::format_source(source) {
         let reparsed = sot_lang::parse(&formatted);
-        assert!(reparsed.errors.is_empty(), "formatted text does not parse:\n{source}\n---\n{formatted}");
+        assert!(
+            reparsed.errors.is_empty(),
+            "formatted text does not parse:\n{source}\n---\n{formatted}"
+        );
     }
 }
 
@@ -28,11 +31,12 @@ fn runner() -> TestRunner {
 fn token() -> impl Strategy<Value = String> {
     prop_oneof![
         prop::sample::select(vec![
-            "robot", "urdf", "let", "frame", "contact", "task", "limit", "stack", "level", "timeline",
-            "at", "from", "to", "over", "insert", "remove", "move", "release", "follows", "end",
-            "within", "initial", "spline", "weight", "before", "with", "use", "x", "t", "pi",
-            "{", "}", "(", ")", "[", "]", ":", "::", ";", ",", ".", "..", "=", "<=", ">=", "+", "-",
-            "*", "/", "#", "##", "\"", "\n", " ", "cm", "s", "ms", "deg", "N", "com", "rb",
+            "robot", "urdf", "let", "frame", "contact", "task", "limit", "stack", "level",
+            "timeline", "at", "from", "to", "over", "insert", "remove", "move", "release",
+            "follows", "end", "within", "initial", "spline", "weight", "before", "with", "use",
+            "x", "t", "pi", "{", "}", "(", ")", "[", "]", ":", "::", ";", ",", ".", "..", "=",
+            "<=", ">=", "+", "-", "*", "/", "#", "##", "\"", "\n", " ", "cm", "s", "ms", "deg",
+            "N", "com", "rb",
         ])
         .prop_map(str::to_string),
         "[a-z_]{1,6}",
@@ -91,7 +95,10 @@ fn apply(text: &str, edit: &Edit) -> String {
     match edit {
         Edit::Delete(at, len) | Edit::Duplicate(at, len) => {
             let start = boundary(text, *at);
-            let end = boundary(text, ((start + len) as f64 / text.len().max(1) as f64).min(1.0));
+            let end = boundary(
+                text,
+                ((start + len) as f64 / text.len().max(1) as f64).min(1.0),
+            );
             let end = end.max(start);
             if matches!(edit, Edit::Delete(..)) {
                 out.replace_range(start..end, "");

@@ -5,7 +5,10 @@
 use sot_tests::{annotations, found, snapshot_text};
 
 fn virtual_name(path: &std::path::Path, folder: &str) -> String {
-    format!("ui/{folder}/{}", path.file_name().expect("a file name").to_string_lossy())
+    format!(
+        "ui/{folder}/{}",
+        path.file_name().expect("a file name").to_string_lossy()
+    )
 }
 
 #[test]

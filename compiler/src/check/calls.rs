@@ -14,25 +14,81 @@ pub const BUILTINS: &[(&str, &str, &str)] = &[
     ("translate", "translate(x, y, z)", "three lengths"),
     ("rpy", "rpy(roll, pitch, yaw)", "three angles"),
     ("quat", "quat(w, x, y, z)", "four plain numbers"),
-    ("plane", "plane(frame)", "the sole frame of a flat rectangular contact"),
+    (
+        "plane",
+        "plane(frame)",
+        "the sole frame of a flat rectangular contact",
+    ),
     ("point", "point(frame)", "the frame of a point contact"),
-    ("com", "com(axes: xy)", "the axes of the centre of mass (default `xyz`)"),
-    ("placement", "placement(frame)", "the frame whose pose is controlled"),
-    ("position", "position(frame)", "the frame whose position is controlled"),
-    ("orientation", "orientation(frame)", "the frame whose orientation is controlled"),
-    ("posture", "posture(rb.joints)", "all joints, or a subset `rb.joints(\"a\", \"b\")`"),
-    ("gaze", "gaze(frame, at: point)", "a frame and the point it looks at"),
+    (
+        "com",
+        "com(axes: xy)",
+        "the axes of the centre of mass (default `xyz`)",
+    ),
+    (
+        "placement",
+        "placement(frame)",
+        "the frame whose pose is controlled",
+    ),
+    (
+        "position",
+        "position(frame)",
+        "the frame whose position is controlled",
+    ),
+    (
+        "orientation",
+        "orientation(frame)",
+        "the frame whose orientation is controlled",
+    ),
+    (
+        "posture",
+        "posture(rb.joints)",
+        "all joints, or a subset `rb.joints(\"a\", \"b\")`",
+    ),
+    (
+        "gaze",
+        "gaze(frame, at: point)",
+        "a frame and the point it looks at",
+    ),
     ("angular_momentum", "angular_momentum()", "no argument"),
-    ("force", "force(contact)", "the contact whose force is regularised"),
+    (
+        "force",
+        "force(contact)",
+        "the contact whose force is regularised",
+    ),
     ("sin", "sin(x)", "a plain number or an angle"),
     ("cos", "cos(x)", "a plain number or an angle"),
-    ("ramp", "ramp(start, duration)", "two durations; it rises from 0 to 1"),
-    ("track", "track(\"file.csv\", columns: [\"x\"], time: \"t\")", "a CSV file, its columns and its time column"),
-    ("mocap", "mocap(\"file.bvh\", joint: \"LeftHand\")", "a BVH file and a `joint:`, or a marker CSV and a `marker:`"),
-    ("above", "above(contact, ...)", "one or more contacts; the point above their centre"),
+    (
+        "ramp",
+        "ramp(start, duration)",
+        "two durations; it rises from 0 to 1",
+    ),
+    (
+        "track",
+        "track(\"file.csv\", columns: [\"x\"], time: \"t\")",
+        "a CSV file, its columns and its time column",
+    ),
+    (
+        "mocap",
+        "mocap(\"file.bvh\", joint: \"LeftHand\")",
+        "a BVH file and a `joint:`, or a marker CSV and a `marker:`",
+    ),
+    (
+        "above",
+        "above(contact, ...)",
+        "one or more contacts; the point above their centre",
+    ),
     ("distance", "distance(frame_a, frame_b)", "two frames"),
-    ("joint_position", "joint_position(joints)", "optionally a set of joints"),
-    ("joint_velocity", "joint_velocity(joints)", "optionally a set of joints"),
+    (
+        "joint_position",
+        "joint_position(joints)",
+        "optionally a set of joints",
+    ),
+    (
+        "joint_velocity",
+        "joint_velocity(joints)",
+        "optionally a set of joints",
+    ),
     ("torque", "torque(joints)", "optionally a set of joints"),
 ];
 
@@ -66,7 +122,8 @@ impl Checker<'_> {
         let signature = "`rb.link(\"name\")`, `rb.frame(\"name\")` or `rb.joints(\"a\", \"b\")`";
         match method.name.as_str() {
             "link" | "frame" => {
-                let Some(args) = self.arguments(&method.name, arguments, 1..=1, &[], span, signature)
+                let Some(args) =
+                    self.arguments(&method.name, arguments, 1..=1, &[], span, signature)
                 else {
                     return Value::unknown();
                 };
@@ -74,9 +131,14 @@ impl Checker<'_> {
                 Value::of(Ty::Frame)
             }
             "joints" => {
-                let Some(args) =
-                    self.arguments(&method.name, arguments, 0..=usize::MAX, &[], span, signature)
-                else {
+                let Some(args) = self.arguments(
+                    &method.name,
+                    arguments,
+                    0..=usize::MAX,
+                    &[],
+                    span,
+                    signature,
+                ) else {
                     return Value::unknown();
                 };
                 for argument in args.positional {
@@ -128,7 +190,12 @@ impl Checker<'_> {
                         ok = false;
                     } else if split.named.iter().any(|(seen, _)| seen.name == name.name) {
                         let problem = format!("`{}` is given twice", name.name);
-                        self.bad_arguments(function, problem, name.span, format!("write {signature}"));
+                        self.bad_arguments(
+                            function,
+                            problem,
+                            name.span,
+                            format!("write {signature}"),
+                        );
                         ok = false;
                     } else {
                         split.named.push((name, &argument.value));
@@ -173,7 +240,12 @@ impl Checker<'_> {
     }
 
     /// Infers `expr` and reports it unless `accepts` its type.
-    pub(crate) fn expect(&mut self, expr: &Expr, accepts: fn(&Ty) -> bool, expected: &str) -> Value {
+    pub(crate) fn expect(
+        &mut self,
+        expr: &Expr,
+        accepts: fn(&Ty) -> bool,
+        expected: &str,
+    ) -> Value {
         let value = self.infer(expr);
         if value.ty == Ty::Unknown || accepts(&value.ty) {
             value
@@ -246,7 +318,11 @@ impl Checker<'_> {
                 Ty::TaskKind(TaskKind::from_function(function).expect("a task function"))
             }
             "posture" => {
-                self.expect(args.positional[0], |ty| *ty == Ty::Joints, "a set of joints like `rb.joints`");
+                self.expect(
+                    args.positional[0],
+                    |ty| *ty == Ty::Joints,
+                    "a set of joints like `rb.joints`",
+                );
                 Ty::TaskKind(TaskKind::Posture)
             }
             "gaze" => {
@@ -279,9 +355,10 @@ impl Checker<'_> {
                     |ty| matches!(ty, Ty::Quantity(Dimension::NONE | Dimension::ANGLE)),
                     "a plain number or an angle",
                 );
-                let constant = value
-                    .constant
-                    .map(|x| if function == "sin" { x.sin() } else { x.cos() });
+                let constant =
+                    value
+                        .constant
+                        .map(|x| if function == "sin" { x.sin() } else { x.cos() });
                 return Value {
                     ty: Ty::Quantity(Dimension::NONE),
                     constant,
@@ -300,17 +377,32 @@ impl Checker<'_> {
                         let list = self.infer(value);
                         if !matches!(list.ty, Ty::List(ref element) if matches!(**element, Ty::Text | Ty::Unknown))
                         {
-                            self.wrong_type("a list of column names like `[\"x\", \"y\"]`", &list.ty, value.span, None);
+                            self.wrong_type(
+                                "a list of column names like `[\"x\", \"y\"]`",
+                                &list.ty,
+                                value.span,
+                                None,
+                            );
                         }
                     } else {
                         self.expect_text(value);
                     }
                 }
                 if function == "track" && !args.named.iter().any(|(key, _)| key.name == "columns") {
-                    self.bad_arguments(function, "needs `columns: [...]`".to_string(), span, format!("write {signature}"));
+                    self.bad_arguments(
+                        function,
+                        "needs `columns: [...]`".to_string(),
+                        span,
+                        format!("write {signature}"),
+                    );
                 }
                 if function == "mocap" && args.named.is_empty() {
-                    self.bad_arguments(function, "needs `joint:` or `marker:`".to_string(), span, format!("write {signature}"));
+                    self.bad_arguments(
+                        function,
+                        "needs `joint:` or `marker:`".to_string(),
+                        span,
+                        format!("write {signature}"),
+                    );
                 }
                 Ty::Reference(Shape::Any)
             }
@@ -328,7 +420,11 @@ impl Checker<'_> {
             }
             _ => {
                 if let Some(joints) = args.positional.first() {
-                    self.expect(joints, |ty| *ty == Ty::Joints, "a set of joints like `rb.joints`");
+                    self.expect(
+                        joints,
+                        |ty| *ty == Ty::Joints,
+                        "a set of joints like `rb.joints`",
+                    );
                 }
                 let dimension = super::infer::JOINT_FEATURES
                     .iter()

@@ -133,7 +133,10 @@ pub enum CheckError {
     },
     /// An arithmetic operation mixes incompatible dimensions.
     #[error("cannot {verb} {left} and {right}")]
-    #[diagnostic(code(E0201), help("check the units: both sides must have the same dimension"))]
+    #[diagnostic(
+        code(E0201),
+        help("check the units: both sides must have the same dimension")
+    )]
     MismatchedDimensions {
         /// "add", "subtract" or "combine".
         verb: &'static str,
@@ -292,7 +295,10 @@ pub enum CheckError {
     },
     /// A timeline entry starts before the entry above it.
     #[error("timeline entries are out of order")]
-    #[diagnostic(code(E0401), help("move this entry above the earlier ones: the timeline reads in time order"))]
+    #[diagnostic(
+        code(E0401),
+        help("move this entry above the earlier ones: the timeline reads in time order")
+    )]
     OutOfOrder {
         /// This entry's time.
         #[label("this entry starts at {time}")]
@@ -322,7 +328,10 @@ pub enum CheckError {
     },
     /// Two transitions of the same task or contact run at the same time.
     #[error("transitions of `{name}` overlap")]
-    #[diagnostic(code(E0403), help("start the second transition after the first ends, or shorten the first"))]
+    #[diagnostic(
+        code(E0403),
+        help("start the second transition after the first ends, or shorten the first")
+    )]
     OverlappingTransitions {
         /// The task or contact.
         name: String,
@@ -354,7 +363,10 @@ pub enum CheckError {
     },
     /// A timeline entry comes after `end`.
     #[error("this entry comes after the end of the piece")]
-    #[diagnostic(code(E0405), help("move `end` to the last entry, or remove this entry"))]
+    #[diagnostic(
+        code(E0405),
+        help("move `end` to the last entry, or remove this entry")
+    )]
     AfterEnd {
         /// The entry.
         #[label("starts at {time}")]
@@ -378,7 +390,10 @@ pub enum CheckError {
     },
     /// A task or limit appears twice in one stack.
     #[error("`{name}` is listed twice in stack `{stack}`")]
-    #[diagnostic(code(E0407), help("a task or limit has one level; remove one of the two entries"))]
+    #[diagnostic(
+        code(E0407),
+        help("a task or limit has one level; remove one of the two entries")
+    )]
     DuplicateEntry {
         /// The task or limit.
         name: String,

@@ -317,7 +317,11 @@ impl Checker<'_> {
                 wanted.is_none_or(|wanted| wanted(self.scope.decls[candidate.as_str()].kind))
             })
             .map(String::as_str)
-            .chain(if wanted.is_none() { BUILTIN_NAMES } else { &[] }.iter().copied())
+            .chain(
+                if wanted.is_none() { BUILTIN_NAMES } else { &[] }
+                    .iter()
+                    .copied(),
+            )
             .collect();
         let help = did_you_mean(&name.name, candidates.iter().copied())
             .map(|best| format!("did you mean `{best}`?"));
@@ -360,15 +364,23 @@ impl Checker<'_> {
                 "a frame",
                 &Ty::Robot,
                 name.span,
-                Some(format!("name the {} in a call: `.{}(\"name\")`", name.name, name.name)),
+                Some(format!(
+                    "name the {} in a call: `.{}(\"name\")`",
+                    name.name, name.name
+                )),
             ),
             (Ty::Task(kind), "ref") => Value::of(Ty::Reference(super::reference_shape(*kind))),
             (Ty::Task(_), "x" | "y" | "z") => Value::of(Ty::Feature(Dimension::LENGTH)),
             (Ty::Unknown, _) => Value::unknown(),
             (other, _) => {
                 let help = match other {
-                    Ty::Robot => Some("a robot has `.link(\"name\")`, `.frame(\"name\")` and `.joints`".to_string()),
-                    Ty::Task(_) => Some("a task has `.ref`, and `.x`, `.y`, `.z` for its position".to_string()),
+                    Ty::Robot => Some(
+                        "a robot has `.link(\"name\")`, `.frame(\"name\")` and `.joints`"
+                            .to_string(),
+                    ),
+                    Ty::Task(_) => {
+                        Some("a task has `.ref`, and `.x`, `.y`, `.z` for its position".to_string())
+                    }
                     _ => None,
                 };
                 self.problems.push(CheckError::WrongType {
@@ -439,9 +451,7 @@ impl Checker<'_> {
             (BinaryOp::Mul, Ty::Quantity(a), Ty::Vector(b, n))
             | (BinaryOp::Mul, Ty::Vector(b, n), Ty::Quantity(a)) => Ty::Vector(a.times(*b), *n),
             (BinaryOp::Div, Ty::Quantity(a), Ty::Quantity(b)) => Ty::Quantity(a.divided_by(*b)),
-            (BinaryOp::Div, Ty::Vector(a, n), Ty::Quantity(b)) => {
-                Ty::Vector(a.divided_by(*b), *n)
-            }
+            (BinaryOp::Div, Ty::Vector(a, n), Ty::Quantity(b)) => Ty::Vector(a.divided_by(*b), *n),
             (_, left_ty, right_ty) => {
                 self.problems.push(CheckError::MismatchedDimensions {
                     verb,
@@ -453,7 +463,11 @@ impl Checker<'_> {
                 return Value::unknown();
             }
         };
-        let constant = if matches!(ty, Ty::Quantity(_)) { constant } else { None };
+        let constant = if matches!(ty, Ty::Quantity(_)) {
+            constant
+        } else {
+            None
+        };
         Value { ty, constant }
     }
 }

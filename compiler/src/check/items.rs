@@ -23,7 +23,13 @@ impl Checker<'_> {
         match &item.kind {
             ItemKind::Use(_) | ItemKind::Timeline(_) => {}
             ItemKind::Robot(robot) => {
-                let properties = self.properties(&robot.properties, "a robot", &["base"], &[], robot.name.span);
+                let properties = self.properties(
+                    &robot.properties,
+                    "a robot",
+                    &["base"],
+                    &[],
+                    robot.name.span,
+                );
                 if let Some(base) = properties.get("base") {
                     match &base.value.kind {
                         ExprKind::Path(path) if path.len() == 1 => {
@@ -33,7 +39,12 @@ impl Checker<'_> {
                         }
                         _ => {
                             let value = self.infer(&base.value);
-                            self.wrong_type("`free_flyer` or `fixed`", &value.ty, base.value.span, None);
+                            self.wrong_type(
+                                "`free_flyer` or `fixed`",
+                                &value.ty,
+                                base.value.span,
+                                None,
+                            );
                         }
                     }
                 }
@@ -42,7 +53,11 @@ impl Checker<'_> {
                 self.let_value(&binding.name, self.index_of(item));
             }
             ItemKind::Frame(binding) => {
-                self.expect(&binding.value, |ty| *ty == Ty::Frame, "a frame like `rb.link(\"name\")`");
+                self.expect(
+                    &binding.value,
+                    |ty| *ty == Ty::Frame,
+                    "a frame like `rb.link(\"name\")`",
+                );
             }
             ItemKind::Contact(binding) => self.contact(binding),
             ItemKind::Task(binding) => self.task(binding),
@@ -74,7 +89,9 @@ impl Checker<'_> {
             if !allowed.contains(&key) {
                 let list: Vec<String> = allowed.iter().map(|key| format!("`{key}`")).collect();
                 let help = match did_you_mean(key, allowed.iter().copied()) {
-                    Some(best) => format!("did you mean `{best}`? {owner} takes {}", list.join(", ")),
+                    Some(best) => {
+                        format!("did you mean `{best}`? {owner} takes {}", list.join(", "))
+                    }
                     None => format!("{owner} takes {}", list.join(", ")),
                 };
                 self.problems.push(CheckError::UnknownProperty {
@@ -123,25 +140,48 @@ impl Checker<'_> {
         let what = what.to_string();
         let value = si_text(constant, dimension);
         self.problems.push(if gain {
-            CheckError::NonPositiveGain { what, span, value, help }
+            CheckError::NonPositiveGain {
+                what,
+                span,
+                value,
+                help,
+            }
         } else {
-            CheckError::NonPositiveParameter { what, span, value, help }
+            CheckError::NonPositiveParameter {
+                what,
+                span,
+                value,
+                help,
+            }
         });
     }
 
     fn contact(&mut self, binding: &Binding) {
-        let value = self.expect(&binding.value, |ty| *ty == Ty::ContactShape, "a contact shape like `plane(frame)`");
+        let value = self.expect(
+            &binding.value,
+            |ty| *ty == Ty::ContactShape,
+            "a contact shape like `plane(frame)`",
+        );
         let is_plane = matches!(&binding.value.kind,
             ExprKind::Call(callee, _) if matches!(&callee.kind, ExprKind::Path(path) if path[0].name == "plane"));
         if value.ty == Ty::Unknown && !is_plane {
             return;
         }
         let (allowed, required): (&[&str], &[&str]) = if is_plane {
-            (&["size", "friction", "normal_force", "points"], &["size", "friction"])
+            (
+                &["size", "friction", "normal_force", "points"],
+                &["size", "friction"],
+            )
         } else {
             (&["friction", "normal_force"], &["friction"])
         };
-        let properties = self.properties(&binding.properties, "a contact", allowed, required, binding.name.span);
+        let properties = self.properties(
+            &binding.properties,
+            "a contact",
+            allowed,
+            required,
+            binding.name.span,
+        );
         if let Some(size) = properties.get("size") {
             match &size.value.kind {
                 ExprKind::Size(parts) if parts.len() == 2 => {
@@ -152,18 +192,34 @@ impl Checker<'_> {
                 }
                 _ => {
                     let value = self.infer(&size.value);
-                    self.wrong_type("a size like `23 cm x 13 cm`", &value.ty, size.value.span, None);
+                    self.wrong_type(
+                        "a size like `23 cm x 13 cm`",
+                        &value.ty,
+                        size.value.span,
+                        None,
+                    );
                 }
             }
         }
         if let Some(friction) = properties.get("friction") {
             let value = self.expect_dimension(&friction.value, Dimension::NONE);
-            self.positive(&value, friction.value.span, "the friction coefficient", "friction: 0.8", false);
+            self.positive(
+                &value,
+                friction.value.span,
+                "the friction coefficient",
+                "friction: 0.8",
+                false,
+            );
         }
         if let Some(force) = properties.get("normal_force") {
             let value = self.infer(&force.value);
             if !matches!(value.ty, Ty::Range(Dimension::FORCE) | Ty::Unknown) {
-                self.wrong_type("a range of forces like `5 N .. 800 N`", &value.ty, force.value.span, None);
+                self.wrong_type(
+                    "a range of forces like `5 N .. 800 N`",
+                    &value.ty,
+                    force.value.span,
+                    None,
+                );
             }
         }
         if let Some(points) = properties.get("points") {
@@ -197,11 +253,23 @@ impl Checker<'_> {
             Ty::TaskKind(kind) => Some(kind),
             _ => None,
         };
-        let properties = self.properties(&binding.properties, "a task", &["kp", "kv", "ref"], &["kp"], binding.name.span);
+        let properties = self.properties(
+            &binding.properties,
+            "a task",
+            &["kp", "kv", "ref"],
+            &["kp"],
+            binding.name.span,
+        );
         for (key, example) in [("kp", "kp: 10"), ("kv", "kv: 6")] {
             if let Some(gain) = properties.get(key) {
                 let value = self.expect_dimension(&gain.value, Dimension::NONE);
-                self.positive(&value, gain.value.span, &format!("the gain `{key}`"), example, true);
+                self.positive(
+                    &value,
+                    gain.value.span,
+                    &format!("the gain `{key}`"),
+                    example,
+                    true,
+                );
             }
         }
         if let Some(reference) = properties.get("ref") {
@@ -237,26 +305,39 @@ impl Checker<'_> {
                     }
                     (_, Ty::Range(_) | Ty::Unknown) => {}
                     (_, other) => {
-                        self.wrong_type("a range like `-1 rad .. 1 rad`", &other.clone(), range.span, None);
+                        self.wrong_type(
+                            "a range like `-1 rad .. 1 rad`",
+                            &other.clone(),
+                            range.span,
+                            None,
+                        );
                     }
                 }
             }
             Constraint::Compare { first, rest } => {
-                let span = first.span.to(rest.last().map_or(first.span, |(_, e)| e.span));
+                let span = first
+                    .span
+                    .to(rest.last().map_or(first.span, |(_, e)| e.span));
                 match rest.as_slice() {
                     [(_, second)] => {
                         let first_value = self.infer(first);
-                        let (feature_value, bound) = if matches!(first_value.ty, Ty::Feature(_) | Ty::Task(_)) {
-                            (first_value, second)
-                        } else {
-                            (self.infer(second), first)
-                        };
+                        let (feature_value, bound) =
+                            if matches!(first_value.ty, Ty::Feature(_) | Ty::Task(_)) {
+                                (first_value, second)
+                            } else {
+                                (self.infer(second), first)
+                            };
                         match feature_dimension_of(&feature_value.ty) {
                             Some(dimension) => {
                                 self.expect_dimension(bound, dimension);
                             }
                             None => {
-                                self.wrong_type("a feature like `distance(a, b)`", &feature_value.ty, span, None);
+                                self.wrong_type(
+                                    "a feature like `distance(a, b)`",
+                                    &feature_value.ty,
+                                    span,
+                                    None,
+                                );
                             }
                         }
                     }
@@ -287,7 +368,12 @@ impl Checker<'_> {
         let value = self.infer(feature);
         let dimension = feature_dimension_of(&value.ty);
         if dimension.is_none() && value.ty != Ty::Unknown {
-            self.wrong_type("a feature like `joint_position` or `distance(a, b)`", &value.ty, feature.span, None);
+            self.wrong_type(
+                "a feature like `joint_position` or `distance(a, b)`",
+                &value.ty,
+                feature.span,
+                None,
+            );
         }
         dimension
     }
@@ -322,7 +408,9 @@ impl Checker<'_> {
 fn feature_dimension_of(ty: &Ty) -> Option<Dimension> {
     match ty {
         Ty::Feature(dimension) => Some(*dimension),
-        Ty::Task(TaskKind::Com | TaskKind::Position | TaskKind::Placement) => Some(Dimension::LENGTH),
+        Ty::Task(TaskKind::Com | TaskKind::Position | TaskKind::Placement) => {
+            Some(Dimension::LENGTH)
+        }
         Ty::Task(TaskKind::Orientation | TaskKind::Posture) => Some(Dimension::ANGLE),
         Ty::Task(TaskKind::Force) => Some(Dimension::FORCE),
         _ => None,

@@ -92,8 +92,14 @@ impl Checker<'_> {
             (Ty::Vector(dimension, count), TaskKind::Com | TaskKind::Position | TaskKind::Gaze) => {
                 *dimension == sot_lang::units::Dimension::LENGTH && (1..=3).contains(count)
             }
-            (Ty::Frame | Ty::Reference(Shape::Point), TaskKind::Com | TaskKind::Position | TaskKind::Gaze) => true,
-            (Ty::Frame | Ty::Offset | Ty::Reference(Shape::Pose), TaskKind::Placement | TaskKind::Orientation) => true,
+            (
+                Ty::Frame | Ty::Reference(Shape::Point),
+                TaskKind::Com | TaskKind::Position | TaskKind::Gaze,
+            ) => true,
+            (
+                Ty::Frame | Ty::Offset | Ty::Reference(Shape::Pose),
+                TaskKind::Placement | TaskKind::Orientation,
+            ) => true,
             (Ty::List(element), TaskKind::Posture) => matches!(
                 **element,
                 Ty::Quantity(sot_lang::units::Dimension::ANGLE) | Ty::Unknown
@@ -108,7 +114,11 @@ impl Checker<'_> {
                 task_kind: kind.name(),
                 found: value.ty.describe(),
                 span: expr.span,
-                help: format!("a `{}` task follows {}", kind.name(), kind.accepted_references()),
+                help: format!(
+                    "a `{}` task follows {}",
+                    kind.name(),
+                    kind.accepted_references()
+                ),
             });
         }
     }

@@ -87,7 +87,8 @@ impl Checker<'_> {
                 let blend = action.blend.as_ref().and_then(|blend| {
                     let duration = self.constant_time(blend, "a blend duration")?;
                     if duration == 0.0 {
-                        self.problems.push(CheckError::InstantBlend { span: blend.span });
+                        self.problems
+                            .push(CheckError::InstantBlend { span: blend.span });
                     } else if duration < 0.0 {
                         self.problems.push(CheckError::NonPositiveParameter {
                             what: "a blend duration".to_string(),
@@ -106,13 +107,19 @@ impl Checker<'_> {
                 match &action.kind {
                     ActionKind::MakeContact(contacts) | ActionKind::Release(contacts) => {
                         for contact in contacts {
-                            if self.expect_decl(contact, "a contact", |k| k == DeclKind::Contact).is_some() {
+                            if self
+                                .expect_decl(contact, "a contact", |k| k == DeclKind::Contact)
+                                .is_some()
+                            {
                                 targets.push(contact);
                             }
                         }
                     }
                     ActionKind::Insert { task, position } => {
-                        if self.expect_decl(task, "a task or limit", task_or_limit).is_some() {
+                        if self
+                            .expect_decl(task, "a task or limit", task_or_limit)
+                            .is_some()
+                        {
                             targets.push(task);
                         }
                         if let Some(position) = position {
@@ -120,12 +127,18 @@ impl Checker<'_> {
                         }
                     }
                     ActionKind::Remove(task) => {
-                        if self.expect_decl(task, "a task or limit", task_or_limit).is_some() {
+                        if self
+                            .expect_decl(task, "a task or limit", task_or_limit)
+                            .is_some()
+                        {
                             targets.push(task);
                         }
                     }
                     ActionKind::Move { task, position } => {
-                        if self.expect_decl(task, "a task or limit", task_or_limit).is_some() {
+                        if self
+                            .expect_decl(task, "a task or limit", task_or_limit)
+                            .is_some()
+                        {
                             targets.push(task);
                         }
                         self.position(position);
@@ -178,7 +191,9 @@ impl Checker<'_> {
                             expected: "a whole level number".to_string(),
                             found: format!("`{level}`"),
                             span: index.span,
-                            help: Some("number the levels 1, 2, 3 from the highest priority".to_string()),
+                            help: Some(
+                                "number the levels 1, 2, 3 from the highest priority".to_string(),
+                            ),
                         });
                     } else if level < 1.0 {
                         self.problems.push(CheckError::NonPositiveParameter {

@@ -20,8 +20,14 @@ pub fn run(args: Args) -> ExitCode {
         Some(code) => {
             let mut out = std::io::stdout().lock();
             // A closed pipe (e.g. `| head`) is not an error.
-            let _ = writeln!(out, "{} ({}): {}\n", code.code, code.severity.word(), code.summary)
-                .and_then(|()| write!(out, "{}", code.explanation));
+            let _ = writeln!(
+                out,
+                "{} ({}): {}\n",
+                code.code,
+                code.severity.word(),
+                code.summary
+            )
+            .and_then(|()| write!(out, "{}", code.explanation));
             ExitCode::SUCCESS
         }
         None => {

@@ -38,8 +38,14 @@ pub fn run(args: Args) -> ExitCode {
                     color: false,
                     width: 100,
                 };
-                eprint!("{}", render_human(&problems, &path.display().to_string(), &source, style));
-                eprintln!("error: `{}` has syntax errors; it is left unchanged", path.display());
+                eprint!(
+                    "{}",
+                    render_human(&problems, &path.display().to_string(), &source, style)
+                );
+                eprintln!(
+                    "error: `{}` has syntax errors; it is left unchanged",
+                    path.display()
+                );
                 failed = true;
                 continue;
             }
