@@ -222,12 +222,40 @@ impl Printer<'_> {
                             format!("from {} to {}", expr_text(from), expr_text(to))
                         }
                     };
-                    let actions: Vec<String> = entry.actions.iter().map(action_text).collect();
-                    self.out
-                        .push_str(&format!("{when}: {}", actions.join("; ")));
+                    self.entry(&when, &entry.actions);
                     self.end_line(entry.span.end);
                 }
                 self.close_block(item.span.end);
+            }
+        }
+    }
+
+    /// Prints a timeline entry after its `at ...` or `from ... to ...`: on one line when it
+    /// fits, else one action per line, with long splines one key per line.
+    fn entry(&mut self, when: &str, actions: &[Action]) {
+        let inline: Vec<String> = actions.iter().map(action_text).collect();
+        let line = format!("{when}: {}", inline.join("; "));
+        if self.indent * INDENT.len() + line.chars().count() <= MAX_WIDTH {
+            self.out.push_str(&line);
+            return;
+        }
+        if actions.len() == 1 {
+            let used = self.indent * INDENT.len() + when.len() + 2;
+            let text = action_block(&actions[0], self.indent, used);
+            self.out.push_str(&format!("{when}: {text}"));
+            return;
+        }
+        self.out.push_str(when);
+        self.out.push(':');
+        for (index, action) in actions.iter().enumerate() {
+            self.out.push('\n');
+            self.indent += 1;
+            self.push_indent();
+            let text = action_block(action, self.indent, self.indent * INDENT.len());
+            self.indent -= 1;
+            self.out.push_str(&text);
+            if index + 1 < actions.len() {
+                self.out.push(';');
             }
         }
     }
@@ -274,9 +302,11 @@ impl Printer<'_> {
         self.out.push_str(&head);
         self.out.push_str(" {\n");
         self.indent += 1;
-        for (property, text) in properties.iter().zip(texts) {
+        for property in properties {
             self.begin_line(property.span.start);
-            self.out.push_str(&text);
+            let used = self.indent * INDENT.len() + property.key.name.len() + 2;
+            let value = block_expr(&property.value, self.indent, used);
+            self.out.push_str(&format!("{}: {value}", property.key));
             self.out.push(',');
             self.end_line(property.span.end);
         }
@@ -337,6 +367,59 @@ fn action_text(action: &Action) -> String {
     if let Some(blend) = &action.blend {
         text.push_str(&format!(" over {}", expr_text(blend)));
     }
+    text
+}
+
+/// An action, with a long spline reference one key per line at `indent`.
+fn action_block(action: &Action, indent: usize, used: usize) -> String {
+    let ActionKind::Follow { task, reference } = &action.kind else {
+        return action_text(action);
+    };
+    let prefix = format!("{task} follows ");
+    let mut text = format!(
+        "{prefix}{}",
+        block_expr(reference, indent, used + prefix.len())
+    );
+    if let Some(blend) = &action.blend {
+        text.push_str(&format!(" over {}", expr_text(blend)));
+    }
+    text
+}
+
+/// An expression on one line, except a spline that would pass the line width after `used`
+/// columns: that one gets a key per line, indented one level deeper than `indent`.
+fn block_expr(expr: &Expr, indent: usize, used: usize) -> String {
+    let inline = expr_text(expr);
+    let ExprKind::Spline {
+        interpolation,
+        keys,
+    } = &expr.kind
+    else {
+        return inline;
+    };
+    if used + inline.chars().count() < MAX_WIDTH || keys.is_empty() {
+        return inline;
+    }
+    let mut text = String::from("spline");
+    if let Some(kind) = interpolation {
+        text.push(' ');
+        text.push_str(&kind.name);
+    }
+    text.push_str(" {\n");
+    for key in keys {
+        for _ in 0..=indent {
+            text.push_str(INDENT);
+        }
+        text.push_str(&format!(
+            "{}: {},\n",
+            expr_text(&key.time),
+            expr_text(&key.value)
+        ));
+    }
+    for _ in 0..indent {
+        text.push_str(INDENT);
+    }
+    text.push('}');
     text
 }
 
