@@ -559,3 +559,67 @@ fn binary(lhs: Expr, op: BinaryOp, rhs: Expr) -> Expr {
         span,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::ast::{ExprKind, ItemKind};
+
+    /// The structure of the value of `let x = <text>`, fully parenthesised.
+    fn shape(text: &str) -> String {
+        let parsed = crate::parse(&format!("let x = {text}\n"));
+        assert!(parsed.errors.is_empty(), "{text}: {:?}", parsed.errors);
+        let ItemKind::Let(binding) = &parsed.piece.items[0].kind else {
+            panic!("a let");
+        };
+        sexpr(&binding.value)
+    }
+
+    fn sexpr(expr: &crate::ast::Expr) -> String {
+        match &expr.kind {
+            ExprKind::Binary(lhs, op, rhs) => {
+                format!("({} {} {})", op.symbol(), sexpr(lhs), sexpr(rhs))
+            }
+            ExprKind::Neg(inner) => format!("(neg {})", sexpr(inner)),
+            ExprKind::Range(lo, hi) => format!("(.. {} {})", sexpr(lo), sexpr(hi)),
+            ExprKind::Size(parts) => {
+                let parts: Vec<String> = parts.iter().map(sexpr).collect();
+                format!("(x {})", parts.join(" "))
+            }
+            ExprKind::Field(base, name) => format!("(. {} {name})", sexpr(base)),
+            ExprKind::Call(callee, arguments) => {
+                let arguments: Vec<String> = arguments.iter().map(|a| sexpr(&a.value)).collect();
+                format!("(call {} {})", sexpr(callee), arguments.join(" "))
+            }
+            ExprKind::Paren(inner) => format!("[{}]", sexpr(inner)),
+            _ => crate::format::expr_text(expr),
+        }
+    }
+
+    #[test]
+    fn operators_group_by_precedence_and_associate_left() {
+        assert_eq!(shape("a - b - c"), "(- (- a b) c)");
+        assert_eq!(shape("a + b * c / d"), "(+ a (/ (* b c) d))");
+        assert_eq!(shape("-a.b * 2 cm"), "(* (neg (. a b)) 2 cm)");
+        assert_eq!(
+            shape("1 cm + 2 cm x 3 cm .. 4 cm x 5 cm"),
+            "(.. (x (+ 1 cm 2 cm) 3 cm) (x 4 cm 5 cm))"
+        );
+        assert_eq!(shape("- -f(1)(2)"), "(neg (neg (call (call f 1) 2)))");
+        assert_eq!(shape("(a + b) * c"), "(* [(+ a b)] c)");
+    }
+
+    #[test]
+    fn spans_cover_the_operands_and_no_trailing_trivia() {
+        let source = "let x = -a * (b + 2 cm)   # c\n";
+        let parsed = crate::parse(source);
+        let ItemKind::Let(binding) = &parsed.piece.items[0].kind else {
+            panic!("a let");
+        };
+        let span = binding.value.span;
+        assert_eq!(&source[span.start..span.end], "-a * (b + 2 cm)");
+        assert_eq!(
+            &source[parsed.piece.items[0].span.start..parsed.piece.items[0].span.end],
+            "let x = -a * (b + 2 cm)"
+        );
+    }
+}

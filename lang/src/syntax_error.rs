@@ -107,6 +107,11 @@ impl SyntaxError {
             positives.retain(|rule| !OPERAND_STARTS.contains(rule));
             positives.push(Rule::expr);
         }
+        // After a complete operand, an operator could always follow; when something else can
+        // follow too (a `,` or a `}`), that is what the author most likely forgot.
+        if positives.iter().any(|rule| !CONTINUATIONS.contains(rule)) {
+            positives.retain(|rule| !CONTINUATIONS.contains(rule));
+        }
         if positives.contains(&Rule::p_quote) {
             let line_start = source[..position].rfind('\n').map_or(0, |index| index + 1);
             let quote = source[line_start..position]
@@ -246,6 +251,18 @@ const OPERAND_STARTS: &[Rule] = &[
     Rule::ident,
     Rule::p_lparen,
     Rule::p_lbracket,
+];
+
+/// Rules that continue a complete operand.
+const CONTINUATIONS: &[Rule] = &[
+    Rule::infix,
+    Rule::call,
+    Rule::field,
+    Rule::p_dot,
+    Rule::p_lparen,
+    Rule::p_range,
+    Rule::unit,
+    Rule::unit_atom,
 ];
 
 /// Rules that start a top-level item.
