@@ -248,10 +248,30 @@ impl Checker<'_> {
     ) -> Value {
         let value = self.infer(expr);
         if value.ty == Ty::Unknown || accepts(&value.ty) {
-            value
-        } else {
-            self.wrong_type(expected, &value.ty, expr.span, None)
+            return value;
         }
+        let help = match &expr.kind {
+            ExprKind::String(name) if accepts(&Ty::Frame) => {
+                let robot = self.robot_name();
+                Some(format!(
+                    "name a frame of the robot: `{robot}.frame(\"{name}\")` or `{robot}.link(\"{name}\")`"
+                ))
+            }
+            _ => None,
+        };
+        self.wrong_type(expected, &value.ty, expr.span, help)
+    }
+
+    /// The name of the first robot of the piece, for examples in help texts.
+    fn robot_name(&self) -> String {
+        self.piece
+            .items
+            .iter()
+            .find_map(|item| match &item.kind {
+                sot_lang::ast::ItemKind::Robot(robot) => Some(robot.name.name.clone()),
+                _ => None,
+            })
+            .unwrap_or_else(|| "rb".to_string())
     }
 
     fn builtin(&mut self, name: &Ident, arguments: &[Argument], span: Span) -> Value {

@@ -62,6 +62,9 @@ pub enum CheckError {
         /// Its declaration.
         #[label("declared here")]
         declared: Span,
+        /// The names of the expected kind.
+        #[help]
+        help: Option<String>,
     },
     /// A `{ ... }` block has a key its item does not take.
     #[error("unknown property `{key}` of {owner}")]

@@ -323,8 +323,14 @@ impl Checker<'_> {
                     .copied(),
             )
             .collect();
-        let help = did_you_mean(&name.name, candidates.iter().copied())
-            .map(|best| format!("did you mean `{best}`?"));
+        let help = match did_you_mean(&name.name, candidates.iter().copied()) {
+            Some(best) => format!("did you mean `{best}`?"),
+            None => format!(
+                "declare `{}` in this piece, or import it with `use`",
+                name.name
+            ),
+        };
+        let help = Some(help);
         self.problems.push(CheckError::UndefinedName {
             name: name.name.clone(),
             span: name.span,

@@ -251,7 +251,26 @@ impl Checker<'_> {
             }
             Some(decl) if decl.kind == DeclKind::Import => Some(decl.kind),
             Some(decl) if !accepts(decl.kind) => {
+                let candidates: Vec<String> = self
+                    .scope
+                    .order
+                    .iter()
+                    .filter(|candidate| accepts(self.scope.decls[candidate.as_str()].kind))
+                    .map(|candidate| format!("`{candidate}`"))
+                    .collect();
+                let help = match candidates.len() {
+                    0 => None,
+                    1..=6 => Some(format!(
+                        "{expected} is needed here: {}",
+                        candidates.join(", ")
+                    )),
+                    _ => Some(format!(
+                        "{expected} is needed here: {}, ...",
+                        candidates[..6].join(", ")
+                    )),
+                };
                 self.problems.push(CheckError::WrongKind {
+                    help,
                     name: name.name.clone(),
                     expected,
                     found: decl.kind.describe(),
