@@ -1,1 +1,2 @@
 //! The sot runtime: robot model, rigid-body dynamics, hierarchical QP solver, and backends.
+pub mod hqp;

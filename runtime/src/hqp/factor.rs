@@ -1,0 +1,284 @@
+//! The orthogonal factorisation of the rows that hold the iterate: `T Q = [L 0]`.
+//!
+//! `T` stacks the rows kept fixed by the levels above (equalities and violated inequalities) and
+//! the working set of inequality rows at a bound. `Q` is orthogonal, `(n × n)`; its first `rank`
+//! columns `Y` span the rows and the others `Z` their null space, in which every later step moves.
+//! `L` is lower triangular, `(rank × rank)`. Rows are appended by one Householder reflection and
+//! removed by a sweep of plane rotations (Golub and Van Loan, Matrix Computations 2013, §6.5), so
+//! the working set changes in `O(n²)` without refactorising.
+
+use super::kernels::{axpy, dot, givens, householder, norm, reflect_row};
+use super::{Bound, RowRef};
+
+/// Relative norm below which a row, projected on the null space of the rows already held, is
+/// taken as dependent on them and not added.
+pub const RANK_TOL: f64 = 1e-10;
+
+/// What a row of the factorisation stands for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tag {
+    /// A row of a level above kept at its optimal value: an equality row, or an inequality row
+    /// violated at the optimum of its level.
+    Fixed(RowRef),
+    /// An inequality row of a level above held at one of its bounds (the working set).
+    Held {
+        /// Global index of the inequality row.
+        index: usize,
+        /// The bound it is held at.
+        bound: Bound,
+    },
+}
+
+/// `T Q = [L 0]` on preallocated storage, with `T` of at most `n` independent rows.
+#[derive(Clone, Debug)]
+pub struct Factor {
+    /// Number of variables.
+    n: usize,
+    /// Number of rows held.
+    rank: usize,
+    /// `Q`, row-major `(n × n)`.
+    q: Vec<f64>,
+    /// `L`, row-major `(n × n)`, lower triangular in its leading `(rank × rank)` block.
+    l: Vec<f64>,
+    /// What each held row stands for, `(rank)` used.
+    tags: Vec<Tag>,
+    /// Scratch vector, `(n)`.
+    scratch: Vec<f64>,
+}
+
+impl Factor {
+    /// Allocates the factorisation of zero rows on `n` variables.
+    pub fn new(n: usize) -> Self {
+        let mut f = Factor {
+            n,
+            rank: 0,
+            q: vec![0.0; n * n],
+            l: vec![0.0; n * n],
+            tags: Vec::with_capacity(n),
+            scratch: vec![0.0; n],
+        };
+        f.reset();
+        f
+    }
+
+    /// Drops every row: `Q = I`.
+    pub fn reset(&mut self) {
+        self.rank = 0;
+        self.tags.clear();
+        self.q.fill(0.0);
+        for i in 0..self.n {
+            self.q[i * self.n + i] = 1.0;
+        }
+    }
+
+    /// Number of rows held, the dimension of the range `Y`.
+    pub fn rank(&self) -> usize {
+        self.rank
+    }
+
+    /// Dimension of the null space `Z`.
+    pub fn nullity(&self) -> usize {
+        self.n - self.rank
+    }
+
+    /// What the held rows stand for, `(rank)`.
+    pub fn tags(&self) -> &[Tag] {
+        &self.tags
+    }
+
+    /// Appends `row` unless it depends on the rows held; returns whether it was added.
+    ///
+    /// `v = row Q`; one reflection of `v[rank..]` onto the first axis, applied to the columns
+    /// `rank..n` of `Q`, makes the new row of `L` equal to `[v[..rank], β]`.
+    pub fn add(&mut self, row: &[f64], tag: Tag) -> bool {
+        let n = self.n;
+        if self.rank == n {
+            return false;
+        }
+        let v = &mut self.scratch;
+        v.fill(0.0);
+        for (i, &ri) in row.iter().enumerate() {
+            if ri != 0.0 {
+                axpy(ri, &self.q[i * n..(i + 1) * n], v);
+            }
+        }
+        let r = self.rank;
+        let row_norm = norm(row);
+        if norm(&v[r..]) <= RANK_TOL * row_norm || row_norm == 0.0 {
+            return false;
+        }
+        let (tau, beta) = householder(&mut v[r..]);
+        for i in 0..n {
+            reflect_row(&mut self.q[i * n + r..(i + 1) * n], &v[r..], tau);
+        }
+        let l_row = &mut self.l[r * n..(r + 1) * n];
+        l_row[..r].copy_from_slice(&v[..r]);
+        l_row[r] = beta;
+        self.tags.push(tag);
+        self.rank += 1;
+        true
+    }
+
+    /// Removes the held row at position `k`; rotations of columns `(j, j + 1)`, `j ≥ k`, restore
+    /// the triangle of `L` and keep `T Q = [L 0]`.
+    pub fn remove(&mut self, k: usize) {
+        let n = self.n;
+        debug_assert!(k < self.rank);
+        for i in k..self.rank - 1 {
+            self.l.copy_within((i + 1) * n..(i + 1) * n + i + 2, i * n);
+        }
+        self.tags.remove(k);
+        self.rank -= 1;
+        for j in k..self.rank {
+            let (c, s, r) = givens(self.l[j * n + j], self.l[j * n + j + 1]);
+            self.l[j * n + j] = r;
+            self.l[j * n + j + 1] = 0.0;
+            for i in j + 1..self.rank {
+                let (a, b) = (self.l[i * n + j], self.l[i * n + j + 1]);
+                self.l[i * n + j] = c * a + s * b;
+                self.l[i * n + j + 1] = -s * a + c * b;
+            }
+            for i in 0..n {
+                let (a, b) = (self.q[i * n + j], self.q[i * n + j + 1]);
+                self.q[i * n + j] = c * a + s * b;
+                self.q[i * n + j + 1] = -s * a + c * b;
+            }
+        }
+    }
+
+    /// Drops the rows added last, keeping the first `rank` rows. `Q` stays valid unchanged.
+    pub fn truncate(&mut self, rank: usize) {
+        debug_assert!(rank <= self.rank);
+        self.rank = rank;
+        self.tags.truncate(rank);
+    }
+
+    /// `J = M Z` for the rows `M` given by `rows`, written row-major into `out`, `(m × nullity)`.
+    pub fn project_rows<'a>(&self, rows: impl Iterator<Item = &'a [f64]>, out: &mut [f64]) {
+        let (n, r, z) = (self.n, self.rank, self.nullity());
+        for (a, m_row) in rows.enumerate() {
+            let j_row = &mut out[a * z..(a + 1) * z];
+            j_row.fill(0.0);
+            for (i, &mi) in m_row.iter().enumerate() {
+                if mi != 0.0 {
+                    axpy(mi, &self.q[i * n + r..(i + 1) * n], j_row);
+                }
+            }
+        }
+    }
+
+    /// `p = Z dz`, `dz (nullity)`, `p (n)`.
+    pub fn from_null(&self, dz: &[f64], p: &mut [f64]) {
+        let (n, r) = (self.n, self.rank);
+        let dz = &dz[..n - r];
+        for (i, pi) in p.iter_mut().enumerate() {
+            *pi = dot(&self.q[i * n + r..(i + 1) * n], dz);
+        }
+    }
+
+    /// `dz = Zᵀ v`, `v (n)`, `dz (nullity)` used.
+    pub fn to_null(&self, v: &[f64], dz: &mut [f64]) {
+        let (n, r) = (self.n, self.rank);
+        let dz = &mut dz[..n - r];
+        dz.fill(0.0);
+        for (i, &vi) in v.iter().enumerate() {
+            if vi != 0.0 {
+                axpy(vi, &self.q[i * n + r..(i + 1) * n], dz);
+            }
+        }
+    }
+
+    /// Multipliers `ν (rank)` of the held rows for the gradient `g (n)`: `Tᵀ ν = −g` in the
+    /// least-squares sense, that is `Lᵀ ν = −Yᵀ g` by back substitution.
+    pub fn multipliers(&self, g: &[f64], nu: &mut [f64]) {
+        let (n, r) = (self.n, self.rank);
+        let nu = &mut nu[..r];
+        nu.fill(0.0);
+        for (i, &gi) in g.iter().enumerate() {
+            if gi != 0.0 {
+                axpy(-gi, &self.q[i * n..i * n + r], nu);
+            }
+        }
+        for j in (0..r).rev() {
+            let mut s = nu[j];
+            for i in j + 1..r {
+                s -= self.l[i * n + j] * nu[i];
+            }
+            nu[j] = s / self.l[j * n + j];
+        }
+    }
+
+    /// The least-norm correction `d (n)` with `T d = rhs`: `L y = rhs` forward, then `d = Y y`.
+    /// `rhs (rank)` is overwritten with `y`.
+    pub fn range_step(&self, rhs: &mut [f64], d: &mut [f64]) {
+        let (n, r) = (self.n, self.rank);
+        for j in 0..r {
+            let s = rhs[j] - dot(&self.l[j * n..j * n + j], &rhs[..j]);
+            rhs[j] = s / self.l[j * n + j];
+        }
+        for (i, di) in d.iter_mut().enumerate() {
+            *di = dot(&self.q[i * n..i * n + r], &rhs[..r]);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hqp::RowKind;
+
+    fn tag(row: usize) -> Tag {
+        Tag::Fixed(RowRef {
+            level: 0,
+            kind: RowKind::Equality,
+            row,
+        })
+    }
+
+    /// Checks `T Q = [L 0]` and `QᵀQ = I` for the rows in `rows`.
+    fn check(f: &Factor, rows: &[Vec<f64>]) {
+        let n = f.n;
+        assert_eq!(rows.len(), f.rank);
+        for a in 0..n {
+            for b in 0..n {
+                let s: f64 = (0..n).map(|i| f.q[i * n + a] * f.q[i * n + b]).sum();
+                assert!((s - f64::from(a == b)).abs() < 1e-12, "Q not orthogonal");
+            }
+        }
+        for (k, row) in rows.iter().enumerate() {
+            for c in 0..n {
+                let tq: f64 = (0..n).map(|i| row[i] * f.q[i * n + c]).sum();
+                let l = if c <= k { f.l[k * n + c] } else { 0.0 };
+                assert!((tq - l).abs() < 1e-12, "T Q != [L 0] at ({k}, {c})");
+            }
+        }
+    }
+
+    #[test]
+    fn adding_and_removing_rows_keeps_the_factorisation_exact() {
+        let n = 5;
+        let mut f = Factor::new(n);
+        let mut rows: Vec<Vec<f64>> = Vec::new();
+        for k in 0..4 {
+            let row: Vec<f64> = (0..n).map(|i| ((k * 7 + i * 3) % 5) as f64 - 1.5).collect();
+            assert!(f.add(&row, tag(k)));
+            rows.push(row);
+            check(&f, &rows);
+        }
+        f.remove(1);
+        rows.remove(1);
+        check(&f, &rows);
+        f.remove(0);
+        rows.remove(0);
+        check(&f, &rows);
+    }
+
+    #[test]
+    fn a_dependent_row_is_not_added() {
+        let mut f = Factor::new(3);
+        assert!(f.add(&[1.0, 2.0, 0.0], tag(0)));
+        assert!(f.add(&[0.0, 1.0, 1.0], tag(1)));
+        assert!(!f.add(&[2.0, 5.0, 1.0], tag(2)));
+        assert_eq!(f.rank(), 2);
+    }
+}

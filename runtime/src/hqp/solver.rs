@@ -1,0 +1,854 @@
+//! The solver: a workspace allocated once for given sizes, and the cascade of primal active-set
+//! least-squares searches, one per level, that reaches the lexicographic optimum.
+//!
+//! At level `k` the iterate moves in the null space of the rows fixed above (equalities, and
+//! inequalities violated at their level's optimum) and of the working set of inequality rows of
+//! the levels above held at a bound. Level `k`'s own inequality rows are soft: the violated ones
+//! enter its least-squares objective at their violated bound. Each search keeps every inequality
+//! of the levels above satisfied, stops at the first row that a step would cross, and releases a
+//! held row whose multiplier has the wrong sign (Nocedal and Wright, Numerical Optimization 2006,
+//! Algorithm 16.3, on the piecewise-quadratic objective). Ties go to the lowest row index and a
+//! degenerate step releases by the lowest index (Bland's rule), which prevents cycling.
+
+use super::factor::{Factor, Tag};
+use super::kernels::{axpy, dot, norm, norm_inf};
+use super::least_squares::LeastSquares;
+use super::{
+    ActiveRow, Bound, Conflict, Defect, LevelCapacity, LevelReport, Problem, Regularization,
+    RowKind, RowRef, Solution, Status,
+};
+
+/// Relative distance to a bound under which a row counts as at the bound.
+const BOUND_TOL: f64 = 1e-12;
+/// Relative `|c · p| / (‖c‖ ‖p‖)` under which a step does not move a row; above
+/// [`super::factor::RANK_TOL`] so that a blocking row can always be added.
+const STEP_TOL: f64 = 1e-9;
+/// Relative step length under which a step is rounding noise and nothing blocks it.
+const NOISE_STEP: f64 = 1e-14;
+/// Relative multiplier under which a held row is not released.
+const DUAL_TOL: f64 = 1e-9;
+/// Relative violation above which a row, at its level's optimum, is fixed as an equality.
+const FIX_TOL: f64 = 1e-9;
+/// Relative violation of a held-above row that a warm start may leave.
+const FEAS_TOL: f64 = 1e-9;
+/// Relative slack above which a level is reported infeasible with its conflicts.
+const SLACK_TOL: f64 = 1e-9;
+/// Relative multiplier weight above which a row is reported as a conflict.
+const CONFLICT_TOL: f64 = 1e-7;
+
+/// Options of the solver.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Settings {
+    /// Largest number of iterations (least-squares steps and releases) per solve.
+    pub max_iterations: usize,
+    /// Whether a solve starts from the active set of the previous solve.
+    pub warm_start: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            max_iterations: 1000,
+            warm_start: true,
+        }
+    }
+}
+
+/// The role of an inequality row during a solve.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum RowState {
+    /// Its level has not been reached.
+    Pending,
+    /// A row of the level being optimised: `Some(bound)` when violated (or at the bound) and in
+    /// the objective at that bound.
+    Soft(Option<Bound>),
+    /// A row of a level above, satisfied at that level's optimum: `Some(bound)` when held.
+    Hard(Option<Bound>),
+    /// A row of a level above, violated at that level's optimum: fixed at its value.
+    Fixed,
+}
+
+/// What is being optimised.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Objective {
+    /// The slack of this level.
+    Level(usize),
+    /// The distance to the regularisation target, in the freedom left by all levels.
+    Regularization,
+}
+
+/// A row that stops a step.
+#[derive(Clone, Copy, Debug)]
+enum Block {
+    /// An inequality row of a level above reaches a bound and joins the working set.
+    Hard(usize, Bound),
+    /// A row of the current level starts to be violated and joins the objective.
+    Soft(usize, Bound),
+}
+
+/// A hierarchical least-squares solver with its workspace, built once for given sizes.
+///
+/// [`Solver::solve`] allocates nothing. Consecutive solves warm-start from the previous active
+/// set when [`Settings::warm_start`] is set.
+#[derive(Clone, Debug)]
+pub struct Solver {
+    /// Number of variables.
+    n: usize,
+    /// Row capacities of each level.
+    capacities: Vec<LevelCapacity>,
+    /// Global index of each level's first inequality row, `(levels + 1)`.
+    offsets: Vec<usize>,
+    /// Options.
+    settings: Settings,
+    /// `T Q = [L 0]` of the rows held.
+    factor: Factor,
+    /// Storage of the least-squares step.
+    ls: LeastSquares,
+    /// Role of each inequality row, by global index.
+    state: Vec<RowState>,
+    /// Norm of each inequality row, by global index.
+    row_norm: Vec<f64>,
+    /// Iterate, `(n)`.
+    x: Vec<f64>,
+    /// Iterate at the start of the current level, `(n)`.
+    x0: Vec<f64>,
+    /// Saved iterate, `(n)`.
+    x_save: Vec<f64>,
+    /// Step, `(n)`.
+    p: Vec<f64>,
+    /// Gradient of the current objective, `(n)`.
+    g: Vec<f64>,
+    /// Sum of the magnitudes of the terms of `g`: the scale of the multipliers, which does not
+    /// vanish by cancellation when the level's rows conflict among themselves.
+    g_scale: f64,
+    /// Scratch in the range or the null space, `(n)`.
+    d: Vec<f64>,
+    /// Step in the null space, `(n)`.
+    dz: Vec<f64>,
+    /// Multipliers of the held rows, `(n)`.
+    nu: Vec<f64>,
+    /// Rows to fix that depended on the rows held when their level ended.
+    skipped: Vec<RowRef>,
+    /// Held rows (global index, bound) at the optimum of each level and of the regularisation in
+    /// the last solve, `(levels + 1)`.
+    warm_held: Vec<Vec<(usize, Bound)>>,
+    /// Rows of each level in its objective at its optimum in the last solve, `(levels)`.
+    warm_soft: Vec<Vec<(usize, Bound)>>,
+    /// Whether the warm-start lists come from a solve.
+    has_warm: bool,
+    /// Iterations of the current solve.
+    iterations: usize,
+    /// The result.
+    solution: Solution,
+}
+
+impl Solver {
+    /// Allocates a solver for `n` variables and levels of the given row capacities.
+    pub fn new(n: usize, capacities: &[LevelCapacity]) -> Self {
+        let mut offsets = Vec::with_capacity(capacities.len() + 1);
+        offsets.push(0);
+        for c in capacities {
+            offsets.push(offsets.last().copied().unwrap_or(0) + c.inequalities);
+        }
+        let total_ineq = *offsets.last().unwrap_or(&0);
+        let total_eq: usize = capacities.iter().map(|c| c.equalities).sum();
+        let max_rows = capacities
+            .iter()
+            .map(|c| c.equalities + c.inequalities)
+            .max()
+            .unwrap_or(0);
+        let levels = capacities
+            .iter()
+            .map(|c| LevelReport {
+                slack_norm: 0.0,
+                active: Vec::with_capacity(c.inequalities),
+                conflicts: Vec::with_capacity(n),
+            })
+            .collect();
+        Solver {
+            n,
+            capacities: capacities.to_vec(),
+            offsets,
+            settings: Settings::default(),
+            factor: Factor::new(n),
+            ls: LeastSquares::new(max_rows.max(1), n),
+            state: vec![RowState::Pending; total_ineq],
+            row_norm: vec![0.0; total_ineq],
+            x: vec![0.0; n],
+            x0: vec![0.0; n],
+            x_save: vec![0.0; n],
+            p: vec![0.0; n],
+            g: vec![0.0; n],
+            g_scale: 0.0,
+            d: vec![0.0; n],
+            dz: vec![0.0; n],
+            nu: vec![0.0; n],
+            skipped: Vec::with_capacity(total_eq + total_ineq),
+            warm_held: (0..=capacities.len())
+                .map(|_| Vec::with_capacity(total_ineq))
+                .collect(),
+            warm_soft: capacities
+                .iter()
+                .map(|c| Vec::with_capacity(c.inequalities))
+                .collect(),
+            has_warm: false,
+            iterations: 0,
+            solution: Solution {
+                x: vec![0.0; n],
+                levels,
+                iterations: 0,
+                status: Status::Optimal,
+            },
+        }
+    }
+
+    /// Allocates a solver for the sizes of `problem`.
+    pub fn for_problem(problem: &Problem) -> Self {
+        Solver::new(problem.n(), &problem.capacities())
+    }
+
+    /// The options.
+    pub fn settings(&self) -> Settings {
+        self.settings
+    }
+
+    /// Changes the options.
+    pub fn set_settings(&mut self, settings: Settings) {
+        self.settings = settings;
+    }
+
+    /// Forgets the active set of the previous solve, so that the next one starts cold.
+    pub fn forget_active_set(&mut self) {
+        self.has_warm = false;
+    }
+
+    /// The result of the last solve.
+    pub fn solution(&self) -> &Solution {
+        &self.solution
+    }
+
+    /// Solves `problem`, which must have the sizes the solver was built for (otherwise the
+    /// status is [`Status::InvalidInput`] with [`Defect::Shape`]). Allocates nothing.
+    pub fn solve(&mut self, problem: &Problem) -> &Solution {
+        self.iterations = 0;
+        for report in &mut self.solution.levels {
+            report.conflicts.clear();
+            report.active.clear();
+            report.slack_norm = 0.0;
+        }
+        if let Some(defect) = self.shape_defect(problem).or_else(|| problem.defect()) {
+            self.solution.x.fill(0.0);
+            self.solution.iterations = 0;
+            self.solution.status = Status::InvalidInput(defect);
+            return &self.solution;
+        }
+        for (k, level) in problem.levels.iter().enumerate() {
+            let c = &level.inequalities.c;
+            for i in 0..c.rows() {
+                self.row_norm[self.offsets[k] + i] = norm(c.row(i));
+            }
+        }
+        self.factor.reset();
+        self.x.fill(0.0);
+        self.state.fill(RowState::Pending);
+        self.skipped.clear();
+        let levels = problem.levels.len();
+        let mut status = Status::Optimal;
+        for k in 0..levels {
+            if !self.search(problem, Objective::Level(k)) {
+                status = Status::IterationLimit { level: k };
+                break;
+            }
+            self.fix_level(problem, k);
+        }
+        if status == Status::Optimal
+            && problem.regularization != Regularization::Off
+            && !self.search(problem, Objective::Regularization)
+        {
+            status = Status::IterationLimit { level: levels };
+        }
+        self.has_warm = true;
+        self.report(problem);
+        self.solution.iterations = self.iterations;
+        self.solution.status = status;
+        &self.solution
+    }
+
+    fn shape_defect(&self, problem: &Problem) -> Option<Defect> {
+        let fits = problem.n() == self.n
+            && problem.levels.len() == self.capacities.len()
+            && problem
+                .levels
+                .iter()
+                .zip(&self.capacities)
+                .all(|(level, cap)| {
+                    level.equalities.rows() <= cap.equalities
+                        && level.inequalities.rows() <= cap.inequalities
+                        && level.equalities.a.cols() == self.n
+                        && level.inequalities.c.cols() == self.n
+                });
+        (!fits).then_some(Defect::Shape)
+    }
+
+    /// Coefficients of a row of the problem.
+    fn row<'a>(problem: &'a Problem, r: RowRef) -> &'a [f64] {
+        let level = &problem.levels[r.level];
+        match r.kind {
+            RowKind::Equality => level.equalities.a.row(r.row),
+            RowKind::Inequality => level.inequalities.c.row(r.row),
+        }
+    }
+
+    /// Level and row of a global inequality index.
+    fn owner(&self, index: usize) -> (usize, usize) {
+        let level = self.offsets.partition_point(|&o| o <= index) - 1;
+        (level, index - self.offsets[level])
+    }
+
+    /// Value of a bound of a global inequality row.
+    fn bound_value(problem: &Problem, level: usize, row: usize, bound: Bound) -> f64 {
+        let ineq = &problem.levels[level].inequalities;
+        match bound {
+            Bound::Lower => ineq.lower[row],
+            Bound::Upper => ineq.upper[row],
+        }
+    }
+
+    /// One active-set search; `false` when the iteration cap is hit.
+    fn search(&mut self, problem: &Problem, objective: Objective) -> bool {
+        self.x0.copy_from_slice(&self.x);
+        if let Objective::Level(k) = objective {
+            let rows = problem.levels[k].inequalities.rows();
+            for i in 0..rows {
+                self.state[self.offsets[k] + i] = RowState::Soft(None);
+            }
+            self.update_soft(problem, objective);
+        }
+        let mut at_minimum = false;
+        if self.settings.warm_start && self.has_warm {
+            match self.warm_jump(problem, objective) {
+                Some(at) => at_minimum = at,
+                None => return false,
+            }
+        }
+        let mut degenerate = false;
+        loop {
+            if !at_minimum {
+                if self.iterations >= self.settings.max_iterations {
+                    return false;
+                }
+                self.iterations += 1;
+                self.direction(problem, objective);
+                let (alpha, block) = self.ratio_test(problem, objective);
+                axpy(alpha, &self.p, &mut self.x);
+                let changed = self.update_soft(problem, objective);
+                degenerate = alpha == 0.0;
+                match block {
+                    Some(Block::Hard(index, bound)) => {
+                        let (level, row) = self.owner(index);
+                        let coefficients = problem.levels[level].inequalities.c.row(row);
+                        if self.factor.add(coefficients, Tag::Held { index, bound }) {
+                            self.state[index] = RowState::Hard(Some(bound));
+                        }
+                        continue;
+                    }
+                    Some(Block::Soft(index, bound)) => {
+                        self.state[index] = RowState::Soft(Some(bound));
+                        continue;
+                    }
+                    None if changed => continue,
+                    None => {}
+                }
+            }
+            self.gradient(problem, objective);
+            self.factor.multipliers(&self.g, &mut self.nu);
+            match self.release_candidate(degenerate) {
+                None => {
+                    self.converged(problem, objective);
+                    return true;
+                }
+                Some(position) => {
+                    if self.iterations >= self.settings.max_iterations {
+                        return false;
+                    }
+                    self.iterations += 1;
+                    if let Tag::Held { index, .. } = self.factor.tags()[position] {
+                        self.state[index] = RowState::Hard(None);
+                    }
+                    self.factor.remove(position);
+                    self.readd_skipped(problem);
+                    at_minimum = false;
+                }
+            }
+        }
+    }
+
+    /// Re-classifies the current level's rows at `x`; returns whether any changed.
+    fn update_soft(&mut self, problem: &Problem, objective: Objective) -> bool {
+        let Objective::Level(k) = objective else {
+            return false;
+        };
+        let ineq = &problem.levels[k].inequalities;
+        let mut changed = false;
+        for i in 0..ineq.rows() {
+            let index = self.offsets[k] + i;
+            let RowState::Soft(current) = self.state[index] else {
+                continue;
+            };
+            let v = dot(ineq.c.row(i), &self.x);
+            let (l, u) = (ineq.lower[i], ineq.upper[i]);
+            let tol_u = BOUND_TOL * (1.0 + u.abs());
+            let tol_l = BOUND_TOL * (1.0 + l.abs());
+            let next = if v > u + tol_u {
+                Some(Bound::Upper)
+            } else if v < l - tol_l {
+                Some(Bound::Lower)
+            } else if current == Some(Bound::Upper) && v >= u - tol_u {
+                Some(Bound::Upper)
+            } else if current == Some(Bound::Lower) && v <= l + tol_l {
+                Some(Bound::Lower)
+            } else {
+                None
+            };
+            if next != current {
+                self.state[index] = RowState::Soft(next);
+                changed = true;
+            }
+        }
+        changed
+    }
+
+    /// The least-squares step `p` of the objective in the null space of the rows held.
+    fn direction(&mut self, problem: &Problem, objective: Objective) {
+        let r = self.factor.nullity();
+        if r == 0 {
+            self.p.fill(0.0);
+            return;
+        }
+        match objective {
+            Objective::Level(k) => {
+                let level = &problem.levels[k];
+                let (eq, ineq) = (&level.equalities, &level.inequalities);
+                let offset = self.offsets[k];
+                let state = &self.state;
+                let soft = move |i: &usize| matches!(state[offset + i], RowState::Soft(Some(_)));
+                let rows = (0..eq.rows())
+                    .map(|i| eq.a.row(i))
+                    .chain((0..ineq.rows()).filter(soft).map(|i| ineq.c.row(i)));
+                self.factor.project_rows(rows, &mut self.ls.j);
+                let mut m = 0;
+                let mut row_scale = 0.0f64;
+                for i in 0..eq.rows() {
+                    self.ls.e[m] = eq.b[i] - dot(eq.a.row(i), &self.x);
+                    row_scale = row_scale.max(norm(eq.a.row(i)));
+                    m += 1;
+                }
+                for i in 0..ineq.rows() {
+                    if let RowState::Soft(Some(bound)) = self.state[offset + i] {
+                        let target = Self::bound_value(problem, k, i, bound);
+                        self.ls.e[m] = target - dot(ineq.c.row(i), &self.x);
+                        row_scale = row_scale.max(self.row_norm[offset + i]);
+                        m += 1;
+                    }
+                }
+                let mu = level.damping;
+                if mu > 0.0 {
+                    for (di, (a, b)) in self.d.iter_mut().zip(self.x0.iter().zip(&self.x)) {
+                        *di = a - b;
+                    }
+                    self.factor.to_null(&self.d, &mut self.dz);
+                    self.d[..r].copy_from_slice(&self.dz[..r]);
+                }
+                self.ls.solve(m, r, mu, &self.d, row_scale, &mut self.dz);
+            }
+            Objective::Regularization => {
+                match &problem.regularization {
+                    Regularization::Target(t) => {
+                        for (di, (a, b)) in self.d.iter_mut().zip(t.iter().zip(&self.x)) {
+                            *di = a - b;
+                        }
+                    }
+                    _ => {
+                        for (di, b) in self.d.iter_mut().zip(&self.x) {
+                            *di = -b;
+                        }
+                    }
+                }
+                self.factor.to_null(&self.d, &mut self.dz);
+            }
+        }
+        self.factor.from_null(&self.dz[..r], &mut self.p);
+    }
+
+    /// Gradient `g` of the current objective at `x`.
+    fn gradient(&mut self, problem: &Problem, objective: Objective) {
+        match objective {
+            Objective::Level(k) => {
+                let level = &problem.levels[k];
+                let (eq, ineq) = (&level.equalities, &level.inequalities);
+                let mu2 = level.damping * level.damping;
+                let mut scale = 0.0;
+                for (gi, (a, b)) in self.g.iter_mut().zip(self.x.iter().zip(&self.x0)) {
+                    *gi = mu2 * (a - b);
+                    scale += gi.abs();
+                }
+                for i in 0..eq.rows() {
+                    let w = dot(eq.a.row(i), &self.x) - eq.b[i];
+                    axpy(w, eq.a.row(i), &mut self.g);
+                    scale += w.abs() * norm(eq.a.row(i));
+                }
+                for i in 0..ineq.rows() {
+                    let index = self.offsets[k] + i;
+                    if let RowState::Soft(Some(bound)) = self.state[index] {
+                        let target = Self::bound_value(problem, k, i, bound);
+                        let w = dot(ineq.c.row(i), &self.x) - target;
+                        axpy(w, ineq.c.row(i), &mut self.g);
+                        scale += w.abs() * self.row_norm[index];
+                    }
+                }
+                self.g_scale = scale;
+            }
+            Objective::Regularization => {
+                self.g.copy_from_slice(&self.x);
+                if let Regularization::Target(t) = &problem.regularization {
+                    axpy(-1.0, t, &mut self.g);
+                }
+                self.g_scale = norm(&self.g);
+            }
+        }
+    }
+
+    /// Largest step `α ≤ 1` along `p` that no satisfied row crosses, and the row that stops it.
+    fn ratio_test(&self, problem: &Problem, objective: Objective) -> (f64, Option<Block>) {
+        let pn = norm(&self.p);
+        let mut alpha = 1.0;
+        let mut block = None;
+        if pn <= NOISE_STEP * (1.0 + norm_inf(&self.x)) {
+            return (alpha, block);
+        }
+        let (above, current) = match objective {
+            Objective::Level(k) => (k, Some(k)),
+            Objective::Regularization => (problem.levels.len(), None),
+        };
+        let levels = (0..above).chain(current);
+        for k in levels {
+            let ineq = &problem.levels[k].inequalities;
+            for i in 0..ineq.rows() {
+                let index = self.offsets[k] + i;
+                let soft = match self.state[index] {
+                    RowState::Hard(None) => false,
+                    RowState::Soft(None) => true,
+                    _ => continue,
+                };
+                let c = ineq.c.row(i);
+                let cp = dot(c, &self.p);
+                let threshold = STEP_TOL * self.row_norm[index] * pn;
+                let (bound, limit) = if cp > threshold && ineq.upper[i].is_finite() {
+                    (Bound::Upper, ineq.upper[i])
+                } else if cp < -threshold && ineq.lower[i].is_finite() {
+                    (Bound::Lower, ineq.lower[i])
+                } else {
+                    continue;
+                };
+                let a = ((limit - dot(c, &self.x)) / cp).max(0.0);
+                if a < alpha {
+                    alpha = a;
+                    block = Some(if soft {
+                        Block::Soft(index, bound)
+                    } else {
+                        Block::Hard(index, bound)
+                    });
+                }
+            }
+        }
+        (alpha, block)
+    }
+
+    /// Position of the held row to release: the most negative scaled multiplier, or after a
+    /// degenerate step the lowest row index among the negative ones (Bland's rule).
+    fn release_candidate(&self, degenerate: bool) -> Option<usize> {
+        let gn = self.g_scale;
+        if gn == 0.0 {
+            return None;
+        }
+        let mut best: Option<(usize, usize, f64)> = None;
+        for (position, tag) in self.factor.tags().iter().enumerate() {
+            let Tag::Held { index, bound } = *tag else {
+                continue;
+            };
+            let sign = match bound {
+                Bound::Upper => 1.0,
+                Bound::Lower => -1.0,
+            };
+            let lambda = sign * self.nu[position] * self.row_norm[index];
+            if lambda >= -DUAL_TOL * gn {
+                continue;
+            }
+            let better = match best {
+                None => true,
+                Some((_, best_index, best_lambda)) => {
+                    if degenerate {
+                        index < best_index
+                    } else {
+                        lambda < best_lambda
+                    }
+                }
+            };
+            if better {
+                best = Some((position, index, lambda));
+            }
+        }
+        best.map(|(position, _, _)| position)
+    }
+
+    /// Records the conflicts of an infeasible level and the warm-start lists at its optimum.
+    fn converged(&mut self, problem: &Problem, objective: Objective) {
+        let slot = match objective {
+            Objective::Level(k) => k,
+            Objective::Regularization => problem.levels.len(),
+        };
+        let held = &mut self.warm_held[slot];
+        held.clear();
+        for tag in self.factor.tags() {
+            if let Tag::Held { index, bound } = *tag {
+                held.push((index, bound));
+            }
+        }
+        let Objective::Level(k) = objective else {
+            return;
+        };
+        let soft = &mut self.warm_soft[k];
+        soft.clear();
+        let rows = problem.levels[k].inequalities.rows();
+        for i in 0..rows {
+            if let RowState::Soft(Some(bound)) = self.state[self.offsets[k] + i] {
+                soft.push((self.offsets[k] + i, bound));
+            }
+        }
+        let (slack, scale) = self.level_slack(problem, k);
+        if slack <= SLACK_TOL * (1.0 + scale) {
+            return;
+        }
+        let gn = self.g_scale;
+        let conflicts = &mut self.solution.levels[k].conflicts;
+        for (position, tag) in self.factor.tags().iter().enumerate() {
+            let row = match *tag {
+                Tag::Fixed(r) => r,
+                Tag::Held { index, .. } => {
+                    let level = self.offsets.partition_point(|&o| o <= index) - 1;
+                    RowRef {
+                        level,
+                        kind: RowKind::Inequality,
+                        row: index - self.offsets[level],
+                    }
+                }
+            };
+            let weight = self.nu[position].abs() * norm(Self::row(problem, row));
+            if weight > CONFLICT_TOL * gn {
+                conflicts.push(Conflict { row, weight });
+            }
+        }
+        conflicts.sort_unstable_by(|a, b| b.weight.total_cmp(&a.weight).then(a.row.cmp(&b.row)));
+    }
+
+    /// Slack norm of level `k` at `x`, and the largest target magnitude as its scale.
+    fn level_slack(&self, problem: &Problem, k: usize) -> (f64, f64) {
+        let level = &problem.levels[k];
+        let (eq, ineq) = (&level.equalities, &level.inequalities);
+        let mut sum = 0.0;
+        let mut scale = norm_inf(&eq.b[..eq.rows()]);
+        for i in 0..eq.rows() {
+            let w = dot(eq.a.row(i), &self.x) - eq.b[i];
+            sum += w * w;
+        }
+        for i in 0..ineq.rows() {
+            let v = dot(ineq.c.row(i), &self.x);
+            let w = (v - ineq.upper[i]).max(ineq.lower[i] - v).max(0.0);
+            sum += w * w;
+            for b in [ineq.lower[i], ineq.upper[i]] {
+                if b.is_finite() {
+                    scale = scale.max(b.abs());
+                }
+            }
+        }
+        (sum.sqrt(), scale)
+    }
+
+    /// Ends level `k`: its equality rows and violated inequality rows are fixed at their values,
+    /// its satisfied inequality rows become hard for the levels below.
+    fn fix_level(&mut self, problem: &Problem, k: usize) {
+        let level = &problem.levels[k];
+        for i in 0..level.equalities.rows() {
+            let r = RowRef {
+                level: k,
+                kind: RowKind::Equality,
+                row: i,
+            };
+            if !self.factor.add(level.equalities.a.row(i), Tag::Fixed(r)) {
+                self.skipped.push(r);
+            }
+        }
+        let ineq = &level.inequalities;
+        for i in 0..ineq.rows() {
+            let index = self.offsets[k] + i;
+            let v = dot(ineq.c.row(i), &self.x);
+            let (l, u) = (ineq.lower[i], ineq.upper[i]);
+            let violated = v - u > FIX_TOL * (1.0 + u.abs()) || l - v > FIX_TOL * (1.0 + l.abs());
+            if violated {
+                self.state[index] = RowState::Fixed;
+                let r = RowRef {
+                    level: k,
+                    kind: RowKind::Inequality,
+                    row: i,
+                };
+                if !self.factor.add(ineq.c.row(i), Tag::Fixed(r)) {
+                    self.skipped.push(r);
+                }
+            } else {
+                self.state[index] = RowState::Hard(None);
+            }
+        }
+    }
+
+    /// After a release, fixes the rows that the released row made independent again.
+    fn readd_skipped(&mut self, problem: &Problem) {
+        let mut i = 0;
+        while i < self.skipped.len() {
+            let r = self.skipped[i];
+            if self.factor.add(Self::row(problem, r), Tag::Fixed(r)) {
+                self.skipped.swap_remove(i);
+            } else {
+                i += 1;
+            }
+        }
+    }
+
+    /// Tries the working set of the previous solve: holds its rows at their bounds, takes the
+    /// least-squares step, and keeps the result when it satisfies every row held above. Returns
+    /// whether the iterate is then at the minimum of its working set, `None` at the cap.
+    fn warm_jump(&mut self, problem: &Problem, objective: Objective) -> Option<bool> {
+        let (slot, above) = match objective {
+            Objective::Level(k) => (k, k),
+            Objective::Regularization => (problem.levels.len(), problem.levels.len()),
+        };
+        let base = self.factor.rank();
+        for w in 0..self.warm_held[slot].len() {
+            let (index, bound) = self.warm_held[slot][w];
+            let (level, row) = self.owner(index);
+            if level >= above || row >= problem.levels[level].inequalities.rows() {
+                continue;
+            }
+            if self.state[index] != RowState::Hard(None)
+                || !Self::bound_value(problem, level, row, bound).is_finite()
+            {
+                continue;
+            }
+            let c = problem.levels[level].inequalities.c.row(row);
+            if self.factor.add(c, Tag::Held { index, bound }) {
+                self.state[index] = RowState::Hard(Some(bound));
+            }
+        }
+        let mut soft_guess = false;
+        if let Objective::Level(k) = objective {
+            for w in 0..self.warm_soft[k].len() {
+                let (index, bound) = self.warm_soft[k][w];
+                let row = index - self.offsets[k];
+                if row < problem.levels[k].inequalities.rows()
+                    && self.state[index] == RowState::Soft(None)
+                    && Self::bound_value(problem, k, row, bound).is_finite()
+                {
+                    self.state[index] = RowState::Soft(Some(bound));
+                    soft_guess = true;
+                }
+            }
+        }
+        let added = self.factor.rank() - base;
+        if added == 0 && !soft_guess {
+            return Some(false);
+        }
+        if self.iterations >= self.settings.max_iterations {
+            return None;
+        }
+        self.iterations += 1;
+        self.x_save.copy_from_slice(&self.x);
+        // Onto the bounds of the added rows: T d = [0; bounds − C x], least norm.
+        let rank = self.factor.rank();
+        self.nu[..base].fill(0.0);
+        for j in base..rank {
+            if let Tag::Held { index, bound } = self.factor.tags()[j] {
+                let (level, row) = self.owner(index);
+                let c = problem.levels[level].inequalities.c.row(row);
+                self.nu[j] = Self::bound_value(problem, level, row, bound) - dot(c, &self.x);
+            }
+        }
+        self.factor.range_step(&mut self.nu, &mut self.d);
+        axpy(1.0, &self.d, &mut self.x);
+        self.direction(problem, objective);
+        axpy(1.0, &self.p, &mut self.x);
+        if self.satisfies_rows_above(problem, above) {
+            let changed = self.update_soft(problem, objective);
+            return Some(!changed);
+        }
+        self.x.copy_from_slice(&self.x_save);
+        for j in base..rank {
+            if let Tag::Held { index, .. } = self.factor.tags()[j] {
+                self.state[index] = RowState::Hard(None);
+            }
+        }
+        self.factor.truncate(base);
+        if let Objective::Level(k) = objective {
+            for i in 0..problem.levels[k].inequalities.rows() {
+                self.state[self.offsets[k] + i] = RowState::Soft(None);
+            }
+            self.update_soft(problem, objective);
+        }
+        Some(false)
+    }
+
+    /// Whether `x` satisfies, within tolerance, every inequality row of the levels above `above`
+    /// that is not fixed.
+    fn satisfies_rows_above(&self, problem: &Problem, above: usize) -> bool {
+        for k in 0..above {
+            let ineq = &problem.levels[k].inequalities;
+            for i in 0..ineq.rows() {
+                if !matches!(self.state[self.offsets[k] + i], RowState::Hard(_)) {
+                    continue;
+                }
+                let v = dot(ineq.c.row(i), &self.x);
+                let (l, u) = (ineq.lower[i], ineq.upper[i]);
+                if v - u > FEAS_TOL * (1.0 + u.abs()) || l - v > FEAS_TOL * (1.0 + l.abs()) {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// Fills the solution from the final iterate.
+    fn report(&mut self, problem: &Problem) {
+        self.solution.x.copy_from_slice(&self.x);
+        for k in 0..problem.levels.len() {
+            let (slack, _) = self.level_slack(problem, k);
+            let ineq = &problem.levels[k].inequalities;
+            let report = &mut self.solution.levels[k];
+            report.slack_norm = slack;
+            for i in 0..ineq.rows() {
+                let bound = match self.state[self.offsets[k] + i] {
+                    RowState::Hard(Some(b)) | RowState::Soft(Some(b)) => Some(b),
+                    RowState::Fixed => {
+                        let v = dot(ineq.c.row(i), &self.x);
+                        Some(if v > ineq.upper[i] {
+                            Bound::Upper
+                        } else {
+                            Bound::Lower
+                        })
+                    }
+                    _ => None,
+                };
+                if let Some(bound) = bound {
+                    report.active.push(ActiveRow { row: i, bound });
+                }
+            }
+        }
+    }
+}
