@@ -54,17 +54,17 @@ impl RowMatrix {
         self.rows = rows;
     }
 
-    /// Row `i`, `(cols)`.
+    /// Row `i < capacity`, `(cols)`; rows past the rows in use may be filled before use.
     #[inline]
     pub fn row(&self, i: usize) -> &[f64] {
-        debug_assert!(i < self.rows);
+        debug_assert!(i < self.capacity);
         &self.data[i * self.cols..(i + 1) * self.cols]
     }
 
-    /// Mutable row `i`, `(cols)`.
+    /// Mutable row `i < capacity`, `(cols)`.
     #[inline]
     pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
-        debug_assert!(i < self.rows);
+        debug_assert!(i < self.capacity);
         &mut self.data[i * self.cols..(i + 1) * self.cols]
     }
 

@@ -42,7 +42,7 @@ pub struct Conflict {
 pub struct LevelReport {
     /// `‖w_k‖`: the norm of the equality residuals and of the inequality violations.
     pub slack_norm: f64,
-    /// Inequality rows at or beyond a bound, in row order.
+    /// Inequality rows at a bound (within a relative 1e-9) or beyond it, in row order.
     pub active: Vec<ActiveRow>,
     /// When the slack is not zero: rows of levels above whose multipliers for this level are not
     /// zero, largest weight first. Empty when the level's own rows conflict among themselves.

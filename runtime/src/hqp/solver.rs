@@ -833,17 +833,14 @@ impl Solver {
             let report = &mut self.solution.levels[k];
             report.slack_norm = slack;
             for i in 0..ineq.rows() {
-                let bound = match self.state[self.offsets[k] + i] {
-                    RowState::Hard(Some(b)) | RowState::Soft(Some(b)) => Some(b),
-                    RowState::Fixed => {
-                        let v = dot(ineq.c.row(i), &self.x);
-                        Some(if v > ineq.upper[i] {
-                            Bound::Upper
-                        } else {
-                            Bound::Lower
-                        })
-                    }
-                    _ => None,
+                let v = dot(ineq.c.row(i), &self.x);
+                let (l, u) = (ineq.lower[i], ineq.upper[i]);
+                let bound = if v >= u - FIX_TOL * (1.0 + u.abs()) {
+                    Some(Bound::Upper)
+                } else if v <= l + FIX_TOL * (1.0 + l.abs()) {
+                    Some(Bound::Lower)
+                } else {
+                    None
                 };
                 if let Some(bound) = bound {
                     report.active.push(ActiveRow { row: i, bound });

@@ -1,0 +1,55 @@
+//! Benchmarks of the HQP solver on a humanoid-size stack (n = 70; 18 equality rows on top, 130
+//! two-sided inequality rows, then tasks of 3, 6, 6 and 30 rows), cold and warm-started from the
+//! previous cycle's active set, beside the baseline: the same optimum as a cascade of QPs solved
+//! by clarabel.
+
+#[path = "../tests/hqp_support/mod.rs"]
+mod hqp_support;
+
+use divan::Bencher;
+use hqp_support::cascade::cascade;
+use hqp_support::random::humanoid_problem;
+use sot_runtime::hqp::Solver;
+
+/// Seed of the benchmark stack.
+const SEED: u64 = 1;
+/// Change of every coefficient, target and bound from one cycle to the next.
+const PERTURBATION: f64 = 1e-3;
+
+fn main() {
+    divan::main();
+}
+
+/// Every solve starts from an empty active set.
+#[divan::bench]
+fn hqp_cold(bencher: Bencher) {
+    let problem = humanoid_problem(SEED, 0, 0.0);
+    let mut solver = Solver::for_problem(&problem);
+    bencher.bench_local(|| {
+        solver.forget_active_set();
+        solver.solve(&problem).iterations
+    });
+}
+
+/// Each solve is the next cycle, a slightly perturbed problem, warm-started from the active set
+/// of the previous one.
+#[divan::bench]
+fn hqp_warm(bencher: Bencher) {
+    let cycles: Vec<_> = (0..16)
+        .map(|c| humanoid_problem(SEED, c, PERTURBATION))
+        .collect();
+    let mut solver = Solver::for_problem(&cycles[0]);
+    solver.solve(&cycles[0]);
+    let mut cycle = 0;
+    bencher.bench_local(|| {
+        cycle = (cycle + 1) % cycles.len();
+        solver.solve(&cycles[cycle]).iterations
+    });
+}
+
+/// The baseline: one clarabel QP per level, then the least-norm QP.
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn cascade_clarabel(bencher: Bencher) {
+    let problem = humanoid_problem(SEED, 0, 0.0);
+    bencher.bench_local(|| cascade(&problem).map(|r| r.x.len()));
+}
