@@ -7,6 +7,9 @@
 //! removed by a sweep of plane rotations (Golub and Van Loan, Matrix Computations 2013, §6.5), so
 //! the working set changes in `O(n²)` without refactorising.
 
+// Triangular solves and sweeps read as in the book with explicit indices.
+#![allow(clippy::needless_range_loop)]
+
 use super::kernels::{axpy, dot, givens, householder, norm, reflect_row};
 use super::{Bound, RowRef};
 
@@ -168,7 +171,7 @@ impl Factor {
     }
 
     /// `p = Z dz`, `dz (nullity)`, `p (n)`.
-    pub fn from_null(&self, dz: &[f64], p: &mut [f64]) {
+    pub fn null_to_full(&self, dz: &[f64], p: &mut [f64]) {
         let (n, r) = (self.n, self.rank);
         let dz = &dz[..n - r];
         for (i, pi) in p.iter_mut().enumerate() {
@@ -177,7 +180,7 @@ impl Factor {
     }
 
     /// `dz = Zᵀ v`, `v (n)`, `dz (nullity)` used.
-    pub fn to_null(&self, v: &[f64], dz: &mut [f64]) {
+    pub fn full_to_null(&self, v: &[f64], dz: &mut [f64]) {
         let (n, r) = (self.n, self.rank);
         let dz = &mut dz[..n - r];
         dz.fill(0.0);

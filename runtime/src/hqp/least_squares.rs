@@ -6,6 +6,9 @@
 //! residual instead of a blow-up. Damped by `μ > 0`: `min ‖J dz − e‖² + μ²‖dz − d‖²`, solved as
 //! `dz = d + Jᵀ (J Jᵀ + μ² I)⁻¹ (e − J d)` with a Cholesky factorisation.
 
+// Triangular solves and sweeps read as in the book with explicit indices.
+#![allow(clippy::needless_range_loop)]
+
 use super::kernels::{axpy, dot, householder, reflect_row};
 
 /// Relative row norm under which the remaining rows of `J` count as dependent.

@@ -10,6 +10,9 @@
 //! Algorithm 16.3, on the piecewise-quadratic objective). Ties go to the lowest row index and a
 //! degenerate step releases by the lowest index (Bland's rule), which prevents cycling.
 
+// Triangular solves and sweeps read as in the book with explicit indices.
+#![allow(clippy::needless_range_loop)]
+
 use super::factor::{Factor, Tag};
 use super::kernels::{axpy, dot, norm, norm_inf};
 use super::least_squares::LeastSquares;
@@ -291,7 +294,7 @@ impl Solver {
     }
 
     /// Coefficients of a row of the problem.
-    fn row<'a>(problem: &'a Problem, r: RowRef) -> &'a [f64] {
+    fn row(problem: &Problem, r: RowRef) -> &[f64] {
         let level = &problem.levels[r.level];
         match r.kind {
             RowKind::Equality => level.equalities.a.row(r.row),
@@ -456,7 +459,7 @@ impl Solver {
                     for (di, (a, b)) in self.d.iter_mut().zip(self.x0.iter().zip(&self.x)) {
                         *di = a - b;
                     }
-                    self.factor.to_null(&self.d, &mut self.dz);
+                    self.factor.full_to_null(&self.d, &mut self.dz);
                     self.d[..r].copy_from_slice(&self.dz[..r]);
                 }
                 self.ls.solve(m, r, mu, &self.d, row_scale, &mut self.dz);
@@ -474,10 +477,10 @@ impl Solver {
                         }
                     }
                 }
-                self.factor.to_null(&self.d, &mut self.dz);
+                self.factor.full_to_null(&self.d, &mut self.dz);
             }
         }
-        self.factor.from_null(&self.dz[..r], &mut self.p);
+        self.factor.null_to_full(&self.dz[..r], &mut self.p);
     }
 
     /// Gradient `g` of the current objective at `x`.

@@ -79,7 +79,7 @@ pub fn random_problem(rng: &mut Rng, max_n: usize) -> Problem {
     let integer = rng.chance(0.25);
     let mut history: Vec<Vec<f64>> = Vec::new();
     let mut row = vec![0.0; n];
-    for k in 0..levels {
+    for (k, cap) in caps.iter().enumerate() {
         let rank_deficient = rng.chance(0.3);
         let basis_rows = rng.int(1, n.max(1));
         let mut basis = vec![vec![0.0; n]; basis_rows];
@@ -87,7 +87,7 @@ pub fn random_problem(rng: &mut Rng, max_n: usize) -> Problem {
             random_row(rng, b, integer);
         }
         let level = &mut problem.levels[k];
-        for i in 0..caps[k].equalities {
+        for i in 0..cap.equalities {
             make_row(rng, &mut row, &history, &basis, rank_deficient, integer);
             let target = if rng.chance(0.2) {
                 0.0
@@ -97,7 +97,7 @@ pub fn random_problem(rng: &mut Rng, max_n: usize) -> Problem {
             level.equalities.set_row(i, &row, target);
             history.push(row.clone());
         }
-        for i in 0..caps[k].inequalities {
+        for i in 0..cap.inequalities {
             make_row(rng, &mut row, &history, &basis, rank_deficient, integer);
             let (lo, mut up) = if rng.chance(0.2) {
                 (0.0, rng.uniform(0.0, 1.0))
