@@ -17,6 +17,24 @@ use super::{Bound, RowRef};
 /// taken as dependent on them and not added.
 pub const RANK_TOL: f64 = 1e-10;
 
+/// Relative weight of a held row in a dependent row's expansion above which the dependent row
+/// replaces it (see [`Factor::add_or_swap`]).
+pub const SWAP_TOL: f64 = 1e-8;
+
+/// Outcome of [`Factor::add_or_swap`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Added {
+    /// The row was independent and is added.
+    Yes,
+    /// The row replaced this held row, on which it depended.
+    Swapped(Tag),
+    /// The row replaced this held row, but then failed to enter: the caller adds the held row
+    /// back.
+    Lost(Tag),
+    /// The row depends on fixed rows only and is not added.
+    Dependent,
+}
+
 /// What a row of the factorisation stands for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Tag {
@@ -120,6 +138,52 @@ impl Factor {
         self.tags.push(tag);
         self.rank += 1;
         true
+    }
+
+    /// Adds a row to fix. When it depends on the rows held, and a held inequality row has a
+    /// weight in its expansion `row = Σ cⱼ Tⱼ`, that held row gives way to it: it stays at its
+    /// bound anyway, implied by the fixed rows, and a later release cannot unfix the new row.
+    pub fn add_or_swap(&mut self, row: &[f64], tag: Tag) -> Added {
+        if self.add(row, tag) {
+            return Added::Yes;
+        }
+        let (n, r) = (self.n, self.rank);
+        let v = &mut self.scratch;
+        v.fill(0.0);
+        for (i, &ri) in row.iter().enumerate() {
+            if ri != 0.0 {
+                axpy(ri, &self.q[i * n..(i + 1) * n], v);
+            }
+        }
+        // row Q = [cᵀ L, 0]: back substitution of Lᵀ c = v[..r], in place.
+        for j in (0..r).rev() {
+            let mut s = v[j];
+            for i in j + 1..r {
+                s -= self.l[i * n + j] * v[i];
+            }
+            v[j] = s / self.l[j * n + j];
+        }
+        let mut best: Option<(usize, f64)> = None;
+        for (j, tag) in self.tags.iter().enumerate() {
+            if let Tag::Held { .. } = tag {
+                let weight = v[j].abs() * norm(&self.l[j * n..j * n + j + 1]);
+                if best.is_none_or(|(_, w)| weight > w) {
+                    best = Some((j, weight));
+                }
+            }
+        }
+        match best {
+            Some((j, weight)) if weight > SWAP_TOL * norm(row) => {
+                let old = self.tags[j];
+                self.remove(j);
+                if self.add(row, tag) {
+                    Added::Swapped(old)
+                } else {
+                    Added::Lost(old)
+                }
+            }
+            _ => Added::Dependent,
+        }
     }
 
     /// Removes the held row at position `k`; rotations of columns `(j, j + 1)`, `j ≥ k`, restore
@@ -274,6 +338,20 @@ mod tests {
         f.remove(0);
         rows.remove(0);
         check(&f, &rows);
+    }
+
+    #[test]
+    fn a_row_to_fix_replaces_the_held_row_it_depends_on() {
+        let mut f = Factor::new(2);
+        let held = Tag::Held {
+            index: 0,
+            bound: Bound::Upper,
+        };
+        assert!(f.add(&[1.0, 0.0], held));
+        assert!(f.add(&[0.0, 1.0], tag(0)));
+        assert_eq!(f.add_or_swap(&[1.0, 1.0], tag(1)), Added::Swapped(held));
+        check(&f, &[vec![0.0, 1.0], vec![1.0, 1.0]]);
+        assert_eq!(f.add_or_swap(&[0.0, 2.0], tag(2)), Added::Dependent);
     }
 
     #[test]

@@ -241,7 +241,7 @@ mod tests {
         assert_eq!(ls.solve(2, 2, 0.0, &[0.0; 2], 1.0, &mut dz), 1);
         assert!((dz[0] - 2.0).abs() < 1e-14 && dz[1].abs() < 1e-14);
         let res = residual(&j, &e, 2, 2, &dz);
-        assert!((res[0] + 1.0).abs() < 1e-14 && (res[1] - 1.0).abs() < 1e-14);
+        assert!((res[0] - 1.0).abs() < 1e-14 && (res[1] + 1.0).abs() < 1e-14);
     }
 
     #[test]

@@ -13,7 +13,7 @@
 // Triangular solves and sweeps read as in the book with explicit indices.
 #![allow(clippy::needless_range_loop)]
 
-use super::factor::{Factor, Tag};
+use super::factor::{Added, Factor, Tag};
 use super::kernels::{axpy, dot, norm, norm_inf};
 use super::least_squares::LeastSquares;
 use super::{
@@ -687,9 +687,7 @@ impl Solver {
                 kind: RowKind::Equality,
                 row: i,
             };
-            if !self.factor.add(level.equalities.a.row(i), Tag::Fixed(r)) {
-                self.skipped.push(r);
-            }
+            self.fix_row(problem, r);
         }
         let ineq = &level.inequalities;
         for i in 0..ineq.rows() {
@@ -699,16 +697,38 @@ impl Solver {
             let violated = v - u > FIX_TOL * (1.0 + u.abs()) || l - v > FIX_TOL * (1.0 + l.abs());
             if violated {
                 self.state[index] = RowState::Fixed;
-                let r = RowRef {
-                    level: k,
-                    kind: RowKind::Inequality,
-                    row: i,
-                };
-                if !self.factor.add(ineq.c.row(i), Tag::Fixed(r)) {
-                    self.skipped.push(r);
-                }
+                self.fix_row(
+                    problem,
+                    RowRef {
+                        level: k,
+                        kind: RowKind::Inequality,
+                        row: i,
+                    },
+                );
             } else {
                 self.state[index] = RowState::Hard(None);
+            }
+        }
+    }
+
+    /// Fixes one row, in place of a held row it depends on if need be.
+    fn fix_row(&mut self, problem: &Problem, r: RowRef) {
+        match self
+            .factor
+            .add_or_swap(Self::row(problem, r), Tag::Fixed(r))
+        {
+            Added::Yes => {}
+            Added::Swapped(Tag::Held { index, .. }) => self.state[index] = RowState::Hard(None),
+            Added::Lost(Tag::Held { index, bound }) => {
+                let (level, row) = self.owner(index);
+                let c = problem.levels[level].inequalities.c.row(row);
+                if !self.factor.add(c, Tag::Held { index, bound }) {
+                    self.state[index] = RowState::Hard(None);
+                }
+                self.skipped.push(r);
+            }
+            Added::Swapped(Tag::Fixed(_)) | Added::Lost(Tag::Fixed(_)) | Added::Dependent => {
+                self.skipped.push(r);
             }
         }
     }
