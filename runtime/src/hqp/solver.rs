@@ -137,6 +137,8 @@ pub struct Solver {
     warm_held: Vec<Vec<(usize, Bound)>>,
     /// Rows of each level in its objective at its optimum in the last solve, `(levels)`.
     warm_soft: Vec<Vec<(usize, Bound)>>,
+    /// Rows released by a warm start, to hold again if it fails, `(n)` capacity.
+    released: Vec<(usize, Bound)>,
     /// Whether the warm-start lists come from a solve.
     has_warm: bool,
     /// Iterations of the current solve.
@@ -194,6 +196,7 @@ impl Solver {
                 .iter()
                 .map(|c| Vec::with_capacity(c.inequalities))
                 .collect(),
+            released: Vec::with_capacity(n),
             has_warm: false,
             iterations: 0,
             solution: Solution {
@@ -746,14 +749,31 @@ impl Solver {
         }
     }
 
-    /// Tries the working set of the previous solve: holds its rows at their bounds, takes the
-    /// least-squares step, and keeps the result when it satisfies every row held above. Returns
-    /// whether the iterate is then at the minimum of its working set, `None` at the cap.
+    /// Tries the working set of the previous solve: releases the held rows it does not hold,
+    /// holds its rows at their bounds, takes the least-squares step, and keeps the result when it
+    /// satisfies every row of the levels above. Returns whether the iterate is then at the
+    /// minimum of its working set, `None` at the cap.
     fn warm_jump(&mut self, problem: &Problem, objective: Objective) -> Option<bool> {
         let (slot, above) = match objective {
             Objective::Level(k) => (k, k),
             Objective::Regularization => (problem.levels.len(), problem.levels.len()),
         };
+        self.released.clear();
+        let mut position = 0;
+        while position < self.factor.rank() {
+            if let Tag::Held { index, bound } = self.factor.tags()[position] {
+                if !self.warm_held[slot].contains(&(index, bound)) {
+                    self.factor.remove(position);
+                    self.state[index] = RowState::Hard(None);
+                    self.released.push((index, bound));
+                    continue;
+                }
+            }
+            position += 1;
+        }
+        if !self.released.is_empty() {
+            self.readd_skipped(problem);
+        }
         let base = self.factor.rank();
         for w in 0..self.warm_held[slot].len() {
             let (index, bound) = self.warm_held[slot][w];
@@ -786,7 +806,7 @@ impl Solver {
             }
         }
         let added = self.factor.rank() - base;
-        if added == 0 && !soft_guess {
+        if added == 0 && !soft_guess && self.released.is_empty() {
             return Some(false);
         }
         if self.iterations >= self.settings.max_iterations {
@@ -819,6 +839,14 @@ impl Solver {
             }
         }
         self.factor.truncate(base);
+        for w in 0..self.released.len() {
+            let (index, bound) = self.released[w];
+            let (level, row) = self.owner(index);
+            let c = problem.levels[level].inequalities.c.row(row);
+            if self.factor.add(c, Tag::Held { index, bound }) {
+                self.state[index] = RowState::Hard(Some(bound));
+            }
+        }
         if let Objective::Level(k) = objective {
             for i in 0..problem.levels[k].inequalities.rows() {
                 self.state[self.offsets[k] + i] = RowState::Soft(None);
