@@ -16,9 +16,12 @@
 use super::factor::{Added, Factor, Tag};
 use super::kernels::{axpy, dot, norm, norm_inf};
 use super::least_squares::LeastSquares;
+
+mod report;
+mod warm_start;
 use super::{
-    ActiveRow, Bound, Conflict, Defect, LevelCapacity, LevelReport, Problem, Regularization,
-    RowKind, RowRef, Solution, Status,
+    Bound, Defect, LevelCapacity, LevelReport, Problem, Regularization, RowKind, RowRef, Solution,
+    Status,
 };
 
 /// Relative distance to a bound under which a row counts as at the bound.
@@ -607,79 +610,6 @@ impl Solver {
         best.map(|(position, _, _)| position)
     }
 
-    /// Records the conflicts of an infeasible level and the warm-start lists at its optimum.
-    fn converged(&mut self, problem: &Problem, objective: Objective) {
-        let slot = match objective {
-            Objective::Level(k) => k,
-            Objective::Regularization => problem.levels.len(),
-        };
-        let held = &mut self.warm_held[slot];
-        held.clear();
-        for tag in self.factor.tags() {
-            if let Tag::Held { index, bound } = *tag {
-                held.push((index, bound));
-            }
-        }
-        let Objective::Level(k) = objective else {
-            return;
-        };
-        let soft = &mut self.warm_soft[k];
-        soft.clear();
-        let rows = problem.levels[k].inequalities.rows();
-        for i in 0..rows {
-            if let RowState::Soft(Some(bound)) = self.state[self.offsets[k] + i] {
-                soft.push((self.offsets[k] + i, bound));
-            }
-        }
-        let (slack, scale) = self.level_slack(problem, k);
-        if slack <= SLACK_TOL * (1.0 + scale) {
-            return;
-        }
-        let gn = self.g_scale;
-        let conflicts = &mut self.solution.levels[k].conflicts;
-        for (position, tag) in self.factor.tags().iter().enumerate() {
-            let row = match *tag {
-                Tag::Fixed(r) => r,
-                Tag::Held { index, .. } => {
-                    let level = self.offsets.partition_point(|&o| o <= index) - 1;
-                    RowRef {
-                        level,
-                        kind: RowKind::Inequality,
-                        row: index - self.offsets[level],
-                    }
-                }
-            };
-            let weight = self.nu[position].abs() * norm(Self::row(problem, row));
-            if weight > CONFLICT_TOL * gn {
-                conflicts.push(Conflict { row, weight });
-            }
-        }
-        conflicts.sort_unstable_by(|a, b| b.weight.total_cmp(&a.weight).then(a.row.cmp(&b.row)));
-    }
-
-    /// Slack norm of level `k` at `x`, and the largest target magnitude as its scale.
-    fn level_slack(&self, problem: &Problem, k: usize) -> (f64, f64) {
-        let level = &problem.levels[k];
-        let (eq, ineq) = (&level.equalities, &level.inequalities);
-        let mut sum = 0.0;
-        let mut scale = norm_inf(&eq.b[..eq.rows()]);
-        for i in 0..eq.rows() {
-            let w = dot(eq.a.row(i), &self.x) - eq.b[i];
-            sum += w * w;
-        }
-        for i in 0..ineq.rows() {
-            let v = dot(ineq.c.row(i), &self.x);
-            let w = (v - ineq.upper[i]).max(ineq.lower[i] - v).max(0.0);
-            sum += w * w;
-            for b in [ineq.lower[i], ineq.upper[i]] {
-                if b.is_finite() {
-                    scale = scale.max(b.abs());
-                }
-            }
-        }
-        (sum.sqrt(), scale)
-    }
-
     /// Ends level `k`: its equality rows and violated inequality rows are fixed at their values,
     /// its satisfied inequality rows become hard for the levels below.
     fn fix_level(&mut self, problem: &Problem, k: usize) {
@@ -745,157 +675,6 @@ impl Solver {
                 self.skipped.swap_remove(i);
             } else {
                 i += 1;
-            }
-        }
-    }
-
-    /// Tries the working set of the previous solve: releases the held rows it does not hold,
-    /// holds its rows at their bounds, takes the least-squares step, and keeps the result when it
-    /// satisfies every row of the levels above. Returns whether the iterate is then at the
-    /// minimum of its working set, `None` at the cap.
-    fn warm_jump(&mut self, problem: &Problem, objective: Objective) -> Option<bool> {
-        let (slot, above) = match objective {
-            Objective::Level(k) => (k, k),
-            Objective::Regularization => (problem.levels.len(), problem.levels.len()),
-        };
-        self.released.clear();
-        let mut position = 0;
-        while position < self.factor.rank() {
-            if let Tag::Held { index, bound } = self.factor.tags()[position] {
-                if !self.warm_held[slot].contains(&(index, bound)) {
-                    self.factor.remove(position);
-                    self.state[index] = RowState::Hard(None);
-                    self.released.push((index, bound));
-                    continue;
-                }
-            }
-            position += 1;
-        }
-        if !self.released.is_empty() {
-            self.readd_skipped(problem);
-        }
-        let base = self.factor.rank();
-        for w in 0..self.warm_held[slot].len() {
-            let (index, bound) = self.warm_held[slot][w];
-            let (level, row) = self.owner(index);
-            if level >= above || row >= problem.levels[level].inequalities.rows() {
-                continue;
-            }
-            if self.state[index] != RowState::Hard(None)
-                || !Self::bound_value(problem, level, row, bound).is_finite()
-            {
-                continue;
-            }
-            let c = problem.levels[level].inequalities.c.row(row);
-            if self.factor.add(c, Tag::Held { index, bound }) {
-                self.state[index] = RowState::Hard(Some(bound));
-            }
-        }
-        let mut soft_guess = false;
-        if let Objective::Level(k) = objective {
-            for w in 0..self.warm_soft[k].len() {
-                let (index, bound) = self.warm_soft[k][w];
-                let row = index - self.offsets[k];
-                if row < problem.levels[k].inequalities.rows()
-                    && self.state[index] == RowState::Soft(None)
-                    && Self::bound_value(problem, k, row, bound).is_finite()
-                {
-                    self.state[index] = RowState::Soft(Some(bound));
-                    soft_guess = true;
-                }
-            }
-        }
-        let added = self.factor.rank() - base;
-        if added == 0 && !soft_guess && self.released.is_empty() {
-            return Some(false);
-        }
-        if self.iterations >= self.settings.max_iterations {
-            return None;
-        }
-        self.iterations += 1;
-        self.x_save.copy_from_slice(&self.x);
-        // Onto the bounds of the added rows: T d = [0; bounds − C x], least norm.
-        let rank = self.factor.rank();
-        self.nu[..base].fill(0.0);
-        for j in base..rank {
-            if let Tag::Held { index, bound } = self.factor.tags()[j] {
-                let (level, row) = self.owner(index);
-                let c = problem.levels[level].inequalities.c.row(row);
-                self.nu[j] = Self::bound_value(problem, level, row, bound) - dot(c, &self.x);
-            }
-        }
-        self.factor.range_step(&mut self.nu, &mut self.d);
-        axpy(1.0, &self.d, &mut self.x);
-        self.direction(problem, objective);
-        axpy(1.0, &self.p, &mut self.x);
-        if self.satisfies_rows_above(problem, above) {
-            let changed = self.update_soft(problem, objective);
-            return Some(!changed);
-        }
-        self.x.copy_from_slice(&self.x_save);
-        for j in base..rank {
-            if let Tag::Held { index, .. } = self.factor.tags()[j] {
-                self.state[index] = RowState::Hard(None);
-            }
-        }
-        self.factor.truncate(base);
-        for w in 0..self.released.len() {
-            let (index, bound) = self.released[w];
-            let (level, row) = self.owner(index);
-            let c = problem.levels[level].inequalities.c.row(row);
-            if self.factor.add(c, Tag::Held { index, bound }) {
-                self.state[index] = RowState::Hard(Some(bound));
-            }
-        }
-        if let Objective::Level(k) = objective {
-            for i in 0..problem.levels[k].inequalities.rows() {
-                self.state[self.offsets[k] + i] = RowState::Soft(None);
-            }
-            self.update_soft(problem, objective);
-        }
-        Some(false)
-    }
-
-    /// Whether `x` satisfies, within tolerance, every inequality row of the levels above `above`
-    /// that is not fixed.
-    fn satisfies_rows_above(&self, problem: &Problem, above: usize) -> bool {
-        for k in 0..above {
-            let ineq = &problem.levels[k].inequalities;
-            for i in 0..ineq.rows() {
-                if !matches!(self.state[self.offsets[k] + i], RowState::Hard(_)) {
-                    continue;
-                }
-                let v = dot(ineq.c.row(i), &self.x);
-                let (l, u) = (ineq.lower[i], ineq.upper[i]);
-                if v - u > FEAS_TOL * (1.0 + u.abs()) || l - v > FEAS_TOL * (1.0 + l.abs()) {
-                    return false;
-                }
-            }
-        }
-        true
-    }
-
-    /// Fills the solution from the final iterate.
-    fn report(&mut self, problem: &Problem) {
-        self.solution.x.copy_from_slice(&self.x);
-        for k in 0..problem.levels.len() {
-            let (slack, _) = self.level_slack(problem, k);
-            let ineq = &problem.levels[k].inequalities;
-            let report = &mut self.solution.levels[k];
-            report.slack_norm = slack;
-            for i in 0..ineq.rows() {
-                let v = dot(ineq.c.row(i), &self.x);
-                let (l, u) = (ineq.lower[i], ineq.upper[i]);
-                let bound = if v >= u - FIX_TOL * (1.0 + u.abs()) {
-                    Some(Bound::Upper)
-                } else if v <= l + FIX_TOL * (1.0 + l.abs()) {
-                    Some(Bound::Lower)
-                } else {
-                    None
-                };
-                if let Some(bound) = bound {
-                    report.active.push(ActiveRow { row: i, bound });
-                }
             }
         }
     }

@@ -1,0 +1,134 @@
+//! Warm start of a level's search from the working set of the previous solve.
+
+use super::{Objective, RowState, Solver, FEAS_TOL};
+use crate::hqp::factor::Tag;
+use crate::hqp::kernels::{axpy, dot};
+use crate::hqp::Problem;
+
+impl Solver {
+    /// Tries the working set of the previous solve: releases the held rows it does not hold,
+    /// holds its rows at their bounds, takes the least-squares step, and keeps the result when it
+    /// satisfies every row of the levels above. Returns whether the iterate is then at the
+    /// minimum of its working set, `None` at the cap.
+    pub(super) fn warm_jump(&mut self, problem: &Problem, objective: Objective) -> Option<bool> {
+        let (slot, above) = match objective {
+            Objective::Level(k) => (k, k),
+            Objective::Regularization => (problem.levels.len(), problem.levels.len()),
+        };
+        self.released.clear();
+        let mut position = 0;
+        while position < self.factor.rank() {
+            if let Tag::Held { index, bound } = self.factor.tags()[position] {
+                if !self.warm_held[slot].contains(&(index, bound)) {
+                    self.factor.remove(position);
+                    self.state[index] = RowState::Hard(None);
+                    self.released.push((index, bound));
+                    continue;
+                }
+            }
+            position += 1;
+        }
+        if !self.released.is_empty() {
+            self.readd_skipped(problem);
+        }
+        let base = self.factor.rank();
+        for w in 0..self.warm_held[slot].len() {
+            let (index, bound) = self.warm_held[slot][w];
+            let (level, row) = self.owner(index);
+            if level >= above || row >= problem.levels[level].inequalities.rows() {
+                continue;
+            }
+            if self.state[index] != RowState::Hard(None)
+                || !Self::bound_value(problem, level, row, bound).is_finite()
+            {
+                continue;
+            }
+            let c = problem.levels[level].inequalities.c.row(row);
+            if self.factor.add(c, Tag::Held { index, bound }) {
+                self.state[index] = RowState::Hard(Some(bound));
+            }
+        }
+        let mut soft_guess = false;
+        if let Objective::Level(k) = objective {
+            for w in 0..self.warm_soft[k].len() {
+                let (index, bound) = self.warm_soft[k][w];
+                let row = index - self.offsets[k];
+                if row < problem.levels[k].inequalities.rows()
+                    && self.state[index] == RowState::Soft(None)
+                    && Self::bound_value(problem, k, row, bound).is_finite()
+                {
+                    self.state[index] = RowState::Soft(Some(bound));
+                    soft_guess = true;
+                }
+            }
+        }
+        let added = self.factor.rank() - base;
+        if added == 0 && !soft_guess && self.released.is_empty() {
+            return Some(false);
+        }
+        if self.iterations >= self.settings.max_iterations {
+            return None;
+        }
+        self.iterations += 1;
+        self.x_save.copy_from_slice(&self.x);
+        // Onto the bounds of the added rows: T d = [0; bounds − C x], least norm.
+        let rank = self.factor.rank();
+        self.nu[..base].fill(0.0);
+        for j in base..rank {
+            if let Tag::Held { index, bound } = self.factor.tags()[j] {
+                let (level, row) = self.owner(index);
+                let c = problem.levels[level].inequalities.c.row(row);
+                self.nu[j] = Self::bound_value(problem, level, row, bound) - dot(c, &self.x);
+            }
+        }
+        self.factor.range_step(&mut self.nu, &mut self.d);
+        axpy(1.0, &self.d, &mut self.x);
+        self.direction(problem, objective);
+        axpy(1.0, &self.p, &mut self.x);
+        if self.satisfies_rows_above(problem, above) {
+            let changed = self.update_soft(problem, objective);
+            return Some(!changed);
+        }
+        self.x.copy_from_slice(&self.x_save);
+        for j in base..rank {
+            if let Tag::Held { index, .. } = self.factor.tags()[j] {
+                self.state[index] = RowState::Hard(None);
+            }
+        }
+        self.factor.truncate(base);
+        for w in 0..self.released.len() {
+            let (index, bound) = self.released[w];
+            let (level, row) = self.owner(index);
+            let c = problem.levels[level].inequalities.c.row(row);
+            if self.factor.add(c, Tag::Held { index, bound }) {
+                self.state[index] = RowState::Hard(Some(bound));
+            }
+        }
+        if let Objective::Level(k) = objective {
+            for i in 0..problem.levels[k].inequalities.rows() {
+                self.state[self.offsets[k] + i] = RowState::Soft(None);
+            }
+            self.update_soft(problem, objective);
+        }
+        Some(false)
+    }
+
+    /// Whether `x` satisfies, within tolerance, every inequality row of the levels above `above`
+    /// that is not fixed.
+    fn satisfies_rows_above(&self, problem: &Problem, above: usize) -> bool {
+        for k in 0..above {
+            let ineq = &problem.levels[k].inequalities;
+            for i in 0..ineq.rows() {
+                if !matches!(self.state[self.offsets[k] + i], RowState::Hard(_)) {
+                    continue;
+                }
+                let v = dot(ineq.c.row(i), &self.x);
+                let (l, u) = (ineq.lower[i], ineq.upper[i]);
+                if v - u > FEAS_TOL * (1.0 + u.abs()) || l - v > FEAS_TOL * (1.0 + l.abs()) {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+}
