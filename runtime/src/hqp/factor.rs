@@ -65,18 +65,32 @@ pub struct Factor {
     tags: Vec<Tag>,
     /// Scratch vector, `(n)`.
     scratch: Vec<f64>,
+    /// Incremented by every change of the rows held, so that callers can tell whether rows they
+    /// projected on `Z` are still current.
+    version: u64,
+    /// Whether `Q = I` (no row added since the last reset).
+    identity: bool,
+    /// Coordinates `row Q` of a block of rows being added, row-major `(max_block × n)`.
+    block: Vec<f64>,
+    /// Norms of the rows of the block, `(max_block)`.
+    block_norm: Vec<f64>,
 }
 
 impl Factor {
-    /// Allocates the factorisation of zero rows on `n` variables.
-    pub fn new(n: usize) -> Self {
+    /// Allocates the factorisation of zero rows on `n` variables, taking blocks of at most
+    /// `max_block` rows at once.
+    pub fn new(n: usize, max_block: usize) -> Self {
         let mut f = Factor {
             n,
             rank: 0,
             q: vec![0.0; n * n],
             l: vec![0.0; n * n],
-            tags: Vec::with_capacity(n),
+            tags: Vec::with_capacity(n + max_block),
             scratch: vec![0.0; n],
+            version: 0,
+            identity: true,
+            block: vec![0.0; max_block * n],
+            block_norm: vec![0.0; max_block],
         };
         f.reset();
         f
@@ -84,12 +98,19 @@ impl Factor {
 
     /// Drops every row: `Q = I`.
     pub fn reset(&mut self) {
+        self.version += 1;
+        self.identity = true;
         self.rank = 0;
         self.tags.clear();
         self.q.fill(0.0);
         for i in 0..self.n {
             self.q[i * self.n + i] = 1.0;
         }
+    }
+
+    /// Changes with every change of the rows held.
+    pub fn version(&self) -> u64 {
+        self.version
     }
 
     /// Number of rows held, the dimension of the range `Y`.
@@ -117,10 +138,14 @@ impl Factor {
             return false;
         }
         let v = &mut self.scratch;
-        v.fill(0.0);
-        for (i, &ri) in row.iter().enumerate() {
-            if ri != 0.0 {
-                axpy(ri, &self.q[i * n..(i + 1) * n], v);
+        if self.identity {
+            v.copy_from_slice(row);
+        } else {
+            v.fill(0.0);
+            for (i, &ri) in row.iter().enumerate() {
+                if ri != 0.0 {
+                    axpy(ri, &self.q[i * n..(i + 1) * n], v);
+                }
             }
         }
         let r = self.rank;
@@ -137,7 +162,74 @@ impl Factor {
         l_row[r] = beta;
         self.tags.push(tag);
         self.rank += 1;
+        self.version += 1;
+        self.identity = false;
         true
+    }
+
+    /// Appends rows in order, each given with its coordinates `row Z (nullity)` in the current
+    /// null space, skipping the rows that depend on the rows held and on the rows before them.
+    /// Sets `added[i]` for each row; returns the number added.
+    ///
+    /// The same reflections as [`Factor::add`], but the coordinates `row Q` of every row are
+    /// formed once from `row Y` and the given `row Z`, then updated by each reflection, which
+    /// saves the `row Q` products of the rows that a level's step already projected.
+    pub fn add_block<'a>(
+        &mut self,
+        rows: impl Iterator<Item = (&'a [f64], &'a [f64], Tag)>,
+        added: &mut [bool],
+    ) -> usize {
+        let (n, r0) = (self.n, self.rank);
+        let mut m = 0;
+        for (row, z_part, tag) in rows {
+            let w = &mut self.block[m * n..(m + 1) * n];
+            w[..r0].fill(0.0);
+            for (i, &ri) in row.iter().enumerate() {
+                if ri != 0.0 {
+                    axpy(ri, &self.q[i * n..i * n + r0], &mut w[..r0]);
+                }
+            }
+            w[r0..].copy_from_slice(&z_part[..n - r0]);
+            self.block_norm[m] = norm(row);
+            // The tag waits in the tags list, past the rows held, until its row is added.
+            self.tags.push(tag);
+            m += 1;
+        }
+        let mut count = 0;
+        for i in 0..m {
+            let r = self.rank;
+            added[i] = false;
+            if r == n {
+                continue;
+            }
+            let (head, tail) = self.block.split_at_mut((i + 1) * n);
+            let w = &mut head[i * n..];
+            let row_norm = self.block_norm[i];
+            if row_norm == 0.0 || norm(&w[r..]) <= RANK_TOL * row_norm {
+                continue;
+            }
+            let (tau, beta) = householder(&mut w[r..]);
+            for k in 0..n {
+                reflect_row(&mut self.q[k * n + r..(k + 1) * n], &w[r..], tau);
+            }
+            for j in 0..m - i - 1 {
+                reflect_row(&mut tail[j * n + r..(j + 1) * n], &w[r..], tau);
+            }
+            let l_row = &mut self.l[r * n..(r + 1) * n];
+            l_row[..r].copy_from_slice(&w[..r]);
+            l_row[r] = beta;
+            self.tags.swap(r, r0 + i);
+            self.rank += 1;
+            added[i] = true;
+            count += 1;
+        }
+        // Tags of the rows added are in place; drop those of the rows skipped.
+        self.tags.truncate(self.rank);
+        if count > 0 {
+            self.version += 1;
+            self.identity = false;
+        }
+        count
     }
 
     /// Adds a row to fix. When it depends on the rows held, and a held inequality row has a
@@ -189,6 +281,7 @@ impl Factor {
     /// Removes the held row at position `k`; rotations of columns `(j, j + 1)`, `j ≥ k`, restore
     /// the triangle of `L` and keep `T Q = [L 0]`.
     pub fn remove(&mut self, k: usize) {
+        self.version += 1;
         let n = self.n;
         debug_assert!(k < self.rank);
         for i in k..self.rank - 1 {
@@ -216,6 +309,7 @@ impl Factor {
     /// Drops the rows added last, keeping the first `rank` rows. `Q` stays valid unchanged.
     pub fn truncate(&mut self, rank: usize) {
         debug_assert!(rank <= self.rank);
+        self.version += 1;
         self.rank = rank;
         self.tags.truncate(rank);
     }
@@ -225,6 +319,10 @@ impl Factor {
         let (n, r, z) = (self.n, self.rank, self.nullity());
         for (a, m_row) in rows.enumerate() {
             let j_row = &mut out[a * z..(a + 1) * z];
+            if self.identity {
+                j_row.copy_from_slice(m_row);
+                continue;
+            }
             j_row.fill(0.0);
             for (i, &mi) in m_row.iter().enumerate() {
                 if mi != 0.0 {
@@ -324,7 +422,7 @@ mod tests {
     #[test]
     fn adding_and_removing_rows_keeps_the_factorisation_exact() {
         let n = 5;
-        let mut f = Factor::new(n);
+        let mut f = Factor::new(n, 4);
         let mut rows: Vec<Vec<f64>> = Vec::new();
         for k in 0..4 {
             let row: Vec<f64> = (0..n).map(|i| ((k * 7 + i * 3) % 5) as f64 - 1.5).collect();
@@ -342,7 +440,7 @@ mod tests {
 
     #[test]
     fn a_row_to_fix_replaces_the_held_row_it_depends_on() {
-        let mut f = Factor::new(2);
+        let mut f = Factor::new(2, 4);
         let held = Tag::Held {
             index: 0,
             bound: Bound::Upper,
@@ -355,8 +453,32 @@ mod tests {
     }
 
     #[test]
+    fn a_block_gives_the_factorisation_of_rows_added_one_by_one() {
+        let n = 5;
+        let mut f = Factor::new(n, 4);
+        let first: Vec<f64> = vec![1.0, -2.0, 0.5, 0.0, 3.0];
+        assert!(f.add(&first, tag(0)));
+        let rows: Vec<Vec<f64>> = vec![
+            vec![0.0, 1.0, 1.0, -1.0, 0.5],
+            vec![0.0, 2.0, 2.0, -2.0, 1.0],
+            vec![2.0, 0.0, 1.0, 1.0, -1.0],
+        ];
+        let z = f.nullity();
+        let mut projected = vec![0.0; rows.len() * z];
+        f.project_rows(rows.iter().map(|r| r.as_slice()), &mut projected);
+        let mut added = [false; 3];
+        let items = rows.iter().enumerate().map(|(i, r)| {
+            (r.as_slice(), &projected[i * z..(i + 1) * z], tag(i + 1))
+        });
+        assert_eq!(f.add_block(items, &mut added), 2);
+        assert_eq!(added, [true, false, true]);
+        assert_eq!(f.tags(), &[tag(0), tag(1), tag(3)]);
+        check(&f, &[first, rows[0].clone(), rows[2].clone()]);
+    }
+
+    #[test]
     fn a_dependent_row_is_not_added() {
-        let mut f = Factor::new(3);
+        let mut f = Factor::new(3, 4);
         assert!(f.add(&[1.0, 2.0, 0.0], tag(0)));
         assert!(f.add(&[0.0, 1.0, 1.0], tag(1)));
         assert!(!f.add(&[2.0, 5.0, 1.0], tag(2)));

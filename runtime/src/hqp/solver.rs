@@ -110,6 +110,13 @@ pub struct Solver {
     factor: Factor,
     /// Storage of the least-squares step.
     ls: LeastSquares,
+    /// The rows of the current level's objective projected on `Z`, `(max_rows × n)`: kept from
+    /// the last step so that fixing the rows at the level's end reuses them.
+    jz: Vec<f64>,
+    /// Objective and factorisation version that `jz` was projected with.
+    jz_source: Option<(Objective, u64)>,
+    /// Which rows a block addition took, `(max_rows)`.
+    added: Vec<bool>,
     /// Role of each inequality row, by global index.
     state: Vec<RowState>,
     /// Norm of each inequality row, by global index.
@@ -178,8 +185,11 @@ impl Solver {
             capacities: capacities.to_vec(),
             offsets,
             settings: Settings::default(),
-            factor: Factor::new(n),
+            factor: Factor::new(n, max_rows.max(1)),
             ls: LeastSquares::new(max_rows.max(1), n),
+            jz: vec![0.0; max_rows.max(1) * n],
+            jz_source: None,
+            added: vec![false; max_rows.max(1)],
             state: vec![RowState::Pending; total_ineq],
             row_norm: vec![0.0; total_ineq],
             x: vec![0.0; n],
@@ -444,7 +454,8 @@ impl Solver {
                 let rows = (0..eq.rows())
                     .map(|i| eq.a.row(i))
                     .chain((0..ineq.rows()).filter(soft).map(|i| ineq.c.row(i)));
-                self.factor.project_rows(rows, &mut self.ls.j);
+                self.factor.project_rows(rows, &mut self.jz);
+                self.jz_source = Some((objective, self.factor.version()));
                 let mut m = 0;
                 let mut row_scale = 0.0f64;
                 for i in 0..eq.rows() {
@@ -460,6 +471,7 @@ impl Solver {
                         m += 1;
                     }
                 }
+                self.ls.j[..m * r].copy_from_slice(&self.jz[..m * r]);
                 let mu = level.damping;
                 if mu > 0.0 {
                     for (di, (a, b)) in self.d.iter_mut().zip(self.x0.iter().zip(&self.x)) {
@@ -614,30 +626,55 @@ impl Solver {
     /// its satisfied inequality rows become hard for the levels below.
     fn fix_level(&mut self, problem: &Problem, k: usize) {
         let level = &problem.levels[k];
-        for i in 0..level.equalities.rows() {
-            let r = RowRef {
-                level: k,
-                kind: RowKind::Equality,
-                row: i,
-            };
-            self.fix_row(problem, r);
-        }
-        let ineq = &level.inequalities;
-        for i in 0..ineq.rows() {
-            let index = self.offsets[k] + i;
-            let v = dot(ineq.c.row(i), &self.x);
+        let (eq, ineq) = (&level.equalities, &level.inequalities);
+        let offset = self.offsets[k];
+        let violated = |i: usize, x: &[f64]| {
+            let v = dot(ineq.c.row(i), x);
             let (l, u) = (ineq.lower[i], ineq.upper[i]);
-            let violated = v - u > FIX_TOL * (1.0 + u.abs()) || l - v > FIX_TOL * (1.0 + l.abs());
-            if violated {
+            v - u > FIX_TOL * (1.0 + u.abs()) || l - v > FIX_TOL * (1.0 + l.abs())
+        };
+        let in_objective = |state: RowState| matches!(state, RowState::Soft(Some(_)));
+        let current = Some((Objective::Level(k), self.factor.version()));
+        let z = self.factor.nullity();
+        let reuse = self.jz_source == current && z > 0;
+        if reuse {
+            // The last step projected the objective rows on the current `Z`: the equalities
+            // first, then the inequality rows in the objective, in index order.
+            let (state, jz, x) = (&self.state, &self.jz, &self.x);
+            let equalities = (0..eq.rows()).map(|i| {
+                let r = RowRef { level: k, kind: RowKind::Equality, row: i };
+                (eq.a.row(i), &jz[i * z..(i + 1) * z], Tag::Fixed(r))
+            });
+            let inequalities = (0..ineq.rows())
+                .filter(|&i| in_objective(state[offset + i]))
+                .enumerate()
+                .filter(|&(_, i)| violated(i, x))
+                .map(|(position, i)| {
+                    let a = eq.rows() + position;
+                    let r = RowRef { level: k, kind: RowKind::Inequality, row: i };
+                    (ineq.c.row(i), &jz[a * z..(a + 1) * z], Tag::Fixed(r))
+                });
+            self.factor.add_block(equalities.chain(inequalities), &mut self.added);
+        }
+        // Rows the block did not take (or all rows without a block) go one by one, in place of
+        // a held row they depend on if need be.
+        let mut b = 0;
+        for i in 0..eq.rows() {
+            if !(reuse && self.added[b]) {
+                self.fix_row(problem, RowRef { level: k, kind: RowKind::Equality, row: i });
+            }
+            b += 1;
+        }
+        for i in 0..ineq.rows() {
+            let index = offset + i;
+            let in_block = reuse && in_objective(self.state[index]);
+            if violated(i, &self.x) {
+                let taken = in_block && self.added[b];
+                b += usize::from(in_block);
                 self.state[index] = RowState::Fixed;
-                self.fix_row(
-                    problem,
-                    RowRef {
-                        level: k,
-                        kind: RowKind::Inequality,
-                        row: i,
-                    },
-                );
+                if !taken {
+                    self.fix_row(problem, RowRef { level: k, kind: RowKind::Inequality, row: i });
+                }
             } else {
                 self.state[index] = RowState::Hard(None);
             }
