@@ -8,10 +8,11 @@ use hqp_support::cascade::{cascade, slack_norms, Reference};
 use hqp_support::random::{random_problem, Rng};
 use sot_runtime::hqp::{Solver, Status};
 
-/// Problems compared.
-const PROBLEMS: usize = 3000;
 /// Relative agreement of the per-level slack norms.
 const SLACK_TOL: f64 = 1e-6;
+/// Relative margin by which a lower slack of the solver at a level shows that the reference gave
+/// that level up (within its own accuracy) for the levels below.
+const BETTER_TOL: f64 = 1e-7;
 /// Relative agreement of `x`, unique through the least-norm regularisation.
 const X_TOL: f64 = 1e-5;
 
@@ -19,21 +20,23 @@ const X_TOL: f64 = 1e-5;
 enum Verdict {
     /// Same slack norms everywhere (and the same `x`).
     Agree,
-    /// At the first level that differs, the solver's slack is smaller: its `x` certifies that
-    /// the interior-point cascade stopped short of the optimum.
+    /// At a level where the slacks agree so far, the solver's is smaller by more than
+    /// `BETTER_TOL`: its `x` certifies that the interior-point cascade stopped short there.
     ReferenceWorse,
-    /// At the first level that differs, the solver's slack is larger: a defect of the solver.
+    /// At a level where the slacks agree so far, the solver's is larger by more than
+    /// `SLACK_TOL`: a defect of the solver.
     SolverWorse(String),
 }
 
 fn compare(case: usize, ours: &[f64], x: &[f64], reference: &Reference) -> Verdict {
     for (k, (s, s_ref)) in ours.iter().zip(&reference.slack_norms).enumerate() {
-        if (s - s_ref).abs() > SLACK_TOL * (1.0 + s_ref) {
-            return if s < s_ref {
-                Verdict::ReferenceWorse
-            } else {
-                Verdict::SolverWorse(format!("case {case} level {k}: slack {s:e} vs {s_ref:e}"))
-            };
+        if *s < s_ref - BETTER_TOL * (1.0 + s_ref) {
+            return Verdict::ReferenceWorse;
+        }
+        if *s > s_ref + SLACK_TOL * (1.0 + s_ref) {
+            return Verdict::SolverWorse(format!(
+                "case {case} level {k}: slack {s:e} vs {s_ref:e}"
+            ));
         }
     }
     let scale = 1.0 + reference.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -54,14 +57,27 @@ fn compare(case: usize, ours: &[f64], x: &[f64], reference: &Reference) -> Verdi
 
 #[test]
 fn random_problems_match_the_clarabel_cascade() {
-    let mut rng = Rng::new(0x50_7C0DE);
+    run(0x50_7C0DE, 8, 3000, 1);
+}
+
+/// Larger problems, where the interior-point reference fails more often (about 4 % at up to 20
+/// variables); the solver must still never be worse.
+#[test]
+fn larger_random_problems_match_the_clarabel_cascade() {
+    run(0xB16_5EED, 20, 400, 8);
+}
+
+/// Compares `problems` seeded problems of up to `max_n` variables, allowing the reference to fail
+/// or stop short on at most `reference_percent` % of them.
+fn run(seed: u64, max_n: usize, problems: usize, reference_percent: usize) {
+    let mut rng = Rng::new(seed);
     let mut reference_failed = 0;
     let mut reference_worse = 0;
     let mut defects = Vec::new();
     let mut infeasible_levels = 0;
     let mut active_rows = 0;
-    for case in 0..PROBLEMS {
-        let problem = random_problem(&mut rng, 8);
+    for case in 0..problems {
+        let problem = random_problem(&mut rng, max_n);
         let mut solver = Solver::for_problem(&problem);
         let solution = solver.solve(&problem).clone();
         assert_eq!(solution.status, Status::Optimal, "case {case}: {problem:?}");
@@ -92,17 +108,17 @@ fn random_problems_match_the_clarabel_cascade() {
         defects.join("\n")
     );
     assert!(
-        (reference_failed + reference_worse) * 100 < PROBLEMS,
+        (reference_failed + reference_worse) * 100 <= reference_percent * problems,
         "clarabel failed on {reference_failed} problems and stopped short on {reference_worse}"
     );
     // The generator must exercise infeasible levels and active inequalities.
     assert!(
-        infeasible_levels > PROBLEMS / 2,
+        infeasible_levels > problems / 2,
         "{infeasible_levels} infeasible levels"
     );
-    assert!(active_rows > PROBLEMS, "{active_rows} active rows");
+    assert!(active_rows > problems, "{active_rows} active rows");
     eprintln!(
-        "{PROBLEMS} problems: {infeasible_levels} infeasible levels, {active_rows} active rows, \
+        "{problems} problems: {infeasible_levels} infeasible levels, {active_rows} active rows, \
          reference failed on {reference_failed} and stopped short on {reference_worse}"
     );
 }
