@@ -467,9 +467,10 @@ mod tests {
         let mut projected = vec![0.0; rows.len() * z];
         f.project_rows(rows.iter().map(|r| r.as_slice()), &mut projected);
         let mut added = [false; 3];
-        let items = rows.iter().enumerate().map(|(i, r)| {
-            (r.as_slice(), &projected[i * z..(i + 1) * z], tag(i + 1))
-        });
+        let items = rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (r.as_slice(), &projected[i * z..(i + 1) * z], tag(i + 1)));
         assert_eq!(f.add_block(items, &mut added), 2);
         assert_eq!(added, [true, false, true]);
         assert_eq!(f.tags(), &[tag(0), tag(1), tag(3)]);

@@ -33,6 +33,10 @@ pub struct LeastSquares {
     gram: Vec<f64>,
     /// Scratch, `(max(max_rows, n))`.
     w: Vec<f64>,
+    /// Squared norms of the remaining part of each row, downdated at each step, `(max_rows)`.
+    norms: Vec<f64>,
+    /// Squared norms of the rows before the decomposition, `(max_rows)`.
+    norms0: Vec<f64>,
 }
 
 impl LeastSquares {
@@ -47,6 +51,8 @@ impl LeastSquares {
             b: vec![0.0; max_rows * n],
             gram: vec![0.0; max_rows * max_rows],
             w: vec![0.0; max_rows.max(n)],
+            norms: vec![0.0; max_rows],
+            norms0: vec![0.0; max_rows],
         }
     }
 
@@ -126,6 +132,11 @@ impl LeastSquares {
             *p = a;
         }
         let threshold = (LS_RANK_TOL * row_scale).powi(2);
+        for a in 0..m {
+            let t = &j[a * r..(a + 1) * r];
+            self.norms[a] = dot(t, t);
+            self.norms0[a] = self.norms[a];
+        }
         let mut rank = 0;
         let steps = m.min(r);
         while rank < steps {
@@ -133,11 +144,9 @@ impl LeastSquares {
             // Pivot: the remaining row with the largest norm on the columns k..r.
             let (mut best, mut best_norm) = (k, -1.0);
             for a in k..m {
-                let t = &j[a * r + k..(a + 1) * r];
-                let s = dot(t, t);
-                if s > best_norm {
+                if self.norms[a] > best_norm {
                     best = a;
-                    best_norm = s;
+                    best_norm = self.norms[a];
                 }
             }
             if best_norm <= threshold || best_norm == 0.0 {
@@ -149,6 +158,8 @@ impl LeastSquares {
                 }
                 self.e.swap(k, best);
                 self.perm.swap(k, best);
+                self.norms.swap(k, best);
+                self.norms0.swap(k, best);
             }
             let (head, tail) = j.split_at_mut((k + 1) * r);
             let v = &mut head[k * r + k..(k + 1) * r];
@@ -156,7 +167,15 @@ impl LeastSquares {
             self.tau[k] = tau;
             self.diag[k] = beta;
             for a in 0..m - k - 1 {
-                reflect_row(&mut tail[a * r + k..(a + 1) * r], v, tau);
+                let t = &mut tail[a * r + k..(a + 1) * r];
+                reflect_row(t, v, tau);
+                // Downdate the norm of columns k + 1..r; recompute it when cancellation looms
+                // (as LAPACK's xGEQP3 does).
+                let row = k + 1 + a;
+                self.norms[row] -= t[0] * t[0];
+                if self.norms[row] <= 1e-6 * self.norms0[row] {
+                    self.norms[row] = dot(&t[1..], &t[1..]);
+                }
             }
             rank += 1;
         }

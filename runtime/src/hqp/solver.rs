@@ -642,7 +642,11 @@ impl Solver {
             // first, then the inequality rows in the objective, in index order.
             let (state, jz, x) = (&self.state, &self.jz, &self.x);
             let equalities = (0..eq.rows()).map(|i| {
-                let r = RowRef { level: k, kind: RowKind::Equality, row: i };
+                let r = RowRef {
+                    level: k,
+                    kind: RowKind::Equality,
+                    row: i,
+                };
                 (eq.a.row(i), &jz[i * z..(i + 1) * z], Tag::Fixed(r))
             });
             let inequalities = (0..ineq.rows())
@@ -651,17 +655,29 @@ impl Solver {
                 .filter(|&(_, i)| violated(i, x))
                 .map(|(position, i)| {
                     let a = eq.rows() + position;
-                    let r = RowRef { level: k, kind: RowKind::Inequality, row: i };
+                    let r = RowRef {
+                        level: k,
+                        kind: RowKind::Inequality,
+                        row: i,
+                    };
                     (ineq.c.row(i), &jz[a * z..(a + 1) * z], Tag::Fixed(r))
                 });
-            self.factor.add_block(equalities.chain(inequalities), &mut self.added);
+            self.factor
+                .add_block(equalities.chain(inequalities), &mut self.added);
         }
         // Rows the block did not take (or all rows without a block) go one by one, in place of
         // a held row they depend on if need be.
         let mut b = 0;
         for i in 0..eq.rows() {
             if !(reuse && self.added[b]) {
-                self.fix_row(problem, RowRef { level: k, kind: RowKind::Equality, row: i });
+                self.fix_row(
+                    problem,
+                    RowRef {
+                        level: k,
+                        kind: RowKind::Equality,
+                        row: i,
+                    },
+                );
             }
             b += 1;
         }
@@ -673,7 +689,14 @@ impl Solver {
                 b += usize::from(in_block);
                 self.state[index] = RowState::Fixed;
                 if !taken {
-                    self.fix_row(problem, RowRef { level: k, kind: RowKind::Inequality, row: i });
+                    self.fix_row(
+                        problem,
+                        RowRef {
+                            level: k,
+                            kind: RowKind::Inequality,
+                            row: i,
+                        },
+                    );
                 }
             } else {
                 self.state[index] = RowState::Hard(None);
