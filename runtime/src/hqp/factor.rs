@@ -10,7 +10,7 @@
 // Triangular solves and sweeps read as in the book with explicit indices.
 #![allow(clippy::needless_range_loop)]
 
-use super::kernels::{axpy, dot, givens, householder, norm, reflect_row};
+use super::kernels::{combine_rows, dot, dot_rows, givens, householder, norm, reflect_rows};
 use super::{Bound, RowRef};
 
 /// Relative norm below which a row, projected on the null space of the rows already held, is
@@ -142,11 +142,7 @@ impl Factor {
             v.copy_from_slice(row);
         } else {
             v.fill(0.0);
-            for (i, &ri) in row.iter().enumerate() {
-                if ri != 0.0 {
-                    axpy(ri, &self.q[i * n..(i + 1) * n], v);
-                }
-            }
+            combine_rows(v, 1.0, row, &self.q, n, 0);
         }
         let r = self.rank;
         let row_norm = norm(row);
@@ -154,9 +150,7 @@ impl Factor {
             return false;
         }
         let (tau, beta) = householder(&mut v[r..]);
-        for i in 0..n {
-            reflect_row(&mut self.q[i * n + r..(i + 1) * n], &v[r..], tau);
-        }
+        reflect_rows(&mut self.q, n, 0..n, r, &v[r..], tau);
         let l_row = &mut self.l[r * n..(r + 1) * n];
         l_row[..r].copy_from_slice(&v[..r]);
         l_row[r] = beta;
@@ -184,11 +178,7 @@ impl Factor {
         for (row, z_part, tag) in rows {
             let w = &mut self.block[m * n..(m + 1) * n];
             w[..r0].fill(0.0);
-            for (i, &ri) in row.iter().enumerate() {
-                if ri != 0.0 {
-                    axpy(ri, &self.q[i * n..i * n + r0], &mut w[..r0]);
-                }
-            }
+            combine_rows(&mut w[..r0], 1.0, row, &self.q, n, 0);
             w[r0..].copy_from_slice(&z_part[..n - r0]);
             self.block_norm[m] = norm(row);
             // The tag waits in the tags list, past the rows held, until its row is added.
@@ -209,12 +199,8 @@ impl Factor {
                 continue;
             }
             let (tau, beta) = householder(&mut w[r..]);
-            for k in 0..n {
-                reflect_row(&mut self.q[k * n + r..(k + 1) * n], &w[r..], tau);
-            }
-            for j in 0..m - i - 1 {
-                reflect_row(&mut tail[j * n + r..(j + 1) * n], &w[r..], tau);
-            }
+            reflect_rows(&mut self.q, n, 0..n, r, &w[r..], tau);
+            reflect_rows(tail, n, 0..m - i - 1, r, &w[r..], tau);
             let l_row = &mut self.l[r * n..(r + 1) * n];
             l_row[..r].copy_from_slice(&w[..r]);
             l_row[r] = beta;
@@ -242,11 +228,7 @@ impl Factor {
         let (n, r) = (self.n, self.rank);
         let v = &mut self.scratch;
         v.fill(0.0);
-        for (i, &ri) in row.iter().enumerate() {
-            if ri != 0.0 {
-                axpy(ri, &self.q[i * n..(i + 1) * n], v);
-            }
-        }
+        combine_rows(v, 1.0, row, &self.q, n, 0);
         // row Q = [cᵀ L, 0]: back substitution of Lᵀ c = v[..r], in place.
         for j in (0..r).rev() {
             let mut s = v[j];
@@ -324,21 +306,14 @@ impl Factor {
                 continue;
             }
             j_row.fill(0.0);
-            for (i, &mi) in m_row.iter().enumerate() {
-                if mi != 0.0 {
-                    axpy(mi, &self.q[i * n + r..(i + 1) * n], j_row);
-                }
-            }
+            combine_rows(j_row, 1.0, m_row, &self.q, n, r);
         }
     }
 
     /// `p = Z dz`, `dz (nullity)`, `p (n)`.
     pub fn null_to_full(&self, dz: &[f64], p: &mut [f64]) {
         let (n, r) = (self.n, self.rank);
-        let dz = &dz[..n - r];
-        for (i, pi) in p.iter_mut().enumerate() {
-            *pi = dot(&self.q[i * n + r..(i + 1) * n], dz);
-        }
+        dot_rows(&mut p[..n], &self.q, n, r, &dz[..n - r]);
     }
 
     /// `dz = Zᵀ v`, `v (n)`, `dz (nullity)` used.
@@ -346,11 +321,7 @@ impl Factor {
         let (n, r) = (self.n, self.rank);
         let dz = &mut dz[..n - r];
         dz.fill(0.0);
-        for (i, &vi) in v.iter().enumerate() {
-            if vi != 0.0 {
-                axpy(vi, &self.q[i * n + r..(i + 1) * n], dz);
-            }
-        }
+        combine_rows(dz, 1.0, v, &self.q, n, r);
     }
 
     /// Multipliers `ν (rank)` of the held rows for the gradient `g (n)`: `Tᵀ ν = −g` in the
@@ -359,11 +330,7 @@ impl Factor {
         let (n, r) = (self.n, self.rank);
         let nu = &mut nu[..r];
         nu.fill(0.0);
-        for (i, &gi) in g.iter().enumerate() {
-            if gi != 0.0 {
-                axpy(-gi, &self.q[i * n..i * n + r], nu);
-            }
-        }
+        combine_rows(nu, -1.0, g, &self.q, n, 0);
         for j in (0..r).rev() {
             let mut s = nu[j];
             for i in j + 1..r {

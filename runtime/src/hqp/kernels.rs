@@ -4,7 +4,7 @@
 //! contiguous rows and the compiler can vectorise it.
 
 /// Dot product of two slices of equal length.
-#[inline]
+#[inline(always)]
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     debug_assert_eq!(a.len(), b.len());
     let n = a.len().min(b.len());
@@ -26,7 +26,7 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// `y += alpha * x` on slices of equal length.
-#[inline]
+#[inline(always)]
 pub fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
     debug_assert_eq!(x.len(), y.len());
     let n = x.len().min(y.len());
@@ -90,6 +90,166 @@ pub fn reflect_row(row: &mut [f64], v: &[f64], tau: f64) {
     axpy(-s, v, row);
 }
 
+/// Whether the CPU runs AVX2, so that the batched kernels below take their 256-bit build.
+/// The standard library caches the answer.
+#[inline(always)]
+fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Runs a batched kernel body in a build for AVX2 when the CPU has it, else in the baseline
+/// build. The body is the same code; only the vector width changes.
+macro_rules! dispatch {
+    ($avx2:ident, $body:ident ( $($arg:expr),* )) => {{
+        #[cfg(target_arch = "x86_64")]
+        if avx2() {
+            // SAFETY: the CPU supports AVX2, checked at run time just above.
+            return unsafe { $avx2($($arg),*) };
+        }
+        $body($($arg),*)
+    }};
+}
+
+/// Applies `I − τ v vᵀ` from the right to the columns `col..col + v.len()` of the rows `rows`
+/// of a row-major matrix with row length `stride`.
+pub fn reflect_rows(
+    data: &mut [f64],
+    stride: usize,
+    rows: std::ops::Range<usize>,
+    col: usize,
+    v: &[f64],
+    tau: f64,
+) {
+    if tau == 0.0 {
+        return;
+    }
+    dispatch!(
+        reflect_rows_avx2,
+        reflect_rows_body(data, stride, rows, col, v, tau)
+    )
+}
+
+#[inline(always)]
+fn reflect_rows_body(
+    data: &mut [f64],
+    stride: usize,
+    rows: std::ops::Range<usize>,
+    col: usize,
+    v: &[f64],
+    tau: f64,
+) {
+    for i in rows {
+        let row = &mut data[i * stride + col..i * stride + col + v.len()];
+        let s = tau * dot(row, v);
+        axpy(-s, v, row);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn reflect_rows_avx2(
+    data: &mut [f64],
+    stride: usize,
+    rows: std::ops::Range<usize>,
+    col: usize,
+    v: &[f64],
+    tau: f64,
+) {
+    reflect_rows_body(data, stride, rows, col, v, tau)
+}
+
+/// `out += scale Σᵢ cᵢ data[i, col..col + out.len()]` over the rows of a row-major matrix with
+/// row length `stride`, skipping zero coefficients: a row vector times a block of columns.
+pub fn combine_rows(
+    out: &mut [f64],
+    scale: f64,
+    coefficients: &[f64],
+    data: &[f64],
+    stride: usize,
+    col: usize,
+) {
+    dispatch!(
+        combine_rows_avx2,
+        combine_rows_body(out, scale, coefficients, data, stride, col)
+    )
+}
+
+#[inline(always)]
+fn combine_rows_body(
+    out: &mut [f64],
+    scale: f64,
+    coefficients: &[f64],
+    data: &[f64],
+    stride: usize,
+    col: usize,
+) {
+    let width = out.len();
+    let row = |i: usize| &data[i * stride + col..i * stride + col + width];
+    // Four rows per pass: `out` is loaded and stored once for four multiply-adds.
+    let mut i = 0;
+    let m = coefficients.len();
+    while i + 4 <= m {
+        let c = [
+            scale * coefficients[i],
+            scale * coefficients[i + 1],
+            scale * coefficients[i + 2],
+            scale * coefficients[i + 3],
+        ];
+        if c != [0.0; 4] {
+            let (r0, r1, r2, r3) = (row(i), row(i + 1), row(i + 2), row(i + 3));
+            for (j, o) in out.iter_mut().enumerate() {
+                *o += (c[0] * r0[j] + c[1] * r1[j]) + (c[2] * r2[j] + c[3] * r3[j]);
+            }
+        }
+        i += 4;
+    }
+    for (k, &coefficient) in coefficients.iter().enumerate().skip(i) {
+        let c = scale * coefficient;
+        if c != 0.0 {
+            axpy(c, row(k), out);
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn combine_rows_avx2(
+    out: &mut [f64],
+    scale: f64,
+    coefficients: &[f64],
+    data: &[f64],
+    stride: usize,
+    col: usize,
+) {
+    combine_rows_body(out, scale, coefficients, data, stride, col)
+}
+
+/// `out[i] = data[i, col..col + x.len()] · x` for the rows of a row-major matrix with row length
+/// `stride`: a block of columns times a vector.
+pub fn dot_rows(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
+    dispatch!(dot_rows_avx2, dot_rows_body(out, data, stride, col, x))
+}
+
+#[inline(always)]
+fn dot_rows_body(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = dot(&data[i * stride + col..i * stride + col + x.len()], x);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn dot_rows_avx2(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
+    dot_rows_body(out, data, stride, col, x)
+}
+
 /// A plane rotation `(c, s)` with `[c s; -s c] [a; b] = [r; 0]`, and `r`.
 ///
 /// Golub and Van Loan 2013, Algorithm 5.1.3.
@@ -115,6 +275,49 @@ mod tests {
         assert!((row[0] - beta).abs() < 1e-14);
         assert!(row[1..].iter().all(|x| x.abs() < 1e-14));
         assert!((beta.abs() - norm(&original)).abs() < 1e-14);
+    }
+
+    #[test]
+    fn batched_kernels_match_the_row_by_row_definitions() {
+        let (rows, stride, col, width) = (7, 9, 2, 6);
+        let data: Vec<f64> = (0..rows * stride)
+            .map(|k| ((k * 37) % 11) as f64 - 5.0)
+            .collect();
+        let c: Vec<f64> = (0..rows)
+            .map(|i| if i == 3 { 0.0 } else { i as f64 - 2.5 })
+            .collect();
+        let mut out = vec![1.0; width];
+        combine_rows(&mut out, 0.5, &c, &data, stride, col);
+        for (j, o) in out.iter().enumerate() {
+            let naive: f64 = 1.0
+                + (0..rows)
+                    .map(|i| 0.5 * c[i] * data[i * stride + col + j])
+                    .sum::<f64>();
+            assert!((o - naive).abs() < 1e-12);
+        }
+        let x: Vec<f64> = (0..width).map(|j| 0.25 * j as f64 - 0.5).collect();
+        let mut d = vec![0.0; rows];
+        dot_rows(&mut d, &data, stride, col, &x);
+        for (i, di) in d.iter().enumerate() {
+            let naive: f64 = (0..width).map(|j| data[i * stride + col + j] * x[j]).sum();
+            assert!((di - naive).abs() < 1e-12);
+        }
+        let mut v = x.clone();
+        let (tau, _) = householder(&mut v);
+        let mut batched = data.clone();
+        reflect_rows(&mut batched, stride, 1..rows, col, &v, tau);
+        let mut single = data.clone();
+        for i in 1..rows {
+            reflect_row(
+                &mut single[i * stride + col..i * stride + col + width],
+                &v,
+                tau,
+            );
+        }
+        assert!(batched
+            .iter()
+            .zip(&single)
+            .all(|(a, b)| (a - b).abs() < 1e-12));
     }
 
     #[test]
