@@ -9,7 +9,7 @@
 // Triangular solves and sweeps read as in the book with explicit indices.
 #![allow(clippy::needless_range_loop)]
 
-use super::kernels::{axpy, dot, householder, reflect_row};
+use super::kernels::{axpy, dot, householder, reflect_row, reflect_rows};
 
 /// Relative row norm under which the remaining rows of `J` count as dependent.
 pub const LS_RANK_TOL: f64 = 1e-10;
@@ -166,9 +166,9 @@ impl LeastSquares {
             let (tau, beta) = householder(v);
             self.tau[k] = tau;
             self.diag[k] = beta;
+            reflect_rows(tail, r, 0..m - k - 1, k, v, tau);
             for a in 0..m - k - 1 {
-                let t = &mut tail[a * r + k..(a + 1) * r];
-                reflect_row(t, v, tau);
+                let t = &tail[a * r + k..(a + 1) * r];
                 // Downdate the norm of columns k + 1..r; recompute it when cancellation looms
                 // (as LAPACK's xGEQP3 does).
                 let row = k + 1 + a;

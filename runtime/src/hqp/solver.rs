@@ -14,7 +14,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::factor::{Added, Factor, Tag};
-use super::kernels::{axpy, dot, norm, norm_inf};
+use super::kernels::{axpy, dot, dot_rows, norm, norm_inf};
 use super::least_squares::LeastSquares;
 
 mod report;
@@ -117,6 +117,8 @@ pub struct Solver {
     jz_source: Option<(Objective, u64)>,
     /// Which rows a block addition took, `(max_rows)`.
     added: Vec<bool>,
+    /// `C p` of the inequality rows of one level, `(max inequality rows)`.
+    cp: Vec<f64>,
     /// Role of each inequality row, by global index.
     state: Vec<RowState>,
     /// Norm of each inequality row, by global index.
@@ -190,6 +192,7 @@ impl Solver {
             jz: vec![0.0; max_rows.max(1) * n],
             jz_source: None,
             added: vec![false; max_rows.max(1)],
+            cp: vec![0.0; capacities.iter().map(|c| c.inequalities).max().unwrap_or(0)],
             state: vec![RowState::Pending; total_ineq],
             row_norm: vec![0.0; total_ineq],
             x: vec![0.0; n],
@@ -540,7 +543,7 @@ impl Solver {
     }
 
     /// Largest step `α ≤ 1` along `p` that no satisfied row crosses, and the row that stops it.
-    fn ratio_test(&self, problem: &Problem, objective: Objective) -> (f64, Option<Block>) {
+    fn ratio_test(&mut self, problem: &Problem, objective: Objective) -> (f64, Option<Block>) {
         let pn = norm(&self.p);
         let mut alpha = 1.0;
         let mut block = None;
@@ -554,6 +557,13 @@ impl Solver {
         let levels = (0..above).chain(current);
         for k in levels {
             let ineq = &problem.levels[k].inequalities;
+            dot_rows(
+                &mut self.cp[..ineq.rows()],
+                ineq.c.as_slice(),
+                self.n,
+                0,
+                &self.p,
+            );
             for i in 0..ineq.rows() {
                 let index = self.offsets[k] + i;
                 let soft = match self.state[index] {
@@ -562,7 +572,7 @@ impl Solver {
                     _ => continue,
                 };
                 let c = ineq.c.row(i);
-                let cp = dot(c, &self.p);
+                let cp = self.cp[i];
                 let threshold = STEP_TOL * self.row_norm[index] * pn;
                 let (bound, limit) = if cp > threshold && ineq.upper[i].is_finite() {
                     (Bound::Upper, ineq.upper[i])
