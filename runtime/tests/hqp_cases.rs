@@ -375,3 +375,35 @@ fn the_humanoid_stack_matches_the_cascade_cold_and_along_warm_cycles() {
         );
     }
 }
+
+#[test]
+fn a_regularisation_target_matches_the_cascade_on_random_problems() {
+    let mut rng = Rng::new(19);
+    let mut compared = 0;
+    for case in 0..300 {
+        let mut p = random_problem(&mut rng, 6);
+        let target: Vec<f64> = (0..p.n()).map(|_| rng.uniform(-2.0, 2.0)).collect();
+        p.regularization = Regularization::Target(target);
+        let s = Solver::for_problem(&p).solve(&p).clone();
+        assert_eq!(s.status, Status::Optimal);
+        let Some(reference) = cascade(&p) else {
+            continue;
+        };
+        let ours = slack_norms(&p, &s.x);
+        let agree = ours
+            .iter()
+            .zip(&reference.slack_norms)
+            .all(|(a, b)| (a - b).abs() <= 1e-6 * (1.0 + b));
+        // Only where the reference reached the optimum of every level is `x` comparable.
+        if agree {
+            assert!(
+                close(&s.x, &reference.x, 1e-5),
+                "case {case}: {:?} vs {:?}",
+                s.x,
+                reference.x
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared > 280, "{compared} problems compared");
+}
