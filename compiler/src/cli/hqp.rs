@@ -11,8 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use serde::Deserialize;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
 use sot_runtime::hqp::{Bound, LevelCapacity, Problem, RowKind, Solution, Solver, Status};
 
 /// Subcommands of `sotc hqp`.
@@ -56,7 +55,11 @@ pub fn run(command: Command) -> ExitCode {
         let warm = median_micros(n, || {
             solver.solve(&parsed.problem);
         });
-        output["timing"] = json!({"repeat": n, "median_cold_us": cold, "median_warm_us": warm});
+        output.timing = Some(TimingJson {
+            repeat: n,
+            median_cold_us: cold,
+            median_warm_us: warm,
+        });
     }
     match serde_json::to_string_pretty(&output) {
         Ok(s) => println!("{s}"),
@@ -293,44 +296,75 @@ fn status_name(status: Status) -> String {
     }
 }
 
+/// The solution as printed, fields in the order of the contract.
+#[derive(Debug, Serialize)]
+struct SolutionJson {
+    x: Vec<f64>,
+    levels: Vec<LevelJsonOut>,
+    iterations: usize,
+    status: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    timing: Option<TimingJson>,
+}
+
+#[derive(Debug, Serialize)]
+struct LevelJsonOut {
+    name: String,
+    slack_norm: f64,
+    active: Vec<usize>,
+    active_bounds: Vec<&'static str>,
+    conflicts: Vec<ConflictJson>,
+}
+
+#[derive(Debug, Serialize)]
+struct ConflictJson {
+    level: String,
+    kind: &'static str,
+    row: usize,
+    weight: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct TimingJson {
+    repeat: u32,
+    median_cold_us: f64,
+    median_warm_us: f64,
+}
+
 /// The solution as JSON.
-fn render(parsed: &Parsed, solution: &Solution) -> Value {
+fn render(parsed: &Parsed, solution: &Solution) -> SolutionJson {
     let problem = &parsed.problem;
-    let levels: Vec<Value> = problem
+    let levels = problem
         .levels
         .iter()
         .zip(&solution.levels)
-        .map(|(level, report)| {
-            let conflicts: Vec<Value> = report
+        .map(|(level, report)| LevelJsonOut {
+            name: level.name.clone(),
+            slack_norm: report.slack_norm,
+            active: report.active.iter().map(|a| a.row).collect(),
+            active_bounds: report.active.iter().map(|a| bound_name(a.bound)).collect(),
+            conflicts: report
                 .conflicts
                 .iter()
-                .map(|c| {
-                    json!({
-                        "level": problem.levels[c.row.level].name,
-                        "kind": match c.row.kind {
-                            RowKind::Equality => "equality",
-                            RowKind::Inequality => "inequality",
-                        },
-                        "row": c.row.row,
-                        "weight": c.weight,
-                    })
+                .map(|c| ConflictJson {
+                    level: problem.levels[c.row.level].name.clone(),
+                    kind: match c.row.kind {
+                        RowKind::Equality => "equality",
+                        RowKind::Inequality => "inequality",
+                    },
+                    row: c.row.row,
+                    weight: c.weight,
                 })
-                .collect();
-            json!({
-                "name": level.name,
-                "slack_norm": report.slack_norm,
-                "active": report.active.iter().map(|a| a.row).collect::<Vec<_>>(),
-                "active_bounds": report.active.iter().map(|a| bound_name(a.bound)).collect::<Vec<_>>(),
-                "conflicts": conflicts,
-            })
+                .collect(),
         })
         .collect();
-    json!({
-        "x": solution.x,
-        "levels": levels,
-        "iterations": solution.iterations,
-        "status": status_name(solution.status),
-    })
+    SolutionJson {
+        x: solution.x.clone(),
+        levels,
+        iterations: solution.iterations,
+        status: status_name(solution.status),
+        timing: None,
+    }
 }
 
 #[cfg(test)]
@@ -346,11 +380,16 @@ mod tests {
         let parsed = parse(text).unwrap();
         let mut solver = Solver::for_problem(&parsed.problem);
         let out = render(&parsed, solver.solve(&parsed.problem));
-        assert_eq!(out["status"], "optimal");
-        let x: Vec<f64> = serde_json::from_value(out["x"].clone()).unwrap();
-        assert!((x[0] - 0.5).abs() < 1e-12 && (x[1] - 1.5).abs() < 1e-12);
-        assert_eq!(out["levels"][1]["name"], "limit");
-        assert_eq!(out["levels"][1]["active"], json!([0]));
+        assert_eq!(out.status, "optimal");
+        assert!((out.x[0] - 0.5).abs() < 1e-12 && (out.x[1] - 1.5).abs() < 1e-12);
+        assert_eq!(out.levels[1].name, "limit");
+        assert_eq!(out.levels[1].active, [0]);
+        let text = serde_json::to_string(&out).unwrap();
+        // The keys keep the contract's order: x, levels (name first), iterations, status.
+        let at = |key: &str| text.find(key).unwrap();
+        assert!(text.starts_with("{\"x\":["), "{text}");
+        assert!(at("\"levels\":[{\"name\":\"reach\"") < at("\"iterations\""));
+        assert!(at("\"iterations\"") < at("\"status\""));
     }
 
     #[test]
