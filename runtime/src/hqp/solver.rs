@@ -16,13 +16,13 @@
 use super::factor::{Added, Factor, Tag};
 use super::kernels::{axpy, dot, dot_rows, norm, norm_inf};
 use super::least_squares::LeastSquares;
-
-mod report;
-mod warm_start;
 use super::{
     Bound, Defect, LevelCapacity, LevelReport, Problem, Regularization, RowKind, RowRef, Solution,
     Status,
 };
+
+mod report;
+mod warm_start;
 
 /// Relative distance to a bound under which a row counts as at the bound.
 const BOUND_TOL: f64 = 1e-12;
