@@ -1,0 +1,455 @@
+//! The orthogonal factorisation of the rows that hold the iterate: `T Q = [L 0]`.
+//!
+//! `T` stacks the rows kept fixed by the levels above (equalities and violated inequalities) and
+//! the working set of inequality rows at a bound. `Q` is orthogonal, `(n × n)`; its first `rank`
+//! columns `Y` span the rows and the others `Z` their null space, in which every later step moves.
+//! `L` is lower triangular, `(rank × rank)`. Rows are appended by one Householder reflection and
+//! removed by a sweep of plane rotations (Golub and Van Loan, Matrix Computations 2013, §6.5), so
+//! the working set changes in `O(n²)` without refactorising.
+
+// Triangular solves and sweeps read as in the book with explicit indices.
+#![allow(clippy::needless_range_loop)]
+
+use super::kernels::{combine_rows, dot, dot_rows, givens, householder, norm, reflect_rows};
+use super::{Bound, RowRef};
+
+/// Relative norm below which a row, projected on the null space of the rows already held, is
+/// taken as dependent on them and not added.
+pub const RANK_TOL: f64 = 1e-10;
+
+/// Relative weight of a held row in a dependent row's expansion above which the dependent row
+/// replaces it (see [`Factor::add_or_swap`]).
+pub const SWAP_TOL: f64 = 1e-8;
+
+/// Outcome of [`Factor::add_or_swap`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Added {
+    /// The row was independent and is added.
+    Yes,
+    /// The row replaced this held row, on which it depended.
+    Swapped(Tag),
+    /// The row replaced this held row, but then failed to enter: the caller adds the held row
+    /// back.
+    Lost(Tag),
+    /// The row depends on fixed rows only and is not added.
+    Dependent,
+}
+
+/// What a row of the factorisation stands for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tag {
+    /// A row of a level above kept at its optimal value: an equality row, or an inequality row
+    /// violated at the optimum of its level.
+    Fixed(RowRef),
+    /// An inequality row of a level above held at one of its bounds (the working set).
+    Held {
+        /// Global index of the inequality row.
+        index: usize,
+        /// The bound it is held at.
+        bound: Bound,
+    },
+}
+
+/// `T Q = [L 0]` on preallocated storage, with `T` of at most `n` independent rows.
+#[derive(Clone, Debug)]
+pub struct Factor {
+    /// Number of variables.
+    n: usize,
+    /// Number of rows held.
+    rank: usize,
+    /// `Q`, row-major `(n × n)`.
+    q: Vec<f64>,
+    /// `L`, row-major `(n × n)`, lower triangular in its leading `(rank × rank)` block.
+    l: Vec<f64>,
+    /// What each held row stands for, `(rank)` used.
+    tags: Vec<Tag>,
+    /// Scratch vector, `(n)`.
+    scratch: Vec<f64>,
+    /// Incremented by every change of the rows held, so that callers can tell whether rows they
+    /// projected on `Z` are still current.
+    version: u64,
+    /// Whether `Q = I` (no row added since the last reset).
+    identity: bool,
+    /// Coordinates `row Q` of a block of rows being added, row-major `(max_block × n)`.
+    block: Vec<f64>,
+    /// Norms of the rows of the block, `(max_block)`.
+    block_norm: Vec<f64>,
+}
+
+impl Factor {
+    /// Allocates the factorisation of zero rows on `n` variables, taking blocks of at most
+    /// `max_block` rows at once.
+    pub fn new(n: usize, max_block: usize) -> Self {
+        let mut f = Factor {
+            n,
+            rank: 0,
+            q: vec![0.0; n * n],
+            l: vec![0.0; n * n],
+            tags: Vec::with_capacity(n + max_block),
+            scratch: vec![0.0; n],
+            version: 0,
+            identity: true,
+            block: vec![0.0; max_block * n],
+            block_norm: vec![0.0; max_block],
+        };
+        f.reset();
+        f
+    }
+
+    /// Drops every row: `Q = I`.
+    pub fn reset(&mut self) {
+        self.version += 1;
+        self.identity = true;
+        self.rank = 0;
+        self.tags.clear();
+        self.q.fill(0.0);
+        for i in 0..self.n {
+            self.q[i * self.n + i] = 1.0;
+        }
+    }
+
+    /// Changes with every change of the rows held.
+    pub fn version(&self) -> u64 {
+        self.version
+    }
+
+    /// Number of rows held, the dimension of the range `Y`.
+    pub fn rank(&self) -> usize {
+        self.rank
+    }
+
+    /// Dimension of the null space `Z`.
+    pub fn nullity(&self) -> usize {
+        self.n - self.rank
+    }
+
+    /// What the held rows stand for, `(rank)`.
+    pub fn tags(&self) -> &[Tag] {
+        &self.tags
+    }
+
+    /// Appends `row` unless it depends on the rows held; returns whether it was added.
+    ///
+    /// `v = row Q`; one reflection of `v[rank..]` onto the first axis, applied to the columns
+    /// `rank..n` of `Q`, makes the new row of `L` equal to `[v[..rank], β]`.
+    pub fn add(&mut self, row: &[f64], tag: Tag) -> bool {
+        let n = self.n;
+        if self.rank == n {
+            return false;
+        }
+        let v = &mut self.scratch;
+        if self.identity {
+            v.copy_from_slice(row);
+        } else {
+            v.fill(0.0);
+            combine_rows(v, 1.0, row, &self.q, n, 0);
+        }
+        let r = self.rank;
+        let row_norm = norm(row);
+        if norm(&v[r..]) <= RANK_TOL * row_norm || row_norm == 0.0 {
+            return false;
+        }
+        let (tau, beta) = householder(&mut v[r..]);
+        reflect_rows(&mut self.q, n, 0..n, r, &v[r..], tau);
+        let l_row = &mut self.l[r * n..(r + 1) * n];
+        l_row[..r].copy_from_slice(&v[..r]);
+        l_row[r] = beta;
+        self.tags.push(tag);
+        self.rank += 1;
+        self.version += 1;
+        self.identity = false;
+        true
+    }
+
+    /// Appends rows in order, each given with its coordinates `row Z (nullity)` in the current
+    /// null space, skipping the rows that depend on the rows held and on the rows before them.
+    /// Sets `added[i]` for each row; returns the number added.
+    ///
+    /// The same reflections as [`Factor::add`], but the coordinates `row Q` of every row are
+    /// formed once from `row Y` and the given `row Z`, then updated by each reflection, which
+    /// saves the `row Q` products of the rows that a level's step already projected.
+    pub fn add_block<'a>(
+        &mut self,
+        rows: impl Iterator<Item = (&'a [f64], &'a [f64], Tag)>,
+        added: &mut [bool],
+    ) -> usize {
+        let (n, r0) = (self.n, self.rank);
+        let mut m = 0;
+        for (row, z_part, tag) in rows {
+            let w = &mut self.block[m * n..(m + 1) * n];
+            w[..r0].fill(0.0);
+            combine_rows(&mut w[..r0], 1.0, row, &self.q, n, 0);
+            w[r0..].copy_from_slice(&z_part[..n - r0]);
+            self.block_norm[m] = norm(row);
+            // The tag waits in the tags list, past the rows held, until its row is added.
+            self.tags.push(tag);
+            m += 1;
+        }
+        let mut count = 0;
+        for i in 0..m {
+            let r = self.rank;
+            added[i] = false;
+            if r == n {
+                continue;
+            }
+            let (head, tail) = self.block.split_at_mut((i + 1) * n);
+            let w = &mut head[i * n..];
+            let row_norm = self.block_norm[i];
+            if row_norm == 0.0 || norm(&w[r..]) <= RANK_TOL * row_norm {
+                continue;
+            }
+            let (tau, beta) = householder(&mut w[r..]);
+            reflect_rows(&mut self.q, n, 0..n, r, &w[r..], tau);
+            reflect_rows(tail, n, 0..m - i - 1, r, &w[r..], tau);
+            let l_row = &mut self.l[r * n..(r + 1) * n];
+            l_row[..r].copy_from_slice(&w[..r]);
+            l_row[r] = beta;
+            self.tags.swap(r, r0 + i);
+            self.rank += 1;
+            added[i] = true;
+            count += 1;
+        }
+        // Tags of the rows added are in place; drop those of the rows skipped.
+        self.tags.truncate(self.rank);
+        if count > 0 {
+            self.version += 1;
+            self.identity = false;
+        }
+        count
+    }
+
+    /// Adds a row to fix. When it depends on the rows held, and a held inequality row has a
+    /// weight in its expansion `row = Σ cⱼ Tⱼ`, that held row gives way to it: it stays at its
+    /// bound anyway, implied by the fixed rows, and a later release cannot unfix the new row.
+    pub fn add_or_swap(&mut self, row: &[f64], tag: Tag) -> Added {
+        if self.add(row, tag) {
+            return Added::Yes;
+        }
+        let (n, r) = (self.n, self.rank);
+        let v = &mut self.scratch;
+        v.fill(0.0);
+        combine_rows(v, 1.0, row, &self.q, n, 0);
+        // row Q = [cᵀ L, 0]: back substitution of Lᵀ c = v[..r], in place.
+        for j in (0..r).rev() {
+            let mut s = v[j];
+            for i in j + 1..r {
+                s -= self.l[i * n + j] * v[i];
+            }
+            v[j] = s / self.l[j * n + j];
+        }
+        let mut best: Option<(usize, f64)> = None;
+        for (j, tag) in self.tags.iter().enumerate() {
+            if let Tag::Held { .. } = tag {
+                let weight = v[j].abs() * norm(&self.l[j * n..j * n + j + 1]);
+                if best.is_none_or(|(_, w)| weight > w) {
+                    best = Some((j, weight));
+                }
+            }
+        }
+        match best {
+            Some((j, weight)) if weight > SWAP_TOL * norm(row) => {
+                let old = self.tags[j];
+                self.remove(j);
+                if self.add(row, tag) {
+                    Added::Swapped(old)
+                } else {
+                    Added::Lost(old)
+                }
+            }
+            _ => Added::Dependent,
+        }
+    }
+
+    /// Removes the held row at position `k`; rotations of columns `(j, j + 1)`, `j ≥ k`, restore
+    /// the triangle of `L` and keep `T Q = [L 0]`.
+    pub fn remove(&mut self, k: usize) {
+        self.version += 1;
+        let n = self.n;
+        debug_assert!(k < self.rank);
+        for i in k..self.rank - 1 {
+            self.l.copy_within((i + 1) * n..(i + 1) * n + i + 2, i * n);
+        }
+        self.tags.remove(k);
+        self.rank -= 1;
+        for j in k..self.rank {
+            let (c, s, r) = givens(self.l[j * n + j], self.l[j * n + j + 1]);
+            self.l[j * n + j] = r;
+            self.l[j * n + j + 1] = 0.0;
+            for i in j + 1..self.rank {
+                let (a, b) = (self.l[i * n + j], self.l[i * n + j + 1]);
+                self.l[i * n + j] = c * a + s * b;
+                self.l[i * n + j + 1] = -s * a + c * b;
+            }
+            for i in 0..n {
+                let (a, b) = (self.q[i * n + j], self.q[i * n + j + 1]);
+                self.q[i * n + j] = c * a + s * b;
+                self.q[i * n + j + 1] = -s * a + c * b;
+            }
+        }
+    }
+
+    /// Drops the rows added last, keeping the first `rank` rows. `Q` stays valid unchanged.
+    pub fn truncate(&mut self, rank: usize) {
+        debug_assert!(rank <= self.rank);
+        self.version += 1;
+        self.rank = rank;
+        self.tags.truncate(rank);
+    }
+
+    /// `J = M Z` for the rows `M` given by `rows`, written row-major into `out`, `(m × nullity)`.
+    pub fn project_rows<'a>(&self, rows: impl Iterator<Item = &'a [f64]>, out: &mut [f64]) {
+        let (n, r, z) = (self.n, self.rank, self.nullity());
+        for (a, m_row) in rows.enumerate() {
+            let j_row = &mut out[a * z..(a + 1) * z];
+            if self.identity {
+                j_row.copy_from_slice(m_row);
+                continue;
+            }
+            j_row.fill(0.0);
+            combine_rows(j_row, 1.0, m_row, &self.q, n, r);
+        }
+    }
+
+    /// `p = Z dz`, `dz (nullity)`, `p (n)`.
+    pub fn null_to_full(&self, dz: &[f64], p: &mut [f64]) {
+        let (n, r) = (self.n, self.rank);
+        dot_rows(&mut p[..n], &self.q, n, r, &dz[..n - r]);
+    }
+
+    /// `dz = Zᵀ v`, `v (n)`, `dz (nullity)` used.
+    pub fn full_to_null(&self, v: &[f64], dz: &mut [f64]) {
+        let (n, r) = (self.n, self.rank);
+        let dz = &mut dz[..n - r];
+        dz.fill(0.0);
+        combine_rows(dz, 1.0, v, &self.q, n, r);
+    }
+
+    /// Multipliers `ν (rank)` of the held rows for the gradient `g (n)`: `Tᵀ ν = −g` in the
+    /// least-squares sense, that is `Lᵀ ν = −Yᵀ g` by back substitution.
+    pub fn multipliers(&self, g: &[f64], nu: &mut [f64]) {
+        let (n, r) = (self.n, self.rank);
+        let nu = &mut nu[..r];
+        nu.fill(0.0);
+        combine_rows(nu, -1.0, g, &self.q, n, 0);
+        for j in (0..r).rev() {
+            let mut s = nu[j];
+            for i in j + 1..r {
+                s -= self.l[i * n + j] * nu[i];
+            }
+            nu[j] = s / self.l[j * n + j];
+        }
+    }
+
+    /// The least-norm correction `d (n)` with `T d = rhs`: `L y = rhs` forward, then `d = Y y`.
+    /// `rhs (rank)` is overwritten with `y`.
+    pub fn range_step(&self, rhs: &mut [f64], d: &mut [f64]) {
+        let (n, r) = (self.n, self.rank);
+        for j in 0..r {
+            let s = rhs[j] - dot(&self.l[j * n..j * n + j], &rhs[..j]);
+            rhs[j] = s / self.l[j * n + j];
+        }
+        for (i, di) in d.iter_mut().enumerate() {
+            *di = dot(&self.q[i * n..i * n + r], &rhs[..r]);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hqp::RowKind;
+
+    fn tag(row: usize) -> Tag {
+        Tag::Fixed(RowRef {
+            level: 0,
+            kind: RowKind::Equality,
+            row,
+        })
+    }
+
+    /// Checks `T Q = [L 0]` and `QᵀQ = I` for the rows in `rows`.
+    fn check(f: &Factor, rows: &[Vec<f64>]) {
+        let n = f.n;
+        assert_eq!(rows.len(), f.rank);
+        for a in 0..n {
+            for b in 0..n {
+                let s: f64 = (0..n).map(|i| f.q[i * n + a] * f.q[i * n + b]).sum();
+                assert!((s - f64::from(a == b)).abs() < 1e-12, "Q not orthogonal");
+            }
+        }
+        for (k, row) in rows.iter().enumerate() {
+            for c in 0..n {
+                let tq: f64 = (0..n).map(|i| row[i] * f.q[i * n + c]).sum();
+                let l = if c <= k { f.l[k * n + c] } else { 0.0 };
+                assert!((tq - l).abs() < 1e-12, "T Q != [L 0] at ({k}, {c})");
+            }
+        }
+    }
+
+    #[test]
+    fn adding_and_removing_rows_keeps_the_factorisation_exact() {
+        let n = 5;
+        let mut f = Factor::new(n, 4);
+        let mut rows: Vec<Vec<f64>> = Vec::new();
+        for k in 0..4 {
+            let row: Vec<f64> = (0..n).map(|i| ((k * 7 + i * 3) % 5) as f64 - 1.5).collect();
+            assert!(f.add(&row, tag(k)));
+            rows.push(row);
+            check(&f, &rows);
+        }
+        f.remove(1);
+        rows.remove(1);
+        check(&f, &rows);
+        f.remove(0);
+        rows.remove(0);
+        check(&f, &rows);
+    }
+
+    #[test]
+    fn a_row_to_fix_replaces_the_held_row_it_depends_on() {
+        let mut f = Factor::new(2, 4);
+        let held = Tag::Held {
+            index: 0,
+            bound: Bound::Upper,
+        };
+        assert!(f.add(&[1.0, 0.0], held));
+        assert!(f.add(&[0.0, 1.0], tag(0)));
+        assert_eq!(f.add_or_swap(&[1.0, 1.0], tag(1)), Added::Swapped(held));
+        check(&f, &[vec![0.0, 1.0], vec![1.0, 1.0]]);
+        assert_eq!(f.add_or_swap(&[0.0, 2.0], tag(2)), Added::Dependent);
+    }
+
+    #[test]
+    fn a_block_gives_the_factorisation_of_rows_added_one_by_one() {
+        let n = 5;
+        let mut f = Factor::new(n, 4);
+        let first: Vec<f64> = vec![1.0, -2.0, 0.5, 0.0, 3.0];
+        assert!(f.add(&first, tag(0)));
+        let rows: Vec<Vec<f64>> = vec![
+            vec![0.0, 1.0, 1.0, -1.0, 0.5],
+            vec![0.0, 2.0, 2.0, -2.0, 1.0],
+            vec![2.0, 0.0, 1.0, 1.0, -1.0],
+        ];
+        let z = f.nullity();
+        let mut projected = vec![0.0; rows.len() * z];
+        f.project_rows(rows.iter().map(|r| r.as_slice()), &mut projected);
+        let mut added = [false; 3];
+        let items = rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (r.as_slice(), &projected[i * z..(i + 1) * z], tag(i + 1)));
+        assert_eq!(f.add_block(items, &mut added), 2);
+        assert_eq!(added, [true, false, true]);
+        assert_eq!(f.tags(), &[tag(0), tag(1), tag(3)]);
+        check(&f, &[first, rows[0].clone(), rows[2].clone()]);
+    }
+
+    #[test]
+    fn a_dependent_row_is_not_added() {
+        let mut f = Factor::new(3, 4);
+        assert!(f.add(&[1.0, 2.0, 0.0], tag(0)));
+        assert!(f.add(&[0.0, 1.0, 1.0], tag(1)));
+        assert!(!f.add(&[2.0, 5.0, 1.0], tag(2)));
+        assert_eq!(f.rank(), 2);
+    }
+}
