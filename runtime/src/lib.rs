@@ -1,1 +1,3 @@
 //! The sot runtime: robot model, rigid-body dynamics, hierarchical QP solver, and backends.
+
+pub mod backend;
