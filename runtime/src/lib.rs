@@ -1,1 +1,8 @@
 //! The sot runtime: robot model, rigid-body dynamics, hierarchical QP solver, and backends.
+
+#[allow(non_snake_case)]
+pub mod dynamics;
+#[allow(non_snake_case)]
+pub mod model;
+#[allow(non_snake_case)]
+pub mod spatial;

@@ -1,0 +1,166 @@
+//! The robot model: an immutable kinematic tree built from URDF, with joints in depth-first
+//! order (`parent[i] < i`), lumped body inertias, operational frames, limits and geometry.
+//!
+//! Mimic joints are loaded as independent joints (as Pinocchio does by default) and reported by a
+//! warning; [`Joint::mimic`] keeps the coupling. Mesh URIs are kept as written and are never
+//! needed for dynamics; [`resolve_mesh_uri`] finds the files when geometry is wanted.
+
+#![allow(clippy::needless_range_loop)]
+
+mod build;
+mod description;
+mod error;
+mod frame;
+mod geometry;
+mod joint;
+mod urdf;
+
+use std::path::Path;
+
+use nalgebra::{DVector, Vector3};
+
+pub use error::{ModelError, ModelWarning, Place};
+pub use frame::{Frame, FrameKind};
+pub use geometry::{resolve_mesh_uri, Geometry, Shape};
+pub use joint::{Joint, JointKind, Mimic};
+
+/// Index of a joint in [`Model::joints`]; 0 is the universe.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct JointId(pub usize);
+
+/// Index of a frame in [`Model::frames`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FrameId(pub usize);
+
+/// How the root of the URDF is attached to the world.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum BaseKind {
+    /// The root link is welded to the world (unless the URDF's root joint is `floating`).
+    #[default]
+    Fixed,
+    /// A free-flyer joint `root_joint` attaches the root link to the world, unless the URDF's
+    /// root joint is already `floating`.
+    FreeFlyer,
+}
+
+/// An immutable robot model. Build it with [`Model::from_urdf_str`] or [`Model::from_urdf_file`];
+/// all fields are read-only by convention.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// The robot name from the URDF.
+    pub name: String,
+    /// Size of the configuration vector q.
+    pub nq: usize,
+    /// Size of the velocity vector v.
+    pub nv: usize,
+    /// Joints in depth-first order, the universe first, (njoints).
+    pub joints: Vec<Joint>,
+    /// Frames: the universe, then each joint and link in depth-first order, (nframes).
+    pub frames: Vec<Frame>,
+    /// Collision shapes of the bodies.
+    pub collisions: Vec<Geometry>,
+    /// Visual shapes of the bodies.
+    pub visuals: Vec<Geometry>,
+    /// Lower position limit of each configuration entry, `-inf` when unbounded, (nq).
+    pub lower_position_limit: DVector<f64>,
+    /// Upper position limit of each configuration entry, `inf` when unbounded, (nq).
+    pub upper_position_limit: DVector<f64>,
+    /// Velocity limit (absolute value) of each velocity entry, `inf` when unbounded, (nv).
+    pub velocity_limit: DVector<f64>,
+    /// Effort limit (absolute value) of each velocity entry, `inf` when unbounded, (nv).
+    pub effort_limit: DVector<f64>,
+    /// Gravity `g_W` in the world frame, m/s^2.
+    pub gravity: Vector3<f64>,
+    /// End (exclusive) of the subtree of each joint: the subtree of i is `i..subtree_end[i]`,
+    /// (njoints).
+    pub subtree_end: Vec<usize>,
+    /// Number of velocity entries in the subtree of each joint, (njoints).
+    pub nv_subtree: Vec<usize>,
+    /// Parent of each velocity index in the tree sparsity of the mass matrix, (nv).
+    pub v_parent: Vec<Option<usize>>,
+    joint_places: Vec<Place>,
+}
+
+impl Model {
+    /// Loads a model from URDF text. Warnings (e.g. a missing `<limit>`) come with the model.
+    pub fn from_urdf_str(
+        xml: &str,
+        base: BaseKind,
+    ) -> Result<(Model, Vec<ModelWarning>), ModelError> {
+        let description = urdf::parse(xml)?;
+        build::build(&description, base)
+    }
+
+    /// Loads a model from a URDF file; errors name the file.
+    pub fn from_urdf_file(
+        path: impl AsRef<Path>,
+        base: BaseKind,
+    ) -> Result<(Model, Vec<ModelWarning>), ModelError> {
+        let path = path.as_ref();
+        let shown = path.display().to_string();
+        let xml = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
+            path: shown.clone(),
+            message: e.to_string(),
+        })?;
+        Self::from_urdf_str(&xml, base).map_err(|e| e.in_file(&shown))
+    }
+
+    /// Number of joints, the universe included.
+    pub fn njoints(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The joint with this name.
+    pub fn joint_id(&self, name: &str) -> Option<JointId> {
+        self.joints.iter().position(|j| j.name == name).map(JointId)
+    }
+
+    /// The frame with this name; a link frame wins over a joint frame of the same name.
+    pub fn frame_id(&self, name: &str) -> Option<FrameId> {
+        let find = |kind: FrameKind| {
+            self.frames
+                .iter()
+                .position(|f| f.kind == kind && f.name == name)
+        };
+        find(FrameKind::Body)
+            .or_else(|| find(FrameKind::Joint))
+            .or_else(|| find(FrameKind::FixedJoint))
+            .map(FrameId)
+    }
+
+    /// The frame of this id.
+    pub fn frame(&self, id: FrameId) -> &Frame {
+        &self.frames[id.0]
+    }
+
+    /// The joint of this id.
+    pub fn joint(&self, id: JointId) -> &Joint {
+        &self.joints[id.0]
+    }
+
+    /// Total mass of the robot in kg.
+    pub fn total_mass(&self) -> f64 {
+        self.joints.iter().map(|j| j.inertia.mass).sum()
+    }
+
+    /// Where the joint is defined in the URDF.
+    pub fn joint_place(&self, id: JointId) -> &Place {
+        &self.joint_places[id.0]
+    }
+
+    /// The neutral configuration: zero joint positions, identity base orientation, (nq).
+    pub fn neutral(&self) -> DVector<f64> {
+        let mut q = DVector::zeros(self.nq);
+        for joint in &self.joints {
+            if joint.kind == JointKind::FreeFlyer {
+                q[joint.idx_q + 6] = 1.0;
+            }
+        }
+        q
+    }
+
+    /// Names of the moving joints in model order (the order of q and v).
+    pub fn joint_names(&self) -> impl Iterator<Item = &str> {
+        self.joints.iter().skip(1).map(|j| j.name.as_str())
+    }
+}
