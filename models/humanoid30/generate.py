@@ -113,10 +113,10 @@ def leg(side):
     small(p + "hip_roll", 1.2, 0.08)
     joint(p + "hip_pitch", p + "hip_roll_link", (0, 0, 0), Y, -125 * D, 42 * D, 4.0, 250)
     link(p + "hip_pitch_link", 3.5, (0, 0, -0.15), cylinder_inertia(3.5, 0.06, 0.30),
-         ("capsule", 0.06, 0.18), (0, 0, -0.15))
+         ("cylinder", 0.06, 0.24), (0, 0, -0.15))
     joint(p + "knee", p + "hip_pitch_link", (0, 0, -0.30), Y, -2 * D, 150 * D, 6.0, 300)
     link(p + "knee_link", 2.5, (0, 0, -0.15), cylinder_inertia(2.5, 0.055, 0.30),
-         ("capsule", 0.055, 0.19), (0, 0, -0.15))
+         ("cylinder", 0.055, 0.24), (0, 0, -0.15))
     joint(p + "ankle_pitch", p + "knee_link", (0, 0, -0.30), Y, -75 * D, 42 * D, 4.0, 200)
     small(p + "ankle_pitch", 0.6, 0.06)
     joint(p + "ankle_roll", p + "ankle_pitch_link", (0, 0, 0), X, *roll, 4.0, 150)
@@ -139,10 +139,10 @@ def arm(side):
     small(p + "shoulder_roll", 0.6, 0.06)
     joint(p + "shoulder_yaw", p + "shoulder_roll_link", (0, 0, 0), Z, -90 * D, 90 * D, 5.0, 80)
     link(p + "shoulder_yaw_link", 1.6, (0, 0, -0.125), cylinder_inertia(1.6, 0.045, 0.25),
-         ("capsule", 0.045, 0.16), (0, 0, -0.125))
+         ("cylinder", 0.045, 0.2), (0, 0, -0.125))
     joint(p + "elbow", p + "shoulder_yaw_link", (0, 0, -0.25), Y, -137 * D, 2 * D, 5.0, 80)
     link(p + "elbow_link", 1.0, (0, 0, -0.1), cylinder_inertia(1.0, 0.04, 0.2),
-         ("capsule", 0.04, 0.14), (0, 0, -0.1))
+         ("cylinder", 0.04, 0.16), (0, 0, -0.1))
     joint(p + "wrist_yaw", p + "elbow_link", (0, 0, -0.2), Z, -90 * D, 90 * D, 6.0, 40)
     small(p + "wrist_yaw", 0.5, 0.05)
     joint(p + "wrist_pitch", p + "wrist_yaw_link", (0, 0, -0.05), Y, -90 * D, 90 * D, 6.0, 40)

@@ -94,12 +94,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 -0.15" rpy="0 0 0"/>
-      <geometry><capsule radius="0.06" length="0.18"/></geometry>
+      <geometry><cylinder radius="0.06" length="0.24"/></geometry>
       <material name="grey"/>
     </visual>
     <collision>
       <origin xyz="0 0 -0.15" rpy="0 0 0"/>
-      <geometry><capsule radius="0.06" length="0.18"/></geometry>
+      <geometry><cylinder radius="0.06" length="0.24"/></geometry>
     </collision>
   </link>
   <joint name="l_knee" type="revolute">
@@ -117,12 +117,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 -0.15" rpy="0 0 0"/>
-      <geometry><capsule radius="0.055" length="0.19"/></geometry>
+      <geometry><cylinder radius="0.055" length="0.24"/></geometry>
       <material name="grey"/>
     </visual>
     <collision>
       <origin xyz="0 0 -0.15" rpy="0 0 0"/>
-      <geometry><capsule radius="0.055" length="0.19"/></geometry>
+      <geometry><cylinder radius="0.055" length="0.24"/></geometry>
     </collision>
   </link>
   <joint name="l_ankle_pitch" type="revolute">
@@ -256,12 +256,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 -0.15" rpy="0 0 0"/>
-      <geometry><capsule radius="0.06" length="0.18"/></geometry>
+      <geometry><cylinder radius="0.06" length="0.24"/></geometry>
       <material name="grey"/>
     </visual>
     <collision>
       <origin xyz="0 0 -0.15" rpy="0 0 0"/>
-      <geometry><capsule radius="0.06" length="0.18"/></geometry>
+      <geometry><cylinder radius="0.06" length="0.24"/></geometry>
     </collision>
   </link>
   <joint name="r_knee" type="revolute">
@@ -279,12 +279,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 -0.15" rpy="0 0 0"/>
-      <geometry><capsule radius="0.055" length="0.19"/></geometry>
+      <geometry><cylinder radius="0.055" length="0.24"/></geometry>
       <material name="grey"/>
     </visual>
     <collision>
       <origin xyz="0 0 -0.15" rpy="0 0 0"/>
-      <geometry><capsule radius="0.055" length="0.19"/></geometry>
+      <geometry><cylinder radius="0.055" length="0.24"/></geometry>
     </collision>
   </link>
   <joint name="r_ankle_pitch" type="revolute">
@@ -528,12 +528,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 -0.125" rpy="0 0 0"/>
-      <geometry><capsule radius="0.045" length="0.16"/></geometry>
+      <geometry><cylinder radius="0.045" length="0.2"/></geometry>
       <material name="grey"/>
     </visual>
     <collision>
       <origin xyz="0 0 -0.125" rpy="0 0 0"/>
-      <geometry><capsule radius="0.045" length="0.16"/></geometry>
+      <geometry><cylinder radius="0.045" length="0.2"/></geometry>
     </collision>
   </link>
   <joint name="l_elbow" type="revolute">
@@ -551,12 +551,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 -0.1" rpy="0 0 0"/>
-      <geometry><capsule radius="0.04" length="0.14"/></geometry>
+      <geometry><cylinder radius="0.04" length="0.16"/></geometry>
       <material name="grey"/>
     </visual>
     <collision>
       <origin xyz="0 0 -0.1" rpy="0 0 0"/>
-      <geometry><capsule radius="0.04" length="0.14"/></geometry>
+      <geometry><cylinder radius="0.04" length="0.16"/></geometry>
     </collision>
   </link>
   <joint name="l_wrist_yaw" type="revolute">
@@ -701,12 +701,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 -0.125" rpy="0 0 0"/>
-      <geometry><capsule radius="0.045" length="0.16"/></geometry>
+      <geometry><cylinder radius="0.045" length="0.2"/></geometry>
       <material name="grey"/>
     </visual>
     <collision>
       <origin xyz="0 0 -0.125" rpy="0 0 0"/>
-      <geometry><capsule radius="0.045" length="0.16"/></geometry>
+      <geometry><cylinder radius="0.045" length="0.2"/></geometry>
     </collision>
   </link>
   <joint name="r_elbow" type="revolute">
@@ -724,12 +724,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 -0.1" rpy="0 0 0"/>
-      <geometry><capsule radius="0.04" length="0.14"/></geometry>
+      <geometry><cylinder radius="0.04" length="0.16"/></geometry>
       <material name="grey"/>
     </visual>
     <collision>
       <origin xyz="0 0 -0.1" rpy="0 0 0"/>
-      <geometry><capsule radius="0.04" length="0.14"/></geometry>
+      <geometry><cylinder radius="0.04" length="0.16"/></geometry>
     </collision>
   </link>
   <joint name="r_wrist_yaw" type="revolute">

@@ -9,7 +9,10 @@ use crate::spatial::{Motion, Se3};
 use super::kinematics::quaternion_rotation;
 
 fn free_flyer(q: &[f64]) -> Se3 {
-    Se3::new(quaternion_rotation(q), Vector3::new(q[0], q[1], q[2]))
+    Se3::new(
+        quaternion_rotation(&q[3..7]),
+        Vector3::new(q[0], q[1], q[2]),
+    )
 }
 
 /// `q_out = q ⊕ v dt`: integrates the constant velocity v (nv) for `dt` seconds from q (nq).

@@ -138,9 +138,10 @@ impl Model {
         &self.joints[id.0]
     }
 
-    /// Total mass of the robot in kg.
+    /// Total mass in kg of the bodies moved by joints. Links welded to the world (the root link
+    /// of a fixed-base model) are excluded, as in Pinocchio and as in the centre of mass.
     pub fn total_mass(&self) -> f64 {
-        self.joints.iter().map(|j| j.inertia.mass).sum()
+        self.joints.iter().skip(1).map(|j| j.inertia.mass).sum()
     }
 
     /// Where the joint is defined in the URDF.
