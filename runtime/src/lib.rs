@@ -5,5 +5,6 @@ pub mod backend;
 pub mod dynamics;
 #[allow(non_snake_case)]
 pub mod model;
+pub mod sim;
 #[allow(non_snake_case)]
 pub mod spatial;

@@ -1,0 +1,215 @@
+//! The simulator as a [`Backend`]: command latency and loss, substeps, sensors and their noise.
+//!
+//! - A command sent for period k is applied during period `max(k, now) + latency`; one sent for a
+//!   period that has already begun counts as [`FaultKind::CommandLate`].
+//! - A period with no command due holds the last applied command and counts
+//!   [`FaultKind::CommandLost`] (not during the first `latency` periods, when nothing can have
+//!   arrived yet). With [`crate::sim::SimOptions::command_loss`] a command is dropped with that probability.
+//! - [`Backend::advance`] integrates `period / dt` steps, then computes the sensors.
+//! - [`Backend::read_state`] adds the seeded noise of [`crate::sim::SimOptions::noise`] to what it reports,
+//!   never to the simulated state.
+#![allow(non_snake_case)]
+
+use nalgebra::{UnitQuaternion, Vector3, Vector6};
+
+use crate::backend::{
+    Backend, BackendError, BackendInfo, Command, FaultCounts, FaultKind, RobotState,
+};
+use crate::sim::Simulator;
+
+impl Simulator {
+    /// Takes the command due this period from the pipeline, or holds the last one.
+    fn take_due_command(&mut self) {
+        let len = self.pipeline.slots.len() as u64;
+        let slot = &mut self.pipeline.slots[(self.tick % len) as usize];
+        match slot.0 {
+            Some(due) if due == self.tick => {
+                self.pipeline.applied.mode = slot.1.mode;
+                self.pipeline.applied.tick = slot.1.tick;
+                self.pipeline.applied.tau.copy_from(&slot.1.tau);
+                self.pipeline.applied.q_ref.copy_from(&slot.1.q_ref);
+                self.pipeline.applied.v_ref.copy_from(&slot.1.v_ref);
+                slot.0 = None;
+            }
+            _ if self.tick >= self.options.latency_periods as u64 => {
+                self.faults.record(FaultKind::CommandLost);
+            }
+            _ => {}
+        }
+    }
+
+    /// Computes the true sensor values at the current state.
+    fn update_sensors(&mut self) {
+        self.robot.kinematics(&self.q);
+        if let Some(imu) = self.imu {
+            self.robot.body_jacobian(imu.body, &mut self.ws.J);
+            let X_WB = self.robot.body_pose(imu.body);
+            let V = &self.ws.J * &self.v;
+            let omega: Vector3<f64> = V.fixed_rows::<3>(3).into();
+            let r = X_WB.rotation * imu.X_BF.translation.vector;
+            let velocity = V.fixed_rows::<3>(0) + omega.cross(&r);
+            let R_WI = X_WB.rotation * imu.X_BF.rotation;
+            let acceleration = (velocity - self.sensors_now.imu_velocity) / self.options.period;
+            self.sensors_now.imu_velocity = velocity;
+            self.sensors_now.imu.orientation = R_WI;
+            self.sensors_now.imu.angular_velocity = R_WI.inverse_transform_vector(&omega);
+            self.sensors_now.imu.linear_acceleration =
+                R_WI.inverse_transform_vector(&(acceleration - self.options.gravity));
+        }
+        for (s, sensor) in self.sensors.iter().enumerate() {
+            // Sum of the contact forces on the sensor's body, moved to the sensor frame.
+            let X_WS = self.robot.body_pose(sensor.body) * sensor.X_BF;
+            let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
+            for (c, f) in self.candidates.iter().zip(&self.contact_force) {
+                if c.body == sensor.body {
+                    let p = self.robot.body_pose(c.body) * nalgebra::Point3::from(c.p_BC);
+                    force += f;
+                    torque += (p.coords - X_WS.translation.vector).cross(f);
+                }
+            }
+            let mut w = Vector6::zeros();
+            w.fixed_rows_mut::<3>(0)
+                .copy_from(&X_WS.rotation.inverse_transform_vector(&force));
+            w.fixed_rows_mut::<3>(3)
+                .copy_from(&X_WS.rotation.inverse_transform_vector(&torque));
+            self.sensors_now.wrenches[s] = w;
+        }
+    }
+}
+
+impl Backend for Simulator {
+    fn info(&self) -> &BackendInfo {
+        &self.info
+    }
+
+    fn read_state(&mut self, state: &mut RobotState) -> Result<(), BackendError> {
+        let (nq, nv) = (self.info.nq, self.info.nv);
+        if state.q.len() != nq || state.v.len() != nv || state.wrenches.len() != self.sensors.len()
+        {
+            return Err(BackendError::StateSize {
+                got_nq: state.q.len(),
+                got_nv: state.v.len(),
+                nq,
+                nv,
+            });
+        }
+        let noise = self.options.noise;
+        let rng = &mut self.rng;
+        state.t = self.t;
+        state.tick = self.tick;
+        state.q.copy_from(&self.q);
+        state.v.copy_from(&self.v);
+        if self.robot.has_free_flyer() {
+            for k in 0..3 {
+                state.q[k] += rng.gaussian(noise.base_position);
+            }
+            if noise.base_orientation > 0.0 {
+                let quat = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                    state.q[6], state.q[3], state.q[4], state.q[5],
+                ));
+                let delta = Vector3::new(
+                    rng.gaussian(noise.base_orientation),
+                    rng.gaussian(noise.base_orientation),
+                    rng.gaussian(noise.base_orientation),
+                );
+                let noisy = quat * UnitQuaternion::from_scaled_axis(delta);
+                let c = noisy.quaternion().coords;
+                state.q.fixed_rows_mut::<4>(3).copy_from(&c);
+            }
+            for k in 0..3 {
+                state.v[k] += rng.gaussian(noise.base_linear_velocity);
+                state.v[k + 3] += rng.gaussian(noise.base_angular_velocity);
+            }
+        }
+        for (k, &iv) in self.info.actuated_v_index.iter().enumerate() {
+            state.q[self.act_q[k]] += rng.gaussian(noise.joint_position);
+            state.v[iv] += rng.gaussian(noise.joint_velocity);
+        }
+        for (out, w) in state.wrenches.iter_mut().zip(&self.sensors_now.wrenches) {
+            *out = *w;
+            for k in 0..3 {
+                out[k] += rng.gaussian(noise.force);
+                out[k + 3] += rng.gaussian(noise.torque);
+            }
+        }
+        if let Some(imu) = state.imu.as_mut() {
+            *imu = self.sensors_now.imu;
+            for k in 0..3 {
+                imu.angular_velocity[k] += rng.gaussian(noise.gyro);
+                imu.linear_acceleration[k] += rng.gaussian(noise.accelerometer);
+            }
+        }
+        Ok(())
+    }
+
+    fn send_command(&mut self, command: &Command) -> Result<(), BackendError> {
+        let n = self.info.n_actuated();
+        for (name, x) in [
+            ("tau", &command.tau),
+            ("q_ref", &command.q_ref),
+            ("v_ref", &command.v_ref),
+        ] {
+            if x.len() != n {
+                return Err(BackendError::CommandSize {
+                    name,
+                    got: x.len(),
+                    expected: n,
+                });
+            }
+        }
+        let finite = command.tau.iter().all(|x| x.is_finite())
+            && command.q_ref.iter().all(|x| x.is_finite())
+            && command.v_ref.iter().all(|x| x.is_finite());
+        if !finite {
+            self.faults.record(FaultKind::CommandRejected);
+            return Ok(());
+        }
+        if self.options.command_loss > 0.0 && self.rng.uniform() <= self.options.command_loss {
+            return Ok(());
+        }
+        if command.tick < self.tick {
+            self.faults.record(FaultKind::CommandLate);
+        }
+        let due = command.tick.max(self.tick) + self.options.latency_periods as u64;
+        let len = self.pipeline.slots.len() as u64;
+        let slot = &mut self.pipeline.slots[(due % len) as usize];
+        slot.0 = Some(due);
+        slot.1.mode = command.mode;
+        slot.1.tick = command.tick;
+        slot.1.tau.copy_from(&command.tau);
+        slot.1.q_ref.copy_from(&command.q_ref);
+        slot.1.v_ref.copy_from(&command.v_ref);
+        Ok(())
+    }
+
+    fn advance(&mut self) -> Result<(), BackendError> {
+        self.take_due_command();
+        for _ in 0..self.options.substeps() {
+            self.step();
+        }
+        self.tick += 1;
+        self.update_sensors();
+        Ok(())
+    }
+
+    fn faults(&self) -> &FaultCounts {
+        &self.faults
+    }
+}
+
+impl Simulator {
+    /// The faults counted so far.
+    pub fn fault_counts(&self) -> &FaultCounts {
+        &self.faults
+    }
+
+    /// Current control period index.
+    pub fn tick(&self) -> u64 {
+        self.tick
+    }
+
+    /// The command currently applied.
+    pub fn applied_command(&self) -> &Command {
+        &self.pipeline.applied
+    }
+}

@@ -1,0 +1,226 @@
+//! The simulator's adapter over the model and dynamics modules: the one file that calls them.
+//!
+//! Bodies are indexed like joints (body `i` moves with joint `i`, body 0 is the world), as in
+//! Pinocchio. Placements are returned as nalgebra isometries.
+#![allow(non_snake_case)]
+
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix6xX, Rotation3, Translation3, UnitQuaternion};
+
+use crate::dynamics::{self, Data, ReferenceFrame};
+use crate::model::{JointId, JointKind, Model};
+use crate::sim::contact::Shape;
+use crate::sim::simulator::BodyFrame;
+use crate::spatial::Se3;
+
+/// An actuated joint: a moving joint with one degree of freedom.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ActuatedJoint {
+    /// Joint name.
+    pub name: String,
+    /// Index in q.
+    pub idx_q: usize,
+    /// Index in v.
+    pub idx_v: usize,
+}
+
+/// The simulator's own model and dynamics workspace.
+#[derive(Debug, Clone)]
+pub(crate) struct Robot {
+    model: Model,
+    data: Data,
+    free_flyer: bool,
+}
+
+fn isometry(X: &Se3) -> Isometry3<f64> {
+    let rotation =
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(X.rotation));
+    Isometry3::from_parts(Translation3::from(X.translation), rotation)
+}
+
+impl Robot {
+    /// Wraps `model`, with gravity `gravity` (m/s², world frame).
+    pub fn new(mut model: Model, gravity: nalgebra::Vector3<f64>) -> Self {
+        model.gravity = gravity;
+        let data = Data::new(&model);
+        let free_flyer = model
+            .joints
+            .get(1)
+            .is_some_and(|j| j.kind == JointKind::FreeFlyer);
+        Self {
+            model,
+            data,
+            free_flyer,
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Size of q.
+    pub fn nq(&self) -> usize {
+        self.model.nq
+    }
+
+    /// Size of v.
+    pub fn nv(&self) -> usize {
+        self.model.nv
+    }
+
+    /// Whether the root is a free-flyer, at q[0..7] and v[0..6].
+    pub fn has_free_flyer(&self) -> bool {
+        self.free_flyer
+    }
+
+    /// Number of bodies, the world included.
+    pub fn body_count(&self) -> usize {
+        self.model.njoints()
+    }
+
+    /// The URDF link of body `body` (`world` for body 0).
+    pub fn body_name(&self, body: usize) -> &str {
+        if body == 0 {
+            "world"
+        } else {
+            &self.model.joints[body].child_link
+        }
+    }
+
+    /// The joints with one degree of freedom, in model order.
+    pub fn actuated_joints(&self) -> Vec<ActuatedJoint> {
+        self.model
+            .joints
+            .iter()
+            .filter(|j| !matches!(j.kind, JointKind::Universe | JointKind::FreeFlyer))
+            .map(|j| ActuatedJoint {
+                name: j.name.clone(),
+                idx_q: j.idx_q,
+                idx_v: j.idx_v,
+            })
+            .collect()
+    }
+
+    /// Names of the entries of q: `base_x … base_qw` for a free-flyer, then joint names.
+    pub fn q_names(&self) -> Vec<String> {
+        let mut names = Vec::with_capacity(self.model.nq);
+        for j in self.model.joints.iter().skip(1) {
+            match j.kind {
+                JointKind::FreeFlyer => {
+                    for s in ["x", "y", "z", "qx", "qy", "qz", "qw"] {
+                        names.push(format!("{}_{s}", base_prefix(&j.name, names.is_empty())));
+                    }
+                }
+                _ => names.push(j.name.clone()),
+            }
+        }
+        names
+    }
+
+    /// Names of the entries of v: `base_vx … base_wz` for a free-flyer, then joint names.
+    pub fn v_names(&self) -> Vec<String> {
+        let mut names = Vec::with_capacity(self.model.nv);
+        for j in self.model.joints.iter().skip(1) {
+            match j.kind {
+                JointKind::FreeFlyer => {
+                    for s in ["vx", "vy", "vz", "wx", "wy", "wz"] {
+                        names.push(format!("{}_{s}", base_prefix(&j.name, names.is_empty())));
+                    }
+                }
+                _ => names.push(j.name.clone()),
+            }
+        }
+        names
+    }
+
+    /// Names of every frame of the model.
+    pub fn frame_names(&self) -> impl Iterator<Item = &str> {
+        self.model.frames.iter().map(|f| f.name.as_str())
+    }
+
+    /// The frame named `name` (a link, joint or fixed-joint frame) as a body and a placement.
+    pub fn frame(&self, name: &str) -> Option<BodyFrame> {
+        let id = self.model.frame_id(name)?;
+        let frame = self.model.frame(id);
+        Some(BodyFrame {
+            body: frame.joint.0,
+            X_BF: isometry(&frame.placement),
+        })
+    }
+
+    /// The primitive collision shapes of the moving bodies (meshes are skipped).
+    pub fn collision_shapes(&self) -> Vec<(usize, Isometry3<f64>, Shape)> {
+        self.model
+            .collisions
+            .iter()
+            .filter(|g| g.joint.0 != 0)
+            .filter_map(|g| {
+                let shape = match &g.shape {
+                    crate::model::Shape::Sphere { radius } => Shape::Sphere { radius: *radius },
+                    crate::model::Shape::Box { size } => Shape::Box { half: size * 0.5 },
+                    crate::model::Shape::Cylinder { radius, length } => Shape::Cylinder {
+                        radius: *radius,
+                        length: *length,
+                    },
+                    crate::model::Shape::Capsule { radius, length } => Shape::Capsule {
+                        radius: *radius,
+                        length: *length,
+                    },
+                    crate::model::Shape::Mesh { .. } => return None,
+                };
+                Some((g.joint.0, isometry(&g.placement), shape))
+            })
+            .collect()
+    }
+
+    /// The neutral configuration, (nq).
+    pub fn neutral(&self) -> DVector<f64> {
+        self.model.neutral()
+    }
+
+    /// Body placements and Jacobian columns at q.
+    pub fn kinematics(&mut self, q: &DVector<f64>) {
+        dynamics::forward_kinematics_positions(&self.model, &mut self.data, q);
+    }
+
+    /// `X_WB` of body `body`, after [`Robot::kinematics`].
+    pub fn body_pose(&self, body: usize) -> Isometry3<f64> {
+        isometry(&self.data.oMi[body])
+    }
+
+    /// Jacobian of body `body` at its origin with world axes, `[linear; angular]`, (6 × nv),
+    /// after [`Robot::kinematics`].
+    pub fn body_jacobian(&self, body: usize, out: &mut Matrix6xX<f64>) {
+        dynamics::joint_jacobian(
+            &self.model,
+            &self.data,
+            JointId(body),
+            ReferenceFrame::LocalWorldAligned,
+            out,
+        );
+    }
+
+    /// The mass matrix M(q), (nv × nv).
+    pub fn mass_matrix(&mut self, q: &DVector<f64>) -> &DMatrix<f64> {
+        dynamics::crba(&self.model, &mut self.data, q)
+    }
+
+    /// The non-linear effects b(q, v), (nv).
+    pub fn nle(&mut self, q: &DVector<f64>, v: &DVector<f64>) -> &DVector<f64> {
+        dynamics::nle(&self.model, &mut self.data, q, v)
+    }
+
+    /// `q_out = q ⊕ v h` on the configuration Lie group.
+    pub fn integrate(&self, q: &DVector<f64>, v: &DVector<f64>, h: f64, q_out: &mut DVector<f64>) {
+        dynamics::integrate(&self.model, q, v, h, q_out);
+    }
+}
+
+/// `base` for the first free-flyer, its joint name for any other.
+fn base_prefix(name: &str, first: bool) -> &str {
+    if first {
+        "base"
+    } else {
+        name
+    }
+}

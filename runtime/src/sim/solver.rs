@@ -1,0 +1,305 @@
+//! The per-step contact problem and its projected Gauss–Seidel solver.
+//!
+//! The unknowns are impulses λ (N·s) on rows whose velocity is `u = W λ + b`, with `W` the
+//! Delassus matrix `J M̃⁻¹ Jᵀ`. Rows come in blocks:
+//!
+//! - a [`Block::Contact`] of three rows (normal, tangent 1, tangent 2) obeys non-penetration
+//!   `0 ≤ λn ⟂ un − target ≥ 0` and the Coulomb cone `‖λt‖ ≤ μ λn` with maximal dissipation;
+//! - a [`Block::Bounded`] row (Coulomb joint friction) obeys `|λ| ≤ limit` with `u = 0` inside.
+//!
+//! This is the velocity-level time-stepping scheme of Stewart and Trinkle (1996) and Anitescu and
+//! Potra (1997), with the exact friction cone in the projection of Jourdan, Alart and Jean (1998).
+//! Each block is solved against its diagonal with the others frozen; warm starting from the
+//! previous step makes resting contact converge in a few sweeps.
+
+use nalgebra::DMatrix;
+
+/// Diagonal entries of `W` below this are rows no velocity can move (m/s per N·s).
+const MIN_DIAGONAL: f64 = 1e-12;
+
+/// A group of rows of the contact problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Block {
+    /// Rows `row`, `row + 1`, `row + 2`: normal, first tangent, second tangent of a point contact.
+    Contact {
+        /// The normal row.
+        row: usize,
+        /// Coulomb friction coefficient.
+        mu: f64,
+        /// The least normal velocity allowed after the step (m/s); negative closes a gap.
+        target: f64,
+    },
+    /// One row with impulse bounded by `±limit` (N·s) and zero velocity when inside the bounds.
+    Bounded {
+        /// The row.
+        row: usize,
+        /// Bound on the impulse magnitude.
+        limit: f64,
+    },
+}
+
+/// Stopping rule of the solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverSettings {
+    /// Iteration cap; reaching it without convergence is a counted fault.
+    pub max_iterations: usize,
+    /// Converged when no row's velocity moved by more than this in a sweep (m/s or rad/s):
+    /// `|Δλ_i| W_ii ≤ tolerance`. A velocity test, unlike an impulse test, ignores the drift of
+    /// redundant contacts (four corners of a face) along impulses that change no velocity.
+    pub tolerance: f64,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            max_iterations: 1000,
+            tolerance: 1e-7,
+        }
+    }
+}
+
+/// What one solve did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolveReport {
+    /// Sweeps performed.
+    pub iterations: usize,
+    /// Whether the tolerance was met before the cap.
+    pub converged: bool,
+}
+
+/// Solves for `lambda` (warm start on entry), using the top-left `m × m` block of `w` and the
+/// first `m` entries of `b` and `lambda`, where `m` is the number of rows the blocks cover.
+pub fn solve(
+    w: &DMatrix<f64>,
+    b: &[f64],
+    blocks: &[Block],
+    lambda: &mut [f64],
+    settings: SolverSettings,
+) -> SolveReport {
+    let m = lambda.len();
+    debug_assert!(w.nrows() >= m && w.ncols() >= m && b.len() >= m);
+    if !b[..m].iter().all(|x| x.is_finite()) {
+        return SolveReport {
+            iterations: 0,
+            converged: false,
+        };
+    }
+    // Velocity of row i: u_i = b_i + Σ_j W_ij λ_j (W symmetric, so read column i).
+    let row_velocity = |lambda: &[f64], i: usize| -> f64 {
+        let column = &w.as_slice()[i * w.nrows()..i * w.nrows() + m];
+        b[i] + column.iter().zip(lambda).map(|(a, l)| a * l).sum::<f64>()
+    };
+    for iteration in 1..=settings.max_iterations {
+        let mut max_change: f64 = 0.0;
+        for block in blocks {
+            match *block {
+                Block::Contact { row, mu, target } => {
+                    let (n, t1, t2) = (row, row + 1, row + 2);
+                    if w[(n, n)].is_nan() || w[(n, n)] <= MIN_DIAGONAL {
+                        // A point the joints cannot move: no impulse can act on it.
+                        continue;
+                    }
+                    // Normal: project the diagonal Newton step on λn ≥ 0.
+                    let un = row_velocity(lambda, n);
+                    let old_n = lambda[n];
+                    let new_n = (old_n - (un - target) / w[(n, n)]).max(0.0);
+                    lambda[n] = new_n;
+                    // Tangent: a projected step with one step size for both directions, the
+                    // largest eigenvalue of the 2×2 block. Its fixed points are exactly the
+                    // maximal-dissipation friction impulses: the slip opposes the friction
+                    // (a Newton step on an anisotropic block would not have that property).
+                    let u1 = row_velocity(lambda, t1);
+                    let u2 = row_velocity(lambda, t2);
+                    let (a, c, d) = (w[(t1, t1)], w[(t1, t2)], w[(t2, t2)]);
+                    let step = 0.5 * (a + d) + (0.25 * (a - d) * (a - d) + c * c).sqrt();
+                    let (old_1, old_2) = (lambda[t1], lambda[t2]);
+                    let (mut l1, mut l2) = (old_1 - u1 / step, old_2 - u2 / step);
+                    let radius = mu * new_n;
+                    let norm = (l1 * l1 + l2 * l2).sqrt();
+                    if norm > radius {
+                        let scale = if norm > 0.0 { radius / norm } else { 0.0 };
+                        l1 *= scale;
+                        l2 *= scale;
+                    }
+                    lambda[t1] = l1;
+                    lambda[t2] = l2;
+                    max_change = max_change
+                        .max((new_n - old_n).abs() * w[(n, n)])
+                        .max((l1 - old_1).abs() * a)
+                        .max((l2 - old_2).abs() * d);
+                }
+                Block::Bounded { row, limit } => {
+                    if w[(row, row)].is_nan() || w[(row, row)] <= MIN_DIAGONAL {
+                        continue;
+                    }
+                    let u = row_velocity(lambda, row);
+                    let old = lambda[row];
+                    let new = (old - u / w[(row, row)]).clamp(-limit, limit);
+                    lambda[row] = new;
+                    max_change = max_change.max((new - old).abs() * w[(row, row)]);
+                }
+            }
+        }
+        if !max_change.is_finite() {
+            return SolveReport {
+                iterations: iteration,
+                converged: false,
+            };
+        }
+        if max_change <= settings.tolerance {
+            return SolveReport {
+                iterations: iteration,
+                converged: true,
+            };
+        }
+    }
+    SolveReport {
+        iterations: settings.max_iterations,
+        converged: false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TOLERANCE: f64 = 1e-8;
+
+    fn velocity(w: &DMatrix<f64>, b: &[f64], lambda: &[f64]) -> Vec<f64> {
+        (0..lambda.len())
+            .map(|i| {
+                b[i] + (0..lambda.len())
+                    .map(|j| w[(i, j)] * lambda[j])
+                    .sum::<f64>()
+            })
+            .collect()
+    }
+
+    /// A point mass m on the ground: W = I/m. Approaching at 1 m/s with tangential 0.5 m/s.
+    #[test]
+    fn point_mass_sticks_inside_cone_and_slides_on_its_border() {
+        let mass = 2.0;
+        let w = DMatrix::identity(3, 3) / mass;
+        let blocks = [Block::Contact {
+            row: 0,
+            mu: 1.0,
+            target: 0.0,
+        }];
+        // Inside the cone: the impulse stops the mass entirely.
+        let b = [-1.0, 0.5, 0.0];
+        let mut lambda = [0.0; 3];
+        let report = solve(&w, &b, &blocks, &mut lambda, SolverSettings::default());
+        assert!(report.converged);
+        let u = velocity(&w, &b, &lambda);
+        assert!(u.iter().all(|x| x.abs() < TOLERANCE), "{u:?}");
+        // Outside the cone (μ = 0.2): normal stopped, friction saturated and opposing the slip.
+        let blocks = [Block::Contact {
+            row: 0,
+            mu: 0.2,
+            target: 0.0,
+        }];
+        let mut lambda = [0.0; 3];
+        let report = solve(&w, &b, &blocks, &mut lambda, SolverSettings::default());
+        assert!(report.converged);
+        assert!((lambda[0] - mass).abs() < TOLERANCE);
+        assert!((lambda[1] + 0.2 * mass).abs() < TOLERANCE);
+        let u = velocity(&w, &b, &lambda);
+        assert!((u[1] - (0.5 - 0.2)).abs() < TOLERANCE, "{u:?}");
+    }
+
+    #[test]
+    fn separating_contact_has_no_impulse() {
+        let w = DMatrix::identity(3, 3);
+        let blocks = [Block::Contact {
+            row: 0,
+            mu: 0.5,
+            target: -0.1,
+        }];
+        let b = [0.3, 1.0, -1.0];
+        let mut lambda = [1.0, 0.2, 0.1];
+        let report = solve(&w, &b, &blocks, &mut lambda, SolverSettings::default());
+        assert!(report.converged);
+        assert_eq!(lambda, [0.0, 0.0, 0.0]);
+    }
+
+    /// Two coupled contacts of a rod resting on its two ends: the complementarity conditions hold.
+    #[test]
+    fn coupled_contacts_satisfy_complementarity() {
+        let w = DMatrix::from_row_slice(
+            6,
+            6,
+            &[
+                2.0, 0.1, 0.0, 1.0, 0.0, 0.3, //
+                0.1, 2.0, 0.0, 0.0, 1.0, 0.0, //
+                0.0, 0.0, 2.0, 0.3, 0.0, 1.0, //
+                1.0, 0.0, 0.3, 2.0, 0.1, 0.0, //
+                0.0, 1.0, 0.0, 0.1, 2.0, 0.0, //
+                0.3, 0.0, 1.0, 0.0, 0.0, 2.0,
+            ],
+        );
+        let blocks = [
+            Block::Contact {
+                row: 0,
+                mu: 0.6,
+                target: 0.0,
+            },
+            Block::Contact {
+                row: 3,
+                mu: 0.6,
+                target: 0.0,
+            },
+        ];
+        let b = [-1.0, 0.2, 0.0, -0.5, -0.1, 0.05];
+        let mut lambda = [0.0; 6];
+        let report = solve(&w, &b, &blocks, &mut lambda, SolverSettings::default());
+        assert!(report.converged);
+        let u = velocity(&w, &b, &lambda);
+        for row in [0, 3] {
+            assert!(lambda[row] >= 0.0 && u[row] >= -TOLERANCE);
+            assert!((lambda[row] * u[row]).abs() < TOLERANCE);
+            let friction = (lambda[row + 1].powi(2) + lambda[row + 2].powi(2)).sqrt();
+            let slip = (u[row + 1].powi(2) + u[row + 2].powi(2)).sqrt();
+            assert!(friction <= 0.6 * lambda[row] + TOLERANCE);
+            // Either sticking, or sliding with saturated friction opposing the slip.
+            if slip > TOLERANCE {
+                assert!((friction - 0.6 * lambda[row]).abs() < 1e-6);
+                let dot = lambda[row + 1] * u[row + 1] + lambda[row + 2] * u[row + 2];
+                assert!(
+                    (dot + friction * slip).abs() < 1e-6,
+                    "not opposing the slip"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn bounded_row_sticks_or_saturates() {
+        let w = DMatrix::from_element(1, 1, 0.5);
+        let blocks = [Block::Bounded { row: 0, limit: 1.0 }];
+        let mut lambda = [0.0];
+        solve(&w, &[0.2], &blocks, &mut lambda, SolverSettings::default());
+        assert!((lambda[0] + 0.4).abs() < TOLERANCE);
+        let mut lambda = [0.0];
+        solve(&w, &[2.0], &blocks, &mut lambda, SolverSettings::default());
+        assert_eq!(lambda[0], -1.0);
+    }
+
+    #[test]
+    fn nan_input_is_reported_not_converged() {
+        let w = DMatrix::identity(3, 3);
+        let blocks = [Block::Contact {
+            row: 0,
+            mu: 0.5,
+            target: 0.0,
+        }];
+        let mut lambda = [0.0; 3];
+        let report = solve(
+            &w,
+            &[f64::NAN, 0.0, 0.0],
+            &blocks,
+            &mut lambda,
+            SolverSettings::default(),
+        );
+        assert!(!report.converged);
+    }
+}

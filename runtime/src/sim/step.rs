@@ -1,0 +1,275 @@
+//! One integration step: forward dynamics, contact impulses, semi-implicit Lie-group update.
+//!
+//! With `h` the step, `M̃ = M + armature + h D` (D: viscous damping and the servo's implicit
+//! terms) and `f` the generalised force, the step is
+//!
+//! ```text
+//! v_free = v + h M̃⁻¹ f                      (semi-implicit Euler, implicit damping)
+//! v⁺     = v_free + M̃⁻¹ Jᵀ λ                (λ: contact and joint-friction impulses)
+//! q⁺     = q ⊕ h v⁺                          (exponential map on the base's SE(3))
+//! ```
+//!
+//! with λ from [`crate::sim::solver`]. Everything works in the preallocated
+//! [`crate::sim::simulator::Workspace`]: a step does not allocate.
+#![allow(non_snake_case)]
+
+use nalgebra::{Point3, Vector3};
+
+use crate::backend::{CommandMode, FaultKind};
+use crate::sim::cholesky;
+use crate::sim::solver::{self, Block};
+use crate::sim::Simulator;
+
+impl Simulator {
+    /// Integrates one step of `dt` with the command being applied.
+    pub fn step(&mut self) {
+        let h = self.options.dt;
+        self.robot.kinematics(&self.q);
+        self.generalised_force(h);
+        if !cholesky::factor_in_place(&mut self.ws.m) {
+            self.faults.record(FaultKind::Factorization);
+            self.t += h;
+            return;
+        }
+        // v_free = v + h M̃⁻¹ f.
+        let ws = &mut self.ws;
+        ws.force *= h;
+        cholesky::solve_in_place(&ws.m, ws.force.as_mut_slice());
+        ws.v_next.copy_from(&self.v);
+        ws.v_next += &ws.force;
+        let m = self.build_rows(h);
+        self.contact_force
+            .iter_mut()
+            .for_each(|f| *f = Vector3::zeros());
+        if m > 0 {
+            self.solve_rows(m);
+        }
+        self.robot
+            .integrate(&self.q, &self.ws.v_next, h, &mut self.ws.q_next);
+        self.accept_step(h);
+    }
+
+    /// `f = τ − b(q, v) + servo − damping + pushes` in `ws.force`, and `M̃` in `ws.m`.
+    fn generalised_force(&mut self, h: f64) {
+        let ws = &mut self.ws;
+        ws.m.copy_from(self.robot.mass_matrix(&self.q));
+        ws.force.copy_from(self.robot.nle(&self.q, &self.v));
+        ws.force.neg_mut();
+        let command = &self.pipeline.applied;
+        for (k, &iv) in self.info.actuated_v_index.iter().enumerate() {
+            let p = &self.props[k];
+            let mut tau = command.tau[k] - p.damping * self.v[iv];
+            let mut diagonal = p.armature + h * p.damping;
+            if command.mode == CommandMode::PositionVelocity {
+                // τ = kp (q_ref − q − h v⁺) + kd (v_ref − v⁺): the implicit servo.
+                let g = &self.gains[k];
+                let iq = self.act_q[k];
+                tau += g.kp * (command.q_ref[k] - self.q[iq])
+                    + g.kd * (command.v_ref[k] - self.v[iv])
+                    - h * g.kp * self.v[iv];
+                diagonal += h * (g.kd + h * g.kp);
+            }
+            ws.force[iv] += tau;
+            ws.m[(iv, iv)] += diagonal;
+        }
+        for push in &self.pushes {
+            if self.t >= push.start && self.t < push.end {
+                // A wrench at point P of body B: τ = J_linᵀ f + J_angᵀ (τ_P + (p_P − p_B) × f).
+                self.robot.body_jacobian(push.at.body, &mut ws.J);
+                let X_WB = self.robot.body_pose(push.at.body);
+                let r = X_WB.rotation * push.at.X_BF.translation.vector;
+                let torque = push.torque + r.cross(&push.force);
+                for c in 0..ws.J.ncols() {
+                    let col = ws.J.column(c);
+                    ws.force[c] += col.fixed_rows::<3>(0).dot(&push.force)
+                        + col.fixed_rows::<3>(3).dot(&torque);
+                }
+            }
+        }
+    }
+
+    /// Fills `Jt`, `b` and the blocks for the candidates near the ground and the joints with dry
+    /// friction; returns the number of rows.
+    fn build_rows(&mut self, h: f64) -> usize {
+        let ws = &mut self.ws;
+        ws.blocks.clear();
+        ws.active.clear();
+        let mut rows = 0;
+        if let Some(ground) = self.options.ground {
+            let n = ground.normal;
+            let t1 = n
+                .cross(&if n.x.abs() < 0.9 {
+                    Vector3::x()
+                } else {
+                    Vector3::y()
+                })
+                .normalize();
+            let t2 = n.cross(&t1);
+            let c = &self.options.contact;
+            let mut jacobian_body = usize::MAX;
+            for (i, cand) in self.candidates.iter().enumerate() {
+                let X_WB = self.robot.body_pose(cand.body);
+                let p_WC = X_WB * Point3::from(cand.p_BC) - n * cand.radius;
+                let phi = n.dot(&p_WC.coords) - ground.offset;
+                ws.distance[i] = phi;
+                if phi > c.margin {
+                    ws.warm[i] = [0.0; 3];
+                    continue;
+                }
+                if jacobian_body != cand.body {
+                    self.robot.body_jacobian(cand.body, &mut ws.J);
+                    jacobian_body = cand.body;
+                }
+                // Row d of a point: dᵀ J_lin + (r × d)ᵀ J_ang, r = p_WC − p_WB.
+                let r = p_WC.coords - X_WB.translation.vector;
+                for (k, d) in [n, t1, t2].iter().enumerate() {
+                    let rd = r.cross(d);
+                    let mut column = ws.Jt.column_mut(rows + k);
+                    for j in 0..ws.J.ncols() {
+                        let jc = ws.J.column(j);
+                        column[j] = d.dot(&jc.fixed_rows::<3>(0)) + rd.dot(&jc.fixed_rows::<3>(3));
+                    }
+                }
+                // Non-penetration after the step: φ + h u_n ≥ 0 for a gap, and a penetration
+                // beyond the slop removed at the rate erp per step.
+                let target = if phi >= 0.0 {
+                    -phi / h
+                } else {
+                    c.erp * (-phi - c.slop).max(0.0) / h
+                };
+                ws.blocks.push(Block::Contact {
+                    row: rows,
+                    mu: ground.mu,
+                    target,
+                });
+                ws.lambda[rows..rows + 3].copy_from_slice(&ws.warm[i]);
+                ws.active.push(i);
+                rows += 3;
+            }
+        }
+        for (k, &iv) in self.info.actuated_v_index.iter().enumerate() {
+            let coulomb = self.props[k].coulomb;
+            if coulomb > 0.0 {
+                let mut column = ws.Jt.column_mut(rows);
+                column.fill(0.0);
+                column[iv] = 1.0;
+                ws.blocks.push(Block::Bounded {
+                    row: rows,
+                    limit: h * coulomb,
+                });
+                ws.lambda[rows] = ws.warm_joint[k];
+                rows += 1;
+            }
+        }
+        rows
+    }
+
+    /// Forms `Y = M̃⁻¹ Jᵀ`, `W = J Y`, `b = J v_free`, solves for λ and applies `v⁺ = v_free + Y λ`.
+    fn solve_rows(&mut self, m: usize) {
+        let ws = &mut self.ws;
+        let nv = ws.v_next.len();
+        for i in 0..m {
+            let jt = &ws.Jt.as_slice()[i * nv..(i + 1) * nv];
+            let y = &mut ws.Y.as_mut_slice()[i * nv..(i + 1) * nv];
+            y.copy_from_slice(jt);
+            cholesky::solve_in_place(&ws.m, y);
+            ws.b[i] = jt.iter().zip(ws.v_next.iter()).map(|(a, b)| a * b).sum();
+        }
+        for i in 0..m {
+            for j in i..m {
+                let w = ws.Jt.column(i).dot(&ws.Y.column(j));
+                ws.W[(i, j)] = w;
+                ws.W[(j, i)] = w;
+            }
+        }
+        let report = solver::solve(
+            &ws.W,
+            &ws.b[..m],
+            &ws.blocks,
+            &mut ws.lambda[..m],
+            self.options.contact.solver,
+        );
+        self.last_iterations = report.iterations;
+        if !report.converged {
+            self.faults.record(FaultKind::ContactSolver);
+        }
+        for i in 0..m {
+            let l = ws.lambda[i];
+            if l != 0.0 {
+                ws.v_next.axpy(l, &ws.Y.column(i), 1.0);
+            }
+        }
+        // Contact forces for logs and sensors, and warm starts for the next step.
+        let h = self.options.dt;
+        let n = self.options.ground.map_or(Vector3::z(), |g| g.normal);
+        let t1 = n
+            .cross(&if n.x.abs() < 0.9 {
+                Vector3::x()
+            } else {
+                Vector3::y()
+            })
+            .normalize();
+        let t2 = n.cross(&t1);
+        for (k, &i) in ws.active.iter().enumerate() {
+            let l = &ws.lambda[3 * k..3 * k + 3];
+            ws.warm[i] = [l[0], l[1], l[2]];
+            self.contact_force[i] = (n * l[0] + t1 * l[1] + t2 * l[2]) / h;
+        }
+        let mut row = 3 * ws.active.len();
+        for (k, p) in self.props.iter().enumerate() {
+            if p.coulomb > 0.0 {
+                ws.warm_joint[k] = ws.lambda[row];
+                row += 1;
+            }
+        }
+    }
+
+    /// Checks the new state, counts faults, moves time and runs fall detection.
+    fn accept_step(&mut self, h: f64) {
+        let ws = &mut self.ws;
+        let finite =
+            ws.v_next.iter().all(|x| x.is_finite()) && ws.q_next.iter().all(|x| x.is_finite());
+        if finite {
+            self.q.copy_from(&ws.q_next);
+            self.v.copy_from(&ws.v_next);
+            if self.v.amax() > self.options.max_velocity {
+                self.faults.record(FaultKind::ExplodingVelocity);
+            }
+        } else {
+            // Keep the last finite configuration and stop the motion.
+            self.faults.record(FaultKind::NonFinite);
+            self.v.fill(0.0);
+            ws.warm.iter_mut().for_each(|w| *w = [0.0; 3]);
+        }
+        self.detect_fall();
+        self.t += h;
+    }
+
+    /// Runs fall detection on the distances of the start of the step.
+    fn detect_fall(&mut self) {
+        let Some(ground) = self.options.ground else {
+            return;
+        };
+        if let Some(height) = self.base_height() {
+            self.fall.check_base(self.t, height);
+        }
+        let touch = self.options.fall.touch_distance;
+        for (i, cand) in self.candidates.iter().enumerate() {
+            if self.ws.distance[i] <= touch && !self.body_is_foot[cand.body] {
+                self.fall.body_touches(self.t, cand.body);
+            }
+        }
+        for (k, foot) in self.feet.iter().enumerate() {
+            let in_contact = self
+                .candidates
+                .iter()
+                .zip(&self.ws.distance)
+                .any(|(c, &d)| c.foot == Some(k) && d <= touch);
+            let p = (self.robot.body_pose(foot.body) * foot.X_BF)
+                .translation
+                .vector;
+            self.fall
+                .check_foot(self.t, k, in_contact, p, ground.normal);
+        }
+    }
+}
