@@ -61,10 +61,10 @@ impl Simulator {
             let X_WS = self.robot.body_pose(sensor.body) * sensor.X_BF;
             let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
             for (c, f) in self.candidates.iter().zip(&self.contact_force) {
-                if c.body == sensor.body {
-                    let p = self.robot.body_pose(c.body) * nalgebra::Point3::from(c.p_BC);
+                if c.body == sensor.body && *f != Vector3::zeros() {
+                    let p = self.robot.body_point(c.body, &c.p_BC);
                     force += f;
-                    torque += (p.coords - X_WS.translation.vector).cross(f);
+                    torque += (p - X_WS.translation.vector).cross(f);
                 }
             }
             let mut w = Vector6::zeros();

@@ -4,7 +4,6 @@
 //! limits are described in `docs/simulator.md`.
 
 mod backend;
-pub mod cholesky;
 pub mod contact;
 mod error;
 pub mod fall;

@@ -4,7 +4,9 @@
 //! Pinocchio. Placements are returned as nalgebra isometries.
 #![allow(non_snake_case)]
 
-use nalgebra::{DMatrix, DVector, Isometry3, Matrix6xX, Rotation3, Translation3, UnitQuaternion};
+use nalgebra::{
+    DMatrix, DVector, Isometry3, Matrix6xX, Rotation3, Translation3, UnitQuaternion, Vector3,
+};
 
 use crate::dynamics::{self, Data, ReferenceFrame};
 use crate::model::{JointId, JointKind, Model};
@@ -188,6 +190,16 @@ impl Robot {
         isometry(&self.data.oMi[body])
     }
 
+    /// World coordinates `p_W` of the point `p_B` of body `body`, after [`Robot::kinematics`].
+    pub fn body_point(&self, body: usize, p_B: &Vector3<f64>) -> Vector3<f64> {
+        self.data.oMi[body].act_point(p_B)
+    }
+
+    /// World position of the origin of body `body`, after [`Robot::kinematics`].
+    pub fn body_origin(&self, body: usize) -> Vector3<f64> {
+        self.data.oMi[body].translation
+    }
+
     /// Jacobian of body `body` at its origin with world axes, `[linear; angular]`, (6 × nv),
     /// after [`Robot::kinematics`].
     pub fn body_jacobian(&self, body: usize, out: &mut Matrix6xX<f64>) {
@@ -200,9 +212,46 @@ impl Robot {
         );
     }
 
-    /// The mass matrix M(q), (nv × nv).
-    pub fn mass_matrix(&mut self, q: &DVector<f64>) -> &DMatrix<f64> {
-        dynamics::crba(&self.model, &mut self.data, q)
+    /// Computes the mass matrix M(q) (nv × nv) and the body placements at q, and returns M for
+    /// the caller to add its diagonal terms before [`Robot::factor`].
+    pub fn mass_matrix(&mut self, q: &DVector<f64>) -> &mut DMatrix<f64> {
+        dynamics::crba(&self.model, &mut self.data, q);
+        &mut self.data.M
+    }
+
+    /// Factorises the matrix left by [`Robot::mass_matrix`] (tree-sparse `Lᵀ D L`); `false` when
+    /// it is not positive definite.
+    pub fn factor(&mut self) -> bool {
+        dynamics::mass_factor(&self.model, &mut self.data)
+    }
+
+    /// Solves `M̃ x = b` in place with the factor of [`Robot::factor`].
+    pub fn solve(&self, x: &mut DVector<f64>) {
+        dynamics::mass_solve(&self.model, &self.data, x);
+    }
+
+    /// With `M̃ = Lᵀ D L` from [`Robot::factor`], replaces `x` (nv) by `L⁻ᵀ x`, the first half of
+    /// a solve: the Delassus matrix is then `J M̃⁻¹ Jᵀ = Zᵀ D⁻¹ Z` with `Z = L⁻ᵀ Jᵀ`, half the work
+    /// of a full solve per row (Featherstone, RBDA 2008, Table 6.4, first loop).
+    pub fn solve_half(&self, x: &mut [f64]) {
+        let nv = self.model.nv;
+        let H = self.data.M_factor.as_slice();
+        for i in (0..nv).rev() {
+            let xi = x[i];
+            if xi == 0.0 {
+                continue;
+            }
+            let mut j = self.model.v_parent[i];
+            while let Some(jj) = j {
+                x[jj] -= H[i + jj * nv] * xi;
+                j = self.model.v_parent[jj];
+            }
+        }
+    }
+
+    /// The pivot `D_k` of the factor of [`Robot::factor`], (nv).
+    pub fn pivot(&self, k: usize) -> f64 {
+        self.data.M_factor[(k, k)]
     }
 
     /// The non-linear effects b(q, v), (nv).

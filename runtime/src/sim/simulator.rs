@@ -55,8 +55,8 @@ pub(crate) struct CommandPipeline {
 pub(crate) struct Workspace {
     /// Generalised force of the step, `τ − b(q, v)` with servo and damping terms, (nv).
     pub force: DVector<f64>,
-    /// `M̃ = M + armature + h D`, then its Cholesky factor, (nv × nv).
-    pub m: DMatrix<f64>,
+    /// A column being solved with `M̃`, or the inverse pivots `D⁻¹`, (nv).
+    pub column: DVector<f64>,
     /// Velocity at the end of the step without contact impulses, then with them, (nv).
     pub v_next: DVector<f64>,
     /// Configuration at the end of the step, (nq).
@@ -65,8 +65,10 @@ pub(crate) struct Workspace {
     pub J: Matrix6xX<f64>,
     /// Constraint rows as columns, `Jᵀ`, (nv × rows).
     pub Jt: DMatrix<f64>,
-    /// `M̃⁻¹ Jᵀ`, (nv × rows).
-    pub Y: DMatrix<f64>,
+    /// `Z = L⁻ᵀ Jᵀ` with `M̃ = Lᵀ D L`, (nv × rows).
+    pub Z: DMatrix<f64>,
+    /// `D⁻¹ Z`, (nv × rows).
+    pub Zs: DMatrix<f64>,
     /// Delassus matrix `J M̃⁻¹ Jᵀ`, top-left (m × m) used, (rows × rows).
     pub W: DMatrix<f64>,
     /// Free velocity of each row `J v_free`, (rows).
@@ -257,12 +259,13 @@ impl Simulator {
             },
             ws: Workspace {
                 force: DVector::zeros(nv),
-                m: DMatrix::zeros(nv, nv),
+                column: DVector::zeros(nv),
                 v_next: DVector::zeros(nv),
                 q_next: DVector::zeros(nq),
                 J: Matrix6xX::zeros(nv),
                 Jt: DMatrix::zeros(nv, rows),
-                Y: DMatrix::zeros(nv, rows),
+                Z: DMatrix::zeros(nv, rows),
+                Zs: DMatrix::zeros(nv, rows),
                 W: DMatrix::zeros(rows, rows),
                 b: vec![0.0; rows],
                 lambda: vec![0.0; rows],
@@ -364,8 +367,8 @@ impl Simulator {
 
     /// Signed distance of candidate `c` to `ground`, after [`Robot::kinematics`] (m).
     pub(crate) fn distance_of(&self, c: &Candidate, ground: &crate::sim::options::Ground) -> f64 {
-        let p_WC = self.robot.body_pose(c.body) * nalgebra::Point3::from(c.p_BC);
-        ground.normal.dot(&p_WC.coords) - ground.offset - c.radius
+        let p_WC = self.robot.body_point(c.body, &c.p_BC);
+        ground.normal.dot(&p_WC) - ground.offset - c.radius
     }
 
     /// The model the simulator integrates.
@@ -428,6 +431,16 @@ impl Simulator {
     /// Base height under which the robot counts as fallen (m).
     pub fn base_height_min(&self) -> f64 {
         self.fall.base_height_min()
+    }
+
+    /// Index in q of each actuated joint, in the order of command vectors, (n_actuated).
+    pub fn actuated_q_index(&self) -> &[usize] {
+        &self.act_q
+    }
+
+    /// Number of candidates in the contact problem of the last step.
+    pub fn last_active_contacts(&self) -> usize {
+        self.ws.active.len()
     }
 
     /// Contact-solver sweeps of the last step.

@@ -13,10 +13,9 @@
 //! [`crate::sim::simulator::Workspace`]: a step does not allocate.
 #![allow(non_snake_case)]
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::Vector3;
 
 use crate::backend::{CommandMode, FaultKind};
-use crate::sim::cholesky;
 use crate::sim::solver::{self, Block};
 use crate::sim::Simulator;
 
@@ -24,9 +23,8 @@ impl Simulator {
     /// Integrates one step of `dt` with the command being applied.
     pub fn step(&mut self) {
         let h = self.options.dt;
-        self.robot.kinematics(&self.q);
         self.generalised_force(h);
-        if !cholesky::factor_in_place(&mut self.ws.m) {
+        if !self.robot.factor() {
             self.faults.record(FaultKind::Factorization);
             self.t += h;
             return;
@@ -34,7 +32,7 @@ impl Simulator {
         // v_free = v + h M̃⁻¹ f.
         let ws = &mut self.ws;
         ws.force *= h;
-        cholesky::solve_in_place(&ws.m, ws.force.as_mut_slice());
+        self.robot.solve(&mut ws.force);
         ws.v_next.copy_from(&self.v);
         ws.v_next += &ws.force;
         let m = self.build_rows(h);
@@ -49,13 +47,14 @@ impl Simulator {
         self.accept_step(h);
     }
 
-    /// `f = τ − b(q, v) + servo − damping + pushes` in `ws.force`, and `M̃` in `ws.m`.
+    /// `f = τ − b(q, v) + servo − damping + pushes` in `ws.force`, and `M̃` in the robot's mass
+    /// matrix. It leaves the body placements and Jacobian columns at q.
     fn generalised_force(&mut self, h: f64) {
         let ws = &mut self.ws;
-        ws.m.copy_from(self.robot.mass_matrix(&self.q));
         ws.force.copy_from(self.robot.nle(&self.q, &self.v));
         ws.force.neg_mut();
         let command = &self.pipeline.applied;
+        let m = self.robot.mass_matrix(&self.q);
         for (k, &iv) in self.info.actuated_v_index.iter().enumerate() {
             let p = &self.props[k];
             let mut tau = command.tau[k] - p.damping * self.v[iv];
@@ -70,7 +69,7 @@ impl Simulator {
                 diagonal += h * (g.kd + h * g.kp);
             }
             ws.force[iv] += tau;
-            ws.m[(iv, iv)] += diagonal;
+            m[(iv, iv)] += diagonal;
         }
         for push in &self.pushes {
             if self.t >= push.start && self.t < push.end {
@@ -108,9 +107,8 @@ impl Simulator {
             let c = &self.options.contact;
             let mut jacobian_body = usize::MAX;
             for (i, cand) in self.candidates.iter().enumerate() {
-                let X_WB = self.robot.body_pose(cand.body);
-                let p_WC = X_WB * Point3::from(cand.p_BC) - n * cand.radius;
-                let phi = n.dot(&p_WC.coords) - ground.offset;
+                let p_WC = self.robot.body_point(cand.body, &cand.p_BC) - n * cand.radius;
+                let phi = n.dot(&p_WC) - ground.offset;
                 ws.distance[i] = phi;
                 if phi > c.margin {
                     ws.warm[i] = [0.0; 3];
@@ -121,7 +119,7 @@ impl Simulator {
                     jacobian_body = cand.body;
                 }
                 // Row d of a point: dᵀ J_lin + (r × d)ᵀ J_ang, r = p_WC − p_WB.
-                let r = p_WC.coords - X_WB.translation.vector;
+                let r = p_WC - self.robot.body_origin(cand.body);
                 for (k, d) in [n, t1, t2].iter().enumerate() {
                     let rd = r.cross(d);
                     let mut column = ws.Jt.column_mut(rows + k);
@@ -164,22 +162,37 @@ impl Simulator {
         rows
     }
 
-    /// Forms `Y = M̃⁻¹ Jᵀ`, `W = J Y`, `b = J v_free`, solves for λ and applies `v⁺ = v_free + Y λ`.
+    /// Forms `Z = L⁻ᵀ Jᵀ`, `W = J M̃⁻¹ Jᵀ = Zᵀ D⁻¹ Z` and `b = J v_free`, solves for λ and
+    /// applies `v⁺ = v_free + M̃⁻¹ Jᵀ λ`.
     fn solve_rows(&mut self, m: usize) {
         let ws = &mut self.ws;
         let nv = ws.v_next.len();
-        for i in 0..m {
-            let jt = &ws.Jt.as_slice()[i * nv..(i + 1) * nv];
-            let y = &mut ws.Y.as_mut_slice()[i * nv..(i + 1) * nv];
-            y.copy_from_slice(jt);
-            cholesky::solve_in_place(&ws.m, y);
-            ws.b[i] = jt.iter().zip(ws.v_next.iter()).map(|(a, b)| a * b).sum();
+        for k in 0..nv {
+            ws.column[k] = 1.0 / self.robot.pivot(k);
         }
         for i in 0..m {
+            let jt = &ws.Jt.as_slice()[i * nv..(i + 1) * nv];
+            ws.b[i] = dot(jt, ws.v_next.as_slice());
+            let z = &mut ws.Z.as_mut_slice()[i * nv..(i + 1) * nv];
+            z.copy_from_slice(jt);
+            self.robot.solve_half(z);
+            let zs = &mut ws.Zs.as_mut_slice()[i * nv..(i + 1) * nv];
+            for ((s, z), d) in zs
+                .iter_mut()
+                .zip(&ws.Z.as_slice()[i * nv..(i + 1) * nv])
+                .zip(ws.column.iter())
+            {
+                *s = z * d;
+            }
+        }
+        let rows = ws.W.nrows();
+        for i in 0..m {
+            let z = &ws.Z.as_slice()[i * nv..(i + 1) * nv];
             for j in i..m {
-                let w = ws.Jt.column(i).dot(&ws.Y.column(j));
-                ws.W[(i, j)] = w;
-                ws.W[(j, i)] = w;
+                let w = dot(z, &ws.Zs.as_slice()[j * nv..(j + 1) * nv]);
+                let W = ws.W.as_mut_slice();
+                W[j * rows + i] = w;
+                W[i * rows + j] = w;
             }
         }
         let report = solver::solve(
@@ -193,12 +206,19 @@ impl Simulator {
         if !report.converged {
             self.faults.record(FaultKind::ContactSolver);
         }
+        // v⁺ = v_free + M̃⁻¹ Jᵀ λ: one solve for all rows.
+        ws.column.fill(0.0);
         for i in 0..m {
             let l = ws.lambda[i];
             if l != 0.0 {
-                ws.v_next.axpy(l, &ws.Y.column(i), 1.0);
+                let jt = &ws.Jt.as_slice()[i * nv..(i + 1) * nv];
+                for (c, j) in ws.column.iter_mut().zip(jt) {
+                    *c += l * j;
+                }
             }
         }
+        self.robot.solve(&mut ws.column);
+        ws.v_next += &ws.column;
         // Contact forces for logs and sensors, and warm starts for the next step.
         let h = self.options.dt;
         let n = self.options.ground.map_or(Vector3::z(), |g| g.normal);
@@ -272,4 +292,10 @@ impl Simulator {
                 .check_foot(self.t, k, in_contact, p, ground.normal);
         }
     }
+}
+
+/// `aᵀ b` of two slices of equal length.
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }

@@ -1,0 +1,114 @@
+//! The humanoid in the simulator: it falls with zero torque and is reported fallen, and it
+//! stands for 10 s held by a stiff joint servo about its initial posture, feet still.
+
+mod sim_support;
+
+use sim_support::humanoid_sim;
+use sot_runtime::backend::{Backend, Command, CommandMode, FaultKind};
+use sot_runtime::sim::{FallKind, SimOptions};
+
+#[test]
+fn humanoid_with_zero_torque_falls_and_is_reported_fallen() {
+    let mut sim = humanoid_sim(SimOptions::humanoid());
+    let command = Command::new(sim.info());
+    let start_height = sim.base_height().unwrap();
+    // Until 0.3 s after the base is reported low (or 3 s).
+    let mut stop = 3.0;
+    while sim.time() < stop {
+        sim.send_command(&command).unwrap();
+        sim.advance().unwrap();
+        if let Some(e) = sim
+            .fall_events()
+            .iter()
+            .find(|e| matches!(e.kind, FallKind::BaseLow { .. }))
+        {
+            stop = stop.min(e.t + 0.3);
+        }
+    }
+    let events = sim.fall_events();
+    println!(
+        "base from {start_height} m to {} m",
+        sim.base_height().unwrap()
+    );
+    for e in events {
+        println!("{:.3} s {:?}", e.t, e.kind);
+    }
+    assert!(sim.fallen());
+    let base_low = events
+        .iter()
+        .find(|e| matches!(e.kind, FallKind::BaseLow { .. }))
+        .expect("the base drops below half its height");
+    assert!(base_low.t > 0.1 && base_low.t < 3.0, "at {} s", base_low.t);
+    assert!(
+        events
+            .iter()
+            .any(|e| matches!(e.kind, FallKind::BodyTouch { .. })),
+        "a body other than the feet hits the ground"
+    );
+    assert!(matches!(base_low.kind, FallKind::BaseLow { height } if height < 0.5 * start_height));
+    assert_eq!(sim.faults().get(FaultKind::NonFinite), 0);
+}
+
+#[test]
+fn humanoid_held_by_a_stiff_servo_stands_ten_seconds_with_still_feet() {
+    const MAX_FOOT_DRIFT: f64 = 1e-3;
+    let mut sim = humanoid_sim(SimOptions::humanoid());
+    let mut command = Command::new(sim.info());
+    command.mode = CommandMode::PositionVelocity;
+    for (k, &iq) in sim.actuated_q_index().iter().enumerate() {
+        command.q_ref[k] = sim.q()[iq];
+    }
+    let feet_start = [sim.foot_position(0), sim.foot_position(1)];
+    let start_height = sim.base_height().unwrap();
+    for tick in 0..10_000 {
+        command.tick = tick;
+        sim.send_command(&command).unwrap();
+        sim.advance().unwrap();
+    }
+    let drift = [
+        (sim.foot_position(0) - feet_start[0]).norm(),
+        (sim.foot_position(1) - feet_start[1]).norm(),
+    ];
+    println!(
+        "after {} s: feet drift {drift:?} m, base height {} m (from {start_height}), faults {:?}",
+        sim.time(),
+        sim.base_height().unwrap(),
+        sim.faults().nonzero().collect::<Vec<_>>()
+    );
+    assert!((sim.time() - 10.0).abs() < 1e-9);
+    assert!(!sim.fallen(), "{:?}", sim.fall_events());
+    assert!(drift.iter().all(|&d| d < MAX_FOOT_DRIFT), "{drift:?}");
+    assert!(sim.v().amax() < 1e-3, "at rest");
+    assert_eq!(sim.faults().total(), 0);
+}
+
+#[test]
+fn dbg_iterations() {
+    let mut sim = humanoid_sim(SimOptions::humanoid());
+    let mut command = Command::new(sim.info());
+    command.mode = CommandMode::PositionVelocity;
+    for (k, &iq) in sim.actuated_q_index().iter().enumerate() {
+        command.q_ref[k] = sim.q()[iq];
+    }
+    println!("candidates {}", sim.candidates().len());
+    let t = std::time::Instant::now();
+    let mut its = 0;
+    for tick in 0..2000 {
+        command.tick = tick;
+        sim.send_command(&command).unwrap();
+        sim.advance().unwrap();
+        its += sim.last_solver_iterations();
+        if tick % 200 == 0 {
+            println!(
+                "tick {tick} it {} active {}",
+                sim.last_solver_iterations(),
+                sim.last_active_contacts()
+            );
+        }
+    }
+    println!(
+        "mean it {} per step {:?}",
+        its as f64 / 2000.0,
+        t.elapsed() / 2000
+    );
+}
