@@ -14,4 +14,4 @@ mod transform;
 pub use force::Force;
 pub use inertia::{Inertia, SpatialInertia};
 pub use motion::Motion;
-pub use transform::Se3;
+pub use transform::{log3, Se3};

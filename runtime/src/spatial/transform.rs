@@ -161,8 +161,37 @@ impl Se3 {
     }
 }
 
-/// The logarithm of SO(3): the rotation vector `theta * axis` of a rotation matrix.
-pub(crate) fn log3(R: &Matrix3<f64>) -> Vector3<f64> {
-    let rotation = nalgebra::Rotation3::from_matrix_unchecked(*R);
-    rotation.scaled_axis()
+/// The logarithm of SO(3): the rotation vector `theta * axis` of a rotation matrix, with
+/// `theta` in [0, pi], accurate for small angles and near pi.
+pub fn log3(R: &Matrix3<f64>) -> Vector3<f64> {
+    // sin(theta) a = vee(R - R^T) / 2 and cos(theta) = (tr R - 1) / 2 (Murray, Li and Sastry
+    // 1994, Eq. 2.17), combined with atan2 for accuracy at every angle.
+    let s = Vector3::new(
+        R[(2, 1)] - R[(1, 2)],
+        R[(0, 2)] - R[(2, 0)],
+        R[(1, 0)] - R[(0, 1)],
+    ) * 0.5;
+    let c = ((R.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
+    let sin = s.norm();
+    let theta = sin.atan2(c);
+    if c > -0.99 {
+        // theta / sin(theta) is well conditioned away from pi.
+        let ratio = if sin < 1e-8 {
+            1.0 + sin * sin / 6.0
+        } else {
+            theta / sin
+        };
+        return s * ratio;
+    }
+    // Near pi: (R + R^T) / 2 - cos(theta) 1 = (1 - cos(theta)) a a^T.
+    let B = (R + R.transpose()) * 0.5 - Matrix3::identity() * c;
+    let k = (0..3)
+        .max_by(|&i, &j| B[(i, i)].total_cmp(&B[(j, j)]))
+        .unwrap_or(0);
+    let mut a: Vector3<f64> = B.column(k).into();
+    a /= a.norm();
+    if a.dot(&s) < 0.0 {
+        a = -a;
+    }
+    a * theta
 }
