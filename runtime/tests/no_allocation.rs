@@ -1,0 +1,107 @@
+//! The dynamics algorithms allocate nothing once `Data` exists: a counting global allocator
+//! proves it on the humanoid with a free-flyer base.
+
+mod common_models;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use nalgebra::{DVector, Matrix6xX};
+use sot_runtime::dynamics::{self, ContactWrench, Data, ReferenceFrame, StateSampler};
+use sot_runtime::spatial::Force;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn no_algorithm_allocates_on_a_preallocated_data() {
+    let model = common_models::humanoid();
+    let mut data = Data::new(&model);
+    let mut s = StateSampler::new(1);
+    let (q, v, a) = (
+        s.configuration(&model),
+        s.vector(model.nv, 1.0),
+        s.vector(model.nv, 1.0),
+    );
+    let tau = s.vector(model.nv, 10.0);
+    let mut q_out = DVector::zeros(model.nq);
+    let mut v_out = DVector::zeros(model.nv);
+    let mut J = Matrix6xX::zeros(model.nv);
+    let mut x = DVector::zeros(model.nv);
+    let frame = model.frame_id("l_sole").expect("the humanoid has `l_sole`");
+    let contacts = [ContactWrench {
+        wrench: Force::zero(),
+    }];
+
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for _ in 0..3 {
+        dynamics::forward_kinematics(&model, &mut data, &q, &v, &a);
+        dynamics::update_frame_placements(&model, &mut data);
+        let _ = dynamics::frame_placement(&model, &data, frame);
+        let _ = dynamics::frame_velocity(&model, &data, frame, ReferenceFrame::Local);
+        let _ = dynamics::frame_classical_acceleration(&model, &data, frame, ReferenceFrame::World);
+        let _ = dynamics::frame_drift(
+            &model,
+            &mut data,
+            &q,
+            &v,
+            frame,
+            ReferenceFrame::LocalWorldAligned,
+        );
+        dynamics::compute_joint_jacobians(&model, &mut data, &q);
+        for reference in [
+            ReferenceFrame::Local,
+            ReferenceFrame::World,
+            ReferenceFrame::LocalWorldAligned,
+        ] {
+            dynamics::frame_jacobian(&model, &data, frame, reference, &mut J);
+        }
+        dynamics::rnea(&model, &mut data, &q, &v, &a);
+        dynamics::nle(&model, &mut data, &q, &v);
+        dynamics::gravity(&model, &mut data, &q);
+        dynamics::crba(&model, &mut data, &q);
+        dynamics::mass_factor(&model, &mut data);
+        x.copy_from(&tau);
+        dynamics::mass_solve(&model, &data, &mut x);
+        dynamics::aba(&model, &mut data, &q, &v, &tau);
+        dynamics::com(&model, &mut data, &q);
+        dynamics::com_velocity(&model, &mut data, &q, &v);
+        dynamics::com_jacobian(&model, &mut data, &q);
+        dynamics::com_drift(&model, &mut data, &q, &v);
+        dynamics::centroidal_map(&model, &mut data, &q);
+        dynamics::centroidal_momentum(&model, &mut data, &q, &v);
+        dynamics::centroidal_drift(&model, &mut data, &q, &v);
+        dynamics::integrate(&model, &q, &v, 0.001, &mut q_out);
+        dynamics::difference(&model, &q, &q_out, &mut v_out);
+        dynamics::normalize(&model, &mut q_out);
+        let _ = dynamics::center_of_pressure(&contacts, 0.0);
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert_eq!(
+        after - before,
+        0,
+        "the algorithms allocated {} times",
+        after - before
+    );
+    assert_eq!(data.singular_count, 0);
+}
