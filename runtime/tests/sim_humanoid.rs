@@ -12,11 +12,21 @@ fn humanoid_with_zero_torque_falls_and_is_reported_fallen() {
     let mut sim = humanoid_sim(SimOptions::humanoid());
     let command = Command::new(sim.info());
     let start_height = sim.base_height().unwrap();
+    // The joints stay within their URDF limits (solved as constraints, with erp correction).
+    const LIMIT_TOLERANCE: f64 = 1e-2;
+    let model = sim.model().clone();
+    let mut worst_violation: f64 = 0.0;
     // Until 0.3 s after the base is reported low (or 3 s).
     let mut stop = 3.0;
     while sim.time() < stop {
         sim.send_command(&command).unwrap();
         sim.advance().unwrap();
+        for &iq in sim.actuated_q_index() {
+            let q = sim.q()[iq];
+            let violation =
+                (model.lower_position_limit[iq] - q).max(q - model.upper_position_limit[iq]);
+            worst_violation = worst_violation.max(violation);
+        }
         if let Some(e) = sim
             .fall_events()
             .iter()
@@ -47,6 +57,10 @@ fn humanoid_with_zero_torque_falls_and_is_reported_fallen() {
     );
     assert!(matches!(base_low.kind, FallKind::BaseLow { height } if height < 0.5 * start_height));
     assert_eq!(sim.faults().get(FaultKind::NonFinite), 0);
+    assert!(
+        worst_violation < LIMIT_TOLERANCE,
+        "limit violated by {worst_violation}"
+    );
 }
 
 #[test]
@@ -80,35 +94,4 @@ fn humanoid_held_by_a_stiff_servo_stands_ten_seconds_with_still_feet() {
     assert!(drift.iter().all(|&d| d < MAX_FOOT_DRIFT), "{drift:?}");
     assert!(sim.v().amax() < 1e-3, "at rest");
     assert_eq!(sim.faults().total(), 0);
-}
-
-#[test]
-fn dbg_iterations() {
-    let mut sim = humanoid_sim(SimOptions::humanoid());
-    let mut command = Command::new(sim.info());
-    command.mode = CommandMode::PositionVelocity;
-    for (k, &iq) in sim.actuated_q_index().iter().enumerate() {
-        command.q_ref[k] = sim.q()[iq];
-    }
-    println!("candidates {}", sim.candidates().len());
-    let t = std::time::Instant::now();
-    let mut its = 0;
-    for tick in 0..2000 {
-        command.tick = tick;
-        sim.send_command(&command).unwrap();
-        sim.advance().unwrap();
-        its += sim.last_solver_iterations();
-        if tick % 200 == 0 {
-            println!(
-                "tick {tick} it {} active {}",
-                sim.last_solver_iterations(),
-                sim.last_active_contacts()
-            );
-        }
-    }
-    println!(
-        "mean it {} per step {:?}",
-        its as f64 / 2000.0,
-        t.elapsed() / 2000
-    );
 }

@@ -188,6 +188,9 @@ pub struct SimOptions {
     pub joints: JointProperties,
     /// Per-joint overrides of `joints`, by joint name.
     pub joint_overrides: Vec<(String, JointProperties)>,
+    /// Whether the URDF position limits of the joints are enforced (as unilateral constraints
+    /// solved with the contacts).
+    pub joint_limits: bool,
     /// Gains of the position servo of every actuated joint.
     pub servo: ServoGains,
     /// Per-joint overrides of `servo`, by joint name.
@@ -215,7 +218,8 @@ pub struct SimOptions {
 
 impl Default for SimOptions {
     /// 1 ms step and control period, gravity −9.81 z, the default [`Ground`], no feet, no joint
-    /// friction, the default servo, no latency, loss or noise, no push, seed 0.
+    /// friction, joint limits enforced, the default servo, no latency, loss or noise, no push,
+    /// seed 0.
     fn default() -> Self {
         Self {
             dt: 1e-3,
@@ -226,6 +230,7 @@ impl Default for SimOptions {
             feet: Vec::new(),
             joints: JointProperties::default(),
             joint_overrides: Vec::new(),
+            joint_limits: true,
             servo: ServoGains::default(),
             servo_overrides: Vec::new(),
             latency_periods: 0,

@@ -23,6 +23,10 @@ pub(crate) struct ActuatedJoint {
     pub idx_q: usize,
     /// Index in v.
     pub idx_v: usize,
+    /// Lower position limit, `-inf` when unbounded.
+    pub lower: f64,
+    /// Upper position limit, `inf` when unbounded.
+    pub upper: f64,
 }
 
 /// The simulator's own model and dynamics workspace.
@@ -99,6 +103,8 @@ impl Robot {
                 name: j.name.clone(),
                 idx_q: j.idx_q,
                 idx_v: j.idx_v,
+                lower: self.model.lower_position_limit[j.idx_q],
+                upper: self.model.upper_position_limit[j.idx_q],
             })
             .collect()
     }
@@ -109,8 +115,9 @@ impl Robot {
         for j in self.model.joints.iter().skip(1) {
             match j.kind {
                 JointKind::FreeFlyer => {
+                    let prefix = base_prefix(&j.name, names.is_empty());
                     for s in ["x", "y", "z", "qx", "qy", "qz", "qw"] {
-                        names.push(format!("{}_{s}", base_prefix(&j.name, names.is_empty())));
+                        names.push(format!("{prefix}_{s}"));
                     }
                 }
                 _ => names.push(j.name.clone()),
@@ -125,8 +132,9 @@ impl Robot {
         for j in self.model.joints.iter().skip(1) {
             match j.kind {
                 JointKind::FreeFlyer => {
+                    let prefix = base_prefix(&j.name, names.is_empty());
                     for s in ["vx", "vy", "vz", "wx", "wy", "wz"] {
-                        names.push(format!("{}_{s}", base_prefix(&j.name, names.is_empty())));
+                        names.push(format!("{prefix}_{s}"));
                     }
                 }
                 _ => names.push(j.name.clone()),

@@ -85,6 +85,10 @@ pub(crate) struct Workspace {
     pub warm: Vec<[f64; 3]>,
     /// Last dry-friction impulse of each actuated joint, for warm starting (N·m·s).
     pub warm_joint: Vec<f64>,
+    /// Actuated joint of each limit row of the current problem.
+    pub limited: Vec<usize>,
+    /// Last limit impulse of each actuated joint, for warm starting (N·m·s).
+    pub warm_limit: Vec<f64>,
 }
 
 /// Sensor values derived at the end of each period.
@@ -110,6 +114,9 @@ pub struct Simulator {
     pub(crate) props: Vec<JointProperties>,
     /// Servo gains of each actuated joint, (n_actuated).
     pub(crate) gains: Vec<ServoGains>,
+    /// Position limits `(lower, upper)` of each actuated joint, infinite when unbounded,
+    /// (n_actuated).
+    pub(crate) limits: Vec<(f64, f64)>,
     /// Contact candidates, grouped by body in increasing body order.
     pub(crate) candidates: Vec<Candidate>,
     /// The sole frame of each foot.
@@ -228,7 +235,7 @@ impl Simulator {
             candidates.clear();
         }
         let (nq, nv) = (robot.nq(), robot.nv());
-        let rows = 3 * candidates.len() + names.len();
+        let rows = 3 * candidates.len() + 2 * names.len();
         let info = BackendInfo {
             nq,
             nv,
@@ -243,6 +250,7 @@ impl Simulator {
         let base_height_min = options.fall.base_height_min.unwrap_or(0.0);
         let mut sim = Self {
             act_q: joints.iter().map(|j| j.idx_q).collect(),
+            limits: joints.iter().map(|j| (j.lower, j.upper)).collect(),
             props,
             gains,
             body_is_foot,
@@ -274,6 +282,8 @@ impl Simulator {
                 distance: vec![0.0; candidates.len()],
                 warm: vec![[0.0; 3]; candidates.len()],
                 warm_joint: vec![0.0; info.actuated_joints.len()],
+                limited: Vec::with_capacity(info.actuated_joints.len()),
+                warm_limit: vec![0.0; info.actuated_joints.len()],
             },
             sensors_now: Sensors {
                 imu_velocity: Vector3::zeros(),

@@ -5,6 +5,7 @@
 //!
 //! - a [`Block::Contact`] of three rows (normal, tangent 1, tangent 2) obeys non-penetration
 //!   `0 ≤ λn ⟂ un − target ≥ 0` and the Coulomb cone `‖λt‖ ≤ μ λn` with maximal dissipation;
+//! - a [`Block::Unilateral`] row (a joint limit) obeys `0 ≤ λ ⟂ u − target ≥ 0`;
 //! - a [`Block::Bounded`] row (Coulomb joint friction) obeys `|λ| ≤ limit` with `u = 0` inside.
 //!
 //! This is the velocity-level time-stepping scheme of Stewart and Trinkle (1996) and Anitescu and
@@ -27,6 +28,13 @@ pub enum Block {
         /// Coulomb friction coefficient.
         mu: f64,
         /// The least normal velocity allowed after the step (m/s); negative closes a gap.
+        target: f64,
+    },
+    /// One row with `0 ≤ λ ⟂ u − target ≥ 0`: a joint position limit.
+    Unilateral {
+        /// The row.
+        row: usize,
+        /// The least velocity allowed after the step; negative closes a gap.
         target: f64,
     },
     /// One row with impulse bounded by `±limit` (N·s) and zero velocity when inside the bounds.
@@ -127,6 +135,16 @@ pub fn solve(
                         .max((new_n - old_n).abs() * w[(n, n)])
                         .max((l1 - old_1).abs() * a)
                         .max((l2 - old_2).abs() * d);
+                }
+                Block::Unilateral { row, target } => {
+                    if w[(row, row)].is_nan() || w[(row, row)] <= MIN_DIAGONAL {
+                        continue;
+                    }
+                    let u = row_velocity(lambda, row);
+                    let old = lambda[row];
+                    let new = (old - (u - target) / w[(row, row)]).max(0.0);
+                    lambda[row] = new;
+                    max_change = max_change.max((new - old).abs() * w[(row, row)]);
                 }
                 Block::Bounded { row, limit } => {
                     if w[(row, row)].is_nan() || w[(row, row)] <= MIN_DIAGONAL {
@@ -270,6 +288,21 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn unilateral_row_only_pushes() {
+        let w = DMatrix::from_element(1, 1, 2.0);
+        let blocks = [Block::Unilateral {
+            row: 0,
+            target: 0.0,
+        }];
+        let mut lambda = [0.0];
+        solve(&w, &[-1.0], &blocks, &mut lambda, SolverSettings::default());
+        assert!((lambda[0] - 0.5).abs() < TOLERANCE);
+        let mut lambda = [3.0];
+        solve(&w, &[1.0], &blocks, &mut lambda, SolverSettings::default());
+        assert_eq!(lambda[0], 0.0);
     }
 
     #[test]

@@ -19,6 +19,9 @@ use crate::backend::{CommandMode, FaultKind};
 use crate::sim::solver::{self, Block};
 use crate::sim::Simulator;
 
+/// A joint closer than this to a position limit gets a limit row (rad or m).
+const LIMIT_MARGIN: f64 = 0.05;
+
 impl Simulator {
     /// Integrates one step of `dt` with the command being applied.
     pub fn step(&mut self) {
@@ -93,6 +96,7 @@ impl Simulator {
         let ws = &mut self.ws;
         ws.blocks.clear();
         ws.active.clear();
+        ws.limited.clear();
         let mut rows = 0;
         if let Some(ground) = self.options.ground {
             let n = ground.normal;
@@ -143,6 +147,34 @@ impl Simulator {
                 ws.lambda[rows..rows + 3].copy_from_slice(&ws.warm[i]);
                 ws.active.push(i);
                 rows += 3;
+            }
+        }
+        if self.options.joint_limits {
+            for (k, &iv) in self.info.actuated_v_index.iter().enumerate() {
+                let iq = self.act_q[k];
+                let (lower, upper) = self.limits[k];
+                // A joint near a limit gets a row J = ±e_k, like a contact normal.
+                let (gap, sign) = if self.q[iq] - lower < upper - self.q[iq] {
+                    (self.q[iq] - lower, 1.0)
+                } else {
+                    (upper - self.q[iq], -1.0)
+                };
+                if gap > LIMIT_MARGIN {
+                    ws.warm_limit[k] = 0.0;
+                    continue;
+                }
+                let mut column = ws.Jt.column_mut(rows);
+                column.fill(0.0);
+                column[iv] = sign;
+                let target = if gap >= 0.0 {
+                    -gap / h
+                } else {
+                    self.options.contact.erp * -gap / h
+                };
+                ws.blocks.push(Block::Unilateral { row: rows, target });
+                ws.limited.push(k);
+                ws.lambda[rows] = ws.warm_limit[k];
+                rows += 1;
             }
         }
         for (k, &iv) in self.info.actuated_v_index.iter().enumerate() {
@@ -236,6 +268,10 @@ impl Simulator {
             self.contact_force[i] = (n * l[0] + t1 * l[1] + t2 * l[2]) / h;
         }
         let mut row = 3 * ws.active.len();
+        for &k in &ws.limited {
+            ws.warm_limit[k] = ws.lambda[row];
+            row += 1;
+        }
         for (k, p) in self.props.iter().enumerate() {
             if p.coulomb > 0.0 {
                 ws.warm_joint[k] = ws.lambda[row];
