@@ -95,3 +95,35 @@ fn humanoid_held_by_a_stiff_servo_stands_ten_seconds_with_still_feet() {
     assert!(sim.v().amax() < 1e-3, "at rest");
     assert_eq!(sim.faults().total(), 0);
 }
+
+#[test]
+fn a_noisy_falling_run_is_deterministic_for_its_seed() {
+    let run = |seed: u64| {
+        let options = SimOptions {
+            seed,
+            noise: sot_runtime::sim::NoiseOptions {
+                joint_position: 1e-3,
+                ..Default::default()
+            },
+            command_loss: 0.2,
+            ..SimOptions::humanoid()
+        };
+        let mut sim = humanoid_sim(options);
+        let mut log = sot_runtime::sim::CsvLog::new(Vec::new(), &sim).unwrap();
+        let mut state = sot_runtime::backend::RobotState::new(sim.info());
+        let mut command = Command::new(sim.info());
+        for tick in 0..600 {
+            sim.read_state(&mut state).unwrap();
+            // A command that depends on the noisy reading, so noise reaches the physics.
+            command.tick = tick;
+            command.tau[3] = -100.0 * state.q[7 + 3];
+            sim.send_command(&command).unwrap();
+            sim.advance().unwrap();
+            log.write_row(&sim).unwrap();
+        }
+        log.into_inner().unwrap()
+    };
+    let a = run(11);
+    assert_eq!(a, run(11), "same seed, same log, byte for byte");
+    assert_ne!(a, run(12), "another seed changes the run");
+}

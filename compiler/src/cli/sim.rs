@@ -262,3 +262,151 @@ fn print_summary(sim: &Simulator, steps: u64, wall: f64, args: &Args) {
         let _ = writeln!(out, "log: {}", path.display());
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A scratch directory for one test.
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("sotc-sim-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn pendulum() -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../runtime/tests/models/double_pendulum.urdf")
+    }
+
+    fn args(urdf: PathBuf) -> Args {
+        Args {
+            urdf,
+            base: Base::Fixed,
+            initial: None,
+            torques: "zero".into(),
+            duration: 0.01,
+            dt: 1e-3,
+            mu: 0.8,
+            out: None,
+        }
+    }
+
+    /// The exit status and the rendered message of a failure.
+    fn failure(result: Result<(), Failure>) -> (u8, String) {
+        match result {
+            Ok(()) => panic!("expected a failure"),
+            Err(Failure::Input(report)) => (1, format!("{report:?}")),
+            Err(Failure::Usage(message)) => (2, message),
+        }
+    }
+
+    #[test]
+    fn a_run_writes_a_log_with_named_columns_and_one_row_per_step() {
+        let dir = scratch("log");
+        let torques = dir.join("torques.csv");
+        std::fs::write(&torques, "t,elbow\n0,1.5\n").unwrap();
+        let initial = dir.join("initial.json");
+        std::fs::write(&initial, r#"{"q": [0.2, -0.1]}"#).unwrap();
+        let out = dir.join("log.csv");
+        let a = Args {
+            initial: Some(initial),
+            torques: torques.display().to_string(),
+            out: Some(out.clone()),
+            ..args(pendulum())
+        };
+        simulate(&a).unwrap_or_else(|_| panic!("the run succeeds"));
+        let log = std::fs::read_to_string(&out).unwrap();
+        let mut lines = log.lines();
+        assert_eq!(
+            lines.next().unwrap(),
+            "t,q:shoulder,q:elbow,v:shoulder,v:elbow,fall"
+        );
+        let rows: Vec<&str> = lines.collect();
+        assert_eq!(rows.len(), 10);
+        let first: Vec<f64> = rows[0]
+            .split(',')
+            .take(5)
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert_eq!(first[0], 0.001);
+        assert!((first[1] - 0.2).abs() < 1e-3 && (first[2] + 0.1).abs() < 1e-3);
+        assert!(first[4] > 0.0, "the elbow torque accelerates the elbow");
+    }
+
+    #[test]
+    fn bad_files_and_flags_get_clear_errors() {
+        let dir = scratch("errors");
+        let missing = dir.join("missing.urdf");
+        let (code, message) = failure(simulate(&args(missing)));
+        assert_eq!(code, 2, "{message}");
+        assert!(message.contains("missing.urdf"), "{message}");
+
+        let (code, message) = failure(simulate(&Args {
+            dt: 0.01,
+            ..args(pendulum())
+        }));
+        assert_eq!(code, 2);
+        assert!(
+            message.contains("`--dt`") && message.contains("0.001"),
+            "{message}"
+        );
+
+        let (code, message) = failure(simulate(&Args {
+            duration: -1.0,
+            ..args(pendulum())
+        }));
+        assert_eq!(code, 2);
+        assert!(message.contains("`--duration`"), "{message}");
+
+        let json = dir.join("bad.json");
+        std::fs::write(&json, "{\"q\": [0.1,\n oops]}").unwrap();
+        let (code, message) = failure(simulate(&Args {
+            initial: Some(json.clone()),
+            ..args(pendulum())
+        }));
+        assert_eq!(code, 1);
+        assert!(
+            message.contains("bad.json") && message.contains("line 2"),
+            "{message}"
+        );
+
+        std::fs::write(&json, r#"{"q": [0.1, 0.2, 0.3]}"#).unwrap();
+        let (code, message) = failure(simulate(&Args {
+            initial: Some(json),
+            ..args(pendulum())
+        }));
+        assert_eq!(code, 1);
+        assert!(
+            message.contains("3 entries") && message.contains("needs 2"),
+            "{message}"
+        );
+
+        let csv = dir.join("bad.csv");
+        std::fs::write(&csv, "t,elbw\n0,1\n").unwrap();
+        let (code, message) = failure(simulate(&Args {
+            torques: csv.display().to_string(),
+            ..args(pendulum())
+        }));
+        assert_eq!(code, 1);
+        assert!(
+            message.contains("bad.csv") && message.contains("line 1, column 2"),
+            "{message}"
+        );
+        assert!(message.contains("`elbow`"), "did you mean: {message}");
+
+        let (code, message) = failure(simulate(&Args {
+            torques: "zer0".into(),
+            ..args(pendulum())
+        }));
+        assert_eq!(code, 2);
+        assert!(message.contains("`zero` or a CSV file"), "{message}");
+
+        let (code, message) = failure(simulate(&Args {
+            out: Some(dir.join("no/such/dir/log.csv")),
+            ..args(pendulum())
+        }));
+        assert_eq!(code, 2);
+        assert!(message.contains("cannot create"), "{message}");
+    }
+}

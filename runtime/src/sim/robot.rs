@@ -257,6 +257,17 @@ impl Robot {
         }
     }
 
+    /// The last velocity index of the joint of body `body` (its deepest dof), for a moving body.
+    pub fn last_dof(&self, body: usize) -> usize {
+        let joint = &self.model.joints[body];
+        joint.idx_v + joint.nv - 1
+    }
+
+    /// The parent of velocity index `k` in the tree (the next dof towards the root).
+    pub fn dof_parent(&self, k: usize) -> Option<usize> {
+        self.model.v_parent[k]
+    }
+
     /// The pivot `D_k` of the factor of [`Robot::factor`], (nv).
     pub fn pivot(&self, k: usize) -> f64 {
         self.data.M_factor[(k, k)]

@@ -71,6 +71,9 @@ pub(crate) struct Workspace {
     pub Zs: DMatrix<f64>,
     /// Delassus matrix `J M̃⁻¹ Jᵀ`, top-left (m × m) used, (rows × rows).
     pub W: DMatrix<f64>,
+    /// The deepest velocity index moving each row: the path from it to the root supports the
+    /// row's Jacobian, (rows).
+    pub row_dof: Vec<usize>,
     /// Free velocity of each row `J v_free`, (rows).
     pub b: Vec<f64>,
     /// Impulses of each row (N·s), (rows).
@@ -135,6 +138,8 @@ pub struct Simulator {
     pub(crate) v: DVector<f64>,
     /// Simulated time (s).
     pub(crate) t: f64,
+    /// Steps integrated so far.
+    pub(crate) steps: u64,
     /// Current control period.
     pub(crate) tick: u64,
     pub(crate) pipeline: CommandPipeline,
@@ -260,6 +265,7 @@ impl Simulator {
             q: robot.neutral(),
             v: DVector::zeros(nv),
             t: 0.0,
+            steps: 0,
             tick: 0,
             pipeline: CommandPipeline {
                 slots: vec![(None, command.clone()); latency + 1],
@@ -275,6 +281,7 @@ impl Simulator {
                 Z: DMatrix::zeros(nv, rows),
                 Zs: DMatrix::zeros(nv, rows),
                 W: DMatrix::zeros(rows, rows),
+                row_dof: vec![0; rows],
                 b: vec![0.0; rows],
                 lambda: vec![0.0; rows],
                 blocks: Vec::with_capacity(rows),
@@ -451,6 +458,11 @@ impl Simulator {
     /// Number of candidates in the contact problem of the last step.
     pub fn last_active_contacts(&self) -> usize {
         self.ws.active.len()
+    }
+
+    /// Number of joints at a position limit in the problem of the last step.
+    pub fn last_active_limits(&self) -> usize {
+        self.ws.limited.len()
     }
 
     /// Contact-solver sweeps of the last step.

@@ -19,6 +19,14 @@ use crate::backend::{CommandMode, FaultKind};
 use crate::sim::solver::{self, Block};
 use crate::sim::Simulator;
 
+impl Simulator {
+    /// Counts one step; the time is the step count times `h`, so that it does not drift.
+    fn advance_clock(&mut self, h: f64) {
+        self.steps += 1;
+        self.t = self.steps as f64 * h;
+    }
+}
+
 /// A joint closer than this to a position limit gets a limit row (rad or m).
 const LIMIT_MARGIN: f64 = 0.05;
 
@@ -29,7 +37,7 @@ impl Simulator {
         self.generalised_force(h);
         if !self.robot.factor() {
             self.faults.record(FaultKind::Factorization);
-            self.t += h;
+            self.advance_clock(h);
             return;
         }
         // v_free = v + h M̃⁻¹ f.
@@ -146,6 +154,8 @@ impl Simulator {
                 });
                 ws.lambda[rows..rows + 3].copy_from_slice(&ws.warm[i]);
                 ws.active.push(i);
+                let dof = self.robot.last_dof(cand.body);
+                ws.row_dof[rows..rows + 3].fill(dof);
                 rows += 3;
             }
         }
@@ -174,6 +184,7 @@ impl Simulator {
                 ws.blocks.push(Block::Unilateral { row: rows, target });
                 ws.limited.push(k);
                 ws.lambda[rows] = ws.warm_limit[k];
+                ws.row_dof[rows] = iv;
                 rows += 1;
             }
         }
@@ -188,6 +199,7 @@ impl Simulator {
                     limit: h * coulomb,
                 });
                 ws.lambda[rows] = ws.warm_joint[k];
+                ws.row_dof[rows] = iv;
                 rows += 1;
             }
         }
@@ -217,11 +229,20 @@ impl Simulator {
                 *s = z * d;
             }
         }
+        // W_ij = Σ_k Z_ki D_k⁻¹ Z_kj over the dofs k supporting row i (its body's path to the
+        // root): Z = L⁻ᵀ Jᵀ is zero elsewhere, since L⁻ᵀ only moves entries towards the root.
         let rows = ws.W.nrows();
         for i in 0..m {
             let z = &ws.Z.as_slice()[i * nv..(i + 1) * nv];
+            let dof = ws.row_dof[i];
             for j in i..m {
-                let w = dot(z, &ws.Zs.as_slice()[j * nv..(j + 1) * nv]);
+                let zs = &ws.Zs.as_slice()[j * nv..(j + 1) * nv];
+                let mut w = 0.0;
+                let mut k = Some(dof);
+                while let Some(kk) = k {
+                    w += z[kk] * zs[kk];
+                    k = self.robot.dof_parent(kk);
+                }
                 let W = ws.W.as_mut_slice();
                 W[j * rows + i] = w;
                 W[i * rows + j] = w;
@@ -298,7 +319,7 @@ impl Simulator {
             ws.warm.iter_mut().for_each(|w| *w = [0.0; 3]);
         }
         self.detect_fall();
-        self.t += h;
+        self.advance_clock(h);
     }
 
     /// Runs fall detection on the distances of the start of the step.
