@@ -122,6 +122,9 @@ pub struct Simulator {
     pub(crate) limits: Vec<(f64, f64)>,
     /// Contact candidates, grouped by body in increasing body order.
     pub(crate) candidates: Vec<Candidate>,
+    /// The candidates of each body with any: `(body, start..end in candidates, bound)`, where
+    /// `bound` is the radius around the body origin that holds them all (m).
+    pub(crate) body_groups: Vec<(usize, std::ops::Range<usize>, f64)>,
     /// The sole frame of each foot.
     pub(crate) feet: Vec<BodyFrame>,
     /// Whether each body carries a foot, (nbodies).
@@ -239,6 +242,17 @@ impl Simulator {
         if options.ground.is_none() {
             candidates.clear();
         }
+        let mut body_groups: Vec<(usize, std::ops::Range<usize>, f64)> = Vec::new();
+        for (i, c) in candidates.iter().enumerate() {
+            let reach = c.p_BC.norm() + c.radius;
+            match body_groups.last_mut() {
+                Some((body, range, bound)) if *body == c.body => {
+                    range.end = i + 1;
+                    *bound = bound.max(reach);
+                }
+                _ => body_groups.push((c.body, i..i + 1, reach)),
+            }
+        }
         let (nq, nv) = (robot.nq(), robot.nv());
         let rows = 3 * candidates.len() + 2 * names.len();
         let info = BackendInfo {
@@ -304,6 +318,7 @@ impl Simulator {
             last_iterations: 0,
             feet,
             candidates,
+            body_groups,
             info,
             robot,
             options,

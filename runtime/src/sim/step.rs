@@ -118,45 +118,57 @@ impl Simulator {
             let t2 = n.cross(&t1);
             let c = &self.options.contact;
             let mut jacobian_body = usize::MAX;
-            for (i, cand) in self.candidates.iter().enumerate() {
-                let p_WC = self.robot.body_point(cand.body, &cand.p_BC) - n * cand.radius;
-                let phi = n.dot(&p_WC) - ground.offset;
-                ws.distance[i] = phi;
-                if phi > c.margin {
-                    ws.warm[i] = [0.0; 3];
+            for (body, range, bound) in &self.body_groups {
+                // Broad phase: a body whose bounding sphere is beyond the margin has no contact;
+                // its candidates get that sphere's distance, a lower bound of theirs.
+                let far = n.dot(&self.robot.body_origin(*body)) - ground.offset - bound;
+                if far > c.margin {
+                    ws.distance[range.clone()].fill(far);
+                    ws.warm[range.clone()].fill([0.0; 3]);
                     continue;
                 }
-                if jacobian_body != cand.body {
-                    self.robot.body_jacobian(cand.body, &mut ws.J);
-                    jacobian_body = cand.body;
-                }
-                // Row d of a point: dᵀ J_lin + (r × d)ᵀ J_ang, r = p_WC − p_WB.
-                let r = p_WC - self.robot.body_origin(cand.body);
-                for (k, d) in [n, t1, t2].iter().enumerate() {
-                    let rd = r.cross(d);
-                    let mut column = ws.Jt.column_mut(rows + k);
-                    for j in 0..ws.J.ncols() {
-                        let jc = ws.J.column(j);
-                        column[j] = d.dot(&jc.fixed_rows::<3>(0)) + rd.dot(&jc.fixed_rows::<3>(3));
+                for i in range.clone() {
+                    let cand = &self.candidates[i];
+                    let p_WC = self.robot.body_point(cand.body, &cand.p_BC) - n * cand.radius;
+                    let phi = n.dot(&p_WC) - ground.offset;
+                    ws.distance[i] = phi;
+                    if phi > c.margin {
+                        ws.warm[i] = [0.0; 3];
+                        continue;
                     }
+                    if jacobian_body != cand.body {
+                        self.robot.body_jacobian(cand.body, &mut ws.J);
+                        jacobian_body = cand.body;
+                    }
+                    // Row d of a point: dᵀ J_lin + (r × d)ᵀ J_ang, r = p_WC − p_WB.
+                    let r = p_WC - self.robot.body_origin(cand.body);
+                    for (k, d) in [n, t1, t2].iter().enumerate() {
+                        let rd = r.cross(d);
+                        let mut column = ws.Jt.column_mut(rows + k);
+                        for j in 0..ws.J.ncols() {
+                            let jc = ws.J.column(j);
+                            column[j] =
+                                d.dot(&jc.fixed_rows::<3>(0)) + rd.dot(&jc.fixed_rows::<3>(3));
+                        }
+                    }
+                    // Non-penetration after the step: φ + h u_n ≥ 0 for a gap, and a penetration
+                    // beyond the slop removed at the rate erp per step.
+                    let target = if phi >= 0.0 {
+                        -phi / h
+                    } else {
+                        c.erp * (-phi - c.slop).max(0.0) / h
+                    };
+                    ws.blocks.push(Block::Contact {
+                        row: rows,
+                        mu: ground.mu,
+                        target,
+                    });
+                    ws.lambda[rows..rows + 3].copy_from_slice(&ws.warm[i]);
+                    ws.active.push(i);
+                    let dof = self.robot.last_dof(cand.body);
+                    ws.row_dof[rows..rows + 3].fill(dof);
+                    rows += 3;
                 }
-                // Non-penetration after the step: φ + h u_n ≥ 0 for a gap, and a penetration
-                // beyond the slop removed at the rate erp per step.
-                let target = if phi >= 0.0 {
-                    -phi / h
-                } else {
-                    c.erp * (-phi - c.slop).max(0.0) / h
-                };
-                ws.blocks.push(Block::Contact {
-                    row: rows,
-                    mu: ground.mu,
-                    target,
-                });
-                ws.lambda[rows..rows + 3].copy_from_slice(&ws.warm[i]);
-                ws.active.push(i);
-                let dof = self.robot.last_dof(cand.body);
-                ws.row_dof[rows..rows + 3].fill(dof);
-                rows += 3;
             }
         }
         if self.options.joint_limits {
