@@ -1,6 +1,8 @@
 //! Identities between the dynamics algorithms, and finite-difference checks of the Jacobians,
 //! drifts and mass-matrix derivative, on seeded random states.
 
+#![allow(non_snake_case)]
+
 mod common_models;
 
 use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
@@ -48,6 +50,7 @@ fn max_abs(x: &[f64]) -> f64 {
 
 fn assert_close(what: &str, a: &[f64], b: &[f64], tolerance: f64) {
     assert_eq!(a.len(), b.len(), "{what}: lengths");
+    assert!(a.iter().all(|x| x.is_finite()), "{what}: non-finite result");
     let scale = max_abs(b).max(1.0);
     let err = a
         .iter()

@@ -1,6 +1,8 @@
 //! The humanoid model keeps the names, sizes and physical figures that the other parts of sot
 //! code against (the shared contract of `models/humanoid30/humanoid30.urdf`).
 
+#![allow(non_snake_case)]
+
 mod common_models;
 
 use nalgebra::DVector;

@@ -1,6 +1,8 @@
 //! The dynamics algorithms allocate nothing once `Data` exists: a counting global allocator
 //! proves it on the humanoid with a free-flyer base.
 
+#![allow(non_snake_case)]
+
 mod common_models;
 
 use std::alloc::{GlobalAlloc, Layout, System};

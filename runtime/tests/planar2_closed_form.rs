@@ -1,6 +1,8 @@
 //! The 2-link planar arm against its hand-derived mass matrix and gravity-free dynamics
 //! (Spong, Hutchinson and Vidyasagar, Robot Modeling and Control, 2006, Sec. 7.4.1).
 
+#![allow(non_snake_case)]
+
 mod common_models;
 
 use nalgebra::{DVector, Matrix2, Vector2};

@@ -1,6 +1,8 @@
 //! The spatial algebra: the exponential and logarithm of SE(3) and SO(3) round-trip at every
 //! angle, and frame changes preserve the power pairing of motions and forces.
 
+#![allow(non_snake_case)]
+
 use nalgebra::Vector3;
 use sot_runtime::dynamics::StateSampler;
 use sot_runtime::spatial::{log3, Force, Motion, Se3};

@@ -2,6 +2,8 @@
 //! give warnings; published descriptions with sensors, transmissions, gazebo tags and
 //! `package://` meshes load.
 
+#![allow(non_snake_case)]
+
 use sot_runtime::model::{BaseKind, JointKind, Model, ModelError, ModelWarning, Shape};
 
 fn robot(body: &str) -> String {

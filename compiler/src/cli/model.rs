@@ -101,6 +101,12 @@ pub struct BenchArgs {
     /// Seed of the random states.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Time on these states (the `eval` format) instead of random ones.
+    #[arg(long)]
+    states: Option<PathBuf>,
+    /// The frame of the `frame_jacobian` benchmark (default: the last frame).
+    #[arg(long)]
+    frame: Option<String>,
 }
 
 /// Runs `sotc model`.
@@ -402,15 +408,7 @@ fn eval(args: &EvalArgs) -> Result<(), Failure> {
     print_warnings(&warnings);
     let mut frames: Vec<(String, FrameId)> = Vec::new();
     for name in &args.frames {
-        let id = model.frame_id(name).ok_or_else(|| {
-            let close = closest(name, model.frames.iter().map(|f| f.name.as_str()));
-            let help = match close {
-                Some(c) => format!("did you mean `{c}`?"),
-                None => "list the frames with `sotc model info`".to_string(),
-            };
-            input_error(format!("the model has no frame `{name}`"), &help)
-        })?;
-        frames.push((name.clone(), id));
+        frames.push((name.clone(), frame_by_name(&model, name)?));
     }
     let states = read_states(&args.states, &model)?;
     let mut data = Data::new(&model);
@@ -459,6 +457,17 @@ fn eval(args: &EvalArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// The frame of this name, or an error with a "did you mean" suggestion.
+fn frame_by_name(model: &Model, name: &str) -> Result<FrameId, Failure> {
+    model.frame_id(name).ok_or_else(|| {
+        let help = match closest(name, model.frames.iter().map(|f| f.name.as_str())) {
+            Some(c) => format!("did you mean `{c}`?"),
+            None => "list the frames with `sotc model info`".to_string(),
+        };
+        input_error(format!("the model has no frame `{name}`"), &help)
+    })
+}
+
 /// The name closest to `name` by edit distance (with transpositions), when it is close enough
 /// to be a typo.
 fn closest<'a>(name: &str, names: impl Iterator<Item = &'a str>) -> Option<&'a str> {
@@ -468,8 +477,8 @@ fn closest<'a>(name: &str, names: impl Iterator<Item = &'a str>) -> Option<&'a s
         for (i, row) in d.iter_mut().enumerate() {
             row[0] = i;
         }
-        for j in 0..=b.len() {
-            d[0][j] = j;
+        for (j, cell) in d[0].iter_mut().enumerate() {
+            *cell = j;
         }
         for i in 1..=a.len() {
             for j in 1..=b.len() {
@@ -501,25 +510,39 @@ fn bench(args: &BenchArgs) -> Result<(), Failure> {
     }
     let (model, warnings) = load(&args.model)?;
     print_warnings(&warnings);
-    let mut sampler = StateSampler::new(args.seed);
-    let states: Vec<State> = (0..STATES)
-        .map(|_| State {
-            q: sampler.configuration(&model),
-            v: sampler.vector(model.nv, 1.0),
-            a: sampler.vector(model.nv, 1.0),
-            tau: sampler.vector(model.nv, 10.0),
-        })
-        .collect();
+    let states: Vec<State> = match &args.states {
+        Some(path) => read_states(path, &model)?,
+        None => {
+            let mut sampler = StateSampler::new(args.seed);
+            (0..STATES)
+                .map(|_| State {
+                    q: sampler.configuration(&model),
+                    v: sampler.vector(model.nv, 1.0),
+                    a: sampler.vector(model.nv, 1.0),
+                    tau: sampler.vector(model.nv, 10.0),
+                })
+                .collect()
+        }
+    };
+    if states.is_empty() {
+        return Err(input_error(
+            "the states file holds no state".into(),
+            "add at least one state",
+        ));
+    }
+    let frame = match &args.frame {
+        Some(name) => frame_by_name(&model, name)?,
+        None => FrameId(model.frames.len() - 1),
+    };
     let mut data = Data::new(&model);
     let mut J = Matrix6xX::zeros(model.nv);
-    let frame = FrameId(model.frames.len() - 1);
     let mut medians = serde_json::Map::new();
     let mut time = |name: &str, f: &mut dyn FnMut(&State, &mut Data)| {
         let mut per_call: Vec<f64> = (0..args.samples)
             .map(|_| {
                 let start = Instant::now();
                 for k in 0..BATCH {
-                    f(&states[k % STATES], &mut data);
+                    f(&states[k % states.len()], &mut data);
                 }
                 start.elapsed().as_nanos() as f64 / BATCH as f64
             })

@@ -68,11 +68,36 @@ fn fill_centroidal_map(model: &Model, data: &mut Data) {
 /// The Jacobian of the centre of mass in W for q (nq), (3 x nv); also in `data.Jcom`, with the
 /// CoM in `data.com`.
 ///
-/// `J_com = (1/m) [I 0] A_W`: the linear momentum of each composite body per unit joint velocity
-/// (Orin, Goswami and Lee 2013, Eq. 8).
+/// `J_com = (1/m) [I 0] A_W`: the linear momentum of each composite body per unit joint velocity,
+/// `m_c v_k + w_k x h_c` for the subtree mass `m_c` and first moment `h_c` (Orin, Goswami and
+/// Lee 2013, Eq. 8). Only masses and first moments are accumulated, not rotational inertias.
 pub fn com_jacobian<'d>(model: &Model, data: &'d mut Data, q: &DVector<f64>) -> &'d Matrix3xX<f64> {
-    composite_pass(model, data, q);
-    fill_centroidal_map(model, data);
+    positions_pass(model, data, q);
+    let n = model.njoints();
+    for i in 1..n {
+        let inertia = &model.joints[i].inertia;
+        let Y = &mut data.oYcrb[i];
+        Y.mass = inertia.mass;
+        Y.first_moment = data.oMi[i].act_point(&inertia.com) * inertia.mass;
+    }
+    data.oYcrb[0].mass = 0.0;
+    data.oYcrb[0].first_moment = Vector3::zeros();
+    for i in (1..n).rev() {
+        let joint = &model.joints[i];
+        let (m, h) = (data.oYcrb[i].mass, data.oYcrb[i].first_moment);
+        for k in joint.idx_v..joint.idx_v + joint.nv {
+            let S = &data.J[k];
+            let p = S.linear * m + S.angular.cross(&h);
+            data.Jcom.set_column(k, &p);
+        }
+        let parent = &mut data.oYcrb[joint.parent.0];
+        parent.mass += m;
+        parent.first_moment += h;
+    }
+    let m = data.oYcrb[0].mass;
+    let inv_m = if m > 0.0 { 1.0 / m } else { 0.0 };
+    data.Jcom *= inv_m;
+    data.com = data.oYcrb[0].first_moment * inv_m;
     &data.Jcom
 }
 

@@ -44,18 +44,13 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &DVector<f64>) -> &'d DMat
         let start = joint.idx_v;
         let end = start + model.nv_subtree[i];
         for r in start..start + joint.nv {
-            let S_r = &data.J[r];
-            // Column r, rows r..end, of the lower triangle.
-            let col = &mut M[r * nv..(r + 1) * nv];
-            for (c, m) in col.iter_mut().enumerate().take(end).skip(r) {
-                *m = S_r.dot(&data.Ag_W[c]);
+            let S_r = data.J[r];
+            // Column r and row r, entries r..end: the subtree of the joint of r.
+            for c in r..end {
+                let m = S_r.dot(&data.Ag_W[c]);
+                M[r * nv + c] = m;
+                M[c * nv + r] = m;
             }
-        }
-    }
-    // Mirror the lower triangle into the upper one.
-    for r in 0..nv {
-        for c in r + 1..nv {
-            M[c * nv + r] = M[r * nv + c];
         }
     }
     &data.M

@@ -24,7 +24,8 @@ pub struct Data {
     pub J: Vec<Motion>,
     /// Inertia of each body in W, (njoints).
     pub oY: Vec<SpatialInertia>,
-    /// Composite inertia of each subtree in W, (njoints).
+    /// Composite inertia of each subtree in W, (njoints); `com_jacobian` fills only the masses
+    /// and first moments.
     pub oYcrb: Vec<SpatialInertia>,
     /// Spatial force transmitted by each joint in W, (njoints).
     pub of: Vec<Force>,
