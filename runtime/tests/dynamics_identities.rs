@@ -441,3 +441,27 @@ fn centre_of_pressure_of_a_static_robot_is_below_its_centre_of_mass() {
     let up = Force::new(-f, Vector3::zeros());
     assert!(dynamics::center_of_pressure(&[dynamics::ContactWrench { wrench: up }], 0.0).is_none());
 }
+
+#[test]
+fn zmp_of_a_static_robot_is_below_its_centre_of_mass_and_moves_against_acceleration() {
+    let model = common_models::humanoid();
+    let mut data = Data::new(&model);
+    let mut s = StateSampler::new(9);
+    let q = s.configuration(&model);
+    let zero = DVector::zeros(model.nv);
+    let c = *dynamics::com(&model, &mut data, &q);
+    let p = dynamics::zmp(&model, &mut data, &q, &zero, &zero, 0.0).expect("a ZMP");
+    assert!((p.x - c.x).abs() < EXACT && (p.y - c.y).abs() < EXACT);
+    // Accelerating the whole robot forward along world x at 1 m/s^2 (base frame axes rotated):
+    // the ZMP moves back by z_com * 1 / 9.81 (the cart-table model, Kajita et al. 2003).
+    let mut a = DVector::zeros(model.nv);
+    let R = dynamics::frame_placement(&model, &data, model.frame_id("base_link").unwrap()).rotation;
+    let a_local = R.transpose() * Vector3::new(1.0, 0.0, 0.0);
+    a.rows_mut(0, 3).copy_from(&a_local);
+    let p = dynamics::zmp(&model, &mut data, &q, &zero, &a, 0.0).expect("a ZMP");
+    assert!((p.x - (c.x - c.z / 9.81)).abs() < EXACT && (p.y - c.y).abs() < EXACT);
+    let fixed = common_models::load("models/arm7/arm7.urdf", BaseKind::Fixed);
+    let mut fixed_data = Data::new(&fixed);
+    let z = DVector::zeros(fixed.nv);
+    assert!(dynamics::zmp(&fixed, &mut fixed_data, &fixed.neutral(), &z, &z, 0.0).is_none());
+}

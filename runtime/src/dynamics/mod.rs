@@ -27,7 +27,7 @@ pub use centroidal::{
     com_velocity,
 };
 pub use configuration::{difference, integrate, normalize};
-pub use cop::{center_of_pressure, ContactWrench};
+pub use cop::{center_of_pressure, zmp, ContactWrench};
 pub use crba::crba;
 pub use data::Data;
 pub use jacobian::{compute_joint_jacobians, frame_jacobian, joint_jacobian};
