@@ -120,12 +120,12 @@
       <geometry><cylinder radius="0.05" length="0.08"/></geometry>
     </collision>
   </link>
-  <joint name="joint7" type="revolute">
+  <joint name="joint7" type="continuous">
     <parent link="link6"/>
     <child link="link7"/>
     <origin xyz="0 0 0.08" rpy="0 0 0.2"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.9" upper="2.9" velocity="2.5" effort="30"/>
+    <limit velocity="2.5" effort="30"/>
   </joint>
   <link name="link7">
     <inertial>

@@ -3,7 +3,8 @@
 
 Run `python3 models/arm7/generate.py > models/arm7/arm7.urdf`. Each link is a solid cylinder
 whose inertia is computed here; the axes alternate z, y, z, y, z, y, z; one joint has a tilted
-origin and one a skewed axis so that the tests exercise general rotations.
+origin and one a skewed axis so that the tests exercise general rotations, and the last joint is
+continuous.
 """
 
 HEADER = """<?xml version="1.0"?>
@@ -34,10 +35,14 @@ r = 0.05
 for i, (name, m, length, axis, xyz, rpy) in enumerate(links):
     side = m * (3 * r * r + length * length) / 12
     top = m * r * r / 2
-    out += [f'  <joint name="joint{i + 1}" type="revolute">',
+    # The last joint is a continuous wrist roll, so that the tests cover unbounded joints.
+    kind = "continuous" if i == len(links) - 1 else "revolute"
+    limit = (f'    <limit velocity="2.5" effort="{120 - 15 * i}"/>' if kind == "continuous"
+             else f'    <limit lower="-2.9" upper="2.9" velocity="2.5" effort="{120 - 15 * i}"/>')
+    out += [f'  <joint name="joint{i + 1}" type="{kind}">',
             f'    <parent link="{parent}"/>', f'    <child link="{name}"/>',
             f'    <origin xyz="{xyz}" rpy="{rpy}"/>', f'    <axis xyz="{axis}"/>',
-            f'    <limit lower="-2.9" upper="2.9" velocity="2.5" effort="{120 - 15 * i}"/>',
+            limit,
             "  </joint>",
             f'  <link name="{name}">', "    <inertial>",
             f'      <origin xyz="0.005 -0.003 {length / 2!r}" rpy="0 0 0"/>', f'      <mass value="{m}"/>',

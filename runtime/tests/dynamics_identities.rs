@@ -465,3 +465,39 @@ fn zmp_of_a_static_robot_is_below_its_centre_of_mass_and_moves_against_accelerat
     let z = DVector::zeros(fixed.nv);
     assert!(dynamics::zmp(&fixed, &mut fixed_data, &fixed.neutral(), &z, &z, 0.0).is_none());
 }
+
+#[test]
+fn joint_jacobians_equal_the_jacobians_of_joint_frames() {
+    for_each_state(|name, model, data, s| {
+        let q = s.configuration(model);
+        dynamics::compute_joint_jacobians(model, data, &q);
+        let (mut a, mut b) = (Matrix6xX::zeros(model.nv), Matrix6xX::zeros(model.nv));
+        for (i, joint) in model.joints.iter().enumerate().skip(1) {
+            let frame = model
+                .frame_id(&joint.name)
+                .expect("every joint has a frame");
+            for reference in [
+                ReferenceFrame::Local,
+                ReferenceFrame::World,
+                ReferenceFrame::LocalWorldAligned,
+            ] {
+                dynamics::joint_jacobian(
+                    model,
+                    data,
+                    sot_runtime::model::JointId(i),
+                    reference,
+                    &mut a,
+                );
+                dynamics::frame_jacobian(model, data, frame, reference, &mut b);
+                if model.frame(frame).joint.0 == i {
+                    assert_close(
+                        &format!("{name}: joint {}", joint.name),
+                        a.as_slice(),
+                        b.as_slice(),
+                        EXACT,
+                    );
+                }
+            }
+        }
+    });
+}

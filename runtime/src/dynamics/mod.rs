@@ -8,6 +8,7 @@
 //! additive without transforms.
 
 #![allow(clippy::needless_range_loop)]
+#![warn(missing_docs)]
 
 mod aba;
 mod centroidal;

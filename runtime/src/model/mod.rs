@@ -6,6 +6,7 @@
 //! needed for dynamics; [`resolve_mesh_uri`] finds the files when geometry is wanted.
 
 #![allow(clippy::needless_range_loop)]
+#![warn(missing_docs)]
 
 mod build;
 mod description;

@@ -5,6 +5,7 @@
 //! spatial velocity of B measured and expressed in W.
 
 #![allow(clippy::needless_range_loop)]
+#![warn(missing_docs)]
 
 mod force;
 mod inertia;
