@@ -1,6 +1,8 @@
 //! Identities between the dynamics algorithms, and finite-difference checks of the Jacobians,
 //! drifts and mass-matrix derivative, on seeded random states.
 
+#![allow(non_snake_case)]
+
 mod common_models;
 
 use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
@@ -48,6 +50,7 @@ fn max_abs(x: &[f64]) -> f64 {
 
 fn assert_close(what: &str, a: &[f64], b: &[f64], tolerance: f64) {
     assert_eq!(a.len(), b.len(), "{what}: lengths");
+    assert!(a.iter().all(|x| x.is_finite()), "{what}: non-finite result");
     let scale = max_abs(b).max(1.0);
     let err = a
         .iter()
@@ -437,4 +440,64 @@ fn centre_of_pressure_of_a_static_robot_is_below_its_centre_of_mass() {
     assert!((cop.x - c.x).abs() < EXACT && (cop.y - c.y).abs() < EXACT && cop.z == 0.0);
     let up = Force::new(-f, Vector3::zeros());
     assert!(dynamics::center_of_pressure(&[dynamics::ContactWrench { wrench: up }], 0.0).is_none());
+}
+
+#[test]
+fn zmp_of_a_static_robot_is_below_its_centre_of_mass_and_moves_against_acceleration() {
+    let model = common_models::humanoid();
+    let mut data = Data::new(&model);
+    let mut s = StateSampler::new(9);
+    let q = s.configuration(&model);
+    let zero = DVector::zeros(model.nv);
+    let c = *dynamics::com(&model, &mut data, &q);
+    let p = dynamics::zmp(&model, &mut data, &q, &zero, &zero, 0.0).expect("a ZMP");
+    assert!((p.x - c.x).abs() < EXACT && (p.y - c.y).abs() < EXACT);
+    // Accelerating the whole robot forward along world x at 1 m/s^2 (base frame axes rotated):
+    // the ZMP moves back by z_com * 1 / 9.81 (the cart-table model, Kajita et al. 2003).
+    let mut a = DVector::zeros(model.nv);
+    let R = dynamics::frame_placement(&model, &data, model.frame_id("base_link").unwrap()).rotation;
+    let a_local = R.transpose() * Vector3::new(1.0, 0.0, 0.0);
+    a.rows_mut(0, 3).copy_from(&a_local);
+    let p = dynamics::zmp(&model, &mut data, &q, &zero, &a, 0.0).expect("a ZMP");
+    assert!((p.x - (c.x - c.z / 9.81)).abs() < EXACT && (p.y - c.y).abs() < EXACT);
+    let fixed = common_models::load("models/arm7/arm7.urdf", BaseKind::Fixed);
+    let mut fixed_data = Data::new(&fixed);
+    let z = DVector::zeros(fixed.nv);
+    assert!(dynamics::zmp(&fixed, &mut fixed_data, &fixed.neutral(), &z, &z, 0.0).is_none());
+}
+
+#[test]
+fn joint_jacobians_equal_the_jacobians_of_joint_frames() {
+    for_each_state(|name, model, data, s| {
+        let q = s.configuration(model);
+        dynamics::compute_joint_jacobians(model, data, &q);
+        let (mut a, mut b) = (Matrix6xX::zeros(model.nv), Matrix6xX::zeros(model.nv));
+        for (i, joint) in model.joints.iter().enumerate().skip(1) {
+            let frame = model
+                .frame_id(&joint.name)
+                .expect("every joint has a frame");
+            for reference in [
+                ReferenceFrame::Local,
+                ReferenceFrame::World,
+                ReferenceFrame::LocalWorldAligned,
+            ] {
+                dynamics::joint_jacobian(
+                    model,
+                    data,
+                    sot_runtime::model::JointId(i),
+                    reference,
+                    &mut a,
+                );
+                dynamics::frame_jacobian(model, data, frame, reference, &mut b);
+                if model.frame(frame).joint.0 == i {
+                    assert_close(
+                        &format!("{name}: joint {}", joint.name),
+                        a.as_slice(),
+                        b.as_slice(),
+                        EXACT,
+                    );
+                }
+            }
+        }
+    });
 }
