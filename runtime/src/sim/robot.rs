@@ -35,6 +35,8 @@ pub(crate) struct Robot {
     model: Model,
     data: Data,
     free_flyer: bool,
+    /// The velocity indices from each one to the root, in decreasing order, (nv).
+    paths: Vec<Vec<usize>>,
 }
 
 fn isometry(X: &Se3) -> Isometry3<f64> {
@@ -52,10 +54,14 @@ impl Robot {
             .joints
             .get(1)
             .is_some_and(|j| j.kind == JointKind::FreeFlyer);
+        let paths = (0..model.nv)
+            .map(|k| std::iter::successors(Some(k), |&j| model.v_parent[j]).collect())
+            .collect();
         Self {
             model,
             data,
             free_flyer,
+            paths,
         }
     }
 
@@ -238,21 +244,25 @@ impl Robot {
         dynamics::mass_solve(&self.model, &self.data, x);
     }
 
+    /// The velocity indices from `k` to the root, in decreasing order: the support of the
+    /// Jacobian of anything moved by dof `k` and its ancestors only.
+    pub fn path(&self, k: usize) -> &[usize] {
+        &self.paths[k]
+    }
+
     /// With `M̃ = Lᵀ D L` from [`Robot::factor`], replaces `x` (nv) by `L⁻ᵀ x`, the first half of
-    /// a solve: the Delassus matrix is then `J M̃⁻¹ Jᵀ = Zᵀ D⁻¹ Z` with `Z = L⁻ᵀ Jᵀ`, half the work
-    /// of a full solve per row (Featherstone, RBDA 2008, Table 6.4, first loop).
-    pub fn solve_half(&self, x: &mut [f64]) {
+    /// a solve, for an `x` supported on `path` (from [`Robot::path`]); the result has the same
+    /// support. The Delassus matrix is then `J M̃⁻¹ Jᵀ = Zᵀ D⁻¹ Z` with `Z = L⁻ᵀ Jᵀ`
+    /// (Featherstone, RBDA 2008, Table 6.4, first loop).
+    pub fn solve_half(&self, x: &mut [f64], path: &[usize]) {
         let nv = self.model.nv;
         let H = self.data.M_factor.as_slice();
-        for i in (0..nv).rev() {
-            let xi = x[i];
-            if xi == 0.0 {
-                continue;
-            }
-            let mut j = self.model.v_parent[i];
-            while let Some(jj) = j {
-                x[jj] -= H[i + jj * nv] * xi;
-                j = self.model.v_parent[jj];
+        for (a, &k) in path.iter().enumerate() {
+            let xk = x[k];
+            if xk != 0.0 {
+                for &ancestor in &path[a + 1..] {
+                    x[ancestor] -= H[k + ancestor * nv] * xk;
+                }
             }
         }
     }
@@ -261,11 +271,6 @@ impl Robot {
     pub fn last_dof(&self, body: usize) -> usize {
         let joint = &self.model.joints[body];
         joint.idx_v + joint.nv - 1
-    }
-
-    /// The parent of velocity index `k` in the tree (the next dof towards the root).
-    pub fn dof_parent(&self, k: usize) -> Option<usize> {
-        self.model.v_parent[k]
     }
 
     /// The pivot `D_k` of the factor of [`Robot::factor`], (nv).

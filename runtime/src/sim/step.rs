@@ -142,13 +142,22 @@ impl Simulator {
                     }
                     // Row d of a point: dᵀ J_lin + (r × d)ᵀ J_ang, r = p_WC − p_WB.
                     let r = p_WC - self.robot.body_origin(cand.body);
+                    let dof = self.robot.last_dof(cand.body);
+                    let nv = ws.J.ncols();
+                    let J = ws.J.as_slice();
                     for (k, d) in [n, t1, t2].iter().enumerate() {
                         let rd = r.cross(d);
-                        let mut column = ws.Jt.column_mut(rows + k);
-                        for j in 0..ws.J.ncols() {
-                            let jc = ws.J.column(j);
-                            column[j] =
-                                d.dot(&jc.fixed_rows::<3>(0)) + rd.dot(&jc.fixed_rows::<3>(3));
+                        let column =
+                            &mut ws.Jt.as_mut_slice()[(rows + k) * nv..(rows + k + 1) * nv];
+                        column.fill(0.0);
+                        for &j in self.robot.path(dof) {
+                            let c = &J[6 * j..6 * j + 6];
+                            column[j] = d.x * c[0]
+                                + d.y * c[1]
+                                + d.z * c[2]
+                                + rd.x * c[3]
+                                + rd.y * c[4]
+                                + rd.z * c[5];
                         }
                     }
                     // Non-penetration after the step: φ + h u_n ≥ 0 for a gap, and a penetration
@@ -165,7 +174,6 @@ impl Simulator {
                     });
                     ws.lambda[rows..rows + 3].copy_from_slice(&ws.warm[i]);
                     ws.active.push(i);
-                    let dof = self.robot.last_dof(cand.body);
                     ws.row_dof[rows..rows + 3].fill(dof);
                     rows += 3;
                 }
@@ -227,34 +235,27 @@ impl Simulator {
             ws.column[k] = 1.0 / self.robot.pivot(k);
         }
         for i in 0..m {
+            let path = self.robot.path(ws.row_dof[i]);
             let jt = &ws.Jt.as_slice()[i * nv..(i + 1) * nv];
-            ws.b[i] = dot(jt, ws.v_next.as_slice());
+            ws.b[i] = path.iter().map(|&k| jt[k] * ws.v_next[k]).sum();
             let z = &mut ws.Z.as_mut_slice()[i * nv..(i + 1) * nv];
             z.copy_from_slice(jt);
-            self.robot.solve_half(z);
+            self.robot.solve_half(z, path);
             let zs = &mut ws.Zs.as_mut_slice()[i * nv..(i + 1) * nv];
-            for ((s, z), d) in zs
-                .iter_mut()
-                .zip(&ws.Z.as_slice()[i * nv..(i + 1) * nv])
-                .zip(ws.column.iter())
-            {
-                *s = z * d;
+            zs.fill(0.0);
+            for &k in path {
+                zs[k] = ws.Z[(k, i)] * ws.column[k];
             }
         }
         // W_ij = Σ_k Z_ki D_k⁻¹ Z_kj over the dofs k supporting row i (its body's path to the
         // root): Z = L⁻ᵀ Jᵀ is zero elsewhere, since L⁻ᵀ only moves entries towards the root.
         let rows = ws.W.nrows();
         for i in 0..m {
+            let path = self.robot.path(ws.row_dof[i]);
             let z = &ws.Z.as_slice()[i * nv..(i + 1) * nv];
-            let dof = ws.row_dof[i];
             for j in i..m {
                 let zs = &ws.Zs.as_slice()[j * nv..(j + 1) * nv];
-                let mut w = 0.0;
-                let mut k = Some(dof);
-                while let Some(kk) = k {
-                    w += z[kk] * zs[kk];
-                    k = self.robot.dof_parent(kk);
-                }
+                let w: f64 = path.iter().map(|&k| z[k] * zs[k]).sum();
                 let W = ws.W.as_mut_slice();
                 W[j * rows + i] = w;
                 W[i * rows + j] = w;
@@ -277,8 +278,8 @@ impl Simulator {
             let l = ws.lambda[i];
             if l != 0.0 {
                 let jt = &ws.Jt.as_slice()[i * nv..(i + 1) * nv];
-                for (c, j) in ws.column.iter_mut().zip(jt) {
-                    *c += l * j;
+                for &k in self.robot.path(ws.row_dof[i]) {
+                    ws.column[k] += l * jt[k];
                 }
             }
         }
@@ -361,10 +362,4 @@ impl Simulator {
                 .check_foot(self.t, k, in_contact, p, ground.normal);
         }
     }
-}
-
-/// `aᵀ b` of two slices of equal length.
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
