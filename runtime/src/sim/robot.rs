@@ -267,6 +267,20 @@ impl Robot {
         }
     }
 
+    /// Replaces `x` (nv) by `L⁻ᵀ x` for a dense `x` (see [`Robot::solve_half`]).
+    pub fn solve_half_full(&self, x: &mut [f64]) {
+        let nv = self.model.nv;
+        let H = self.data.M_factor.as_slice();
+        for k in (0..nv).rev() {
+            let xk = x[k];
+            if xk != 0.0 {
+                for &ancestor in &self.paths[k][1..] {
+                    x[ancestor] -= H[k + ancestor * nv] * xk;
+                }
+            }
+        }
+    }
+
     /// The last velocity index of the joint of body `body` (its deepest dof), for a moving body.
     pub fn last_dof(&self, body: usize) -> usize {
         let joint = &self.model.joints[body];

@@ -53,11 +53,14 @@ pub(crate) struct CommandPipeline {
 /// The preallocated workspace of one step. Sizes: nv, and `rows` = 3 × candidates + joints.
 #[derive(Debug, Clone)]
 pub(crate) struct Workspace {
-    /// Generalised force of the step, `τ − b(q, v)` with servo and damping terms, (nv).
+    /// Generalised force of the step, `τ − b(q, v)` with servo and damping terms, then the
+    /// impulse `h f + Jᵀ λ`, then the velocity change, (nv).
     pub force: DVector<f64>,
-    /// A column being solved with `M̃`, or the inverse pivots `D⁻¹`, (nv).
+    /// The inverse pivots `D⁻¹` of the factor of `M̃`, (nv).
     pub column: DVector<f64>,
-    /// Velocity at the end of the step without contact impulses, then with them, (nv).
+    /// `L⁻ᵀ h f`, (nv).
+    pub half: DVector<f64>,
+    /// Velocity at the end of the step, (nv).
     pub v_next: DVector<f64>,
     /// Configuration at the end of the step, (nq).
     pub q_next: DVector<f64>,
@@ -288,6 +291,7 @@ impl Simulator {
             ws: Workspace {
                 force: DVector::zeros(nv),
                 column: DVector::zeros(nv),
+                half: DVector::zeros(nv),
                 v_next: DVector::zeros(nv),
                 q_next: DVector::zeros(nq),
                 J: Matrix6xX::zeros(nv),

@@ -40,12 +40,8 @@ impl Simulator {
             self.advance_clock(h);
             return;
         }
-        // v_free = v + h M̃⁻¹ f.
-        let ws = &mut self.ws;
-        ws.force *= h;
-        self.robot.solve(&mut ws.force);
-        ws.v_next.copy_from(&self.v);
-        ws.v_next += &ws.force;
+        // v⁺ = v + M̃⁻¹ (h f + Jᵀ λ), with one solve once λ is known.
+        self.ws.force *= h;
         let m = self.build_rows(h);
         self.contact_force
             .iter_mut()
@@ -53,6 +49,10 @@ impl Simulator {
         if m > 0 {
             self.solve_rows(m);
         }
+        let ws = &mut self.ws;
+        self.robot.solve(&mut ws.force);
+        ws.v_next.copy_from(&self.v);
+        ws.v_next += &ws.force;
         self.robot
             .integrate(&self.q, &self.ws.v_next, h, &mut self.ws.q_next);
         self.accept_step(h);
@@ -226,26 +226,30 @@ impl Simulator {
         rows
     }
 
-    /// Forms `Z = L⁻ᵀ Jᵀ`, `W = J M̃⁻¹ Jᵀ = Zᵀ D⁻¹ Z` and `b = J v_free`, solves for λ and
-    /// applies `v⁺ = v_free + M̃⁻¹ Jᵀ λ`.
+    /// Forms `Z = L⁻ᵀ Jᵀ`, `W = J M̃⁻¹ Jᵀ = Zᵀ D⁻¹ Z` and `b = J v_free = J v + (D⁻¹ Z)ᵀ L⁻ᵀ h f`,
+    /// solves for λ and adds `Jᵀ λ` to the generalised impulse `h f` in `ws.force`.
     fn solve_rows(&mut self, m: usize) {
         let ws = &mut self.ws;
         let nv = ws.v_next.len();
         for k in 0..nv {
             ws.column[k] = 1.0 / self.robot.pivot(k);
         }
+        ws.half.copy_from(&ws.force);
+        self.robot.solve_half_full(ws.half.as_mut_slice());
         for i in 0..m {
             let path = self.robot.path(ws.row_dof[i]);
             let jt = &ws.Jt.as_slice()[i * nv..(i + 1) * nv];
-            ws.b[i] = path.iter().map(|&k| jt[k] * ws.v_next[k]).sum();
             let z = &mut ws.Z.as_mut_slice()[i * nv..(i + 1) * nv];
             z.copy_from_slice(jt);
             self.robot.solve_half(z, path);
             let zs = &mut ws.Zs.as_mut_slice()[i * nv..(i + 1) * nv];
             zs.fill(0.0);
+            let mut b = 0.0;
             for &k in path {
                 zs[k] = ws.Z[(k, i)] * ws.column[k];
+                b += jt[k] * self.v[k] + zs[k] * ws.half[k];
             }
+            ws.b[i] = b;
         }
         // W_ij = Σ_k Z_ki D_k⁻¹ Z_kj over the dofs k supporting row i (its body's path to the
         // root): Z = L⁻ᵀ Jᵀ is zero elsewhere, since L⁻ᵀ only moves entries towards the root.
@@ -272,19 +276,16 @@ impl Simulator {
         if !report.converged {
             self.faults.record(FaultKind::ContactSolver);
         }
-        // v⁺ = v_free + M̃⁻¹ Jᵀ λ: one solve for all rows.
-        ws.column.fill(0.0);
+        // h f + Jᵀ λ, solved once by the caller.
         for i in 0..m {
             let l = ws.lambda[i];
             if l != 0.0 {
                 let jt = &ws.Jt.as_slice()[i * nv..(i + 1) * nv];
                 for &k in self.robot.path(ws.row_dof[i]) {
-                    ws.column[k] += l * jt[k];
+                    ws.force[k] += l * jt[k];
                 }
             }
         }
-        self.robot.solve(&mut ws.column);
-        ws.v_next += &ws.column;
         // Contact forces for logs and sensors, and warm starts for the next step.
         let h = self.options.dt;
         let n = self.options.ground.map_or(Vector3::z(), |g| g.normal);
@@ -344,17 +345,20 @@ impl Simulator {
             self.fall.check_base(self.t, height);
         }
         let touch = self.options.fall.touch_distance;
-        for (i, cand) in self.candidates.iter().enumerate() {
-            if self.ws.distance[i] <= touch && !self.body_is_foot[cand.body] {
-                self.fall.body_touches(self.t, cand.body);
+        for (body, range, _) in &self.body_groups {
+            if !self.body_is_foot[*body]
+                && self.ws.distance[range.clone()].iter().any(|&d| d <= touch)
+            {
+                self.fall.body_touches(self.t, *body);
             }
         }
         for (k, foot) in self.feet.iter().enumerate() {
             let in_contact = self
-                .candidates
+                .body_groups
                 .iter()
-                .zip(&self.ws.distance)
-                .any(|(c, &d)| c.foot == Some(k) && d <= touch);
+                .filter(|(body, _, _)| *body == foot.body)
+                .flat_map(|(_, range, _)| range.clone())
+                .any(|i| self.candidates[i].foot == Some(k) && self.ws.distance[i] <= touch);
             let p = (self.robot.body_pose(foot.body) * foot.X_BF)
                 .translation
                 .vector;
