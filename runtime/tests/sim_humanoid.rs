@@ -127,3 +127,65 @@ fn a_noisy_falling_run_is_deterministic_for_its_seed() {
     assert_eq!(a, run(11), "same seed, same log, byte for byte");
     assert_ne!(a, run(12), "another seed changes the run");
 }
+
+/// The servo-held humanoid pushed at the chest for 0.1 s with `force` newtons along x, on ground
+/// of friction `mu`, simulated for 2 s.
+fn pushed(force: f64, mu: f64) -> sot_runtime::sim::Simulator {
+    let mut wrench = nalgebra::Vector6::zeros();
+    wrench[0] = force;
+    let options = SimOptions {
+        ground: Some(sot_runtime::sim::Ground {
+            mu,
+            ..Default::default()
+        }),
+        pushes: vec![sot_runtime::sim::Push {
+            body: "chest_pitch_link".into(),
+            start: 0.2,
+            duration: 0.1,
+            wrench,
+        }],
+        ..SimOptions::humanoid()
+    };
+    let mut sim = humanoid_sim(options);
+    let mut command = Command::new(sim.info());
+    command.mode = CommandMode::PositionVelocity;
+    for (k, &iq) in sim.actuated_q_index().iter().enumerate() {
+        command.q_ref[k] = sim.q()[iq];
+    }
+    for tick in 0..2000 {
+        command.tick = tick;
+        sim.send_command(&command).unwrap();
+        sim.advance().unwrap();
+    }
+    sim
+}
+
+#[test]
+fn a_light_push_is_withstood_and_a_strong_one_topples_the_humanoid() {
+    let light = pushed(50.0, 0.8);
+    assert!(!light.fallen(), "{:?}", light.fall_events());
+    let strong = pushed(1500.0, 0.8);
+    let events = strong.fall_events();
+    assert!(strong.fallen());
+    let first = events[0].t;
+    assert!(first > 0.2, "nothing happens before the push: {events:?}");
+    assert!(
+        events.iter().any(|e| matches!(
+            e.kind,
+            FallKind::BaseLow { .. } | FallKind::BodyTouch { .. }
+        )),
+        "{events:?}"
+    );
+}
+
+#[test]
+fn a_push_on_ice_makes_the_feet_slip_and_it_is_reported() {
+    let sim = pushed(300.0, 0.05);
+    let slips: Vec<_> = sim
+        .fall_events()
+        .iter()
+        .filter(|e| matches!(e.kind, FallKind::FootSlip { .. }))
+        .collect();
+    assert!(!slips.is_empty(), "{:?}", sim.fall_events());
+    assert!(slips.iter().all(|e| e.t > 0.2));
+}
