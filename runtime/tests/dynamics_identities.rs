@@ -501,3 +501,59 @@ fn joint_jacobians_equal_the_jacobians_of_joint_frames() {
         }
     });
 }
+
+#[test]
+fn external_wrenches_act_as_jacobian_transpose_torques() {
+    for_each_state(|name, model, data, s| {
+        let (q, v, tau) = (
+            s.configuration(model),
+            s.vector(model.nv, 1.0),
+            s.vector(model.nv, 5.0),
+        );
+        // A wrench on the last frame's body, given in LOCAL_WORLD_ALIGNED at the frame origin.
+        let frame = sot_runtime::model::FrameId(model.frames.len() - 1);
+        let joint = model.frame(frame).joint.0;
+        let w = Force::new(Vector3::new(3.0, -2.0, 5.0), Vector3::new(0.4, 0.1, -0.3));
+        dynamics::compute_joint_jacobians(model, data, &q);
+        let mut J = Matrix6xX::zeros(model.nv);
+        dynamics::frame_jacobian(
+            model,
+            data,
+            frame,
+            ReferenceFrame::LocalWorldAligned,
+            &mut J,
+        );
+        let p = dynamics::frame_placement(model, data, frame).translation;
+        let jt_w = J.transpose() * w.to_vector();
+        // The same wrench at the world origin: n_O = n_p + p x f.
+        let mut f_ext = vec![Force::zero(); model.njoints()];
+        f_ext[joint] = Force::new(w.linear, w.angular + p.cross(&w.linear));
+        let with = dynamics::aba_with_forces(model, data, &q, &v, &tau, &f_ext).clone();
+        let plain = dynamics::aba(model, data, &q, &v, &(&tau + &jt_w)).clone();
+        assert_close(
+            &format!("{name}: aba with f_ext"),
+            with.as_slice(),
+            plain.as_slice(),
+            EXACT,
+        );
+        let with = dynamics::rnea_with_forces(model, data, &q, &v, &plain, &f_ext).clone();
+        assert_close(
+            &format!("{name}: rnea with f_ext"),
+            with.as_slice(),
+            tau.as_slice(),
+            EXACT,
+        );
+    });
+}
+
+#[test]
+fn a_singular_mass_matrix_is_counted_not_panicked() {
+    let model = common_models::load("models/arm7/arm7.urdf", BaseKind::Fixed);
+    let mut data = Data::new(&model);
+    dynamics::crba(&model, &mut data, &model.neutral());
+    data.M.fill(0.0);
+    assert!(!dynamics::mass_factor(&model, &mut data));
+    assert_eq!(data.singular_count, 1);
+    let mut x = DVector::from_element(model.nv, 1.0);
+    dynamics::mass_solve(&model, &data, &mut x);
+}

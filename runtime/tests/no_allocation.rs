@@ -54,6 +54,7 @@ fn no_algorithm_allocates_on_a_preallocated_data() {
     let contacts = [ContactWrench {
         wrench: Force::zero(),
     }];
+    let f_ext = vec![Force::zero(); model.njoints()];
 
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     for _ in 0..3 {
@@ -86,6 +87,9 @@ fn no_algorithm_allocates_on_a_preallocated_data() {
         x.copy_from(&tau);
         dynamics::mass_solve(&model, &data, &mut x);
         dynamics::aba(&model, &mut data, &q, &v, &tau);
+        dynamics::aba_with_forces(&model, &mut data, &q, &v, &tau, &f_ext);
+        dynamics::rnea_with_forces(&model, &mut data, &q, &v, &a, &f_ext);
+        let _ = dynamics::zmp(&model, &mut data, &q, &v, &a, 0.0);
         dynamics::com(&model, &mut data, &q);
         dynamics::com_velocity(&model, &mut data, &q, &v);
         dynamics::com_jacobian(&model, &mut data, &q);

@@ -3,7 +3,7 @@
 use nalgebra::{DVector, Matrix6, Vector6};
 
 use crate::model::Model;
-use crate::spatial::Motion;
+use crate::spatial::{Force, Motion};
 
 use super::kinematics::{joint_motion, positions_pass};
 use super::Data;
@@ -21,6 +21,23 @@ pub fn aba<'d>(
     v: &DVector<f64>,
     tau: &DVector<f64>,
 ) -> &'d DVector<f64> {
+    aba_with_forces(model, data, q, v, tau, &[])
+}
+
+/// ABA with external wrenches: `f_ext[i]` acts on the body of joint i, in W at the world origin
+/// (njoints, or empty for none). The result (nv) is also in `data.ddq`.
+///
+/// External forces enter the bias force, `pA_i = V_i x* I_i V_i - f_ext_i` (Featherstone, RBDA
+/// 2008, Table 7.1).
+pub fn aba_with_forces<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    tau: &DVector<f64>,
+    f_ext: &[Force],
+) -> &'d DVector<f64> {
+    debug_assert!(f_ext.is_empty() || f_ext.len() == model.njoints());
     debug_assert_eq!(v.len(), model.nv);
     debug_assert_eq!(tau.len(), model.nv);
     positions_pass(model, data, q);
@@ -39,7 +56,11 @@ pub fn aba<'d>(
         let Y = joint.inertia.spatial_in(&data.oMi[i]);
         data.oY[i] = Y;
         data.Yaba[i] = Y.to_matrix();
-        data.pA[i] = ov.cross_force(&Y.mul_motion(&ov)).to_vector();
+        let mut pA = ov.cross_force(&Y.mul_motion(&ov));
+        if let Some(f) = f_ext.get(i) {
+            pA -= *f;
+        }
+        data.pA[i] = pA.to_vector();
     }
     // Pass 2: U = IA S, D = S^T U, u = tau - S^T pA, and the articulated inertia and bias
     // passed to the parent: IA_p += IA - U D^-1 U^T, pA_p += pA + Ia c + U D^-1 u

@@ -22,7 +22,7 @@ mod mass_factor;
 mod rnea;
 mod sample;
 
-pub use aba::aba;
+pub use aba::{aba, aba_with_forces};
 pub use centroidal::{
     centroidal_drift, centroidal_map, centroidal_momentum, com, com_drift, com_jacobian,
     com_velocity,
@@ -37,7 +37,7 @@ pub use kinematics::{
     frame_placement, frame_velocity, update_frame_placements,
 };
 pub use mass_factor::{mass_factor, mass_solve};
-pub use rnea::{gravity, nle, rnea};
+pub use rnea::{gravity, nle, rnea, rnea_with_forces};
 pub use sample::StateSampler;
 
 /// The frame in which a frame velocity, acceleration or Jacobian is expressed.

@@ -4,7 +4,7 @@
 use nalgebra::DVector;
 
 use crate::model::Model;
-use crate::spatial::Motion;
+use crate::spatial::{Force, Motion};
 
 use super::kinematics::{joint_motion, positions_pass};
 use super::Data;
@@ -22,7 +22,14 @@ enum Input<'a> {
 
 /// The RNEA recursion in the world frame, writing the joint torques into `out`
 /// (Featherstone, RBDA 2008, Table 5.1, with gravity as the base acceleration `-g`).
-fn rnea_pass(model: &Model, data: &mut Data, q: &DVector<f64>, input: Input, out: Out) {
+fn rnea_pass(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    input: Input,
+    f_ext: &[Force],
+    out: Out,
+) {
     positions_pass(model, data, q);
     data.ov[0] = Motion::zero();
     data.oa[0] = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
@@ -57,6 +64,10 @@ fn rnea_pass(model: &Model, data: &mut Data, q: &DVector<f64>, input: Input, out
                 data.of[i] = Y.mul_motion(&data.oa[0]);
             }
         }
+    }
+    // External forces: f_i -= f_ext_i (Featherstone, RBDA 2008, Eq. 5.20).
+    for (f, fe) in data.of.iter_mut().zip(f_ext).skip(1) {
+        *f -= *fe;
     }
     // Backward pass: tau_i = S_i^T f_i, f_p += f_i (Featherstone, RBDA 2008, Eq. 5.12-5.13).
     let tau = match out {
@@ -93,15 +104,24 @@ pub fn rnea<'d>(
     v: &DVector<f64>,
     a: &DVector<f64>,
 ) -> &'d DVector<f64> {
+    rnea_with_forces(model, data, q, v, a, &[])
+}
+
+/// RNEA with external wrenches: `f_ext[i]` acts on the body of joint i, in W at the world origin
+/// (njoints, or empty for none). The result (nv) is also in `data.tau`.
+pub fn rnea_with_forces<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    a: &DVector<f64>,
+    f_ext: &[Force],
+) -> &'d DVector<f64> {
     debug_assert_eq!(v.len(), model.nv);
     debug_assert_eq!(a.len(), model.nv);
-    rnea_pass(
-        model,
-        data,
-        q,
-        Input::Full(v.as_slice(), a.as_slice()),
-        Out::Tau,
-    );
+    debug_assert!(f_ext.is_empty() || f_ext.len() == model.njoints());
+    let input = Input::Full(v.as_slice(), a.as_slice());
+    rnea_pass(model, data, q, input, f_ext, Out::Tau);
     &data.tau
 }
 
@@ -114,12 +134,12 @@ pub fn nle<'d>(
     v: &DVector<f64>,
 ) -> &'d DVector<f64> {
     debug_assert_eq!(v.len(), model.nv);
-    rnea_pass(model, data, q, Input::Velocity(v.as_slice()), Out::Nle);
+    rnea_pass(model, data, q, Input::Velocity(v.as_slice()), &[], Out::Nle);
     &data.nle
 }
 
 /// The gravity torques `g(q)`, (nv); also in `data.g`.
 pub fn gravity<'d>(model: &Model, data: &'d mut Data, q: &DVector<f64>) -> &'d DVector<f64> {
-    rnea_pass(model, data, q, Input::Rest, Out::Gravity);
+    rnea_pass(model, data, q, Input::Rest, &[], Out::Gravity);
     &data.g
 }
