@@ -4,7 +4,9 @@
 
 #![allow(non_snake_case)]
 
-use sot_runtime::model::{BaseKind, JointKind, Model, ModelError, ModelWarning, Shape};
+use sot_runtime::model::{
+    BaseKind, JointKind, LoadOptions, Model, ModelError, ModelWarning, Shape, Strictness,
+};
 
 fn robot(body: &str) -> String {
     format!("<?xml version=\"1.0\"?>\n<robot name=\"r\">\n{body}\n</robot>\n")
@@ -321,4 +323,25 @@ fn fixed_joints_are_merged_with_lumped_inertia_and_kept_as_frames() {
     assert_eq!((c.joint.0, c.placement.translation.x), (1, 1.0));
     assert!(model.frame_id("weld").is_some());
     assert_eq!(model.total_mass(), 2.0);
+}
+
+#[test]
+fn lenient_loading_turns_impossible_inertias_and_massless_subtrees_into_warnings() {
+    let xml = robot(&format!(
+        "<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"3\"/></inertial></link>\n<link name=\"b\"/>\n{}",
+        revolute("j", "a", "b")
+    ));
+    assert!(matches!(error_of(&xml), ModelError::InvalidInertia { .. }));
+    let options = LoadOptions {
+        base: BaseKind::Fixed,
+        strictness: Strictness::Lenient,
+    };
+    let (model, warnings) = Model::from_urdf_str_with(&xml, &options).expect("loads leniently");
+    assert_eq!(model.nv, 1);
+    let messages: Vec<String> = warnings.iter().map(|w| w.to_string()).collect();
+    assert!(messages[0]
+        .starts_with("accepted in lenient mode: link `a` has a physically impossible inertia"));
+    assert!(messages
+        .iter()
+        .any(|m| m.contains("joint `j` moves a subtree with no inertia")));
 }

@@ -11,7 +11,8 @@ use nalgebra::{DMatrix, DVector, Matrix6xX};
 use serde_json::{json, Value};
 use sot_runtime::dynamics::{self, Data, ReferenceFrame, StateSampler};
 use sot_runtime::model::{
-    resolve_mesh_uri, BaseKind, FrameId, JointKind, Model, ModelError, ModelWarning, Shape,
+    resolve_mesh_uri, BaseKind, FrameId, JointKind, LoadOptions, Model, ModelError, ModelWarning,
+    Shape, Strictness,
 };
 
 /// Subcommands of `sotc model`.
@@ -61,6 +62,9 @@ pub struct ModelArgs {
     /// How the root link is attached to the world.
     #[arg(long, value_enum, default_value = "fixed")]
     base: Base,
+    /// Accept physically impossible inertias and massless moving subtrees with a warning.
+    #[arg(long)]
+    lenient: bool,
 }
 
 /// Arguments of `sotc model info`.
@@ -142,7 +146,15 @@ fn input_error(message: String, help: &str) -> Failure {
 }
 
 fn load(args: &ModelArgs) -> Result<(Model, Vec<ModelWarning>), Failure> {
-    Model::from_urdf_file(&args.urdf, args.base.into()).map_err(|e| match e {
+    let options = LoadOptions {
+        base: args.base.into(),
+        strictness: if args.lenient {
+            Strictness::Lenient
+        } else {
+            Strictness::Strict
+        },
+    };
+    Model::from_urdf_file_with(&args.urdf, &options).map_err(|e| match e {
         ModelError::Io { .. } => Failure::Usage(e.to_string()),
         other => Failure::Input(miette::Report::new(other)),
     })

@@ -11,7 +11,9 @@ use super::Data;
 /// `data.singular_count` when a pivot is not positive.
 pub fn mass_factor(model: &Model, data: &mut Data) -> bool {
     let nv = model.nv;
-    data.M_factor.copy_from(&data.M);
+    data.M_factor
+        .as_mut_slice()
+        .copy_from_slice(data.M.as_slice());
     let H = data.M_factor.as_mut_slice();
     let at = |r: usize, c: usize| c * nv + r;
     let mut ok = true;

@@ -13,7 +13,7 @@ use super::error::{ModelError, ModelWarning, Place};
 use super::frame::{Frame, FrameKind};
 use super::geometry::Geometry;
 use super::joint::{Joint, JointKind};
-use super::{BaseKind, JointId, Model};
+use super::{BaseKind, JointId, LoadOptions, Model, Strictness};
 
 /// Relative threshold below which a subtree's mass or inertia counts as absent.
 const MASSLESS_TOLERANCE: f64 = 1e-12;
@@ -36,8 +36,18 @@ struct Builder<'a> {
 /// Builds a model and its warnings from a description.
 pub(crate) fn build(
     description: &Description,
-    base: BaseKind,
+    options: &LoadOptions,
 ) -> Result<(Model, Vec<ModelWarning>), ModelError> {
+    let base = options.base;
+    let mut accepted = Vec::new();
+    for link in &description.links {
+        if let Some(e) = &link.inertia_error {
+            match options.strictness {
+                Strictness::Strict => return Err(e.clone()),
+                Strictness::Lenient => accepted.push(ModelWarning::Accepted(Box::new(e.clone()))),
+            }
+        }
+    }
     let mut links = HashMap::new();
     for (i, link) in description.links.iter().enumerate() {
         if links.insert(link.name.as_str(), i).is_some() {
@@ -132,7 +142,7 @@ pub(crate) fn build(
         collisions: Vec::new(),
         visuals: Vec::new(),
         limits: vec![None],
-        warnings: Vec::new(),
+        warnings: accepted,
     };
 
     let root_has_floating_child = b
@@ -175,7 +185,7 @@ pub(crate) fn build(
             at: unreached.at.clone(),
         });
     }
-    b.finish()
+    b.finish(options.strictness)
 }
 
 impl<'a> Builder<'a> {
@@ -342,7 +352,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn finish(mut self) -> Result<(Model, Vec<ModelWarning>), ModelError> {
+    fn finish(mut self, strictness: Strictness) -> Result<(Model, Vec<ModelWarning>), ModelError> {
         let njoints = self.joints.len();
         let (mut nq, mut nv) = (0, 0);
         for joint in self.joints.iter_mut().skip(1) {
@@ -364,7 +374,12 @@ impl<'a> Builder<'a> {
         let nv_subtree: Vec<usize> = (0..njoints)
             .map(|i| (i..subtree_end[i]).map(|k| self.joints[k].nv).sum())
             .collect();
-        self.check_subtree_masses(&parents)?;
+        for e in self.check_subtree_masses(&parents) {
+            match strictness {
+                Strictness::Strict => return Err(e),
+                Strictness::Lenient => self.warnings.push(ModelWarning::Accepted(Box::new(e))),
+            }
+        }
 
         let inf = f64::INFINITY;
         let mut lower = DVector::from_element(nq, -inf);
@@ -414,8 +429,9 @@ impl<'a> Builder<'a> {
         Ok((model, self.warnings))
     }
 
-    /// Checks that every joint moves some mass or inertia along its motion.
-    fn check_subtree_masses(&self, parents: &[usize]) -> Result<(), ModelError> {
+    /// The joints that move no mass or inertia along their motion.
+    fn check_subtree_masses(&self, parents: &[usize]) -> Vec<ModelError> {
+        let mut errors = Vec::new();
         let n = self.joints.len();
         // Composite inertia of each subtree about the joint origin, in the joint frame, at q = 0.
         let mut composite = self.inertias.clone();
@@ -451,13 +467,13 @@ impl<'a> Builder<'a> {
                 }
             };
             if let Some(what) = what {
-                return Err(ModelError::MasslessSubtree {
+                errors.push(ModelError::MasslessSubtree {
                     joint: joint.name.clone(),
                     what,
                     at: self.joint_places[i].clone(),
                 });
             }
         }
-        Ok(())
+        errors
     }
 }

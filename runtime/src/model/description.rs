@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 
 use crate::spatial::{Inertia, Se3};
 
-use super::error::Place;
+use super::error::{ModelError, Place};
 use super::geometry::Shape;
 use super::joint::Mimic;
 
@@ -29,6 +29,8 @@ pub(crate) struct LinkDescription {
     pub at: Place,
     /// The inertia in the link frame, `None` when the URDF has no `<inertial>`.
     pub inertia: Option<Inertia>,
+    /// Why the inertia is physically impossible, if it is; an error unless loading is lenient.
+    pub inertia_error: Option<ModelError>,
     /// Collision shapes with `X_LG`, their placement in the link frame.
     pub collisions: Vec<(Se3, Shape)>,
     /// Visual shapes with `X_LG`.

@@ -247,6 +247,15 @@ impl ModelError {
 /// A problem that does not stop the model from loading.
 #[derive(Clone, Debug, PartialEq, thiserror::Error, miette::Diagnostic)]
 pub enum ModelWarning {
+    /// A physically impossible inertia or a massless moving subtree, accepted because the model
+    /// was loaded with [`Strictness::Lenient`](super::Strictness::Lenient).
+    #[error("accepted in lenient mode: {0}")]
+    #[diagnostic(
+        code(urdf::accepted),
+        severity(Warning),
+        help("fix the URDF: the dynamics of this model may be wrong, and its mass matrix may be singular")
+    )]
+    Accepted(Box<ModelError>),
     /// A revolute or prismatic joint has no `<limit>`; its range is taken as unbounded.
     #[error(
         "joint `{joint}` has no `<limit>`, so its position, velocity and effort are unbounded{at}"
@@ -308,4 +317,18 @@ pub enum ModelWarning {
         /// The joint element.
         at: Place,
     },
+}
+
+impl ModelWarning {
+    /// Sets the file of the warning's place.
+    pub fn in_file(mut self, file: &str) -> Self {
+        match &mut self {
+            ModelWarning::Accepted(error) => **error = (**error).clone().in_file(file),
+            ModelWarning::MissingLimit { at, .. }
+            | ModelWarning::ZeroRange { at, .. }
+            | ModelWarning::MasslessLink { at, .. }
+            | ModelWarning::MimicIndependent { at, .. } => at.file = Some(file.to_string()),
+        }
+        self
+    }
 }

@@ -44,6 +44,26 @@ pub enum BaseKind {
     FreeFlyer,
 }
 
+/// How strictly physically impossible inertias and massless moving subtrees are treated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Strictness {
+    /// They are errors.
+    #[default]
+    Strict,
+    /// They are warnings (`ModelWarning::Accepted`), so that published descriptions with
+    /// such defects load; numerical trouble is then counted at run time.
+    Lenient,
+}
+
+/// Options of loading a model from URDF.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct LoadOptions {
+    /// How the root link is attached to the world.
+    pub base: BaseKind,
+    /// How physically impossible inertias are treated.
+    pub strictness: Strictness,
+}
+
 /// An immutable robot model. Build it with [`Model::from_urdf_str`] or [`Model::from_urdf_file`];
 /// all fields are read-only by convention.
 #[derive(Clone, Debug)]
@@ -88,8 +108,20 @@ impl Model {
         xml: &str,
         base: BaseKind,
     ) -> Result<(Model, Vec<ModelWarning>), ModelError> {
+        let options = LoadOptions {
+            base,
+            ..LoadOptions::default()
+        };
+        Self::from_urdf_str_with(xml, &options)
+    }
+
+    /// Loads a model from URDF text with explicit options.
+    pub fn from_urdf_str_with(
+        xml: &str,
+        options: &LoadOptions,
+    ) -> Result<(Model, Vec<ModelWarning>), ModelError> {
         let description = urdf::parse(xml)?;
-        build::build(&description, base)
+        build::build(&description, options)
     }
 
     /// Loads a model from a URDF file; errors name the file.
@@ -97,13 +129,28 @@ impl Model {
         path: impl AsRef<Path>,
         base: BaseKind,
     ) -> Result<(Model, Vec<ModelWarning>), ModelError> {
+        let options = LoadOptions {
+            base,
+            ..LoadOptions::default()
+        };
+        Self::from_urdf_file_with(path, &options)
+    }
+
+    /// Loads a model from a URDF file with explicit options; errors name the file.
+    pub fn from_urdf_file_with(
+        path: impl AsRef<Path>,
+        options: &LoadOptions,
+    ) -> Result<(Model, Vec<ModelWarning>), ModelError> {
         let path = path.as_ref();
         let shown = path.display().to_string();
         let xml = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
             path: shown.clone(),
             message: e.to_string(),
         })?;
-        Self::from_urdf_str(&xml, base).map_err(|e| e.in_file(&shown))
+        let (model, warnings) =
+            Self::from_urdf_str_with(&xml, options).map_err(|e| e.in_file(&shown))?;
+        let warnings = warnings.into_iter().map(|w| w.in_file(&shown)).collect();
+        Ok((model, warnings))
     }
 
     /// Number of joints, the universe included.

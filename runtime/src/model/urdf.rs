@@ -138,6 +138,7 @@ impl TryFrom<(&urdf_rs::Link, RawElement)> for LinkDescription {
             what,
             at: at.clone(),
         };
+        let mut inertia_error = None;
         let inertia = if raw.has_inertial {
             let inertial = &link.inertial;
             let X_LI = pose(&inertial.origin).ok_or_else(|| not_finite("inertial origin"))?;
@@ -159,7 +160,7 @@ impl TryFrom<(&urdf_rs::Link, RawElement)> for LinkDescription {
             if I.iter().any(|x| !x.is_finite()) {
                 return Err(not_finite("inertia"));
             }
-            check_inertia(&link.name, &I, &at)?;
+            inertia_error = check_inertia(&link.name, &I, &at).err();
             let R = X_LI.rotation;
             Some(Inertia::new(mass, X_LI.translation, R * I * R.transpose()))
         } else {
@@ -192,6 +193,7 @@ impl TryFrom<(&urdf_rs::Link, RawElement)> for LinkDescription {
             name: link.name.clone(),
             at,
             inertia,
+            inertia_error,
             collisions,
             visuals,
         })
