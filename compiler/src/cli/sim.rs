@@ -53,6 +53,9 @@ pub struct Args {
     /// Coulomb friction coefficient of the ground.
     #[arg(long, default_value_t = 0.8)]
     mu: f64,
+    /// Simulate without the ground plane (nothing to collide with).
+    #[arg(long)]
+    no_ground: bool,
     /// Where to write the CSV log (one row per step); no log without it.
     #[arg(long, value_name = "LOG.csv")]
     out: Option<PathBuf>,
@@ -167,7 +170,7 @@ fn options_for(model: &Model, args: &Args) -> SimOptions {
     let mut options = SimOptions {
         dt: args.dt,
         period: args.dt,
-        ground: Some(Ground {
+        ground: (!args.no_ground).then_some(Ground {
             mu: args.mu,
             ..Ground::default()
         }),
@@ -288,6 +291,7 @@ mod tests {
             duration: 0.01,
             dt: 1e-3,
             mu: 0.8,
+            no_ground: false,
             out: None,
         }
     }
@@ -332,6 +336,43 @@ mod tests {
         assert_eq!(first[0], 0.001);
         assert!((first[1] - 0.2).abs() < 1e-3 && (first[2] + 0.1).abs() < 1e-3);
         assert!(first[4] > 0.0, "the elbow torque accelerates the elbow");
+    }
+
+    #[test]
+    fn a_box_falls_through_without_ground_and_lands_with_it() {
+        let urdf =
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../runtime/tests/models/box.urdf");
+        let dir = scratch("ground");
+        let run = |no_ground: bool| {
+            let out = dir.join(format!("{no_ground}.csv"));
+            let initial = dir.join("initial.json");
+            std::fs::write(&initial, r#"{"q": [0, 0, 0.5, 0, 0, 0, 1]}"#).unwrap();
+            let a = Args {
+                base: Base::FreeFlyer,
+                initial: Some(initial),
+                duration: 1.0,
+                no_ground,
+                out: Some(out.clone()),
+                ..args(urdf.clone())
+            };
+            simulate(&a).unwrap_or_else(|_| panic!("the run succeeds"));
+            let log = std::fs::read_to_string(out).unwrap();
+            let last = log.lines().last().unwrap().to_string();
+            let z: f64 = last.split(',').nth(3).unwrap().parse().unwrap();
+            (log.lines().next().unwrap().to_string(), z)
+        };
+        let (header, z) = run(false);
+        assert!(
+            header.contains("q:base_z") && header.contains("f:box:z"),
+            "{header}"
+        );
+        assert!((z - 0.1).abs() < 1e-3, "rests on its face: z = {z}");
+        let (header, z) = run(true);
+        assert!(
+            !header.contains("f:box"),
+            "no candidates without ground: {header}"
+        );
+        assert!(z < 0.5 - 4.0, "falls freely: z = {z}");
     }
 
     #[test]
