@@ -1,3 +1,12 @@
-//! The sot runtime: robot model, rigid-body dynamics, hierarchical QP solver, and backends.
-pub mod schedule;
+//! The sot runtime: robot model, rigid-body dynamics, hierarchical QP solver, schedule, and backends.
+
+pub mod backend;
+#[allow(non_snake_case)]
+pub mod dynamics;
 pub mod hqp;
+#[allow(non_snake_case)]
+pub mod model;
+pub mod schedule;
+pub mod sim;
+#[allow(non_snake_case)]
+pub mod spatial;
