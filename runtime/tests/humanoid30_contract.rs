@@ -91,7 +91,7 @@ fn figures_are_those_of_an_hrp2_class_robot() {
     let Shape::Sphere { radius } = head.shape else {
         panic!("the head is a sphere")
     };
-    let head_centre = data.oMi[head.joint.0].act_point(&head.placement.translation);
+    let head_centre = dynamics::geometry_placement(&data, head).translation;
     let height = head_centre.z + radius - l_sole.translation.z;
     assert!((1.50..1.58).contains(&height), "height {height}");
     // Feet: 0.23 m x 0.13 m boxes.

@@ -3,7 +3,7 @@
 
 use nalgebra::{DVector, Matrix3, Quaternion, UnitQuaternion, Vector3};
 
-use crate::model::{FrameId, JointKind, Model};
+use crate::model::{FrameId, Geometry, JointKind, Model};
 use crate::spatial::{Motion, Se3};
 
 use super::{Data, ReferenceFrame};
@@ -134,6 +134,12 @@ pub fn update_frame_placements(model: &Model, data: &mut Data) {
 pub fn frame_placement(model: &Model, data: &Data, frame: FrameId) -> Se3 {
     let frame = &model.frames[frame.0];
     data.oMi[frame.joint.0].compose(&frame.placement)
+}
+
+/// `X_WG`: the world placement of a collision or visual shape, from `oMi` (after forward
+/// kinematics).
+pub fn geometry_placement(data: &Data, geometry: &Geometry) -> Se3 {
+    data.oMi[geometry.joint.0].compose(&geometry.placement)
 }
 
 /// The spatial velocity of a frame, expressed in `reference` (after `forward_kinematics`).

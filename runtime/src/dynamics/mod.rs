@@ -34,7 +34,7 @@ pub use data::Data;
 pub use jacobian::{compute_joint_jacobians, frame_jacobian, joint_jacobian};
 pub use kinematics::{
     forward_kinematics, forward_kinematics_positions, frame_classical_acceleration, frame_drift,
-    frame_placement, frame_velocity, update_frame_placements,
+    frame_placement, frame_velocity, geometry_placement, update_frame_placements,
 };
 pub use mass_factor::{mass_factor, mass_solve};
 pub use rnea::{gravity, nle, rnea, rnea_with_forces};
