@@ -15,25 +15,23 @@ pub fn mass_factor(model: &Model, data: &mut Data) -> bool {
         .as_mut_slice()
         .copy_from_slice(data.M.as_slice());
     let H = data.M_factor.as_mut_slice();
-    let at = |r: usize, c: usize| c * nv + r;
     let mut ok = true;
     for k in (0..nv).rev() {
-        let pivot = H[at(k, k)];
+        let pivot = H[k * nv + k];
         if pivot.is_nan() || pivot <= 0.0 {
             ok = false;
-            H[at(k, k)] = f64::MIN_POSITIVE;
+            H[k * nv + k] = f64::MIN_POSITIVE;
             continue;
         }
-        let mut i = model.v_parent[k];
-        while let Some(ii) = i {
-            let a = H[at(k, ii)] / pivot;
-            let mut j = Some(ii);
-            while let Some(jj) = j {
-                H[at(ii, jj)] -= H[at(k, jj)] * a;
-                j = model.v_parent[jj];
+        // The ancestors of k, nearest first; those of its ancestor anc[m] are anc[m + 1..].
+        let anc = &model.v_ancestors[model.v_ancestors_start[k]..model.v_ancestors_start[k + 1]];
+        for (m, &i) in anc.iter().enumerate() {
+            let a = H[i * nv + k] / pivot;
+            for &j in &anc[m..] {
+                // H(i, j) -= H(k, j) a, lower triangle stored column-major at (row, col) = j * nv + row.
+                H[j * nv + i] -= H[j * nv + k] * a;
             }
-            H[at(k, ii)] = a;
-            i = model.v_parent[ii];
+            H[i * nv + k] = a;
         }
     }
     if !ok {
@@ -49,24 +47,21 @@ pub fn mass_solve(model: &Model, data: &Data, x: &mut DVector<f64>) {
     let nv = model.nv;
     debug_assert_eq!(x.len(), nv);
     let H = data.M_factor.as_slice();
-    let at = |r: usize, c: usize| c * nv + r;
+    let ancestors =
+        |k: usize| &model.v_ancestors[model.v_ancestors_start[k]..model.v_ancestors_start[k + 1]];
     for i in (0..nv).rev() {
         let xi = x[i];
-        let mut j = model.v_parent[i];
-        while let Some(jj) = j {
-            x[jj] -= H[at(i, jj)] * xi;
-            j = model.v_parent[jj];
+        for &j in ancestors(i) {
+            x[j] -= H[j * nv + i] * xi;
         }
     }
     for i in 0..nv {
-        x[i] /= H[at(i, i)];
+        x[i] /= H[i * nv + i];
     }
     for i in 0..nv {
-        let mut j = model.v_parent[i];
         let mut xi = x[i];
-        while let Some(jj) = j {
-            xi -= H[at(i, jj)] * x[jj];
-            j = model.v_parent[jj];
+        for &j in ancestors(i) {
+            xi -= H[j * nv + i] * x[j];
         }
         x[i] = xi;
     }

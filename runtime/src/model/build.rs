@@ -408,6 +408,16 @@ impl<'a> Builder<'a> {
                 };
             }
         }
+        let mut v_ancestors = Vec::new();
+        let mut v_ancestors_start = vec![0];
+        for k in 0..nv {
+            let mut i = v_parent[k];
+            while let Some(ii) = i {
+                v_ancestors.push(ii);
+                i = v_parent[ii];
+            }
+            v_ancestors_start.push(v_ancestors.len());
+        }
         let model = Model {
             name: self.description.name.clone(),
             nq,
@@ -424,6 +434,8 @@ impl<'a> Builder<'a> {
             subtree_end,
             nv_subtree,
             v_parent,
+            v_ancestors,
+            v_ancestors_start,
             joint_places: self.joint_places,
         };
         Ok((model, self.warnings))

@@ -99,6 +99,11 @@ pub struct Model {
     pub nv_subtree: Vec<usize>,
     /// Parent of each velocity index in the tree sparsity of the mass matrix, (nv).
     pub v_parent: Vec<Option<usize>>,
+    /// The ancestors of each velocity index in the tree sparsity, nearest first, flattened: those
+    /// of k are `v_ancestors[v_ancestors_start[k]..v_ancestors_start[k + 1]]`.
+    pub(crate) v_ancestors: Vec<usize>,
+    /// Start of each velocity index's ancestors in `v_ancestors`, (nv + 1).
+    pub(crate) v_ancestors_start: Vec<usize>,
     joint_places: Vec<Place>,
 }
 
