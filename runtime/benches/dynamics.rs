@@ -65,8 +65,15 @@ fn run(bencher: Bencher, f: impl Fn(&mut Fixture, usize)) {
     });
 }
 
+/// Samples per benchmark, and calls per sample: enough for stable medians of microsecond calls.
+const SAMPLES: u32 = 1000;
+const CALLS_PER_SAMPLE: u32 = 16;
+
 fn main() {
-    divan::main();
+    divan::Divan::from_args()
+        .sample_count(SAMPLES)
+        .sample_size(CALLS_PER_SAMPLE)
+        .main();
 }
 
 #[divan::bench]
