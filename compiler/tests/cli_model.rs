@@ -237,6 +237,7 @@ fn bench_prints_a_median_for_every_algorithm() {
         "rnea",
         "crba",
         "aba",
+        "crba_factor_solve",
         "com_jacobian",
         "centroidal_map",
     ] {

@@ -582,6 +582,13 @@ fn bench(args: &BenchArgs) -> Result<(), Failure> {
     time("aba", &mut |s, d| {
         dynamics::aba(&model, d, &s.q, &s.v, &s.tau);
     });
+    let mut x = DVector::zeros(model.nv);
+    time("crba_factor_solve", &mut |s, d| {
+        dynamics::crba(&model, d, &s.q);
+        dynamics::mass_factor(&model, d);
+        x.copy_from(&s.tau);
+        dynamics::mass_solve(&model, d, &mut x);
+    });
     time("com_jacobian", &mut |s, d| {
         dynamics::com_jacobian(&model, d, &s.q);
     });

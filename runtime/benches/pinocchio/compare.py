@@ -12,7 +12,8 @@ It compiles `timing.cpp` against the headers and libraries of the `pin` wheel (o
 Pinocchio, converts them to sot's joint order by name, and runs `sotc model bench --states` and the
 C++ program alternately for `--rounds` rounds, keeping each side's lowest median per algorithm.
 It prints the medians and the ratio sot / Pinocchio per algorithm. For CRBA and ABA, Pinocchio
-is timed with both its LOCAL and WORLD conventions and the faster one is the baseline.
+is timed with both its LOCAL and WORLD conventions and the faster one is the baseline;
+`crba_factor_solve` is CRBA, the tree-sparse factorisation and one solve with M.
 """
 
 import argparse
@@ -41,7 +42,7 @@ DEFINES = [
 ]
 ALGORITHMS = [
     "forward_kinematics_with_frames", "joint_jacobians", "frame_jacobian", "rnea", "crba",
-    "aba", "com_jacobian", "centroidal_map",
+    "aba", "crba_factor_solve", "com_jacobian", "centroidal_map",
 ]
 
 

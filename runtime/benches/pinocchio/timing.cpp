@@ -13,6 +13,7 @@
 
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/centroidal.hpp>
+#include <pinocchio/algorithm/cholesky.hpp>
 #include <pinocchio/algorithm/center-of-mass.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/frames.hpp>
@@ -105,6 +106,13 @@ int main(int argc, char** argv) {
   }));
   out.emplace_back("aba_world", median_ns(samples, states, [&](const State& s) {
     pin::aba(model, data, s.q, s.v, s.tau, pin::Convention::WORLD);
+  }));
+  Eigen::VectorXd x(model.nv);
+  out.emplace_back("crba_factor_solve", median_ns(samples, states, [&](const State& s) {
+    pin::crba(model, data, s.q, pin::Convention::WORLD);
+    pin::cholesky::decompose(model, data);
+    x = s.tau;
+    pin::cholesky::solve(model, data, x);
   }));
   out.emplace_back("com_jacobian", median_ns(samples, states, [&](const State& s) {
     pin::jacobianCenterOfMass(model, data, s.q);
