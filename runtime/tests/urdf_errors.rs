@@ -345,3 +345,46 @@ fn lenient_loading_turns_impossible_inertias_and_massless_subtrees_into_warnings
         .iter()
         .any(|m| m.contains("joint `j` moves a subtree with no inertia")));
 }
+
+#[test]
+fn mangled_urdfs_give_errors_or_models_never_panics() {
+    use sot_runtime::dynamics::{self, Data, StateSampler};
+    let original = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../models/planar2/planar2.urdf"
+    ))
+    .unwrap();
+    let mut s = StateSampler::new(42);
+    let replacements = ["", "-", "0", "nan", "<", "\"", "/>", "1e308", "link", " "];
+    let (mut loaded, mut rejected) = (0, 0);
+    for _ in 0..300 {
+        let mut text = original.clone();
+        for _ in 0..3 {
+            let at = (s.uniform() * text.len() as f64) as usize;
+            let len = (s.uniform() * 8.0) as usize;
+            let end = (at + len).min(text.len());
+            let with = replacements[(s.uniform() * replacements.len() as f64) as usize];
+            if text.is_char_boundary(at) && text.is_char_boundary(end) {
+                text.replace_range(at..end, with);
+            }
+        }
+        match Model::from_urdf_str(&text, BaseKind::FreeFlyer) {
+            Ok((model, _)) => {
+                loaded += 1;
+                let mut data = Data::new(&model);
+                let q = s.configuration(&model);
+                let v = s.vector(model.nv, 1.0);
+                dynamics::aba(&model, &mut data, &q, &v, &v);
+                dynamics::crba(&model, &mut data, &q);
+            }
+            Err(e) => {
+                rejected += 1;
+                assert!(!e.to_string().is_empty());
+            }
+        }
+    }
+    assert!(
+        loaded > 0 && rejected > 0,
+        "loaded {loaded}, rejected {rejected}"
+    );
+}
