@@ -1,3 +1,3 @@
 //! The sot runtime: robot model, rigid-body dynamics, hierarchical QP solver, and backends.
-pub mod schedule;
 pub mod hqp;
+pub mod schedule;

@@ -10,7 +10,10 @@
 // Triangular solves and sweeps read as in the book with explicit indices.
 #![allow(clippy::needless_range_loop)]
 
-use super::kernels::{combine_rows, dot, dot_rows, givens, householder, norm, reflect_rows};
+use super::kernels::{
+    combine_rows, dot, dot_rows, givens, householder, norm, reflect_columns, reflect_rows,
+    rotate_rows,
+};
 use super::{Bound, RowRef};
 
 /// Relative norm below which a row, projected on the null space of the rows already held, is
@@ -57,14 +60,19 @@ pub struct Factor {
     n: usize,
     /// Number of rows held.
     rank: usize,
-    /// `Q`, row-major `(n × n)`.
-    q: Vec<f64>,
+    /// `Qᵀ`, row-major `(n × n)`: row `j` is column `j` of `Q`, so that every update and product
+    /// runs along contiguous rows of length `n` without horizontal sums.
+    qt: Vec<f64>,
     /// `L`, row-major `(n × n)`, lower triangular in its leading `(rank × rank)` block.
     l: Vec<f64>,
     /// What each held row stands for, `(rank)` used.
     tags: Vec<Tag>,
     /// Scratch vector, `(n)`.
     scratch: Vec<f64>,
+    /// Plane rotations `(c, s)` of a removal sweep, `(2n)`.
+    rotations: Vec<f64>,
+    /// `vᵀ Qᵀ[r..]` of a reflection, `(n)`.
+    column_sum: Vec<f64>,
     /// Incremented by every change of the rows held, so that callers can tell whether rows they
     /// projected on `Z` are still current.
     version: u64,
@@ -83,10 +91,12 @@ impl Factor {
         let mut f = Factor {
             n,
             rank: 0,
-            q: vec![0.0; n * n],
+            qt: vec![0.0; n * n],
             l: vec![0.0; n * n],
             tags: Vec::with_capacity(n + max_block),
             scratch: vec![0.0; n],
+            rotations: vec![0.0; 2 * n],
+            column_sum: vec![0.0; n],
             version: 0,
             identity: true,
             block: vec![0.0; max_block * n],
@@ -102,9 +112,9 @@ impl Factor {
         self.identity = true;
         self.rank = 0;
         self.tags.clear();
-        self.q.fill(0.0);
+        self.qt.fill(0.0);
         for i in 0..self.n {
-            self.q[i * self.n + i] = 1.0;
+            self.qt[i * self.n + i] = 1.0;
         }
     }
 
@@ -141,8 +151,7 @@ impl Factor {
         if self.identity {
             v.copy_from_slice(row);
         } else {
-            v.fill(0.0);
-            combine_rows(v, 1.0, row, &self.q, n, 0);
+            dot_rows(v, &self.qt, n, 0, row);
         }
         let r = self.rank;
         let row_norm = norm(row);
@@ -150,7 +159,7 @@ impl Factor {
             return false;
         }
         let (tau, beta) = householder(&mut v[r..]);
-        reflect_rows(&mut self.q, n, 0..n, r, &v[r..], tau);
+        reflect_columns(&mut self.qt, n, r, &v[r..], tau, &mut self.column_sum);
         let l_row = &mut self.l[r * n..(r + 1) * n];
         l_row[..r].copy_from_slice(&v[..r]);
         l_row[r] = beta;
@@ -177,8 +186,7 @@ impl Factor {
         let mut m = 0;
         for (row, z_part, tag) in rows {
             let w = &mut self.block[m * n..(m + 1) * n];
-            w[..r0].fill(0.0);
-            combine_rows(&mut w[..r0], 1.0, row, &self.q, n, 0);
+            dot_rows(&mut w[..r0], &self.qt, n, 0, row);
             w[r0..].copy_from_slice(&z_part[..n - r0]);
             self.block_norm[m] = norm(row);
             // The tag waits in the tags list, past the rows held, until its row is added.
@@ -199,7 +207,7 @@ impl Factor {
                 continue;
             }
             let (tau, beta) = householder(&mut w[r..]);
-            reflect_rows(&mut self.q, n, 0..n, r, &w[r..], tau);
+            reflect_columns(&mut self.qt, n, r, &w[r..], tau, &mut self.column_sum);
             reflect_rows(tail, n, 0..m - i - 1, r, &w[r..], tau);
             let l_row = &mut self.l[r * n..(r + 1) * n];
             l_row[..r].copy_from_slice(&w[..r]);
@@ -227,8 +235,7 @@ impl Factor {
         }
         let (n, r) = (self.n, self.rank);
         let v = &mut self.scratch;
-        v.fill(0.0);
-        combine_rows(v, 1.0, row, &self.q, n, 0);
+        dot_rows(v, &self.qt, n, 0, row);
         // row Q = [cᵀ L, 0]: back substitution of Lᵀ c = v[..r], in place.
         for j in (0..r).rev() {
             let mut s = v[j];
@@ -271,20 +278,26 @@ impl Factor {
         }
         self.tags.remove(k);
         self.rank -= 1;
-        for j in k..self.rank {
+        let rank = self.rank;
+        // The rotations of the sweep, `(c, s)` of columns `(j, j + 1)` in `rotations[2j..]`.
+        let rotations = &mut self.rotations;
+        for j in k..rank {
             let (c, s, r) = givens(self.l[j * n + j], self.l[j * n + j + 1]);
+            rotations[2 * j] = c;
+            rotations[2 * j + 1] = s;
             self.l[j * n + j] = r;
             self.l[j * n + j + 1] = 0.0;
-            for i in j + 1..self.rank {
+            for i in j + 1..rank {
                 let (a, b) = (self.l[i * n + j], self.l[i * n + j + 1]);
                 self.l[i * n + j] = c * a + s * b;
                 self.l[i * n + j + 1] = -s * a + c * b;
             }
-            for i in 0..n {
-                let (a, b) = (self.q[i * n + j], self.q[i * n + j + 1]);
-                self.q[i * n + j] = c * a + s * b;
-                self.q[i * n + j + 1] = -s * a + c * b;
-            }
+        }
+        // The same rotations of the columns (j, j + 1) of Q, rows of Qᵀ.
+        for j in k..rank {
+            let (c, s) = (rotations[2 * j], rotations[2 * j + 1]);
+            let (head, tail) = self.qt.split_at_mut((j + 1) * n);
+            rotate_rows(&mut head[j * n..], &mut tail[..n], c, s);
         }
     }
 
@@ -305,23 +318,22 @@ impl Factor {
                 j_row.copy_from_slice(m_row);
                 continue;
             }
-            j_row.fill(0.0);
-            combine_rows(j_row, 1.0, m_row, &self.q, n, r);
+            dot_rows(j_row, &self.qt[r * n..], n, 0, m_row);
         }
     }
 
     /// `p = Z dz`, `dz (nullity)`, `p (n)`.
     pub fn null_to_full(&self, dz: &[f64], p: &mut [f64]) {
         let (n, r) = (self.n, self.rank);
-        dot_rows(&mut p[..n], &self.q, n, r, &dz[..n - r]);
+        let p = &mut p[..n];
+        p.fill(0.0);
+        combine_rows(p, 1.0, &dz[..n - r], &self.qt[r * n..], n, 0);
     }
 
     /// `dz = Zᵀ v`, `v (n)`, `dz (nullity)` used.
     pub fn full_to_null(&self, v: &[f64], dz: &mut [f64]) {
         let (n, r) = (self.n, self.rank);
-        let dz = &mut dz[..n - r];
-        dz.fill(0.0);
-        combine_rows(dz, 1.0, v, &self.q, n, r);
+        dot_rows(&mut dz[..n - r], &self.qt[r * n..], n, 0, v);
     }
 
     /// Multipliers `ν (rank)` of the held rows for the gradient `g (n)`: `Tᵀ ν = −g` in the
@@ -329,8 +341,10 @@ impl Factor {
     pub fn multipliers(&self, g: &[f64], nu: &mut [f64]) {
         let (n, r) = (self.n, self.rank);
         let nu = &mut nu[..r];
-        nu.fill(0.0);
-        combine_rows(nu, -1.0, g, &self.q, n, 0);
+        dot_rows(nu, &self.qt, n, 0, g);
+        for v in nu.iter_mut() {
+            *v = -*v;
+        }
         for j in (0..r).rev() {
             let mut s = nu[j];
             for i in j + 1..r {
@@ -348,9 +362,9 @@ impl Factor {
             let s = rhs[j] - dot(&self.l[j * n..j * n + j], &rhs[..j]);
             rhs[j] = s / self.l[j * n + j];
         }
-        for (i, di) in d.iter_mut().enumerate() {
-            *di = dot(&self.q[i * n..i * n + r], &rhs[..r]);
-        }
+        let d = &mut d[..n];
+        d.fill(0.0);
+        combine_rows(d, 1.0, &rhs[..r], &self.qt, n, 0);
     }
 }
 
@@ -373,13 +387,13 @@ mod tests {
         assert_eq!(rows.len(), f.rank);
         for a in 0..n {
             for b in 0..n {
-                let s: f64 = (0..n).map(|i| f.q[i * n + a] * f.q[i * n + b]).sum();
+                let s: f64 = (0..n).map(|i| f.qt[a * n + i] * f.qt[b * n + i]).sum();
                 assert!((s - f64::from(a == b)).abs() < 1e-12, "Q not orthogonal");
             }
         }
         for (k, row) in rows.iter().enumerate() {
             for c in 0..n {
-                let tq: f64 = (0..n).map(|i| row[i] * f.q[i * n + c]).sum();
+                let tq: f64 = (0..n).map(|i| row[i] * f.qt[c * n + i]).sum();
                 let l = if c <= k { f.l[k * n + c] } else { 0.0 };
                 assert!((tq - l).abs() < 1e-12, "T Q != [L 0] at ({k}, {c})");
             }

@@ -165,6 +165,66 @@ unsafe fn reflect_rows_avx2(
     reflect_rows_body(data, stride, rows, col, v, tau)
 }
 
+/// Applies `I − τ v vᵀ` from the left to the rows `first..first + v.len()` of a row-major
+/// matrix with row length `stride`: `s = vᵀ rows`, then `rowⱼ −= τ vⱼ s`. `sum` is scratch,
+/// `(stride)`. On `Qᵀ` this is the reflection of the columns of `Q` from the right.
+pub fn reflect_columns(
+    data: &mut [f64],
+    stride: usize,
+    first: usize,
+    v: &[f64],
+    tau: f64,
+    sum: &mut [f64],
+) {
+    if tau == 0.0 {
+        return;
+    }
+    let rows = &mut data[first * stride..(first + v.len()) * stride];
+    let sum = &mut sum[..stride];
+    sum.fill(0.0);
+    combine_rows(sum, tau, v, rows, stride, 0);
+    dispatch!(
+        subtract_outer_avx2,
+        subtract_outer_body(rows, stride, v, sum)
+    )
+}
+
+/// `rowⱼ −= vⱼ s` for the rows of a row-major matrix with row length `stride`.
+#[inline(always)]
+fn subtract_outer_body(rows: &mut [f64], stride: usize, v: &[f64], s: &[f64]) {
+    for (row, &vj) in rows.chunks_exact_mut(stride).zip(v) {
+        if vj != 0.0 {
+            axpy(-vj, s, row);
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn subtract_outer_avx2(rows: &mut [f64], stride: usize, v: &[f64], s: &[f64]) {
+    subtract_outer_body(rows, stride, v, s)
+}
+
+/// The plane rotation `(a, b) ← (c a + s b, −s a + c b)` of two rows of equal length.
+pub fn rotate_rows(a: &mut [f64], b: &mut [f64], c: f64, s: f64) {
+    dispatch!(rotate_rows_avx2, rotate_rows_body(a, b, c, s))
+}
+
+#[inline(always)]
+fn rotate_rows_body(a: &mut [f64], b: &mut [f64], c: f64, s: f64) {
+    for (x, y) in a.iter_mut().zip(b.iter_mut()) {
+        let (u, w) = (*x, *y);
+        *x = c * u + s * w;
+        *y = -s * u + c * w;
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn rotate_rows_avx2(a: &mut [f64], b: &mut [f64], c: f64, s: f64) {
+    rotate_rows_body(a, b, c, s)
+}
+
 /// `out += scale Σᵢ cᵢ data[i, col..col + out.len()]` over the rows of a row-major matrix with
 /// row length `stride`, skipping zero coefficients: a row vector times a block of columns.
 pub fn combine_rows(
@@ -239,8 +299,45 @@ pub fn dot_rows(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f
 
 #[inline(always)]
 fn dot_rows_body(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = dot(&data[i * stride + col..i * stride + col + x.len()], x);
+    let width = x.len();
+    let row = |i: usize| &data[i * stride + col..i * stride + col + width];
+    let full = width - width % 4;
+    // Four rows per pass: each chunk of `x` is loaded once for four products, and the four
+    // sums stay in four-lane accumulators until the end.
+    let mut i = 0;
+    while i + 4 <= out.len() {
+        let (r0, r1, r2, r3) = (row(i), row(i + 1), row(i + 2), row(i + 3));
+        let mut acc = [[0.0f64; 4]; 4];
+        let chunks = r0
+            .chunks_exact(4)
+            .zip(r1.chunks_exact(4))
+            .zip(r2.chunks_exact(4).zip(r3.chunks_exact(4)))
+            .zip(x.chunks_exact(4));
+        for (((c0, c1), (c2, c3)), xc) in chunks {
+            for l in 0..4 {
+                acc[0][l] += c0[l] * xc[l];
+            }
+            for l in 0..4 {
+                acc[1][l] += c1[l] * xc[l];
+            }
+            for l in 0..4 {
+                acc[2][l] += c2[l] * xc[l];
+            }
+            for l in 0..4 {
+                acc[3][l] += c3[l] * xc[l];
+            }
+        }
+        for (a, r) in acc.iter().zip([r0, r1, r2, r3]) {
+            let mut s = (a[0] + a[2]) + (a[1] + a[3]);
+            for c in full..width {
+                s += r[c] * x[c];
+            }
+            out[i] = s;
+            i += 1;
+        }
+    }
+    for (k, o) in out.iter_mut().enumerate().skip(i) {
+        *o = dot(row(k), x);
     }
 }
 

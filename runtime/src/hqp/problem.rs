@@ -265,7 +265,7 @@ impl Problem {
             }
             let eq = &level.equalities;
             for i in 0..eq.rows() {
-                if !eq.a.row(i).iter().all(|v| v.is_finite()) || !eq.b[i].is_finite() {
+                if !all_finite(eq.a.row(i)) || !eq.b[i].is_finite() {
                     return Some(Defect::NonFinite {
                         level: k,
                         kind: super::RowKind::Equality,
@@ -276,7 +276,7 @@ impl Problem {
             let ineq = &level.inequalities;
             for i in 0..ineq.rows() {
                 let (l, u) = (ineq.lower[i], ineq.upper[i]);
-                if !ineq.c.row(i).iter().all(|v| v.is_finite()) || l.is_nan() || u.is_nan() {
+                if !all_finite(ineq.c.row(i)) || l.is_nan() || u.is_nan() {
                     return Some(Defect::NonFinite {
                         level: k,
                         kind: super::RowKind::Inequality,
@@ -295,6 +295,15 @@ impl Problem {
         }
         None
     }
+}
+
+/// Whether every entry is finite: no exponent field is all ones. The bit test has no early exit,
+/// so it runs as vector code.
+fn all_finite(a: &[f64]) -> bool {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    a.iter().fold(0u64, |bad, v| {
+        bad | u64::from(v.to_bits() & EXPONENT == EXPONENT)
+    }) == 0
 }
 
 /// Why a problem is ill-posed; the solver returns [`super::Status::InvalidInput`] with it.
