@@ -117,8 +117,11 @@ pub struct Solver {
     jz_source: Option<(Objective, u64)>,
     /// Which rows a block addition took, `(max_rows)`.
     added: Vec<bool>,
-    /// `C p` of the inequality rows of one level, `(max inequality rows)`.
+    /// `C p` of each inequality row of the levels in the last ratio test, by global index.
     cp: Vec<f64>,
+    /// `C x` of each inequality row of the levels up to the one being optimised, by global
+    /// index: computed when a search starts or jumps, then updated by `α C p` at each step.
+    cx: Vec<f64>,
     /// Role of each inequality row, by global index.
     state: Vec<RowState>,
     /// Norm of each inequality row, by global index.
@@ -192,7 +195,8 @@ impl Solver {
             jz: vec![0.0; max_rows.max(1) * n],
             jz_source: None,
             added: vec![false; max_rows.max(1)],
-            cp: vec![0.0; capacities.iter().map(|c| c.inequalities).max().unwrap_or(0)],
+            cp: vec![0.0; total_ineq],
+            cx: vec![0.0; total_ineq],
             state: vec![RowState::Pending; total_ineq],
             row_norm: vec![0.0; total_ineq],
             x: vec![0.0; n],
@@ -336,9 +340,44 @@ impl Solver {
         }
     }
 
+    /// Number of levels whose inequality rows a search on `objective` tests: those above and its
+    /// own.
+    fn tested_levels(problem: &Problem, objective: Objective) -> usize {
+        match objective {
+            Objective::Level(k) => k + 1,
+            Objective::Regularization => problem.levels.len(),
+        }
+    }
+
+    /// `C x` of the inequality rows of the levels that a search on `objective` tests.
+    fn refresh_cx(&mut self, problem: &Problem, objective: Objective) {
+        for k in 0..Self::tested_levels(problem, objective) {
+            let ineq = &problem.levels[k].inequalities;
+            let at = self.offsets[k];
+            let cx = &mut self.cx[at..at + ineq.rows()];
+            dot_rows(cx, ineq.c.as_slice(), self.n, 0, &self.x);
+        }
+    }
+
+    /// `x += α p`, with `C x += α C p` from the ratio test (or afresh when it computed no
+    /// `C p`).
+    fn take_step(&mut self, problem: &Problem, objective: Objective, alpha: f64, tested: bool) {
+        axpy(alpha, &self.p, &mut self.x);
+        if !tested {
+            self.refresh_cx(problem, objective);
+            return;
+        }
+        for k in 0..Self::tested_levels(problem, objective) {
+            let at = self.offsets[k];
+            let rows = problem.levels[k].inequalities.rows();
+            axpy(alpha, &self.cp[at..at + rows], &mut self.cx[at..at + rows]);
+        }
+    }
+
     /// One active-set search; `false` when the iteration cap is hit.
     fn search(&mut self, problem: &Problem, objective: Objective) -> bool {
         self.x0.copy_from_slice(&self.x);
+        self.refresh_cx(problem, objective);
         if let Objective::Level(k) = objective {
             let rows = problem.levels[k].inequalities.rows();
             for i in 0..rows {
@@ -361,8 +400,8 @@ impl Solver {
                 }
                 self.iterations += 1;
                 self.direction(problem, objective);
-                let (alpha, block) = self.ratio_test(problem, objective);
-                axpy(alpha, &self.p, &mut self.x);
+                let (alpha, block, tested) = self.ratio_test(problem, objective);
+                self.take_step(problem, objective, alpha, tested);
                 let changed = self.update_soft(problem, objective);
                 degenerate = alpha == 0.0;
                 match block {
@@ -417,7 +456,7 @@ impl Solver {
             let RowState::Soft(current) = self.state[index] else {
                 continue;
             };
-            let v = dot(ineq.c.row(i), &self.x);
+            let v = self.cx[index];
             let (l, u) = (ineq.lower[i], ineq.upper[i]);
             let tol_u = BOUND_TOL * (1.0 + u.abs());
             let tol_l = BOUND_TOL * (1.0 + l.abs());
@@ -542,13 +581,18 @@ impl Solver {
         }
     }
 
-    /// Largest step `α ≤ 1` along `p` that no satisfied row crosses, and the row that stops it.
-    fn ratio_test(&mut self, problem: &Problem, objective: Objective) -> (f64, Option<Block>) {
+    /// Largest step `α ≤ 1` along `p` that no satisfied row crosses, the row that stops it,
+    /// and whether `C p` was computed.
+    fn ratio_test(
+        &mut self,
+        problem: &Problem,
+        objective: Objective,
+    ) -> (f64, Option<Block>, bool) {
         let pn = norm(&self.p);
         let mut alpha = 1.0;
         let mut block = None;
         if pn <= NOISE_STEP * (1.0 + norm_inf(&self.x)) {
-            return (alpha, block);
+            return (alpha, block, false);
         }
         let (above, current) = match objective {
             Objective::Level(k) => (k, Some(k)),
@@ -557,8 +601,9 @@ impl Solver {
         let levels = (0..above).chain(current);
         for k in levels {
             let ineq = &problem.levels[k].inequalities;
+            let at = self.offsets[k];
             dot_rows(
-                &mut self.cp[..ineq.rows()],
+                &mut self.cp[at..at + ineq.rows()],
                 ineq.c.as_slice(),
                 self.n,
                 0,
@@ -571,8 +616,7 @@ impl Solver {
                     RowState::Soft(None) => true,
                     _ => continue,
                 };
-                let c = ineq.c.row(i);
-                let cp = self.cp[i];
+                let cp = self.cp[index];
                 let threshold = STEP_TOL * self.row_norm[index] * pn;
                 let (bound, limit) = if cp > threshold && ineq.upper[i].is_finite() {
                     (Bound::Upper, ineq.upper[i])
@@ -581,7 +625,7 @@ impl Solver {
                 } else {
                     continue;
                 };
-                let a = ((limit - dot(c, &self.x)) / cp).max(0.0);
+                let a = ((limit - self.cx[index]) / cp).max(0.0);
                 if a < alpha {
                     alpha = a;
                     block = Some(if soft {
@@ -592,7 +636,7 @@ impl Solver {
                 }
             }
         }
-        (alpha, block)
+        (alpha, block, true)
     }
 
     /// Position of the held row to release: the most negative scaled multiplier, or after a

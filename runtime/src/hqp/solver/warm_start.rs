@@ -85,11 +85,13 @@ impl Solver {
         axpy(1.0, &self.d, &mut self.x);
         self.direction(problem, objective);
         axpy(1.0, &self.p, &mut self.x);
+        self.refresh_cx(problem, objective);
         if self.satisfies_rows_above(problem, above) {
             let changed = self.update_soft(problem, objective);
             return Some(!changed);
         }
         self.x.copy_from_slice(&self.x_save);
+        self.refresh_cx(problem, objective);
         for j in base..rank {
             if let Tag::Held { index, .. } = self.factor.tags()[j] {
                 self.state[index] = RowState::Hard(None);
@@ -122,7 +124,7 @@ impl Solver {
                 if !matches!(self.state[self.offsets[k] + i], RowState::Hard(_)) {
                     continue;
                 }
-                let v = dot(ineq.c.row(i), &self.x);
+                let v = self.cx[self.offsets[k] + i];
                 let (l, u) = (ineq.lower[i], ineq.upper[i]);
                 if v - u > FEAS_TOL * (1.0 + u.abs()) || l - v > FEAS_TOL * (1.0 + l.abs()) {
                     return false;
