@@ -232,8 +232,8 @@ fn run(seed: u64, max_n: usize, count: usize, allowed_failures: f64) {
 
 #[test]
 fn every_level_satisfies_its_optimality_conditions_on_random_problems() {
-    run(0x4B4B_54, 8, 1500, 0.01);
-    run(0x4B4B_55, 20, 200, 0.02);
+    run(0x004B_4B54, 8, 1500, 0.01);
+    run(0x004B_4B55, 20, 200, 0.02);
 }
 
 #[test]
