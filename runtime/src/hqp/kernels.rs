@@ -341,10 +341,48 @@ fn dot_rows_body(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[
     }
 }
 
+/// [`dot_rows_body`] written with AVX2 intrinsics, in the same order of operations (so with the
+/// same result): the compiler otherwise vectorises the four rows across lanes, with shuffles.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn dot_rows_avx2(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
-    dot_rows_body(out, data, stride, col, x)
+    use std::arch::x86_64::{
+        __m256d, _mm256_add_pd, _mm256_castpd256_pd128, _mm256_extractf128_pd, _mm256_loadu_pd,
+        _mm256_mul_pd, _mm256_setzero_pd, _mm_add_pd, _mm_cvtsd_f64, _mm_unpackhi_pd,
+    };
+    let width = x.len();
+    let row = |i: usize| &data[i * stride + col..i * stride + col + width];
+    let full = width - width % 4;
+    // (l₀ + l₂) + (l₁ + l₃), as in the portable body.
+    let reduce = |a: __m256d| {
+        let pair = _mm_add_pd(_mm256_castpd256_pd128(a), _mm256_extractf128_pd::<1>(a));
+        _mm_cvtsd_f64(pair) + _mm_cvtsd_f64(_mm_unpackhi_pd(pair, pair))
+    };
+    let mut i = 0;
+    while i + 4 <= out.len() {
+        let rows = [row(i), row(i + 1), row(i + 2), row(i + 3)];
+        let mut acc = [_mm256_setzero_pd(); 4];
+        let mut c = 0;
+        while c < full {
+            // SAFETY: c + 4 ≤ full ≤ width, the length of x and of every row slice.
+            let xv = _mm256_loadu_pd(x.as_ptr().add(c));
+            for (a, r) in acc.iter_mut().zip(&rows) {
+                *a = _mm256_add_pd(*a, _mm256_mul_pd(_mm256_loadu_pd(r.as_ptr().add(c)), xv));
+            }
+            c += 4;
+        }
+        for (a, r) in acc.iter().zip(&rows) {
+            let mut s = reduce(*a);
+            for c in full..width {
+                s += r[c] * x[c];
+            }
+            out[i] = s;
+            i += 1;
+        }
+    }
+    for (k, o) in out.iter_mut().enumerate().skip(i) {
+        *o = dot(row(k), x);
+    }
 }
 
 /// A plane rotation `(c, s)` with `[c s; -s c] [a; b] = [r; 0]`, and `r`.
