@@ -297,13 +297,18 @@ impl Problem {
     }
 }
 
-/// Whether every entry is finite: no exponent field is all ones. The bit test has no early exit,
-/// so it runs as vector code.
+/// Whether every entry is finite: `v · 0` is zero for a finite `v` and NaN otherwise, and a NaN
+/// survives the sum. Eight lanes and no early exit let the loop run as vector code.
 fn all_finite(a: &[f64]) -> bool {
-    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-    a.iter().fold(0u64, |bad, v| {
-        bad | u64::from(v.to_bits() & EXPONENT == EXPONENT)
-    }) == 0
+    let mut acc = [0.0f64; 8];
+    let mut chunks = a.chunks_exact(8);
+    for c in &mut chunks {
+        for l in 0..8 {
+            acc[l] += c[l] * 0.0;
+        }
+    }
+    let tail: f64 = chunks.remainder().iter().map(|v| v * 0.0).sum();
+    acc.iter().sum::<f64>() + tail == 0.0
 }
 
 /// Why a problem is ill-posed; the solver returns [`super::Status::InvalidInput`] with it.
