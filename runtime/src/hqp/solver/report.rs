@@ -57,7 +57,8 @@ impl Solver {
         conflicts.sort_unstable_by(|a, b| b.weight.total_cmp(&a.weight).then(a.row.cmp(&b.row)));
     }
 
-    /// Slack norm of level `k` at `x`, and the largest target magnitude as its scale.
+    /// Slack norm of level `k` at `x`, and the largest target magnitude as its scale. Reads
+    /// `C x` of the level's inequality rows from `cx`, which must be current.
     pub(super) fn level_slack(&self, problem: &Problem, k: usize) -> (f64, f64) {
         let level = &problem.levels[k];
         let (eq, ineq) = (&level.equalities, &level.inequalities);
@@ -68,7 +69,7 @@ impl Solver {
             sum += w * w;
         }
         for i in 0..ineq.rows() {
-            let v = dot(ineq.c.row(i), &self.x);
+            let v = self.cx[self.offsets[k] + i];
             let w = (v - ineq.upper[i]).max(ineq.lower[i] - v).max(0.0);
             sum += w * w;
             for b in [ineq.lower[i], ineq.upper[i]] {
@@ -83,13 +84,15 @@ impl Solver {
     /// Fills the solution from the final iterate.
     pub(super) fn report(&mut self, problem: &Problem) {
         self.solution.x.copy_from_slice(&self.x);
+        // C x of every level afresh, for the slacks and the active rows.
+        self.refresh_cx(problem, Objective::Regularization);
         for k in 0..problem.levels.len() {
             let (slack, _) = self.level_slack(problem, k);
             let ineq = &problem.levels[k].inequalities;
             let report = &mut self.solution.levels[k];
             report.slack_norm = slack;
             for i in 0..ineq.rows() {
-                let v = dot(ineq.c.row(i), &self.x);
+                let v = self.cx[self.offsets[k] + i];
                 let (l, u) = (ineq.lower[i], ineq.upper[i]);
                 let bound = if v >= u - FIX_TOL * (1.0 + u.abs()) {
                     Some(Bound::Upper)
