@@ -11,8 +11,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::kernels::{
-    combine_rows, dot, dot_rows, givens, householder, norm, reflect_columns, reflect_rows,
-    rotate_rows,
+    combine_rows, dot, dot_rows, givens, householder, norm, reflect_columns, reflect_columns_chain,
+    reflect_rows, rotate_rows,
 };
 use super::{Bound, RowRef};
 
@@ -73,6 +73,11 @@ pub struct Factor {
     rotations: Vec<f64>,
     /// `vᵀ Qᵀ[r..]` of a reflection, `(n)`.
     column_sum: Vec<f64>,
+    /// The reflections of a block: row of the block holding `v`, first column, `τ`,
+    /// `(max_block)` capacity.
+    chain: Vec<(usize, usize, f64)>,
+    /// Sums of two consecutive reflections of a chain, `(2n)`.
+    chain_sum: Vec<f64>,
     /// Incremented by every change of the rows held, so that callers can tell whether rows they
     /// projected on `Z` are still current.
     version: u64,
@@ -97,6 +102,8 @@ impl Factor {
             scratch: vec![0.0; n],
             rotations: vec![0.0; 2 * n],
             column_sum: vec![0.0; n],
+            chain: Vec::with_capacity(max_block),
+            chain_sum: vec![0.0; 2 * n],
             version: 0,
             identity: true,
             block: vec![0.0; max_block * n],
@@ -194,6 +201,7 @@ impl Factor {
             m += 1;
         }
         let mut count = 0;
+        self.chain.clear();
         for i in 0..m {
             let r = self.rank;
             added[i] = false;
@@ -207,7 +215,8 @@ impl Factor {
                 continue;
             }
             let (tau, beta) = householder(&mut w[r..]);
-            reflect_columns(&mut self.qt, n, r, &w[r..], tau, &mut self.column_sum);
+            // Q takes the block's reflections in one chain, below; vᵢ stays in row i.
+            self.chain.push((i, r, tau));
             reflect_rows(tail, n, 0..m - i - 1, r, &w[r..], tau);
             let l_row = &mut self.l[r * n..(r + 1) * n];
             l_row[..r].copy_from_slice(&w[..r]);
@@ -217,6 +226,13 @@ impl Factor {
             added[i] = true;
             count += 1;
         }
+        reflect_columns_chain(
+            &mut self.qt,
+            n,
+            &self.chain,
+            &self.block,
+            &mut self.chain_sum,
+        );
         // Tags of the rows added are in place; drop those of the rows skipped.
         self.tags.truncate(self.rank);
         if count > 0 {

@@ -189,6 +189,112 @@ pub fn reflect_columns(
     )
 }
 
+/// [`reflect_columns`] for a chain of reflections `j = 0, 1, …` that start at consecutive rows
+/// `r_j = r₀ + j`, with the same results, in one pass over the rows per reflection instead of
+/// two: as each row takes reflection `j`, it enters the sum `s_{j+1}` of the next one while it
+/// is in cache. `chain[j] = (b, r_j, τ_j)` names the Householder vector
+/// `vectors[b, r_j..stride]` (row-major with row length `stride`); `sum` is scratch,
+/// `(2 stride)`.
+pub fn reflect_columns_chain(
+    data: &mut [f64],
+    stride: usize,
+    chain: &[(usize, usize, f64)],
+    vectors: &[f64],
+    sum: &mut [f64],
+) {
+    dispatch!(
+        reflect_columns_chain_avx2,
+        reflect_columns_chain_body(data, stride, chain, vectors, sum)
+    )
+}
+
+#[inline(always)]
+fn reflect_columns_chain_body(
+    data: &mut [f64],
+    stride: usize,
+    chain: &[(usize, usize, f64)],
+    vectors: &[f64],
+    sum: &mut [f64],
+) {
+    let Some(&(_, first, tau0)) = chain.first() else {
+        return;
+    };
+    let vector = |j: usize| {
+        let (b, r, _) = chain[j];
+        &vectors[b * stride + r..(b + 1) * stride]
+    };
+    let (mut cur, mut next) = sum[..2 * stride].split_at_mut(stride);
+    // s₀ = τ₀ v₀ᵀ rows[r₀..], as in reflect_columns.
+    cur.fill(0.0);
+    if tau0 != 0.0 {
+        combine_rows_body(cur, tau0, vector(0), &data[first * stride..], stride, 0);
+    }
+    for j in 0..chain.len() {
+        let (_, r, tau) = chain[j];
+        let v = vector(j);
+        // rowᵢ −= vᵢ sⱼ, as in subtract_outer (nothing when τⱼ = 0).
+        let subtract = |data: &mut [f64], i: usize, cur: &[f64]| {
+            let a = v[i - r];
+            if tau != 0.0 && a != 0.0 {
+                axpy(-a, cur, &mut data[i * stride..(i + 1) * stride]);
+            }
+        };
+        subtract(data, r, cur);
+        let Some(&(_, r1, tau1)) = chain.get(j + 1) else {
+            for i in r + 1..data.len() / stride {
+                subtract(data, i, cur);
+            }
+            break;
+        };
+        debug_assert_eq!(r1, r + 1);
+        let v1 = vector(j + 1);
+        next.fill(0.0);
+        // s_{j+1} = τ_{j+1} v_{j+1}ᵀ rows[r₁..] after reflection j, grouped as combine_rows does.
+        let m = v1.len();
+        let mut i = 0;
+        while i + 4 <= m {
+            for a in 0..4 {
+                subtract(data, r1 + i + a, cur);
+            }
+            let c = [
+                tau1 * v1[i],
+                tau1 * v1[i + 1],
+                tau1 * v1[i + 2],
+                tau1 * v1[i + 3],
+            ];
+            if tau1 != 0.0 && c != [0.0; 4] {
+                let row = |k: usize| &data[(r1 + k) * stride..(r1 + k + 1) * stride];
+                let (q0, q1, q2, q3) = (row(i), row(i + 1), row(i + 2), row(i + 3));
+                for (x, o) in next.iter_mut().enumerate() {
+                    *o += (c[0] * q0[x] + c[1] * q1[x]) + (c[2] * q2[x] + c[3] * q3[x]);
+                }
+            }
+            i += 4;
+        }
+        for (k, &v1k) in v1.iter().enumerate().skip(i) {
+            subtract(data, r1 + k, cur);
+            let c = tau1 * v1k;
+            if tau1 != 0.0 && c != 0.0 {
+                let at = (r1 + k) * stride;
+                axpy(c, &data[at..at + stride], next);
+            }
+        }
+        std::mem::swap(&mut cur, &mut next);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn reflect_columns_chain_avx2(
+    data: &mut [f64],
+    stride: usize,
+    chain: &[(usize, usize, f64)],
+    vectors: &[f64],
+    sum: &mut [f64],
+) {
+    reflect_columns_chain_body(data, stride, chain, vectors, sum)
+}
+
 /// `rowⱼ −= vⱼ s` for the rows of a row-major matrix with row length `stride`.
 #[inline(always)]
 fn subtract_outer_body(rows: &mut [f64], stride: usize, v: &[f64], s: &[f64]) {
@@ -453,6 +559,40 @@ mod tests {
             .iter()
             .zip(&single)
             .all(|(a, b)| (a - b).abs() < 1e-12));
+    }
+
+    #[test]
+    fn a_chain_of_reflections_equals_the_reflections_one_by_one() {
+        let n = 11;
+        let data: Vec<f64> = (0..n * n).map(|k| ((k * 29) % 13) as f64 - 6.0).collect();
+        // Three Householder vectors in rows 0, 2 and 3 of a block, from columns 2, 3 and 4.
+        let mut vectors = vec![0.0; 4 * n];
+        let mut chain = Vec::new();
+        for (j, b) in [0usize, 2, 3].into_iter().enumerate() {
+            let r = 2 + j;
+            let v = &mut vectors[b * n + r..(b + 1) * n];
+            for (i, x) in v.iter_mut().enumerate() {
+                *x = ((i * 7 + j * 5) % 9) as f64 - 4.0;
+            }
+            let (tau, _) = householder(v);
+            chain.push((b, r, tau));
+        }
+        let mut single = data.clone();
+        let mut sum = vec![0.0; n];
+        for &(b, r, tau) in &chain {
+            reflect_columns(
+                &mut single,
+                n,
+                r,
+                &vectors[b * n + r..(b + 1) * n],
+                tau,
+                &mut sum,
+            );
+        }
+        let mut chained = data;
+        let mut sums = vec![0.0; 2 * n];
+        reflect_columns_chain(&mut chained, n, &chain, &vectors, &mut sums);
+        assert_eq!(chained, single);
     }
 
     #[test]
