@@ -11,8 +11,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::kernels::{
-    combine_rows, dot, dot_rows, givens, householder, norm, reflect_columns, reflect_columns_chain,
-    reflect_rows, rotate_rows,
+    axpy, combine_rows, dot, dot_rows, givens, householder, norm, reflect_columns,
+    reflect_columns_chain, reflect_rows, rotate_rows,
 };
 use super::{Bound, RowRef};
 
@@ -253,13 +253,7 @@ impl Factor {
         let v = &mut self.scratch;
         dot_rows(v, &self.qt, n, 0, row);
         // row Q = [cᵀ L, 0]: back substitution of Lᵀ c = v[..r], in place.
-        for j in (0..r).rev() {
-            let mut s = v[j];
-            for i in j + 1..r {
-                s -= self.l[i * n + j] * v[i];
-            }
-            v[j] = s / self.l[j * n + j];
-        }
+        solve_lower_transposed(&self.l, n, &mut v[..r]);
         let mut best: Option<(usize, f64)> = None;
         for (j, tag) in self.tags.iter().enumerate() {
             if let Tag::Held { .. } = tag {
@@ -361,13 +355,7 @@ impl Factor {
         for v in nu.iter_mut() {
             *v = -*v;
         }
-        for j in (0..r).rev() {
-            let mut s = nu[j];
-            for i in j + 1..r {
-                s -= self.l[i * n + j] * nu[i];
-            }
-            nu[j] = s / self.l[j * n + j];
-        }
+        solve_lower_transposed(&self.l, n, nu);
     }
 
     /// The least-norm correction `d (n)` with `T d = rhs`: `L y = rhs` forward, then `d = Y y`.
@@ -381,6 +369,17 @@ impl Factor {
         let d = &mut d[..n];
         d.fill(0.0);
         combine_rows(d, 1.0, &rhs[..r], &self.qt, n, 0);
+    }
+}
+
+/// Solves `Lᵀ y = b` in place for the leading `(b.len() × b.len())` block of the row-major
+/// lower triangle `l` with row length `stride`, by columns of `Lᵀ`: once `yⱼ` is known, row `j`
+/// of `L` (contiguous) leaves `b[..j]` (Golub and Van Loan 2013, Algorithm 3.1.4, column form).
+fn solve_lower_transposed(l: &[f64], stride: usize, b: &mut [f64]) {
+    for j in (0..b.len()).rev() {
+        let y = b[j] / l[j * stride + j];
+        b[j] = y;
+        axpy(-y, &l[j * stride..j * stride + j], &mut b[..j]);
     }
 }
 
