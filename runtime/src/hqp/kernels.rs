@@ -165,6 +165,172 @@ unsafe fn reflect_rows_avx2(
     reflect_rows_body(data, stride, rows, col, v, tau)
 }
 
+/// Applies `I − τ v vᵀ` from the left to the rows `first..first + v.len()` of a row-major
+/// matrix with row length `stride`: `s = vᵀ rows`, then `rowⱼ −= τ vⱼ s`. `sum` is scratch,
+/// `(stride)`. On `Qᵀ` this is the reflection of the columns of `Q` from the right.
+pub fn reflect_columns(
+    data: &mut [f64],
+    stride: usize,
+    first: usize,
+    v: &[f64],
+    tau: f64,
+    sum: &mut [f64],
+) {
+    if tau == 0.0 {
+        return;
+    }
+    let rows = &mut data[first * stride..(first + v.len()) * stride];
+    let sum = &mut sum[..stride];
+    sum.fill(0.0);
+    combine_rows(sum, tau, v, rows, stride, 0);
+    dispatch!(
+        subtract_outer_avx2,
+        subtract_outer_body(rows, stride, v, sum)
+    )
+}
+
+/// [`reflect_columns`] for a chain of reflections `j = 0, 1, …` that start at consecutive rows
+/// `r_j = r₀ + j`, with the same results, in one pass over the rows per reflection instead of
+/// two: as each row takes reflection `j`, it enters the sum `s_{j+1}` of the next one while it
+/// is in cache. `chain[j] = (b, r_j, τ_j)` names the Householder vector
+/// `vectors[b, r_j..stride]` (row-major with row length `stride`); `sum` is scratch,
+/// `(2 stride)`.
+pub fn reflect_columns_chain(
+    data: &mut [f64],
+    stride: usize,
+    chain: &[(usize, usize, f64)],
+    vectors: &[f64],
+    sum: &mut [f64],
+) {
+    dispatch!(
+        reflect_columns_chain_avx2,
+        reflect_columns_chain_body(data, stride, chain, vectors, sum)
+    )
+}
+
+#[inline(always)]
+fn reflect_columns_chain_body(
+    data: &mut [f64],
+    stride: usize,
+    chain: &[(usize, usize, f64)],
+    vectors: &[f64],
+    sum: &mut [f64],
+) {
+    let Some(&(_, first, tau0)) = chain.first() else {
+        return;
+    };
+    let vector = |j: usize| {
+        let (b, r, _) = chain[j];
+        &vectors[b * stride + r..(b + 1) * stride]
+    };
+    let (mut cur, mut next) = sum[..2 * stride].split_at_mut(stride);
+    // s₀ = τ₀ v₀ᵀ rows[r₀..], as in reflect_columns.
+    cur.fill(0.0);
+    if tau0 != 0.0 {
+        combine_rows_body(cur, tau0, vector(0), &data[first * stride..], stride, 0);
+    }
+    for j in 0..chain.len() {
+        let (_, r, tau) = chain[j];
+        let v = vector(j);
+        // rowᵢ −= vᵢ sⱼ, as in subtract_outer (nothing when τⱼ = 0).
+        let subtract = |data: &mut [f64], i: usize, cur: &[f64]| {
+            let a = v[i - r];
+            if tau != 0.0 && a != 0.0 {
+                axpy(-a, cur, &mut data[i * stride..(i + 1) * stride]);
+            }
+        };
+        subtract(data, r, cur);
+        let Some(&(_, r1, tau1)) = chain.get(j + 1) else {
+            for i in r + 1..data.len() / stride {
+                subtract(data, i, cur);
+            }
+            break;
+        };
+        debug_assert_eq!(r1, r + 1);
+        let v1 = vector(j + 1);
+        next.fill(0.0);
+        // s_{j+1} = τ_{j+1} v_{j+1}ᵀ rows[r₁..] after reflection j, grouped as combine_rows does.
+        let m = v1.len();
+        let mut i = 0;
+        while i + 4 <= m {
+            for a in 0..4 {
+                subtract(data, r1 + i + a, cur);
+            }
+            let c = [
+                tau1 * v1[i],
+                tau1 * v1[i + 1],
+                tau1 * v1[i + 2],
+                tau1 * v1[i + 3],
+            ];
+            if tau1 != 0.0 && c != [0.0; 4] {
+                let row = |k: usize| &data[(r1 + k) * stride..(r1 + k + 1) * stride];
+                let (q0, q1, q2, q3) = (row(i), row(i + 1), row(i + 2), row(i + 3));
+                for (x, o) in next.iter_mut().enumerate() {
+                    *o += (c[0] * q0[x] + c[1] * q1[x]) + (c[2] * q2[x] + c[3] * q3[x]);
+                }
+            }
+            i += 4;
+        }
+        for (k, &v1k) in v1.iter().enumerate().skip(i) {
+            subtract(data, r1 + k, cur);
+            let c = tau1 * v1k;
+            if tau1 != 0.0 && c != 0.0 {
+                let at = (r1 + k) * stride;
+                axpy(c, &data[at..at + stride], next);
+            }
+        }
+        std::mem::swap(&mut cur, &mut next);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn reflect_columns_chain_avx2(
+    data: &mut [f64],
+    stride: usize,
+    chain: &[(usize, usize, f64)],
+    vectors: &[f64],
+    sum: &mut [f64],
+) {
+    reflect_columns_chain_body(data, stride, chain, vectors, sum)
+}
+
+/// `rowⱼ −= vⱼ s` for the rows of a row-major matrix with row length `stride`.
+#[inline(always)]
+fn subtract_outer_body(rows: &mut [f64], stride: usize, v: &[f64], s: &[f64]) {
+    for (row, &vj) in rows.chunks_exact_mut(stride).zip(v) {
+        if vj != 0.0 {
+            axpy(-vj, s, row);
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn subtract_outer_avx2(rows: &mut [f64], stride: usize, v: &[f64], s: &[f64]) {
+    subtract_outer_body(rows, stride, v, s)
+}
+
+/// The plane rotation `(a, b) ← (c a + s b, −s a + c b)` of two rows of equal length.
+pub fn rotate_rows(a: &mut [f64], b: &mut [f64], c: f64, s: f64) {
+    dispatch!(rotate_rows_avx2, rotate_rows_body(a, b, c, s))
+}
+
+#[inline(always)]
+fn rotate_rows_body(a: &mut [f64], b: &mut [f64], c: f64, s: f64) {
+    for (x, y) in a.iter_mut().zip(b.iter_mut()) {
+        let (u, w) = (*x, *y);
+        *x = c * u + s * w;
+        *y = -s * u + c * w;
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn rotate_rows_avx2(a: &mut [f64], b: &mut [f64], c: f64, s: f64) {
+    rotate_rows_body(a, b, c, s)
+}
+
 /// `out += scale Σᵢ cᵢ data[i, col..col + out.len()]` over the rows of a row-major matrix with
 /// row length `stride`, skipping zero coefficients: a row vector times a block of columns.
 pub fn combine_rows(
@@ -239,15 +405,90 @@ pub fn dot_rows(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f
 
 #[inline(always)]
 fn dot_rows_body(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = dot(&data[i * stride + col..i * stride + col + x.len()], x);
+    let width = x.len();
+    let row = |i: usize| &data[i * stride + col..i * stride + col + width];
+    let full = width - width % 4;
+    // Four rows per pass: each chunk of `x` is loaded once for four products, and the four
+    // sums stay in four-lane accumulators until the end.
+    let mut i = 0;
+    while i + 4 <= out.len() {
+        let (r0, r1, r2, r3) = (row(i), row(i + 1), row(i + 2), row(i + 3));
+        let mut acc = [[0.0f64; 4]; 4];
+        let chunks = r0
+            .chunks_exact(4)
+            .zip(r1.chunks_exact(4))
+            .zip(r2.chunks_exact(4).zip(r3.chunks_exact(4)))
+            .zip(x.chunks_exact(4));
+        for (((c0, c1), (c2, c3)), xc) in chunks {
+            for l in 0..4 {
+                acc[0][l] += c0[l] * xc[l];
+            }
+            for l in 0..4 {
+                acc[1][l] += c1[l] * xc[l];
+            }
+            for l in 0..4 {
+                acc[2][l] += c2[l] * xc[l];
+            }
+            for l in 0..4 {
+                acc[3][l] += c3[l] * xc[l];
+            }
+        }
+        for (a, r) in acc.iter().zip([r0, r1, r2, r3]) {
+            let mut s = (a[0] + a[2]) + (a[1] + a[3]);
+            for c in full..width {
+                s += r[c] * x[c];
+            }
+            out[i] = s;
+            i += 1;
+        }
+    }
+    for (k, o) in out.iter_mut().enumerate().skip(i) {
+        *o = dot(row(k), x);
     }
 }
 
+/// [`dot_rows_body`] written with AVX2 intrinsics, in the same order of operations (so with the
+/// same result): the compiler otherwise vectorises the four rows across lanes, with shuffles.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn dot_rows_avx2(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
-    dot_rows_body(out, data, stride, col, x)
+    use std::arch::x86_64::{
+        __m256d, _mm256_add_pd, _mm256_castpd256_pd128, _mm256_extractf128_pd, _mm256_loadu_pd,
+        _mm256_mul_pd, _mm256_setzero_pd, _mm_add_pd, _mm_cvtsd_f64, _mm_unpackhi_pd,
+    };
+    let width = x.len();
+    let row = |i: usize| &data[i * stride + col..i * stride + col + width];
+    let full = width - width % 4;
+    // (l₀ + l₂) + (l₁ + l₃), as in the portable body.
+    let reduce = |a: __m256d| {
+        let pair = _mm_add_pd(_mm256_castpd256_pd128(a), _mm256_extractf128_pd::<1>(a));
+        _mm_cvtsd_f64(pair) + _mm_cvtsd_f64(_mm_unpackhi_pd(pair, pair))
+    };
+    let mut i = 0;
+    while i + 4 <= out.len() {
+        let rows = [row(i), row(i + 1), row(i + 2), row(i + 3)];
+        let mut acc = [_mm256_setzero_pd(); 4];
+        let mut c = 0;
+        while c < full {
+            // SAFETY: c + 4 ≤ full ≤ width, the length of x and of every row slice.
+            let xv = _mm256_loadu_pd(x.as_ptr().add(c));
+            for (a, r) in acc.iter_mut().zip(&rows) {
+                *a = _mm256_add_pd(*a, _mm256_mul_pd(_mm256_loadu_pd(r.as_ptr().add(c)), xv));
+            }
+            c += 4;
+        }
+        for (a, r) in acc.iter().zip(&rows) {
+            let mut s = reduce(*a);
+            for c in full..width {
+                s += r[c] * x[c];
+            }
+            out[i] = s;
+            i += 1;
+        }
+    }
+    for (k, o) in out.iter_mut().enumerate().skip(i) {
+        *o = dot(row(k), x);
+    }
 }
 
 /// A plane rotation `(c, s)` with `[c s; -s c] [a; b] = [r; 0]`, and `r`.
@@ -318,6 +559,40 @@ mod tests {
             .iter()
             .zip(&single)
             .all(|(a, b)| (a - b).abs() < 1e-12));
+    }
+
+    #[test]
+    fn a_chain_of_reflections_equals_the_reflections_one_by_one() {
+        let n = 11;
+        let data: Vec<f64> = (0..n * n).map(|k| ((k * 29) % 13) as f64 - 6.0).collect();
+        // Three Householder vectors in rows 0, 2 and 3 of a block, from columns 2, 3 and 4.
+        let mut vectors = vec![0.0; 4 * n];
+        let mut chain = Vec::new();
+        for (j, b) in [0usize, 2, 3].into_iter().enumerate() {
+            let r = 2 + j;
+            let v = &mut vectors[b * n + r..(b + 1) * n];
+            for (i, x) in v.iter_mut().enumerate() {
+                *x = ((i * 7 + j * 5) % 9) as f64 - 4.0;
+            }
+            let (tau, _) = householder(v);
+            chain.push((b, r, tau));
+        }
+        let mut single = data.clone();
+        let mut sum = vec![0.0; n];
+        for &(b, r, tau) in &chain {
+            reflect_columns(
+                &mut single,
+                n,
+                r,
+                &vectors[b * n + r..(b + 1) * n],
+                tau,
+                &mut sum,
+            );
+        }
+        let mut chained = data;
+        let mut sums = vec![0.0; 2 * n];
+        reflect_columns_chain(&mut chained, n, &chain, &vectors, &mut sums);
+        assert_eq!(chained, single);
     }
 
     #[test]

@@ -265,7 +265,7 @@ impl Problem {
             }
             let eq = &level.equalities;
             for i in 0..eq.rows() {
-                if !eq.a.row(i).iter().all(|v| v.is_finite()) || !eq.b[i].is_finite() {
+                if !all_finite(eq.a.row(i)) || !eq.b[i].is_finite() {
                     return Some(Defect::NonFinite {
                         level: k,
                         kind: super::RowKind::Equality,
@@ -276,7 +276,7 @@ impl Problem {
             let ineq = &level.inequalities;
             for i in 0..ineq.rows() {
                 let (l, u) = (ineq.lower[i], ineq.upper[i]);
-                if !ineq.c.row(i).iter().all(|v| v.is_finite()) || l.is_nan() || u.is_nan() {
+                if !all_finite(ineq.c.row(i)) || l.is_nan() || u.is_nan() {
                     return Some(Defect::NonFinite {
                         level: k,
                         kind: super::RowKind::Inequality,
@@ -295,6 +295,20 @@ impl Problem {
         }
         None
     }
+}
+
+/// Whether every entry is finite: `v · 0` is zero for a finite `v` and NaN otherwise, and a NaN
+/// survives the sum. Eight lanes and no early exit let the loop run as vector code.
+fn all_finite(a: &[f64]) -> bool {
+    let mut acc = [0.0f64; 8];
+    let mut chunks = a.chunks_exact(8);
+    for c in &mut chunks {
+        for l in 0..8 {
+            acc[l] += c[l] * 0.0;
+        }
+    }
+    let tail: f64 = chunks.remainder().iter().map(|v| v * 0.0).sum();
+    acc.iter().sum::<f64>() + tail == 0.0
 }
 
 /// Why a problem is ill-posed; the solver returns [`super::Status::InvalidInput`] with it.
