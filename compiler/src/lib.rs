@@ -1,7 +1,10 @@
-//! The sot compiler core: name resolution and checks over a parsed piece. It does no IO: it
-//! takes source text and returns diagnostics; only the `sotc` binary reads files and prints.
+//! The sot compiler core: name resolution and checks over a parsed piece, the checks against
+//! the robot model and the lowering to a schedule. It does no IO: it takes source text, the
+//! URDF text with its loaded model and the bytes of the files the piece names, and returns
+//! diagnostics and a schedule; only the `sotc` binary reads files and prints.
 
 pub mod check;
+pub mod lower;
 pub mod report;
 
 use miette::Diagnostic;
@@ -10,6 +13,8 @@ use sot_lang::{Span, SyntaxError};
 use thiserror::Error;
 
 pub use check::error::CheckError;
+pub use lower::{FileInput, Inputs, LowerError, RobotInput};
+use sot_runtime::schedule::Schedule;
 
 /// Any problem of a piece, from any phase.
 #[derive(Clone, Debug, PartialEq, Error, Diagnostic)]
@@ -22,6 +27,10 @@ pub enum Problem {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Check(#[from] CheckError),
+    /// An error or warning of the checks against the robot and the lowering.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Lower(#[from] LowerError),
 }
 
 impl Problem {
@@ -30,6 +39,7 @@ impl Problem {
         match self {
             Problem::Syntax(error) => error.span(),
             Problem::Check(error) => error.span(),
+            Problem::Lower(error) => error.span(),
         }
     }
 
@@ -72,5 +82,47 @@ pub fn check_source(source: &str) -> Checked {
     Checked {
         piece: parsed.piece,
         problems,
+    }
+}
+
+/// The outcome of compiling one piece against its robot.
+#[derive(Clone, Debug)]
+pub struct Compiled {
+    /// The items that parsed.
+    pub piece: Piece,
+    /// Every problem, of the checks and of the lowering, sorted by place.
+    pub problems: Vec<Problem>,
+    /// The schedule, when the piece has no error.
+    pub schedule: Option<Schedule>,
+}
+
+impl Compiled {
+    /// Whether any problem is an error.
+    pub fn has_errors(&self) -> bool {
+        self.problems.iter().any(Problem::is_error)
+    }
+}
+
+/// Checks a piece against its robot and lowers it to a schedule. The lowering runs only when
+/// the checks found no error, so that its problems are not consequences of earlier ones.
+pub fn compile_checked(checked: Checked, inputs: Inputs<'_>) -> Compiled {
+    let Checked {
+        piece,
+        mut problems,
+    } = checked;
+    if problems.iter().any(Problem::is_error) {
+        return Compiled {
+            piece,
+            problems,
+            schedule: None,
+        };
+    }
+    let (schedule, lowered) = lower::lower(&piece, inputs);
+    problems.extend(lowered.into_iter().map(Problem::from));
+    problems.sort_by_key(Problem::span);
+    Compiled {
+        piece,
+        problems,
+        schedule,
     }
 }

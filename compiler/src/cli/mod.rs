@@ -8,9 +8,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod check;
+mod compile;
 mod explain;
 mod fmt;
 mod hqp;
+mod load;
 mod model;
 mod schedule;
 mod sim;
@@ -27,6 +29,8 @@ struct Cli {
 enum Command {
     /// Type-check `.sot` pieces and report diagnostics.
     Check(check::Args),
+    /// Check a piece against its robot and write its schedule.
+    Compile(compile::Args),
     /// Rewrite `.sot` files in canonical style.
     Fmt(fmt::Args),
     /// Print the long explanation of a diagnostic code.
@@ -49,6 +53,7 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Check(args) => check::run(args),
+        Command::Compile(args) => compile::run(args),
         Command::Fmt(args) => fmt::run(args),
         Command::Explain(args) => explain::run(args),
         Command::Model(command) => model::run(command),

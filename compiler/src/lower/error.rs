@@ -1,0 +1,270 @@
+//! The errors and warnings found while checking a piece against its robot and lowering it to a
+//! schedule: names of the URDF, limits, trajectory files, the timeline's state and the budget.
+
+use miette::Diagnostic;
+use sot_lang::Span;
+use thiserror::Error;
+
+/// A problem found against the robot model or while lowering. Warnings have severity `Warning`.
+#[derive(Clone, Debug, PartialEq, Error, Diagnostic)]
+pub enum LowerError {
+    /// A link or frame name that the URDF does not define.
+    #[error("the robot has no link or frame `{name}`")]
+    #[diagnostic(code(E0501))]
+    UnknownFrame {
+        /// The name as written.
+        name: String,
+        /// The string in the piece.
+        #[label("not in the URDF")]
+        span: Span,
+        /// The closest name, with where the URDF defines it.
+        #[help]
+        help: String,
+    },
+    /// A joint name that the URDF does not define, or a joint that does not move.
+    #[error("the robot has no moving joint `{name}`")]
+    #[diagnostic(code(E0502))]
+    UnknownJoint {
+        /// The name as written.
+        name: String,
+        /// The string in the piece.
+        #[label("not a moving joint of the URDF")]
+        span: Span,
+        /// The closest name, with where the URDF defines it.
+        #[help]
+        help: String,
+    },
+    /// A posture reference angle outside the joint's URDF range.
+    #[error("the posture reference of `{joint}` is outside its URDF range")]
+    #[diagnostic(code(E0503))]
+    PostureOutOfRange {
+        /// The joint.
+        joint: String,
+        /// The angle, in rad.
+        value: String,
+        /// The angle in the piece.
+        #[label("{value} is outside [{lower}, {upper}] rad")]
+        span: Span,
+        /// The URDF's lower limit, rad.
+        lower: String,
+        /// The URDF's upper limit, rad.
+        upper: String,
+        /// Where the URDF defines the joint.
+        #[help]
+        help: String,
+    },
+    /// An explicit joint bound beyond the URDF's limit.
+    #[error("the bound {value} on `{joint}` lies outside its URDF limit")]
+    #[diagnostic(code(E0504))]
+    BoundOutsideUrdf {
+        /// The joint.
+        joint: String,
+        /// The bound with its unit.
+        value: String,
+        /// The bound in the piece.
+        #[label("the URDF allows [{lower}, {upper}]")]
+        span: Span,
+        /// The URDF's lower limit.
+        lower: String,
+        /// The URDF's upper limit.
+        upper: String,
+        /// Where the URDF defines the joint.
+        #[help]
+        help: String,
+    },
+    /// `within urdf` on a joint whose URDF has no such limit.
+    #[error("`within urdf` needs the {what} limit of `{joint}`, which the URDF does not give")]
+    #[diagnostic(code(E0505))]
+    MissingUrdfLimit {
+        /// The joint.
+        joint: String,
+        /// `position`, `velocity` or `effort`.
+        what: &'static str,
+        /// The `urdf` keyword.
+        #[label("no {what} limit for `{joint}`")]
+        span: Span,
+        /// Where to add it.
+        #[help]
+        help: String,
+    },
+    /// A trajectory file that cannot be used: unreadable, malformed, or without a column.
+    #[error("cannot use trajectory `{file}`: {reason}")]
+    #[diagnostic(code(E0506))]
+    BadTrajectory {
+        /// The file as written.
+        file: String,
+        /// What is wrong, with the line.
+        reason: String,
+        /// The `track(...)` call.
+        #[label("this trajectory")]
+        span: Span,
+        /// What to change.
+        #[help]
+        help: String,
+    },
+    /// A trajectory shorter than the time it is used for.
+    #[error("trajectory `{file}` ends at {last} but is used until {needed}")]
+    #[diagnostic(
+        code(E0507),
+        help("record the trajectory for the whole span, or shorten the span it is used in")
+    )]
+    TrajectoryTooShort {
+        /// The file.
+        file: String,
+        /// Its last time.
+        last: String,
+        /// The local time it must reach.
+        needed: String,
+        /// The `track(...)` call.
+        #[label("covers only {last} of local time")]
+        span: Span,
+    },
+    /// A reference with another number of components than its task.
+    #[error("this reference has {found} components, but the task has {expected}")]
+    #[diagnostic(code(E0508))]
+    ReferenceDimension {
+        /// The components of the reference.
+        found: usize,
+        /// The components of the task.
+        expected: usize,
+        /// The reference.
+        #[label("{found} components")]
+        span: Span,
+        /// What to change.
+        #[help]
+        help: String,
+    },
+    /// `remove` or `move` of a task or limit that is not in the stack at that time.
+    #[error("`{name}` is not in the stack at {time}")]
+    #[diagnostic(code(E0509))]
+    NotPresent {
+        /// The task or limit.
+        name: String,
+        /// The time.
+        time: String,
+        /// The action.
+        #[label("nothing to {verb}")]
+        span: Span,
+        /// `remove` or `move`.
+        verb: &'static str,
+        /// What to change.
+        #[help]
+        help: String,
+    },
+    /// `release` of a contact that is not active, or `contact` of one already active.
+    #[error("contact `{name}` is {state} at {time}")]
+    #[diagnostic(code(E0510))]
+    ContactState {
+        /// The contact.
+        name: String,
+        /// `not active` or `already active`.
+        state: &'static str,
+        /// The time.
+        time: String,
+        /// The action.
+        #[label("contact `{name}` is {state} here")]
+        span: Span,
+        /// What to change.
+        #[help]
+        help: String,
+    },
+    /// A contact on a frame that is welded to the world.
+    #[error("contact `{name}` is on frame `{frame}`, which does not move")]
+    #[diagnostic(
+        code(E0511),
+        help("put the contact on a frame of a body that moves, e.g. a sole of the robot")
+    )]
+    StaticContact {
+        /// The contact.
+        name: String,
+        /// The frame.
+        frame: String,
+        /// The contact's shape.
+        #[label("on a body welded to the world")]
+        span: Span,
+    },
+    /// A construct that schedule version 1 cannot express.
+    #[error("{what} cannot be compiled yet")]
+    #[diagnostic(code(E0512))]
+    Unsupported {
+        /// What, e.g. "the `step` interpolation".
+        what: String,
+        /// Where.
+        #[label("not supported by schedule version 1")]
+        span: Span,
+        /// What to write instead.
+        #[help]
+        help: String,
+    },
+    /// A timeline without `end`.
+    #[error("the timeline has no `end`")]
+    #[diagnostic(
+        code(E0513),
+        help("finish the timeline with an entry like `at 10 s: end`, so the piece has a length")
+    )]
+    NoEnd {
+        /// The timeline.
+        #[label("the piece's length is unknown")]
+        span: Span,
+    },
+    /// A free-flyer robot without any contact and without a declared flight.
+    #[error("the robot has no contact from {from} to {until}")]
+    #[diagnostic(
+        code(W0501),
+        severity(Warning),
+        help("make a contact before this time, or release the last contact later; without contact a free-flyer robot falls")
+    )]
+    NoContact {
+        /// When the contact-free stretch starts.
+        from: String,
+        /// When it ends.
+        until: String,
+        /// The action that leaves the robot without contact.
+        #[label("no contact after this")]
+        span: Span,
+    },
+    /// A level that the levels above leave no freedom.
+    #[error("level {level} gets no freedom at {time}: the levels above use all {dofs} degrees of freedom")]
+    #[diagnostic(
+        code(W0502),
+        severity(Warning),
+        help("select fewer axes above, move a task down, or merge levels with weights")
+    )]
+    OverConstrained {
+        /// The level, counted from 1.
+        level: usize,
+        /// The first time it happens.
+        time: String,
+        /// The degrees of freedom left by the contacts.
+        dofs: usize,
+        /// The level.
+        #[label("{rows} rows above, {dofs} degrees of freedom")]
+        span: Span,
+        /// Task rows in the levels above.
+        rows: usize,
+    },
+}
+
+impl LowerError {
+    /// The primary span of the problem, used to sort problems by place.
+    pub fn span(&self) -> Span {
+        use LowerError::*;
+        match self {
+            UnknownFrame { span, .. }
+            | UnknownJoint { span, .. }
+            | PostureOutOfRange { span, .. }
+            | BoundOutsideUrdf { span, .. }
+            | MissingUrdfLimit { span, .. }
+            | BadTrajectory { span, .. }
+            | TrajectoryTooShort { span, .. }
+            | ReferenceDimension { span, .. }
+            | NotPresent { span, .. }
+            | ContactState { span, .. }
+            | StaticContact { span, .. }
+            | Unsupported { span, .. }
+            | NoEnd { span }
+            | NoContact { span, .. }
+            | OverConstrained { span, .. } => *span,
+        }
+    }
+}
