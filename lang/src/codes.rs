@@ -225,6 +225,84 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/E0407.md"),
     },
     Code {
+        code: "E0501",
+        severity: Severity::Error,
+        summary: "unknown link or frame of the URDF",
+        explanation: include_str!("codes/E0501.md"),
+    },
+    Code {
+        code: "E0502",
+        severity: Severity::Error,
+        summary: "unknown joint of the URDF",
+        explanation: include_str!("codes/E0502.md"),
+    },
+    Code {
+        code: "E0503",
+        severity: Severity::Error,
+        summary: "posture reference outside the URDF range",
+        explanation: include_str!("codes/E0503.md"),
+    },
+    Code {
+        code: "E0504",
+        severity: Severity::Error,
+        summary: "joint bound outside the URDF limit",
+        explanation: include_str!("codes/E0504.md"),
+    },
+    Code {
+        code: "E0505",
+        severity: Severity::Error,
+        summary: "URDF limit missing for `within urdf`",
+        explanation: include_str!("codes/E0505.md"),
+    },
+    Code {
+        code: "E0506",
+        severity: Severity::Error,
+        summary: "unusable trajectory file",
+        explanation: include_str!("codes/E0506.md"),
+    },
+    Code {
+        code: "E0507",
+        severity: Severity::Error,
+        summary: "trajectory shorter than its use",
+        explanation: include_str!("codes/E0507.md"),
+    },
+    Code {
+        code: "E0508",
+        severity: Severity::Error,
+        summary: "reference with the wrong number of components",
+        explanation: include_str!("codes/E0508.md"),
+    },
+    Code {
+        code: "E0509",
+        severity: Severity::Error,
+        summary: "task or limit not in the stack",
+        explanation: include_str!("codes/E0509.md"),
+    },
+    Code {
+        code: "E0510",
+        severity: Severity::Error,
+        summary: "contact in the wrong state",
+        explanation: include_str!("codes/E0510.md"),
+    },
+    Code {
+        code: "E0511",
+        severity: Severity::Error,
+        summary: "contact on a body that does not move",
+        explanation: include_str!("codes/E0511.md"),
+    },
+    Code {
+        code: "E0512",
+        severity: Severity::Error,
+        summary: "not supported by the schedule yet",
+        explanation: include_str!("codes/E0512.md"),
+    },
+    Code {
+        code: "E0513",
+        severity: Severity::Error,
+        summary: "timeline without end",
+        explanation: include_str!("codes/E0513.md"),
+    },
+    Code {
         code: "W0001",
         severity: Severity::Warning,
         summary: "unused declaration",
@@ -235,6 +313,18 @@ pub const CODES: &[Code] = &[
         severity: Severity::Warning,
         summary: "instantaneous transition",
         explanation: include_str!("codes/W0002.md"),
+    },
+    Code {
+        code: "W0501",
+        severity: Severity::Warning,
+        summary: "no contact on a free-flyer robot",
+        explanation: include_str!("codes/W0501.md"),
+    },
+    Code {
+        code: "W0502",
+        severity: Severity::Warning,
+        summary: "level without freedom",
+        explanation: include_str!("codes/W0502.md"),
     },
 ];
 

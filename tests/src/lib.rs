@@ -165,3 +165,79 @@ mod tests {
         assert_eq!(without_spans("a@1..20 b@3..4"), "a b");
     }
 }
+
+/// `target` relative to the directory `base` (both absolute and normalised), `/` separated.
+pub fn relative_path(base: &Path, target: &Path) -> String {
+    let normal = |path: &Path| {
+        let mut out = PathBuf::new();
+        for component in path.components() {
+            match component {
+                std::path::Component::ParentDir => {
+                    out.pop();
+                }
+                std::path::Component::CurDir => {}
+                other => out.push(other),
+            }
+        }
+        out
+    };
+    let (base, target) = (normal(base), normal(target));
+    let base: Vec<_> = base.components().collect();
+    let target: Vec<_> = target.components().collect();
+    let common = base.iter().zip(&target).take_while(|(a, b)| a == b).count();
+    let mut parts: Vec<String> = vec!["..".to_string(); base.len() - common];
+    parts.extend(
+        target[common..]
+            .iter()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
+    );
+    parts.join("/")
+}
+
+/// Checks and compiles the piece at `path` (absolute) as `sotc compile` does, with the schedule
+/// beside the piece and the URDF named relative to the workspace root in messages. Returns the
+/// outcome and the source. Panics when the URDF cannot be loaded (a broken test fixture).
+pub fn compile_file(path: &Path) -> (sot_compiler::Compiled, String) {
+    use sot_compiler::lower::{files_named, robot_request};
+    use sot_compiler::{FileInput, Inputs, RobotInput};
+    use sot_runtime::model::{BaseKind, Model};
+    let source = std::fs::read_to_string(path).expect("a readable piece");
+    let checked = sot_compiler::check_source(&source);
+    let dir = path.parent().expect("a piece in a directory");
+    let Some(request) = robot_request(&checked.piece) else {
+        panic!("{} declares no robot", path.display());
+    };
+    let urdf_path = dir.join(&request.urdf);
+    let urdf_text = std::fs::read_to_string(&urdf_path)
+        .unwrap_or_else(|error| panic!("cannot read {}: {error}", urdf_path.display()));
+    let base = if request.free_flyer {
+        BaseKind::FreeFlyer
+    } else {
+        BaseKind::Fixed
+    };
+    let (model, _) = Model::from_urdf_str(&urdf_text, base).expect("a loadable URDF");
+    let mut files = std::collections::BTreeMap::new();
+    for name in files_named(&checked.piece) {
+        let file = dir.join(&name);
+        let bytes = std::fs::read(&file).map_err(|error| format!("cannot read `{name}`: {error}"));
+        files.insert(
+            name,
+            FileInput {
+                schedule_path: relative_path(dir, &file),
+                bytes,
+            },
+        );
+    }
+    let schedule_path = relative_path(dir, &urdf_path);
+    let display_path = relative_path(&workspace_root(), &urdf_path);
+    let inputs = Inputs::new(
+        RobotInput {
+            urdf_text: &urdf_text,
+            schedule_path: &schedule_path,
+            display_path: &display_path,
+            model: &model,
+        },
+        &files,
+    );
+    (sot_compiler::compile_checked(checked, inputs), source)
+}

@@ -20,7 +20,9 @@ fn every_code_has_an_explanation_with_an_example() {
 #[test]
 fn every_code_has_a_ui_test_and_every_tested_code_is_registered() {
     let mut tested = BTreeSet::new();
-    for path in sot_tests::sot_files("tests/ui/err") {
+    let mut pieces = sot_tests::sot_files("tests/ui/err");
+    pieces.extend(sot_tests::sot_files("tests/ui/robot"));
+    for path in pieces {
         let source = std::fs::read_to_string(&path).expect("a readable piece");
         for expectation in sot_tests::annotations(&source) {
             let code = lookup(&expectation.code).unwrap_or_else(|| {

@@ -1,4 +1,5 @@
-//! `sotc check`: parses and checks pieces, and prints their diagnostics.
+//! `sotc check`: parses and checks pieces, against their robot when they have no error
+//! without it, and prints their diagnostics.
 
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -47,13 +48,32 @@ pub fn run(args: Args) -> ExitCode {
         };
         let name = path.display().to_string();
         let checked = sot_compiler::check_source(&source);
-        any_error |= checked.has_errors();
-        let error_count = checked.problems.iter().filter(|p| p.is_error()).count();
+        let problems = if checked.has_errors() {
+            checked.problems
+        } else {
+            // Without errors, check the piece against its robot, as `sotc compile` would.
+            let piece_dir = path.parent().unwrap_or(std::path::Path::new("."));
+            match super::load::load(path, &checked.piece, piece_dir) {
+                Ok(Some(loaded)) => sot_compiler::compile_checked(checked, loaded.inputs()).problems,
+                Ok(None) => checked.problems,
+                Err(failure) => {
+                    eprint!("{}", failure.message);
+                    if failure.status == 2 {
+                        return ExitCode::from(2);
+                    }
+                    any_error = true;
+                    errors += 1;
+                    checked.problems
+                }
+            }
+        };
+        any_error |= problems.iter().any(|p| p.is_error());
+        let error_count = problems.iter().filter(|p| p.is_error()).count();
         errors += error_count;
-        warnings += checked.problems.len() - error_count;
+        warnings += problems.len() - error_count;
         match args.format {
-            Format::Human => eprint!("{}", render_human(&checked.problems, &name, &source, style)),
-            Format::Json => json.extend(render_json(&checked.problems, &name, &source)),
+            Format::Human => eprint!("{}", render_human(&problems, &name, &source, style)),
+            Format::Json => json.extend(render_json(&problems, &name, &source)),
         }
     }
     match args.format {

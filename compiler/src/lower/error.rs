@@ -120,15 +120,15 @@ pub enum LowerError {
         span: Span,
     },
     /// A reference with another number of components than its task.
-    #[error("this reference has {found} components, but the task has {expected}")]
+    #[error("this reference has {found}, but the task has {expected}")]
     #[diagnostic(code(E0508))]
     ReferenceDimension {
-        /// The components of the reference.
-        found: usize,
+        /// The components of the reference, e.g. "1 component".
+        found: String,
         /// The components of the task.
-        expected: usize,
+        expected: String,
         /// The reference.
-        #[label("{found} components")]
+        #[label("{found}")]
         span: Span,
         /// What to change.
         #[help]
@@ -266,5 +266,14 @@ impl LowerError {
             | NoContact { span, .. }
             | OverConstrained { span, .. } => *span,
         }
+    }
+}
+
+/// `n component` or `n components`.
+pub(crate) fn components(count: usize) -> String {
+    if count == 1 {
+        "1 component".to_string()
+    } else {
+        format!("{count} components")
     }
 }

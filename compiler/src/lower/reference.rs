@@ -251,8 +251,8 @@ impl Lowerer<'_, '_> {
         if components.len() != expected {
             let found = components.len();
             self.report(LowerError::ReferenceDimension {
-                found,
-                expected,
+                found: super::error::components(found),
+                expected: super::error::components(expected),
                 span: expr.span,
                 help: match feature {
                     Feature::Posture { .. } => {
@@ -323,8 +323,8 @@ impl Lowerer<'_, '_> {
                         };
                         if offset.len() != count {
                             self.report(LowerError::ReferenceDimension {
-                                found: offset.len(),
-                                expected: count,
+                                found: super::error::components(offset.len()),
+                                expected: super::error::components(count),
                                 span: rhs.span,
                                 help: format!("give {count} components to add"),
                             });
@@ -536,8 +536,8 @@ impl Lowerer<'_, '_> {
         let selected = selection(feature).map_or(expected, |axes| axes.len());
         if columns.len() != selected {
             self.report(LowerError::ReferenceDimension {
-                found: columns.len(),
-                expected: selected,
+                found: super::error::components(columns.len()),
+                expected: super::error::components(selected),
                 span: expr.span,
                 help: format!("name {selected} columns, one per component of the task"),
             });

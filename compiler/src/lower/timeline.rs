@@ -743,11 +743,21 @@ impl<'p> Lowerer<'p, '_> {
             RobotBase::Fixed
         };
         let phases = plan.phases(horizon, base);
-        if free_flyer {
-            self.support(&phases, &state.releases, horizon);
+        // The phase warnings wait until the errors are fixed: a contact or task that failed to
+        // lower would make them wrong.
+        let errors = self.problems.iter().any(|problem| {
+            !matches!(
+                miette::Diagnostic::severity(problem),
+                Some(miette::Severity::Warning)
+            )
+        });
+        if !errors {
+            if free_flyer {
+                self.support(&phases, &state.releases, horizon);
+            }
+            let spans: Vec<Span> = levels.iter().map(|slot| state.slot_spans[*slot]).collect();
+            self.budget(&phases, &spans, &transitions);
         }
-        let spans: Vec<Span> = levels.iter().map(|slot| state.slot_spans[*slot]).collect();
-        self.budget(&phases, &spans, &transitions);
         Lowered {
             horizon,
             phases,
@@ -792,8 +802,8 @@ impl<'p> Lowerer<'p, '_> {
     }
 
     /// Warns about a level that the contacts and the levels above leave no freedom.
-    /// Contacts being released and tasks being removed in a phase do not count: they ramp out
-    /// while what replaces them takes over.
+    /// Contacts being released, and tasks being removed or moved out of a level, do not count
+    /// in a phase: they ramp out while what replaces them takes over.
     fn budget(
         &mut self,
         phases: &[sot_runtime::schedule::Phase],
@@ -821,9 +831,14 @@ impl<'p> Lowerer<'p, '_> {
             for (level_index, level) in phase.levels.iter().enumerate() {
                 let removing = |name: &str| {
                     transitions.iter().any(|t| {
-                        matches!(&t.change, Change::RemoveTask { task, .. } if task == name)
-                            && t.start <= phase.start
-                            && phase.end <= t.end
+                        let leaving = match &t.change {
+                            Change::RemoveTask { task, .. } => task == name,
+                            Change::MoveTask { task, from, .. } => {
+                                task == name && *from == level_index
+                            }
+                            _ => false,
+                        };
+                        leaving && t.start <= phase.start && phase.end <= t.end
                     })
                 };
                 let motion: Vec<&Task> = level
