@@ -20,9 +20,15 @@ fn robot_pieces_give_the_annotated_diagnostics() {
             sot_tests::rendered(&compiled.problems, &name, &source)
         );
         if compiled.has_errors() {
-            assert!(compiled.schedule.is_none(), "{name} has errors but a schedule");
+            assert!(
+                compiled.schedule.is_none(),
+                "{name} has errors but a schedule"
+            );
         } else {
-            let schedule = compiled.schedule.as_ref().expect("a schedule without errors");
+            let schedule = compiled
+                .schedule
+                .as_ref()
+                .expect("a schedule without errors");
             schedule.validate().expect("a valid schedule");
         }
         insta::assert_snapshot!(snapshot_text(&compiled.problems, &name, &source));

@@ -54,7 +54,9 @@ pub fn run(args: Args) -> ExitCode {
             // Without errors, check the piece against its robot, as `sotc compile` would.
             let piece_dir = path.parent().unwrap_or(std::path::Path::new("."));
             match super::load::load(path, &checked.piece, piece_dir) {
-                Ok(Some(loaded)) => sot_compiler::compile_checked(checked, loaded.inputs()).problems,
+                Ok(Some(loaded)) => {
+                    sot_compiler::compile_checked(checked, loaded.inputs()).problems
+                }
                 Ok(None) => checked.problems,
                 Err(failure) => {
                     eprint!("{}", failure.message);

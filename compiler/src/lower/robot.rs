@@ -172,9 +172,11 @@ impl<'a> Robot<'a> {
             Some(id) if id.0 > 0 && model.joint(id).nv > 0 && model.joint(id).nq != 7 => {
                 return Ok(id)
             }
-            Some(_) => return Err(format!(
+            Some(_) => {
+                return Err(format!(
                 "`{name}` is not an actuated joint; name a revolute, continuous or prismatic joint"
-            )),
+            ))
+            }
             None => {}
         }
         Err(match did_you_mean(name, self.actuated_names()) {

@@ -341,6 +341,17 @@ impl<'p> Lowerer<'p, '_> {
         }
     }
 
+    fn limit_span(&self, name: &str) -> Span {
+        self.piece
+            .items
+            .iter()
+            .find_map(|item| match &item.kind {
+                ItemKind::Limit(limit) if limit.name.name == name => Some(limit.name.span),
+                _ => None,
+            })
+            .unwrap_or(Span::new(0, 0))
+    }
+
     fn not_present(&mut self, name: &str, span: Span, time: f64, verb: &'static str) {
         self.report(LowerError::NotPresent {
             name: name.to_string(),
@@ -450,11 +461,22 @@ impl<'p> Lowerer<'p, '_> {
             name.to_string(),
             Segment {
                 slot,
-                from: start,
+                from: if limit { end } else { start },
                 ..segment
             },
         );
         if limit {
+            // A limit switches instantly and cannot be in two levels at once: it leaves its
+            // level at the start of the window and enters the new one at its end.
+            if end <= start {
+                let span = self.limit_span(name);
+                self.report(LowerError::Unsupported {
+                    what: format!("moving limit `{name}` to another level instantly"),
+                    span,
+                    help: "give the move a duration, e.g. `over 100 ms`, or keep the limit at its level".to_string(),
+                });
+                return;
+            }
             state.transitions.push(Transition {
                 start,
                 end: start,
@@ -464,8 +486,8 @@ impl<'p> Lowerer<'p, '_> {
                 },
             });
             state.transitions.push(Transition {
-                start,
-                end: start,
+                start: end,
+                end,
                 change: Change::InsertLimit {
                     limit: name.to_string(),
                     level: slot,
@@ -498,12 +520,7 @@ impl<'p> Lowerer<'p, '_> {
         let slots = match state.stack_slots.get(name) {
             Some(slots) => slots.clone(),
             None => {
-                let slots: Vec<usize> = stack
-                    .levels
-                    .iter()
-                    .map(|level| state.new_slot(level.span))
-                    .collect();
-                state.order.extend(&slots);
+                let slots = Self::match_slots(state, stack);
                 state.stack_slots.insert(name.to_string(), slots.clone());
                 slots
             }
@@ -561,6 +578,50 @@ impl<'p> Lowerer<'p, '_> {
         let _ = span;
     }
 
+    /// The slots of a stack used for the first time. A level reuses the slot that holds most
+    /// of its entries now, if that keeps the priority order, so that what does not change
+    /// level does not move; otherwise it gets a new slot right below the previous level's.
+    fn match_slots(state: &mut State<'p>, stack: &sot_lang::ast::StackItem) -> Vec<usize> {
+        let mut slots: Vec<usize> = Vec::with_capacity(stack.levels.len());
+        for level in &stack.levels {
+            let mut votes: BTreeMap<usize, usize> = BTreeMap::new();
+            for entry in &level.entries {
+                if let Some(segment) = state.open.get(&entry.name.name) {
+                    *votes.entry(segment.slot).or_default() += 1;
+                }
+            }
+            let position = |slot: usize, order: &[usize]| order.iter().position(|s| *s == slot);
+            let previous = slots.last().copied();
+            let best = votes
+                .iter()
+                .filter(|(slot, _)| !slots.contains(slot))
+                .filter(|(slot, _)| match previous {
+                    None => true,
+                    Some(previous) => {
+                        position(**slot, &state.order) > position(previous, &state.order)
+                    }
+                })
+                .max_by_key(|(slot, count)| (**count, std::cmp::Reverse(**slot)))
+                .map(|(slot, _)| *slot);
+            let slot = match best {
+                Some(slot) => slot,
+                None => {
+                    let slot = state.new_slot(level.span);
+                    let at = match previous {
+                        Some(previous) => {
+                            position(previous, &state.order).map_or(state.order.len(), |i| i + 1)
+                        }
+                        None => 0,
+                    };
+                    state.order.insert(at, slot);
+                    slot
+                }
+            };
+            slots.push(slot);
+        }
+        slots
+    }
+
     /// Ends the open segment of a task or limit at `until` and records its lifetime.
     fn close(&mut self, state: &mut State<'p>, name: &str, until: f64) {
         let Some(segment) = state.open.remove(name) else {
@@ -590,7 +651,11 @@ impl<'p> Lowerer<'p, '_> {
         let generator = match segment.source {
             Source::Declared => match binding.properties.iter().find(|p| p.key.name == "ref") {
                 Some(reference) => self.generator(&feature, &reference.value, span),
-                None => Some(self.default_generator(&feature)),
+                None => match gaze_target(&binding.value) {
+                    // A gaze without `ref` looks at its `at:` point.
+                    Some(target) => self.generator(&feature, target, span),
+                    None => Some(self.default_generator(&feature)),
+                },
             },
             Source::Follows(expr) => self.generator(&feature, expr, span),
             Source::Blend(expr, duration) => self.blend_generator(&feature, expr, duration, span),
@@ -867,4 +932,18 @@ impl<'p> Lowerer<'p, '_> {
             }
         }
     }
+}
+
+/// The `at:` argument of `gaze(frame, at: point)`.
+fn gaze_target(value: &Expr) -> Option<&Expr> {
+    let ExprKind::Call(callee, arguments) = &value.kind else {
+        return None;
+    };
+    if !matches!(&callee.kind, ExprKind::Path(path) if path[0].name == "gaze") {
+        return None;
+    }
+    arguments
+        .iter()
+        .find(|argument| argument.name.as_ref().is_some_and(|name| name.name == "at"))
+        .map(|argument| &argument.value)
 }
