@@ -878,12 +878,15 @@ impl<'p> Lowerer<'p, '_> {
         let nv = self.robot.input.model.nv;
         let mut warned = vec![false; spans.len()];
         for phase in phases {
+            // The transitions whose window covers the phase: few, so the lookups below are cheap.
+            let covering: Vec<&Transition> = transitions
+                .iter()
+                .filter(|t| t.start <= phase.start && phase.end <= t.end)
+                .collect();
             let releasing = |name: &str| {
-                transitions.iter().any(|t| {
-                    matches!(&t.change, Change::ReleaseContact { contact } if contact == name)
-                        && t.start <= phase.start
-                        && phase.end <= t.end
-                })
+                covering.iter().any(
+                    |t| matches!(&t.change, Change::ReleaseContact { contact } if contact == name),
+                )
             };
             let contact_rows: usize = phase
                 .contacts
@@ -895,15 +898,10 @@ impl<'p> Lowerer<'p, '_> {
             let mut rows = 0;
             for (level_index, level) in phase.levels.iter().enumerate() {
                 let removing = |name: &str| {
-                    transitions.iter().any(|t| {
-                        let leaving = match &t.change {
-                            Change::RemoveTask { task, .. } => task == name,
-                            Change::MoveTask { task, from, .. } => {
-                                task == name && *from == level_index
-                            }
-                            _ => false,
-                        };
-                        leaving && t.start <= phase.start && phase.end <= t.end
+                    covering.iter().any(|t| match &t.change {
+                        Change::RemoveTask { task, .. } => task == name,
+                        Change::MoveTask { task, from, .. } => task == name && *from == level_index,
+                        _ => false,
                     })
                 };
                 let motion: Vec<&Task> = level
