@@ -6,6 +6,7 @@
 pub mod check;
 pub mod lower;
 pub mod report;
+pub mod stdlib;
 
 use miette::Diagnostic;
 use sot_lang::ast::Piece;
@@ -70,12 +71,22 @@ impl Checked {
 
 /// Parses and checks the source text of a piece.
 pub fn check_source(source: &str) -> Checked {
-    let parsed = sot_lang::parse(source);
+    let mut parsed = sot_lang::parse(source);
     let problems: Vec<Problem> = if parsed.errors.is_empty() {
-        check::check_piece(&parsed.piece)
-            .into_iter()
-            .map(Problem::from)
-            .collect()
+        let (use_spans, unknown_modules) = stdlib::expand(&mut parsed.piece);
+        let mut problems: Vec<Problem> = unknown_modules.into_iter().map(Problem::from).collect();
+        // What a module declares and the piece does not use is not worth a warning.
+        problems.extend(
+            check::check_piece(&parsed.piece)
+                .into_iter()
+                .filter(|problem| {
+                    !(matches!(problem, CheckError::Unused { .. })
+                        && use_spans.contains(&problem.span()))
+                })
+                .map(Problem::from),
+        );
+        problems.sort_by_key(Problem::span);
+        problems
     } else {
         parsed.errors.into_iter().map(Problem::from).collect()
     };

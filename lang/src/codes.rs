@@ -117,6 +117,12 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/E0109.md"),
     },
     Code {
+        code: "E0110",
+        severity: Severity::Error,
+        summary: "unknown module",
+        explanation: include_str!("codes/E0110.md"),
+    },
+    Code {
         code: "E0201",
         severity: Severity::Error,
         summary: "mismatched dimensions",

@@ -198,14 +198,19 @@ pub fn relative_path(base: &Path, target: &Path) -> String {
 /// beside the piece and the URDF named relative to the workspace root in messages. Returns the
 /// outcome and the source. Panics when the URDF cannot be loaded (a broken test fixture).
 pub fn compile_file(path: &Path) -> (sot_compiler::Compiled, String) {
+    let source = std::fs::read_to_string(path).expect("a readable piece");
+    let dir = path.parent().expect("a piece in a directory");
+    (compile_source_at(&source, dir), source)
+}
+
+/// Checks and compiles `source` as if it were a piece in the directory `dir` (absolute).
+pub fn compile_source_at(source: &str, dir: &Path) -> sot_compiler::Compiled {
     use sot_compiler::lower::{files_named, robot_request};
     use sot_compiler::{FileInput, Inputs, RobotInput};
     use sot_runtime::model::{BaseKind, Model};
-    let source = std::fs::read_to_string(path).expect("a readable piece");
-    let checked = sot_compiler::check_source(&source);
-    let dir = path.parent().expect("a piece in a directory");
+    let checked = sot_compiler::check_source(source);
     let Some(request) = robot_request(&checked.piece) else {
-        panic!("{} declares no robot", path.display());
+        panic!("the piece in {} declares no robot", dir.display());
     };
     let urdf_path = dir.join(&request.urdf);
     let urdf_text = std::fs::read_to_string(&urdf_path)
@@ -239,5 +244,5 @@ pub fn compile_file(path: &Path) -> (sot_compiler::Compiled, String) {
         },
         &files,
     );
-    (sot_compiler::compile_checked(checked, inputs), source)
+    sot_compiler::compile_checked(checked, inputs)
 }

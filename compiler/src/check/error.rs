@@ -409,6 +409,19 @@ pub enum CheckError {
         #[label("first listed here")]
         first: Span,
     },
+    /// A `use std::...` names no module of the standard library.
+    #[error("there is no module `{name}`")]
+    #[diagnostic(code(E0110))]
+    UnknownModule {
+        /// The path as written.
+        name: String,
+        /// The module name.
+        #[label("not in the standard library")]
+        span: Span,
+        /// The modules there are.
+        #[help]
+        help: String,
+    },
     /// A declaration is never used.
     #[error("{kind} `{name}` is never used")]
     #[diagnostic(
@@ -468,6 +481,7 @@ impl CheckError {
             | AfterEnd { span, .. }
             | SecondTimeline { span, .. }
             | DuplicateEntry { span, .. }
+            | UnknownModule { span, .. }
             | Unused { span, .. }
             | InstantBlend { span } => *span,
             MismatchedDimensions { left_span, .. } => *left_span,

@@ -192,12 +192,14 @@ impl Checker<'_> {
                 }
                 _ => {
                     let value = self.infer(&size.value);
-                    self.wrong_type(
-                        "a size like `23 cm x 13 cm`",
-                        &value.ty,
-                        size.value.span,
-                        None,
-                    );
+                    if !matches!(value.ty, Ty::Size(Dimension::LENGTH, 2) | Ty::Unknown) {
+                        self.wrong_type(
+                            "a size like `23 cm x 13 cm`",
+                            &value.ty,
+                            size.value.span,
+                            None,
+                        );
+                    }
                 }
             }
         }
