@@ -4,7 +4,9 @@
 
 #![allow(non_snake_case)]
 
-use sot_runtime::model::{BaseKind, JointKind, Model, ModelError, ModelWarning, Shape};
+use sot_runtime::model::{
+    BaseKind, JointKind, LoadOptions, Model, ModelError, ModelWarning, Shape, Strictness,
+};
 
 fn robot(body: &str) -> String {
     format!("<?xml version=\"1.0\"?>\n<robot name=\"r\">\n{body}\n</robot>\n")
@@ -321,4 +323,68 @@ fn fixed_joints_are_merged_with_lumped_inertia_and_kept_as_frames() {
     assert_eq!((c.joint.0, c.placement.translation.x), (1, 1.0));
     assert!(model.frame_id("weld").is_some());
     assert_eq!(model.total_mass(), 2.0);
+}
+
+#[test]
+fn lenient_loading_turns_impossible_inertias_and_massless_subtrees_into_warnings() {
+    let xml = robot(&format!(
+        "<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"3\"/></inertial></link>\n<link name=\"b\"/>\n{}",
+        revolute("j", "a", "b")
+    ));
+    assert!(matches!(error_of(&xml), ModelError::InvalidInertia { .. }));
+    let options = LoadOptions {
+        base: BaseKind::Fixed,
+        strictness: Strictness::Lenient,
+    };
+    let (model, warnings) = Model::from_urdf_str_with(&xml, &options).expect("loads leniently");
+    assert_eq!(model.nv, 1);
+    let messages: Vec<String> = warnings.iter().map(|w| w.to_string()).collect();
+    assert!(messages[0]
+        .starts_with("accepted in lenient mode: link `a` has a physically impossible inertia"));
+    assert!(messages
+        .iter()
+        .any(|m| m.contains("joint `j` moves a subtree with no inertia")));
+}
+
+#[test]
+fn mangled_urdfs_give_errors_or_models_never_panics() {
+    use sot_runtime::dynamics::{self, Data, StateSampler};
+    let original = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../models/planar2/planar2.urdf"
+    ))
+    .unwrap();
+    let mut s = StateSampler::new(42);
+    let replacements = ["", "-", "0", "nan", "<", "\"", "/>", "1e308", "link", " "];
+    let (mut loaded, mut rejected) = (0, 0);
+    for _ in 0..300 {
+        let mut text = original.clone();
+        for _ in 0..3 {
+            let at = (s.uniform() * text.len() as f64) as usize;
+            let len = (s.uniform() * 8.0) as usize;
+            let end = (at + len).min(text.len());
+            let with = replacements[(s.uniform() * replacements.len() as f64) as usize];
+            if text.is_char_boundary(at) && text.is_char_boundary(end) {
+                text.replace_range(at..end, with);
+            }
+        }
+        match Model::from_urdf_str(&text, BaseKind::FreeFlyer) {
+            Ok((model, _)) => {
+                loaded += 1;
+                let mut data = Data::new(&model);
+                let q = s.configuration(&model);
+                let v = s.vector(model.nv, 1.0);
+                dynamics::aba(&model, &mut data, &q, &v, &v);
+                dynamics::crba(&model, &mut data, &q);
+            }
+            Err(e) => {
+                rejected += 1;
+                assert!(!e.to_string().is_empty());
+            }
+        }
+    }
+    assert!(
+        loaded > 0 && rejected > 0,
+        "loaded {loaded}, rejected {rejected}"
+    );
 }
