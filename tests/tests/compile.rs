@@ -61,12 +61,12 @@ fn golden(path: &Path) {
 
 #[test]
 fn every_example_compiles_to_its_golden_schedule() {
-    insta::glob!("../../examples", "*.sot", |path| golden(path));
+    insta::glob!("../../examples", "*.sot", golden);
 }
 
 #[test]
 fn every_schedule_piece_compiles_to_its_golden_schedule() {
-    insta::glob!("../schedule", "*.sot", |path| golden(path));
+    insta::glob!("../schedule", "*.sot", golden);
 }
 
 #[test]

@@ -137,7 +137,7 @@ impl<'a> Robot<'a> {
 
     /// `X_WF` of a frame at the nominal configuration.
     pub fn placement(&self, frame: FrameId) -> Se3 {
-        self.data.oMf[frame.0].clone()
+        self.data.oMf[frame.0]
     }
 
     /// The centre of mass at the nominal configuration, m in W.

@@ -70,8 +70,8 @@ fn affine(expr: &TimeExpr) -> Option<(f64, f64)> {
 pub(crate) fn add(a: TimeExpr, b: TimeExpr) -> TimeExpr {
     match (constant(&a), constant(&b)) {
         (Some(x), Some(y)) => TimeExpr::Const { value: x + y },
-        (Some(x), None) if x == 0.0 => b,
-        (None, Some(y)) if y == 0.0 => a,
+        (Some(0.0), None) => b,
+        (None, Some(0.0)) => a,
         _ => TimeExpr::Sum { terms: vec![a, b] },
     }
 }
@@ -80,8 +80,8 @@ pub(crate) fn add(a: TimeExpr, b: TimeExpr) -> TimeExpr {
 pub(crate) fn mul(a: TimeExpr, b: TimeExpr) -> TimeExpr {
     match (constant(&a), constant(&b)) {
         (Some(x), Some(y)) => TimeExpr::Const { value: x * y },
-        (Some(x), None) if x == 1.0 => b,
-        (None, Some(y)) if y == 1.0 => a,
+        (Some(1.0), None) => b,
+        (None, Some(1.0)) => a,
         _ => TimeExpr::Product {
             factors: vec![a, b],
         },
