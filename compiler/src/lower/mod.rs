@@ -350,11 +350,33 @@ impl<'p> Lowerer<'p, '_> {
             }
         }
         for (order, item) in piece.items.iter().enumerate() {
-            match &item.kind {
-                ItemKind::Contact(binding) => self.contact(binding, order),
-                ItemKind::Task(binding) => self.task(binding, order),
-                ItemKind::Limit(limit) => self.limit(limit as &LimitItem, order),
-                _ => {}
+            let before = self.problems.len();
+            let (lowered, name) = match &item.kind {
+                ItemKind::Contact(binding) => {
+                    self.contact(binding, order);
+                    (
+                        self.contacts.contains_key(&binding.name.name),
+                        &binding.name,
+                    )
+                }
+                ItemKind::Task(binding) => {
+                    self.task(binding, order);
+                    let lowered = self.tasks[&binding.name.name].feature.is_some();
+                    (lowered, &binding.name)
+                }
+                ItemKind::Limit(limit) => {
+                    self.limit(limit as &LimitItem, order);
+                    (self.limits.contains_key(&limit.name.name), &limit.name)
+                }
+                _ => continue,
+            };
+            // Nothing is dropped silently: an item that could not be lowered is reported.
+            if !lowered && self.problems.len() == before {
+                self.report(LowerError::Unsupported {
+                    what: format!("{} `{}`", item.keyword(), name.name),
+                    span: name.span,
+                    help: "see `docs/language.md`, section 10, for what compiles".to_string(),
+                });
             }
         }
         // The nominal stance: the soles of the contacts made at time zero on the ground.

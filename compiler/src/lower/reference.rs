@@ -138,15 +138,29 @@ impl Lowerer<'_, '_> {
     }
 
     /// Lowers the reference `expr` of a task with `feature`, used over local times `[0, span]`.
+    /// A reference that cannot be lowered is always reported, never silently dropped.
     pub(crate) fn generator(
         &mut self,
         feature: &Feature,
         expr: &Expr,
         span: f64,
     ) -> Option<Generator> {
+        let before = self.problems.len();
+        let generator = self.generator_inner(feature, expr, span);
+        if generator.is_none() && self.problems.len() == before {
+            self.report(LowerError::Unsupported {
+                what: format!("this reference of a `{}` task", feature.kind_name()),
+                span: expr.span,
+                help: "use `initial`, a constant, a time expression, a spline or `track(...)`; `mocap(...)` and `task.ref` are not compiled yet".to_string(),
+            });
+        }
+        generator
+    }
+
+    fn generator_inner(&mut self, feature: &Feature, expr: &Expr, span: f64) -> Option<Generator> {
         match &expr.kind {
             ExprKind::Initial => return Some(Generator::Initial),
-            ExprKind::Paren(inner) => return self.generator(feature, inner, span),
+            ExprKind::Paren(inner) => return self.generator_inner(feature, inner, span),
             ExprKind::Spline {
                 interpolation,
                 keys,
