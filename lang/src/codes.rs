@@ -309,6 +309,12 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/E0513.md"),
     },
     Code {
+        code: "E0514",
+        severity: Severity::Error,
+        summary: "joint listed twice",
+        explanation: include_str!("codes/E0514.md"),
+    },
+    Code {
         code: "W0001",
         severity: Severity::Warning,
         summary: "unused declaration",

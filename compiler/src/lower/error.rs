@@ -207,6 +207,22 @@ pub enum LowerError {
         #[label("the piece's length is unknown")]
         span: Span,
     },
+    /// A joint named twice in one joint subset.
+    #[error("joint `{name}` is listed twice in this set")]
+    #[diagnostic(
+        code(E0514),
+        help("name each joint once: a posture or a limit has one component per joint")
+    )]
+    DuplicateJoint {
+        /// The joint.
+        name: String,
+        /// The second mention.
+        #[label("listed again here")]
+        span: Span,
+        /// The first mention.
+        #[label("first listed here")]
+        first: Span,
+    },
     /// A free-flyer robot without any contact and without a declared flight.
     #[error("the robot has no contact from {from} to {until}")]
     #[diagnostic(
@@ -263,6 +279,7 @@ impl LowerError {
             | StaticContact { span, .. }
             | Unsupported { span, .. }
             | NoEnd { span }
+            | DuplicateJoint { span, .. }
             | NoContact { span, .. }
             | OverConstrained { span, .. } => *span,
         }

@@ -214,11 +214,25 @@ impl Lowerer<'_, '_> {
                     Some(Val::Frame(id, Se3::identity()))
                 }
                 "joints" => {
-                    let mut joints = Vec::new();
+                    let mut joints: Vec<JointId> = Vec::new();
+                    let mut spans: Vec<sot_lang::Span> = Vec::new();
                     let mut ok = true;
                     for (name, span) in names {
                         match self.resolve_joint(&name, span) {
-                            Some(id) => joints.push(id),
+                            Some(id) => match joints.iter().position(|known| *known == id) {
+                                Some(first) => {
+                                    self.report(LowerError::DuplicateJoint {
+                                        name,
+                                        span,
+                                        first: spans[first],
+                                    });
+                                    ok = false;
+                                }
+                                None => {
+                                    joints.push(id);
+                                    spans.push(span);
+                                }
+                            },
                             None => ok = false,
                         }
                     }
