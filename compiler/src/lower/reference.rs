@@ -351,7 +351,7 @@ impl Lowerer<'_, '_> {
                         }
                         Some(out)
                     }
-                    Val::Offset(offset) => self.apply_offset(space, base, &offset, sign, rhs),
+                    Val::Offset(offset) => self.apply_offset(space, base, &offset, sign, expr),
                     _ => None,
                 };
             }
@@ -434,6 +434,21 @@ impl Lowerer<'_, '_> {
     ) -> Option<Components> {
         let values: Option<Vec<f64>> = base.iter().map(constant).collect();
         let values = values?;
+        let needed = match space {
+            Space::Point | Space::Rotation => 3,
+            Space::Pose => 6,
+            _ => values.len(),
+        };
+        if values.len() != needed {
+            self.report(LowerError::ReferenceDimension {
+                found: super::error::components(values.len()),
+                expected: super::error::components(needed),
+                span: span_expr.span,
+                help: "add an offset to a reference of the task's kind: a pose for a placement"
+                    .to_string(),
+            });
+            return None;
+        }
         let translation = offset.translation * sign;
         let rotation = if sign > 0.0 {
             offset.rotation
