@@ -6,6 +6,7 @@
 
 pub mod error;
 mod items;
+mod phase_checks;
 mod reference;
 pub mod robot;
 mod timeline;
