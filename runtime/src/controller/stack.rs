@@ -1,0 +1,185 @@
+//! The preallocated stack of one phase: contacts, levels of tasks and limits, the HQP problem
+//! and its solver.
+
+use nalgebra::DMatrix;
+
+use crate::hqp::{LevelCapacity, Problem, Solver};
+use crate::model::Model;
+use crate::schedule::eval::{ReferenceSample, References};
+use crate::schedule::task::Gains;
+use crate::schedule::Phase;
+use crate::tasks::{KernelError, TaskKernel, TaskSpace};
+
+use super::contacts::ContactBlock;
+use super::diagnostics::{LevelStats, RowLabel};
+use super::error::ControllerError;
+use super::limits::LimitBlock;
+
+/// One task of a level, with its kernel and buffers.
+#[derive(Debug, Clone)]
+pub struct TaskSlot {
+    /// The task's name.
+    pub name: String,
+    /// Its instance index in the phase (for references and activations).
+    pub instance: usize,
+    /// The feature kernel.
+    pub kernel: TaskKernel,
+    /// The linearised feature.
+    pub space: TaskSpace,
+    /// The reference sample.
+    pub sample: ReferenceSample,
+    /// Gains of `ë* = ë_ref − kp e − kv ė`.
+    pub gains: Gains,
+    /// The weight in the level.
+    pub weight: f64,
+    /// The activation factor of the last cycle.
+    pub activation: f64,
+}
+
+/// One schedule level: weighted tasks (equalities) and limits (inequalities).
+#[derive(Debug, Clone)]
+pub struct StackLevel {
+    /// The tasks.
+    pub tasks: Vec<TaskSlot>,
+    /// The limits.
+    pub limits: Vec<LimitBlock>,
+}
+
+/// Everything one phase needs, allocated when the controller is built.
+#[derive(Debug)]
+pub struct PhaseStack {
+    /// The HQP problem: level 0 is the top level, level `k + 1` schedule level `k`.
+    pub problem: Problem,
+    /// Its solver (warm-started from cycle to cycle within the phase).
+    pub solver: Solver,
+    /// The active contacts.
+    pub contacts: Vec<ContactBlock>,
+    /// The schedule levels.
+    pub levels: Vec<StackLevel>,
+    /// `G`, the generalised force of each force variable: `Σ J_cᵀ w`, (nv × nf).
+    pub force_map: DMatrix<f64>,
+    /// Labels of the equality rows of each HQP level.
+    pub equality_labels: Vec<Vec<RowLabel>>,
+    /// Labels of the inequality rows of each HQP level.
+    pub inequality_labels: Vec<Vec<RowLabel>>,
+    /// Counters of each HQP level.
+    pub stats: Vec<LevelStats>,
+    /// `(schedule level, slot)` of each task instance.
+    pub instance_slots: Vec<(usize, usize)>,
+    /// The names of the HQP levels.
+    pub level_names: Vec<String>,
+}
+
+impl PhaseStack {
+    /// Builds the stack of phase `index`.
+    pub fn new(
+        model: &Model,
+        phase: &Phase,
+        index: usize,
+        references: &References,
+        free_flyer: bool,
+    ) -> Result<PhaseStack, ControllerError> {
+        let nv = model.nv;
+        let mut contacts = Vec::with_capacity(phase.contacts.len());
+        let mut nf = 0;
+        for contact in &phase.contacts {
+            if contact.frame.index as usize >= model.frames.len() {
+                return Err(ControllerError::BadIndex {
+                    item: contact.name.clone(),
+                    name: contact.frame.name.clone(),
+                });
+            }
+            let block = ContactBlock::new(contact, nv + nf, nv);
+            nf += block.force_dim();
+            contacts.push(block);
+        }
+        let n = nv + nf;
+        let top = LevelCapacity {
+            equalities: if free_flyer { 6 } else { 0 }
+                + contacts.iter().map(|c| c.motion_rows()).sum::<usize>(),
+            inequalities: contacts.iter().map(|c| c.force_rows()).sum(),
+        };
+        let mut capacities = vec![top];
+        let mut level_names = vec!["dynamics and contacts".to_string()];
+        let mut levels = Vec::with_capacity(phase.levels.len());
+        let mut instance_slots = vec![(0, 0); references.instance_count(index)];
+        for (level_index, level) in phase.levels.iter().enumerate() {
+            let mut tasks = Vec::with_capacity(level.tasks.len());
+            for (position, task) in level.tasks.iter().enumerate() {
+                let kernel = TaskKernel::new(model, &task.feature).map_err(|e| match e {
+                    KernelError::Unsupported(kind) => ControllerError::UnsupportedFeature {
+                        task: task.name.clone(),
+                        kind,
+                    },
+                    KernelError::BadIndex(name) => ControllerError::BadIndex {
+                        item: task.name.clone(),
+                        name,
+                    },
+                })?;
+                let instance = references
+                    .instance_of(index, level_index, position)
+                    .expect("every task of a phase has an instance");
+                instance_slots[instance] = (level_index, position);
+                let dim = kernel.dim();
+                tasks.push(TaskSlot {
+                    name: task.name.clone(),
+                    instance,
+                    space: TaskSpace::new(dim, nv),
+                    sample: ReferenceSample::new(dim),
+                    kernel,
+                    gains: task.gains,
+                    weight: task.weight,
+                    activation: 0.0,
+                });
+            }
+            let limits = level
+                .limits
+                .iter()
+                .map(|limit| LimitBlock::new(model, limit))
+                .collect::<Result<Vec<_>, _>>()?;
+            capacities.push(LevelCapacity {
+                equalities: tasks.iter().map(|t| t.space.dim()).sum(),
+                inequalities: limits.iter().map(|l| l.rows()).sum(),
+            });
+            let names: Vec<&str> = tasks
+                .iter()
+                .map(|t| t.name.as_str())
+                .chain(limits.iter().map(|l| l.name.as_str()))
+                .collect();
+            level_names.push(if names.is_empty() {
+                format!("level {}", level_index + 1)
+            } else {
+                names.join(", ")
+            });
+            levels.push(StackLevel { tasks, limits });
+        }
+        let mut problem = Problem::new(n, &capacities);
+        for (level, name) in problem.levels.iter_mut().zip(&level_names) {
+            level.name.clone_from(name);
+        }
+        let solver = Solver::for_problem(&problem);
+        Ok(PhaseStack {
+            equality_labels: capacities
+                .iter()
+                .map(|c| vec![RowLabel::UNUSED; c.equalities])
+                .collect(),
+            inequality_labels: capacities
+                .iter()
+                .map(|c| vec![RowLabel::UNUSED; c.inequalities])
+                .collect(),
+            stats: vec![LevelStats::new(); capacities.len()],
+            problem,
+            solver,
+            contacts,
+            levels,
+            force_map: DMatrix::zeros(nv, nf),
+            instance_slots,
+            level_names,
+        })
+    }
+
+    /// Number of variables: `nv` accelerations then the contact forces.
+    pub fn n(&self) -> usize {
+        self.problem.n()
+    }
+}

@@ -1,0 +1,168 @@
+//! Helpers of the scenario tests: humanoid schedules written in code, and a run in the
+//! simulator with measurements taken from the simulator's own state.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+
+use nalgebra::Vector3;
+use sot_runtime::controller::{Controller, ControllerOptions};
+use sot_runtime::model::{BaseKind, Model};
+use sot_runtime::run::{run, CycleSample, RunOptions, RunSummary};
+use sot_runtime::schedule::robot::content_hash;
+use sot_runtime::schedule::sampled::Trajectories;
+use sot_runtime::schedule::Schedule;
+use sot_runtime::sim::{SimOptions, Simulator};
+
+/// Path of a file in the repository.
+pub fn repo_path(relative: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(relative)
+}
+
+/// The humanoid with a free-flyer base.
+pub fn humanoid() -> Model {
+    Model::from_urdf_file(
+        repo_path("models/humanoid30/humanoid30.urdf"),
+        BaseKind::FreeFlyer,
+    )
+    .expect("humanoid loads")
+    .0
+}
+
+fn frame_ref(model: &Model, name: &str) -> String {
+    let id = model.frame_id(name).expect("frame exists").0;
+    format!(r#"{{"name": "{name}", "index": {id}}}"#)
+}
+
+fn joint_refs(model: &Model) -> Vec<(String, usize)> {
+    (1..model.njoints())
+        .filter(|&j| model.joints[j].nv == 1)
+        .map(|j| (model.joints[j].name.clone(), j))
+        .collect()
+}
+
+/// A foot contact on `frame`.
+pub fn foot(model: &Model, name: &str, frame: &str) -> String {
+    format!(
+        r#"{{"name": "{name}", "frame": {}, "shape": {{"kind": "plane", "size": [0.23, 0.13]}},
+            "friction": 0.8, "normal_force": {{"min": 5.0, "max": 800.0}}, "points": 4}}"#,
+        frame_ref(model, frame)
+    )
+}
+
+/// The joint and torque limits from the URDF.
+pub const LIMITS: &str = r#"{"tasks": [], "limits": [
+    {"name": "joints", "kind": {"kind": "joint_position", "joints": [], "bounds": {"from": "urdf"}}},
+    {"name": "torque", "kind": {"kind": "joint_torque", "joints": [], "bounds": {"from": "urdf"}}}]}"#;
+
+/// A posture task on every actuated joint, holding the initial posture.
+pub fn posture(model: &Model, kp: f64) -> String {
+    let joints: Vec<String> = joint_refs(model)
+        .iter()
+        .map(|(name, index)| format!(r#"{{"name": "{name}", "index": {index}}}"#))
+        .collect();
+    format!(
+        r#"{{"name": "posture", "feature": {{"kind": "posture", "joints": [{}]}},
+            "gains": {{"kp": {kp}, "kv": {}}}, "weight": 1.0,
+            "reference": {{"since": 0.0, "generator": {{"kind": "initial"}}}}}}"#,
+        joints.join(", "),
+        2.0 * kp.sqrt()
+    )
+}
+
+/// A task JSON object.
+pub fn task(name: &str, feature: &str, kp: f64, generator: &str) -> String {
+    format!(
+        r#"{{"name": "{name}", "feature": {feature}, "gains": {{"kp": {kp}, "kv": {}}},
+            "weight": 1.0, "reference": {{"since": 0.0, "generator": {generator}}}}}"#,
+        2.0 * kp.sqrt()
+    )
+}
+
+/// A one-phase schedule in double support with `levels` (JSON objects) below the limits.
+pub fn double_support(model: &Model, horizon: f64, levels: &[String]) -> Schedule {
+    let urdf = std::fs::read(repo_path("models/humanoid30/humanoid30.urdf")).unwrap();
+    let frames: Vec<String> = ["l_sole", "r_sole", "l_hand", "r_hand"]
+        .iter()
+        .map(|f| (model.frame_id(f).unwrap().0, f))
+        .collect::<std::collections::BTreeMap<_, _>>()
+        .into_iter()
+        .map(|(_, f)| frame_ref(model, f))
+        .collect();
+    let joints: Vec<String> = joint_refs(model)
+        .iter()
+        .map(|(name, index)| format!(r#"{{"name": "{name}", "index": {index}}}"#))
+        .collect();
+    let mut all_levels = vec![LIMITS.to_string()];
+    all_levels.extend(levels.iter().cloned());
+    let text = format!(
+        r#"{{"schema_version": 1,
+        "robot": {{"urdf": "../../models/humanoid30/humanoid30.urdf", "sha256": "{}", "base": "free_flyer"}},
+        "control_period": 0.005, "horizon": {horizon:?},
+        "frames": [{}], "joints": [{}],
+        "phases": [{{"start": 0.0, "end": {horizon:?}, "flight": false,
+            "contacts": [{}, {}], "levels": [{}]}}],
+        "transitions": []}}"#,
+        content_hash(&urdf),
+        frames.join(", "),
+        joints.join(", "),
+        foot(model, "left_foot", "l_sole"),
+        foot(model, "right_foot", "r_sole"),
+        all_levels.join(", ")
+    );
+    Schedule::from_json_str(&text).unwrap_or_else(|e| panic!("test schedule is valid: {e:?}"))
+}
+
+/// The humanoid simulator at its initial posture on the ground.
+pub fn simulator(model: &Model) -> Simulator {
+    let mut sim = Simulator::new(model.clone(), SimOptions::humanoid()).expect("simulator builds");
+    sim.place_on_ground();
+    sim
+}
+
+/// Runs `schedule` in the simulator, calling `observe(sample, sim_feet)` every cycle with the
+/// simulator's sole positions.
+pub fn run_in_sim<O>(model: &Model, schedule: &Schedule, mut observe: O) -> RunSummary
+where
+    O: FnMut(&CycleSample, [Vector3<f64>; 2]),
+{
+    let mut controller = Controller::new(
+        model.clone(),
+        schedule,
+        &Trajectories::default(),
+        ControllerOptions::default(),
+    )
+    .expect("controller builds");
+    let mut sim = simulator(model);
+    let stop = AtomicBool::new(false);
+    let mut feet_model = sot_runtime::dynamics::Data::new(model);
+    let (l, r) = (
+        model.frame_id("l_sole").unwrap(),
+        model.frame_id("r_sole").unwrap(),
+    );
+    let summary = run(
+        &mut controller,
+        &mut sim,
+        schedule,
+        RunOptions::default(),
+        None::<&mut std::io::Sink>,
+        &stop,
+        |sample| {
+            sot_runtime::dynamics::forward_kinematics_positions(
+                model,
+                &mut feet_model,
+                &sample.state.q,
+            );
+            let feet = [
+                sot_runtime::dynamics::frame_placement(model, &feet_model, l).translation,
+                sot_runtime::dynamics::frame_placement(model, &feet_model, r).translation,
+            ];
+            observe(sample, feet)
+        },
+    )
+    .expect("run completes");
+    println!("{summary}");
+    summary
+}
