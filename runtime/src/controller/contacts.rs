@@ -159,7 +159,7 @@ impl ContactBlock {
     }
 
     /// Writes the force inequalities with the blended normal bounds `bounds`: per point
-    /// `0 ≤ f_z ≤ max`, `|f_x|, |f_y| ≤ μ f_z` (a friction pyramid), and
+    /// `0 ≤ f_z ≤ max`, `|f_x|, |f_y| ≤ μ f_z / √2` (the friction pyramid inscribed in the cone), and
     /// `min ≤ Σ f_z ≤ max`; returns the next free row.
     pub fn write_force_rows(
         &self,
@@ -169,7 +169,8 @@ impl ContactBlock {
         bounds: ForceBounds,
         mut row: usize,
     ) -> usize {
-        let mu = self.friction;
+        // The pyramid inscribed in the Coulomb cone: its diagonal `√2 μ' f_z` stays within `μ f_z`.
+        let mu = self.friction * std::f64::consts::FRAC_1_SQRT_2;
         let ineq = &mut level.inequalities;
         for k in 0..self.points.len() {
             let fz = self.offset + 3 * k + 2;

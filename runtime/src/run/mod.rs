@@ -110,6 +110,12 @@ where
     O: FnMut(&CycleSample),
 {
     let info = backend.info().clone();
+    if (info.period - controller.period()).abs() > 1e-9 * controller.period() {
+        return Err(RunError::PeriodMismatch {
+            backend: info.period,
+            schedule: controller.period(),
+        });
+    }
     let model = controller.model().clone();
     let mut data = Data::new(&model);
     let mut state = RobotState::new(&info);
@@ -296,6 +302,18 @@ pub enum RunError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Backend(#[from] BackendError),
+    /// The backend's period differs from the schedule's control period.
+    #[error("the backend runs at a period of {backend} s but the schedule's control period is {schedule} s")]
+    #[diagnostic(
+        code(sot::run::period_mismatch),
+        help("configure the backend with the schedule's `control_period`")
+    )]
+    PeriodMismatch {
+        /// The backend's period (s).
+        backend: f64,
+        /// The schedule's control period (s).
+        schedule: f64,
+    },
     /// The log could not be written.
     #[error("cannot write the run log: {0}")]
     #[diagnostic(

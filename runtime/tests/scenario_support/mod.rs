@@ -52,9 +52,10 @@ pub fn foot(model: &Model, name: &str, frame: &str) -> String {
     )
 }
 
-/// The joint and torque limits from the URDF.
+/// The joint position, velocity and torque limits from the URDF.
 pub const LIMITS: &str = r#"{"tasks": [], "limits": [
     {"name": "joints", "kind": {"kind": "joint_position", "joints": [], "bounds": {"from": "urdf"}}},
+    {"name": "velocity", "kind": {"kind": "joint_velocity", "joints": [], "bounds": {"from": "urdf"}}},
     {"name": "torque", "kind": {"kind": "joint_torque", "joints": [], "bounds": {"from": "urdf"}}}]}"#;
 
 /// A posture task on every actuated joint, holding the initial posture.
@@ -83,41 +84,61 @@ pub fn task(name: &str, feature: &str, kp: f64, generator: &str) -> String {
 
 /// A one-phase schedule in double support with `levels` (JSON objects) below the limits.
 pub fn double_support(model: &Model, horizon: f64, levels: &[String]) -> Schedule {
+    phased(model, &[(0.0, horizon, levels.to_vec())], "")
+}
+
+/// A double-support schedule of phases `(start, end, levels below the limits)` and the
+/// transitions (a JSON list body).
+pub fn phased(model: &Model, phases: &[(f64, f64, Vec<String>)], transitions: &str) -> Schedule {
     let urdf = std::fs::read(repo_path("models/humanoid30/humanoid30.urdf")).unwrap();
     let frames: Vec<String> = ["l_sole", "r_sole", "l_hand", "r_hand"]
         .iter()
         .map(|f| (model.frame_id(f).unwrap().0, f))
         .collect::<std::collections::BTreeMap<_, _>>()
-        .into_iter()
-        .map(|(_, f)| frame_ref(model, f))
+        .into_values()
+        .map(|f| frame_ref(model, f))
         .collect();
     let joints: Vec<String> = joint_refs(model)
         .iter()
         .map(|(name, index)| format!(r#"{{"name": "{name}", "index": {index}}}"#))
         .collect();
-    let mut all_levels = vec![LIMITS.to_string()];
-    all_levels.extend(levels.iter().cloned());
+    let phase_text: Vec<String> = phases
+        .iter()
+        .map(|(start, end, levels)| {
+            let mut all_levels = vec![LIMITS.to_string()];
+            all_levels.extend(levels.iter().cloned());
+            format!(
+                r#"{{"start": {start:?}, "end": {end:?}, "flight": false,
+                "contacts": [{}, {}], "levels": [{}]}}"#,
+                foot(model, "left_foot", "l_sole"),
+                foot(model, "right_foot", "r_sole"),
+                all_levels.join(", ")
+            )
+        })
+        .collect();
+    let horizon = phases.last().unwrap().1;
     let text = format!(
         r#"{{"schema_version": 1,
         "robot": {{"urdf": "../../models/humanoid30/humanoid30.urdf", "sha256": "{}", "base": "free_flyer"}},
         "control_period": 0.005, "horizon": {horizon:?},
         "frames": [{}], "joints": [{}],
-        "phases": [{{"start": 0.0, "end": {horizon:?}, "flight": false,
-            "contacts": [{}, {}], "levels": [{}]}}],
-        "transitions": []}}"#,
+        "phases": [{}],
+        "transitions": [{transitions}]}}"#,
         content_hash(&urdf),
         frames.join(", "),
         joints.join(", "),
-        foot(model, "left_foot", "l_sole"),
-        foot(model, "right_foot", "r_sole"),
-        all_levels.join(", ")
+        phase_text.join(", ")
     );
     Schedule::from_json_str(&text).unwrap_or_else(|e| panic!("test schedule is valid: {e:?}"))
 }
 
 /// The humanoid simulator at its initial posture on the ground.
 pub fn simulator(model: &Model) -> Simulator {
-    let mut sim = Simulator::new(model.clone(), SimOptions::humanoid()).expect("simulator builds");
+    let options = SimOptions {
+        period: 0.005,
+        ..SimOptions::humanoid()
+    };
+    let mut sim = Simulator::new(model.clone(), options).expect("simulator builds");
     sim.place_on_ground();
     sim
 }

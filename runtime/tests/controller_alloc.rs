@@ -1,0 +1,129 @@
+//! The control cycle allocates nothing and is deterministic: a counting global allocator
+//! watches the controller through phase changes and a ramped task insertion, on the humanoid
+//! in the simulator, and a second run reproduces every torque bit for bit.
+
+mod scenario_support;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use scenario_support::{humanoid, phased, posture, simulator, task};
+use sot_runtime::backend::{Backend, Command, RobotState};
+use sot_runtime::controller::{Controller, ControllerOptions};
+use sot_runtime::schedule::sampled::Trajectories;
+use sot_runtime::schedule::Schedule;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn schedule(model: &sot_runtime::model::Model) -> Schedule {
+    let com = task(
+        "com",
+        r#"{"kind": "com", "axes": ["x", "y"]}"#,
+        30.0,
+        r#"{"kind": "spline", "interpolation": "min_jerk", "knots": [
+            {"t": 0.0, "value": "initial"}, {"t": 1.0, "value": [0.0, 0.02]}]}"#,
+    );
+    let hand = task(
+        "hand",
+        &format!(
+            r#"{{"kind": "placement", "frame": {{"name": "r_hand", "index": {}}},
+                "axes": ["z", "rx", "ry", "rz"]}}"#,
+            model.frame_id("r_hand").unwrap().0
+        ),
+        2.0,
+        r#"{"kind": "initial"}"#,
+    );
+    let com_level = format!(r#"{{"tasks": [{com}], "limits": []}}"#);
+    let hand_level = format!(r#"{{"tasks": [{hand}], "limits": []}}"#);
+    let empty = r#"{"tasks": [], "limits": []}"#.to_string();
+    let posture_level = format!(r#"{{"tasks": [{}], "limits": []}}"#, posture(model, 10.0));
+    phased(
+        model,
+        &[
+            (
+                0.0,
+                0.3,
+                vec![com_level.clone(), empty, posture_level.clone()],
+            ),
+            (
+                0.3,
+                0.5,
+                vec![com_level.clone(), hand_level.clone(), posture_level.clone()],
+            ),
+            (0.5, 0.8, vec![com_level, hand_level, posture_level]),
+        ],
+        r#"{"start": 0.3, "end": 0.5, "change": {"kind": "insert_task", "task": "hand", "level": 2}}"#,
+    )
+}
+
+/// Runs the schedule and returns the torques of every cycle, counting the allocations made
+/// inside `Controller::step` after the first cycle.
+fn run(schedule: &Schedule) -> (Vec<Vec<f64>>, usize) {
+    let model = humanoid();
+    let mut controller = Controller::new(
+        model.clone(),
+        schedule,
+        &Trajectories::default(),
+        ControllerOptions::default(),
+    )
+    .unwrap();
+    let mut sim = simulator(&model);
+    let mut state = RobotState::new(sim.info());
+    let mut command = Command::new(sim.info());
+    let mut torques = Vec::with_capacity(200);
+    let mut allocations = 0;
+    let cycles = (schedule.horizon / schedule.control_period).round() as usize;
+    for cycle in 0..cycles {
+        sim.read_state(&mut state).unwrap();
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let output = controller.step(state.t, &state.q, &state.v);
+        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        if cycle > 0 {
+            allocations += after - before;
+        }
+        command.tau.copy_from(&output.tau);
+        torques.push(output.tau.as_slice().to_vec());
+        sim.send_command(&command).unwrap();
+        sim.advance().unwrap();
+    }
+    assert!(controller.phases().len() == 3);
+    (torques, allocations)
+}
+
+#[test]
+fn the_control_cycle_allocates_nothing_and_is_deterministic() {
+    let model = humanoid();
+    let schedule = schedule(&model);
+    let (first, allocations) = run(&schedule);
+    assert_eq!(allocations, 0, "allocations inside Controller::step");
+    assert_eq!(first.len(), 160);
+    let (second, _) = run(&schedule);
+    assert!(
+        first
+            .iter()
+            .zip(&second)
+            .all(|(a, b)| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())),
+        "two runs give the same torques bit for bit"
+    );
+}
