@@ -12,6 +12,7 @@ mod explain;
 mod fmt;
 mod hqp;
 mod model;
+mod run;
 mod schedule;
 mod sim;
 
@@ -37,6 +38,8 @@ enum Command {
     /// Solve hierarchical quadratic programs given as JSON.
     #[command(subcommand)]
     Hqp(hqp::Command),
+    /// Run a compiled schedule with the controller on a backend; write the log and summary.
+    Run(run::Args),
     /// Run the built-in physics simulator open loop.
     Sim(sim::Args),
     /// Inspect compiled schedules.
@@ -53,6 +56,7 @@ pub fn main() -> ExitCode {
         Command::Explain(args) => explain::run(args),
         Command::Model(command) => model::run(command),
         Command::Hqp(command) => hqp::run(command),
+        Command::Run(args) => run::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Schedule(command) => schedule::run(command),
     }

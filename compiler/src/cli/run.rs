@@ -1,0 +1,237 @@
+//! `sotc run`: executes a compiled schedule with the OSID controller on a backend (the built-in
+//! simulator) and writes the log, the summary JSON and the human summary.
+//!
+//! Exit status: 0 when the run completed (a fall is a result, not an error), 1 when the schedule,
+//! the robot model or the trajectories have errors or the controller cannot execute the
+//! schedule, 2 on usage or IO errors.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+
+use miette::{GraphicalReportHandler, GraphicalTheme, NamedSource, Report};
+use sot_runtime::backend::CommandMode;
+use sot_runtime::controller::{Controller, ControllerOptions};
+use sot_runtime::model::{BaseKind, Model};
+use sot_runtime::run::{run as run_schedule, RunOptions, RunSummary};
+use sot_runtime::schedule::sampled::Trajectories;
+use sot_runtime::schedule::{ContactShape, RobotBase, Schedule};
+use sot_runtime::sim::{Foot, SimOptions, Simulator};
+
+/// The backend that executes the schedule.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum BackendKind {
+    /// The built-in physics simulator.
+    Sim,
+}
+
+/// How the joints are commanded.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum Mode {
+    /// Joint torques.
+    Torque,
+    /// Joint position and velocity references, from integrating q̈ over one period.
+    Position,
+}
+
+/// Arguments of `sotc run`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The compiled schedule (`sotc compile` output).
+    schedule: PathBuf,
+    /// The backend.
+    #[arg(long, value_enum, default_value = "sim")]
+    backend: BackendKind,
+    /// The directory for `log.csv`, `summary.json` and `summary.txt`.
+    #[arg(long, value_name = "DIR", default_value = "run")]
+    out: PathBuf,
+    /// Simulated time in seconds (default: the schedule's horizon).
+    #[arg(long, value_name = "T")]
+    duration: Option<f64>,
+    /// Pace the loop to the wall clock and count deadline misses.
+    #[arg(long)]
+    realtime: bool,
+    /// How the joints are commanded.
+    #[arg(long, value_enum, default_value = "torque")]
+    mode: Mode,
+}
+
+/// A failure with its exit status and rendered report.
+#[derive(Debug)]
+pub struct Failure {
+    /// 1 for errors in the input, 2 for usage or IO errors.
+    pub status: u8,
+    /// The report, rendered without colour.
+    pub message: String,
+}
+
+/// Runs `sotc run`.
+pub fn run(args: Args) -> ExitCode {
+    match execute(&args) {
+        Ok(summary) => {
+            print!("{summary}");
+            println!("wrote {}", args.out.display());
+            ExitCode::SUCCESS
+        }
+        Err(failure) => {
+            eprint!("{}", failure.message);
+            ExitCode::from(failure.status)
+        }
+    }
+}
+
+fn fail(status: u8, report: Report) -> Failure {
+    let mut message = String::new();
+    let handler =
+        GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor()).with_width(80);
+    if handler.render_report(&mut message, report.as_ref()).is_err() {
+        message = format!("{report}\n");
+    }
+    Failure { status, message }
+}
+
+fn io_failure(what: &str, path: &Path, error: std::io::Error, help: &str) -> Failure {
+    fail(
+        2,
+        Report::msg(format!(
+            "cannot {what} `{}`: {error}\n  help: {help}",
+            path.display()
+        )),
+    )
+}
+
+/// Loads the schedule and its robot, runs it, and writes the three output files.
+pub fn execute(args: &Args) -> Result<RunSummary, Failure> {
+    if let Some(duration) = args.duration {
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(fail(
+                2,
+                Report::msg(format!(
+                    "`--duration` must be a positive number of seconds, not `{duration}`"
+                )),
+            ));
+        }
+    }
+    let path = &args.schedule;
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        io_failure("read schedule", path, e, "check the path, or compile the piece with `sotc compile`")
+    })?;
+    let schedule = Schedule::from_json_str(&text)
+        .map_err(|e| fail(1, Report::new(e).with_source_code(NamedSource::new(name, text.clone()))))?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let urdf_path = dir.join(&schedule.robot.urdf);
+    let urdf = std::fs::read(&urdf_path).map_err(|e| {
+        io_failure("read the robot", &urdf_path, e, "the schedule's `robot.urdf` is relative to the schedule; recompile the piece")
+    })?;
+    let base = match schedule.robot.base {
+        RobotBase::Fixed => BaseKind::Fixed,
+        RobotBase::FreeFlyer => BaseKind::FreeFlyer,
+    };
+    let (model, _warnings) =
+        Model::from_urdf_file(&urdf_path, base).map_err(|e| fail(1, Report::new(e)))?;
+    schedule
+        .check_model(
+            &urdf,
+            |frame| model.frame_id(frame).map(|id| id.0 as u32),
+            |joint| model.joint_id(joint).map(|id| id.0 as u32),
+        )
+        .map_err(|e| fail(1, Report::new(e)))?;
+    let trajectories = Trajectories::load(&schedule, dir).map_err(|e| fail(1, Report::new(e)))?;
+    let mut controller = Controller::new(
+        model.clone(),
+        &schedule,
+        &trajectories,
+        ControllerOptions::default(),
+    )
+    .map_err(|e| fail(1, Report::new(e)))?;
+    let BackendKind::Sim = args.backend;
+    let mut feet: Vec<Foot> = Vec::new();
+    for contact in schedule.phases.iter().flat_map(|p| &p.contacts) {
+        if let ContactShape::Plane { size } = contact.shape {
+            if !feet.iter().any(|f| f.frame == contact.frame.name) {
+                feet.push(Foot {
+                    frame: contact.frame.name.clone(),
+                    length: size[0],
+                    width: size[1],
+                });
+            }
+        }
+    }
+    let sensors = ["l_ankle_ft", "r_ankle_ft"]
+        .iter()
+        .filter(|f| model.frame_id(f).is_some())
+        .map(|f| f.to_string())
+        .collect();
+    let options = SimOptions {
+        period: schedule.control_period,
+        dt: schedule.control_period / (schedule.control_period / 1e-3).ceil(),
+        feet,
+        force_sensors: sensors,
+        ..SimOptions::default()
+    };
+    let mut sim = Simulator::new(model, options).map_err(|e| fail(1, Report::new(e)))?;
+    sim.place_on_ground();
+
+    std::fs::create_dir_all(&args.out).map_err(|e| {
+        io_failure("create the output directory", &args.out, e, "choose a writable `--out` directory")
+    })?;
+    let log_path = args.out.join("log.csv");
+    let file = File::create(&log_path)
+        .map_err(|e| io_failure("create", &log_path, e, "choose a writable `--out` directory"))?;
+    let mut log = BufWriter::new(file);
+    let stop = AtomicBool::new(false);
+    let options = RunOptions {
+        duration: args.duration,
+        realtime: args.realtime,
+        mode: match args.mode {
+            Mode::Torque => CommandMode::Torque,
+            Mode::Position => CommandMode::PositionVelocity,
+        },
+        stop_on_fall: true,
+    };
+    let summary = run_schedule(&mut controller, &mut sim, &schedule, options, Some(&mut log), &stop, |_| {})
+        .map_err(|e| fail(2, Report::new(e)))?;
+    let json_path = args.out.join("summary.json");
+    let json = serde_json::to_string_pretty(&summary).expect("the summary serialises");
+    std::fs::write(&json_path, json + "\n")
+        .map_err(|e| io_failure("write", &json_path, e, "choose a writable `--out` directory"))?;
+    let text_path = args.out.join("summary.txt");
+    let mut text = File::create(&text_path)
+        .map_err(|e| io_failure("create", &text_path, e, "choose a writable `--out` directory"))?;
+    write!(text, "{summary}")
+        .map_err(|e| io_failure("write", &text_path, e, "choose a writable `--out` directory"))?;
+    Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(schedule: &str) -> Args {
+        Args {
+            schedule: Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(schedule),
+            backend: BackendKind::Sim,
+            out: std::env::temp_dir().join("sotc_run_test"),
+            duration: Some(0.1),
+            realtime: false,
+            mode: Mode::Torque,
+        }
+    }
+
+    #[test]
+    fn a_missing_schedule_is_an_io_error_with_status_2() {
+        let failure = execute(&args("tests/schedule/no_such.schedule.json")).unwrap_err();
+        assert_eq!(failure.status, 2);
+        assert!(failure.message.contains("cannot read schedule"), "{}", failure.message);
+    }
+
+    #[test]
+    fn a_feature_without_a_kernel_is_named_with_status_1() {
+        let failure = execute(&args("tests/schedule/yoga.schedule.json")).unwrap_err();
+        assert_eq!(failure.status, 1);
+        assert!(failure.message.contains("cannot"), "{}", failure.message);
+    }
+}
