@@ -14,23 +14,40 @@ const COM_DRIFT_MAX: f64 = 1e-3;
 /// Largest RMS lateral CoM tracking error of the sway after its first second (m).
 const SWAY_RMS_MAX: f64 = 5e-3;
 
-#[test]
-fn humanoid_stands_still_ten_seconds_with_feet_and_com_still() {
-    let model = humanoid();
+fn stand_schedule(model: &sot_runtime::model::Model) -> sot_runtime::schedule::Schedule {
     let com_task = task(
         "com",
         r#"{"kind": "com", "axes": ["x", "y"]}"#,
         30.0,
         r#"{"kind": "initial"}"#,
     );
-    let schedule = double_support(
-        &model,
+    double_support(
+        model,
         10.0,
         &[
             format!(r#"{{"tasks": [{com_task}], "limits": []}}"#),
-            format!(r#"{{"tasks": [{}], "limits": []}}"#, posture(&model, 10.0)),
+            format!(r#"{{"tasks": [{}], "limits": []}}"#, posture(model, 10.0)),
         ],
-    );
+    )
+}
+
+/// `runtime/tests/scenario_support/stand.schedule.json`, the schedule `sotc run` examples use,
+/// is the one this test runs; `SOT_WRITE_SCENARIOS=1` rewrites it.
+#[test]
+fn the_committed_stand_schedule_is_the_tested_one() {
+    let path = scenario_support::repo_path("runtime/tests/scenario_support/stand.schedule.json");
+    let text = stand_schedule(&humanoid()).to_json_string();
+    if std::env::var_os("SOT_WRITE_SCENARIOS").is_some() {
+        std::fs::write(&path, &text).unwrap();
+    }
+    let committed = std::fs::read_to_string(&path).expect("the stand schedule is committed");
+    assert_eq!(committed, text, "rerun with SOT_WRITE_SCENARIOS=1 and review the diff");
+}
+
+#[test]
+fn humanoid_stands_still_ten_seconds_with_feet_and_com_still() {
+    let model = humanoid();
+    let schedule = stand_schedule(&model);
     let mut start: Option<(Vector3<f64>, [Vector3<f64>; 2])> = None;
     let (mut slip, mut drift): (f64, f64) = (0.0, 0.0);
     let summary = run_in_sim(&model, &schedule, |sample, feet| {

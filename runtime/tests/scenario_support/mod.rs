@@ -87,7 +87,7 @@ pub fn double_support(model: &Model, horizon: f64, levels: &[String]) -> Schedul
     phased(model, &[(0.0, horizon, levels.to_vec())], "")
 }
 
-/// A double-support schedule of phases `(start, end, levels below the limits)` and the
+/// A double-support schedule (its robot path relative to `runtime/tests/scenario_support/`) of phases `(start, end, levels below the limits)` and the
 /// transitions (a JSON list body).
 pub fn phased(model: &Model, phases: &[(f64, f64, Vec<String>)], transitions: &str) -> Schedule {
     let urdf = std::fs::read(repo_path("models/humanoid30/humanoid30.urdf")).unwrap();
@@ -119,7 +119,7 @@ pub fn phased(model: &Model, phases: &[(f64, f64, Vec<String>)], transitions: &s
     let horizon = phases.last().unwrap().1;
     let text = format!(
         r#"{{"schema_version": 1,
-        "robot": {{"urdf": "../../models/humanoid30/humanoid30.urdf", "sha256": "{}", "base": "free_flyer"}},
+        "robot": {{"urdf": "../../../models/humanoid30/humanoid30.urdf", "sha256": "{}", "base": "free_flyer"}},
         "control_period": 0.005, "horizon": {horizon:?},
         "frames": [{}], "joints": [{}],
         "phases": [{}],
