@@ -41,7 +41,10 @@ fn the_committed_stand_schedule_is_the_tested_one() {
         std::fs::write(&path, &text).unwrap();
     }
     let committed = std::fs::read_to_string(&path).expect("the stand schedule is committed");
-    assert_eq!(committed, text, "rerun with SOT_WRITE_SCENARIOS=1 and review the diff");
+    assert_eq!(
+        committed, text,
+        "rerun with SOT_WRITE_SCENARIOS=1 and review the diff"
+    );
 }
 
 #[test]

@@ -86,7 +86,10 @@ fn fail(status: u8, report: Report) -> Failure {
     let mut message = String::new();
     let handler =
         GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor()).with_width(80);
-    if handler.render_report(&mut message, report.as_ref()).is_err() {
+    if handler
+        .render_report(&mut message, report.as_ref())
+        .is_err()
+    {
         message = format!("{report}\n");
     }
     Failure { status, message }
@@ -117,14 +120,28 @@ pub fn execute(args: &Args) -> Result<RunSummary, Failure> {
     let path = &args.schedule;
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| {
-        io_failure("read schedule", path, e, "check the path, or compile the piece with `sotc compile`")
+        io_failure(
+            "read schedule",
+            path,
+            e,
+            "check the path, or compile the piece with `sotc compile`",
+        )
     })?;
-    let schedule = Schedule::from_json_str(&text)
-        .map_err(|e| fail(1, Report::new(e).with_source_code(NamedSource::new(name, text.clone()))))?;
+    let schedule = Schedule::from_json_str(&text).map_err(|e| {
+        fail(
+            1,
+            Report::new(e).with_source_code(NamedSource::new(name, text.clone())),
+        )
+    })?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let urdf_path = dir.join(&schedule.robot.urdf);
     let urdf = std::fs::read(&urdf_path).map_err(|e| {
-        io_failure("read the robot", &urdf_path, e, "the schedule's `robot.urdf` is relative to the schedule; recompile the piece")
+        io_failure(
+            "read the robot",
+            &urdf_path,
+            e,
+            "the schedule's `robot.urdf` is relative to the schedule; recompile the piece",
+        )
     })?;
     let base = match schedule.robot.base {
         RobotBase::Fixed => BaseKind::Fixed,
@@ -176,11 +193,22 @@ pub fn execute(args: &Args) -> Result<RunSummary, Failure> {
     sim.place_on_ground();
 
     std::fs::create_dir_all(&args.out).map_err(|e| {
-        io_failure("create the output directory", &args.out, e, "choose a writable `--out` directory")
+        io_failure(
+            "create the output directory",
+            &args.out,
+            e,
+            "choose a writable `--out` directory",
+        )
     })?;
     let log_path = args.out.join("log.csv");
-    let file = File::create(&log_path)
-        .map_err(|e| io_failure("create", &log_path, e, "choose a writable `--out` directory"))?;
+    let file = File::create(&log_path).map_err(|e| {
+        io_failure(
+            "create",
+            &log_path,
+            e,
+            "choose a writable `--out` directory",
+        )
+    })?;
     let mut log = BufWriter::new(file);
     let stop = AtomicBool::new(false);
     let options = RunOptions {
@@ -192,17 +220,43 @@ pub fn execute(args: &Args) -> Result<RunSummary, Failure> {
         },
         stop_on_fall: true,
     };
-    let summary = run_schedule(&mut controller, &mut sim, &schedule, options, Some(&mut log), &stop, |_| {})
-        .map_err(|e| fail(2, Report::new(e)))?;
+    let summary = run_schedule(
+        &mut controller,
+        &mut sim,
+        &schedule,
+        options,
+        Some(&mut log),
+        &stop,
+        |_| {},
+    )
+    .map_err(|e| fail(2, Report::new(e)))?;
     let json_path = args.out.join("summary.json");
     let json = serde_json::to_string_pretty(&summary).expect("the summary serialises");
-    std::fs::write(&json_path, json + "\n")
-        .map_err(|e| io_failure("write", &json_path, e, "choose a writable `--out` directory"))?;
+    std::fs::write(&json_path, json + "\n").map_err(|e| {
+        io_failure(
+            "write",
+            &json_path,
+            e,
+            "choose a writable `--out` directory",
+        )
+    })?;
     let text_path = args.out.join("summary.txt");
-    let mut text = File::create(&text_path)
-        .map_err(|e| io_failure("create", &text_path, e, "choose a writable `--out` directory"))?;
-    write!(text, "{summary}")
-        .map_err(|e| io_failure("write", &text_path, e, "choose a writable `--out` directory"))?;
+    let mut text = File::create(&text_path).map_err(|e| {
+        io_failure(
+            "create",
+            &text_path,
+            e,
+            "choose a writable `--out` directory",
+        )
+    })?;
+    write!(text, "{summary}").map_err(|e| {
+        io_failure(
+            "write",
+            &text_path,
+            e,
+            "choose a writable `--out` directory",
+        )
+    })?;
     Ok(summary)
 }
 
@@ -212,7 +266,9 @@ mod tests {
 
     fn args(schedule: &str) -> Args {
         Args {
-            schedule: Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(schedule),
+            schedule: Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("..")
+                .join(schedule),
             backend: BackendKind::Sim,
             out: std::env::temp_dir().join("sotc_run_test"),
             duration: Some(0.1),
@@ -225,13 +281,41 @@ mod tests {
     fn a_missing_schedule_is_an_io_error_with_status_2() {
         let failure = execute(&args("tests/schedule/no_such.schedule.json")).unwrap_err();
         assert_eq!(failure.status, 2);
-        assert!(failure.message.contains("cannot read schedule"), "{}", failure.message);
+        assert!(
+            failure.message.contains("cannot read schedule"),
+            "{}",
+            failure.message
+        );
     }
 
     #[test]
-    fn a_feature_without_a_kernel_is_named_with_status_1() {
-        let failure = execute(&args("tests/schedule/yoga.schedule.json")).unwrap_err();
-        assert_eq!(failure.status, 1);
-        assert!(failure.message.contains("cannot"), "{}", failure.message);
+    fn a_short_stand_run_writes_the_log_and_both_summaries() {
+        let mut run = args("runtime/tests/scenario_support/stand.schedule.json");
+        run.out = std::env::temp_dir().join("sotc_run_test_stand");
+        let summary = execute(&run).expect("the stand schedule runs");
+        assert!(!summary.fell);
+        assert_eq!(summary.cycles, 20);
+        let log = std::fs::read_to_string(run.out.join("log.csv")).unwrap();
+        assert!(log.starts_with("t,q:base_x,"), "{}", &log[..80]);
+        assert_eq!(log.lines().count(), 21, "a header and one row per cycle");
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(run.out.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(json["fell"], serde_json::Value::Bool(false));
+        let text = std::fs::read_to_string(run.out.join("summary.txt")).unwrap();
+        assert!(text.contains("no fall"), "{text}");
+    }
+
+    #[test]
+    fn a_non_positive_duration_is_a_usage_error_with_status_2() {
+        let mut run = args("runtime/tests/scenario_support/stand.schedule.json");
+        run.duration = Some(-1.0);
+        let failure = execute(&run).unwrap_err();
+        assert_eq!(failure.status, 2);
+        assert!(
+            failure.message.contains("--duration"),
+            "{}",
+            failure.message
+        );
     }
 }

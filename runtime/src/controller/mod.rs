@@ -4,6 +4,9 @@
 //! See `docs/controller.md` for the formulation. Everything is allocated by
 //! [`Controller::new`]; [`Controller::step`] allocates nothing and is deterministic.
 
+// Row kernels index the dynamics matrices and the problem rows side by side.
+#![allow(clippy::needless_range_loop)]
+
 pub mod contacts;
 pub mod diagnostics;
 mod error;
@@ -73,7 +76,9 @@ pub struct CycleTiming {
     pub dynamics: Duration,
     /// Reference evaluation and task kernels.
     pub tasks: Duration,
-    /// Filling the problem and solving it.
+    /// Filling the problem's rows.
+    pub problem: Duration,
+    /// The HQP solve.
     pub solve: Duration,
 }
 
@@ -289,6 +294,7 @@ impl Controller {
         let after_dynamics = Instant::now();
 
         fill_problem(self, phase, t, q, v);
+        let after_fill = Instant::now();
         let stack = &mut self.phases[phase];
         let solution = stack.solver.solve(&stack.problem);
         let solved = !matches!(solution.status, Status::InvalidInput(_));
@@ -337,7 +343,8 @@ impl Controller {
         self.timing = CycleTiming {
             dynamics: (after_kinematics - start) + (after_dynamics - after_tasks),
             tasks: after_tasks - after_kinematics,
-            solve: end - after_dynamics,
+            problem: after_fill - after_dynamics,
+            solve: end - after_fill,
         };
         &self.output
     }

@@ -273,7 +273,7 @@ where
             break;
         }
     }
-    if let Some(out) = log.as_deref_mut() {
+    if let Some(out) = log {
         out.flush().map_err(io_error)?;
     }
     let wall = wall_start.elapsed().as_secs_f64();
