@@ -42,11 +42,14 @@ pub struct ContactBlock {
 }
 
 impl ContactBlock {
-    /// A block for `contact` with force variables from column `offset`.
-    pub fn new(contact: &Contact, offset: usize, nv: usize) -> ContactBlock {
+    /// A block for `contact` with force variables from column `offset`; the corners of a plane
+    /// are moved inwards by `inset` (m, at most a quarter of each side), so the centre of
+    /// pressure keeps that margin to the sole's edges.
+    pub fn new(contact: &Contact, offset: usize, nv: usize, inset: f64) -> ContactBlock {
         let (plane, points) = match contact.shape {
             ContactShape::Plane { size } => {
-                let (hx, hy) = (0.5 * size[0], 0.5 * size[1]);
+                let hx = 0.5 * size[0] - inset.clamp(0.0, 0.25 * size[0]);
+                let hy = 0.5 * size[1] - inset.clamp(0.0, 0.25 * size[1]);
                 let corners = [(hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy)];
                 (
                     true,

@@ -39,14 +39,18 @@ pub struct ControllerOptions {
     pub slack_tolerance: f64,
     /// A torque within this fraction of its limit counts as saturated.
     pub saturation_fraction: f64,
+    /// The margin (m) kept between the centre of pressure and the edges of a plane contact:
+    /// its corner points are moved inwards by this much.
+    pub sole_inset: f64,
 }
 
 impl Default for ControllerOptions {
-    /// Slack tolerance `1e-3` (m/s² or rad/s², scaled by the square root of the weight), saturation at 99.9 % of the limit.
+    /// Sole inset 1 cm. Slack tolerance `1e-3` (m/s² or rad/s², scaled by the square root of the weight), saturation at 99.9 % of the limit.
     fn default() -> Self {
         ControllerOptions {
             slack_tolerance: 1e-3,
             saturation_fraction: 0.999,
+            sole_inset: 0.01,
         }
     }
 }
@@ -131,7 +135,16 @@ impl Controller {
             .phases
             .iter()
             .enumerate()
-            .map(|(index, phase)| PhaseStack::new(&model, phase, index, &references, free_flyer))
+            .map(|(index, phase)| {
+                PhaseStack::new(
+                    &model,
+                    phase,
+                    index,
+                    &references,
+                    free_flyer,
+                    options.sole_inset,
+                )
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let actuated_v: Vec<usize> = (1..model.njoints())
             .filter(|&j| model.joints[j].kind != JointKind::FreeFlyer && model.joints[j].nv == 1)

@@ -78,6 +78,7 @@ impl PhaseStack {
         index: usize,
         references: &References,
         free_flyer: bool,
+        sole_inset: f64,
     ) -> Result<PhaseStack, ControllerError> {
         let nv = model.nv;
         let mut contacts = Vec::with_capacity(phase.contacts.len());
@@ -89,7 +90,7 @@ impl PhaseStack {
                     name: contact.frame.name.clone(),
                 });
             }
-            let block = ContactBlock::new(contact, nv + nf, nv);
+            let block = ContactBlock::new(contact, nv + nf, nv, sole_inset);
             nf += block.force_dim();
             contacts.push(block);
         }

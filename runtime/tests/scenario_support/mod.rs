@@ -145,7 +145,20 @@ pub fn simulator(model: &Model) -> Simulator {
 
 /// Runs `schedule` in the simulator, calling `observe(sample, sim_feet)` every cycle with the
 /// simulator's sole positions.
-pub fn run_in_sim<O>(model: &Model, schedule: &Schedule, mut observe: O) -> RunSummary
+pub fn run_in_sim<O>(model: &Model, schedule: &Schedule, observe: O) -> RunSummary
+where
+    O: FnMut(&CycleSample, [Vector3<f64>; 2]),
+{
+    run_in_sim_with(model, schedule, RunOptions::default(), observe)
+}
+
+/// [`run_in_sim`] with run options (the command mode, for example).
+pub fn run_in_sim_with<O>(
+    model: &Model,
+    schedule: &Schedule,
+    options: RunOptions,
+    mut observe: O,
+) -> RunSummary
 where
     O: FnMut(&CycleSample, [Vector3<f64>; 2]),
 {
@@ -167,7 +180,7 @@ where
         &mut controller,
         &mut sim,
         schedule,
-        RunOptions::default(),
+        options,
         None::<&mut std::io::Sink>,
         &stop,
         |sample| {
