@@ -26,6 +26,8 @@ pub struct Row<'a> {
     pub slacks: &'a [f64],
     /// Wall-clock time of the control cycle (s).
     pub cycle_time: f64,
+    /// Wall-clock time of the HQP solve inside the cycle (s).
+    pub solve_time: f64,
 }
 
 /// The column names of the log, in order.
@@ -68,7 +70,7 @@ pub fn write_header(out: &mut dyn Write, columns: &Columns) -> io::Result<()> {
     for level in 0..columns.levels {
         write!(out, ",slack:{level}")?;
     }
-    writeln!(out, ",cycle_us")
+    writeln!(out, ",cycle_us,solve_us")
 }
 
 fn number(out: &mut dyn Write, x: f64) -> io::Result<()> {
@@ -97,5 +99,6 @@ pub fn write_row(out: &mut dyn Write, row: &Row) -> io::Result<()> {
         number(out, x)?;
     }
     number(out, row.cycle_time * 1e6)?;
+    number(out, row.solve_time * 1e6)?;
     writeln!(out)
 }

@@ -230,7 +230,12 @@ where
                 .unwrap_or(f64::NAN);
         }
         let output = controller.output();
-        summary.cycle(t, controller.task_errors(), margin, cycle_time);
+        summary.cycle(
+            controller.task_errors(),
+            margin,
+            cycle_time,
+            controller.timing().solve,
+        );
         if let Some(out) = log.as_deref_mut() {
             log::write_row(
                 out,
@@ -245,6 +250,7 @@ where
                     task_errors: controller.task_errors(),
                     slacks: &slacks,
                     cycle_time: cycle_time.as_secs_f64(),
+                    solve_time: controller.timing().solve.as_secs_f64(),
                 },
             )
             .map_err(io_error)?;

@@ -55,6 +55,12 @@ pub struct RunSummary {
     pub cycle_p99_us: f64,
     /// Control-cycle time maximum (µs).
     pub cycle_max_us: f64,
+    /// HQP solve time median (µs).
+    pub solve_median_us: f64,
+    /// HQP solve time 99th percentile (µs).
+    pub solve_p99_us: f64,
+    /// HQP solve time maximum (µs).
+    pub solve_max_us: f64,
     /// Simulated time over wall-clock time.
     pub real_time_factor: f64,
     /// Cycles past their wall-clock deadline with `--realtime`.
@@ -80,6 +86,7 @@ pub(super) struct Accumulator {
     count: Vec<u64>,
     min_margin: Option<f64>,
     times: Vec<f64>,
+    solves: Vec<f64>,
     pub(super) interrupted: bool,
 }
 
@@ -92,11 +99,12 @@ impl Accumulator {
             count: vec![0; names.len()],
             min_margin: None,
             times: Vec::with_capacity(cycles),
+            solves: Vec::with_capacity(cycles),
             interrupted: false,
         }
     }
 
-    pub(super) fn cycle(&mut self, _t: f64, errors: &[f64], margin: f64, time: Duration) {
+    pub(super) fn cycle(&mut self, errors: &[f64], margin: f64, time: Duration, solve: Duration) {
         for (k, &e) in errors.iter().enumerate() {
             if e.is_finite() {
                 self.sum_sq[k] += e * e;
@@ -108,6 +116,7 @@ impl Accumulator {
             self.min_margin = Some(self.min_margin.map_or(margin, |m| m.min(margin)));
         }
         self.times.push(time.as_secs_f64() * 1e6);
+        self.solves.push(solve.as_secs_f64() * 1e6);
     }
 
     pub(super) fn finish(
@@ -120,13 +129,15 @@ impl Accumulator {
         faults: Vec<(String, u64)>,
     ) -> RunSummary {
         self.times.sort_by(f64::total_cmp);
-        let quantile = |p: f64| {
-            if self.times.is_empty() {
+        self.solves.sort_by(f64::total_cmp);
+        let of = |values: &[f64], p: f64| {
+            if values.is_empty() {
                 0.0
             } else {
-                self.times[((self.times.len() - 1) as f64 * p).round() as usize]
+                values[((values.len() - 1) as f64 * p).round() as usize]
             }
         };
+        let quantile = |p: f64| of(&self.times, p);
         let counters = controller.counters();
         RunSummary {
             duration,
@@ -154,6 +165,9 @@ impl Accumulator {
             cycle_median_us: quantile(0.5),
             cycle_p99_us: quantile(0.99),
             cycle_max_us: quantile(1.0),
+            solve_median_us: of(&self.solves, 0.5),
+            solve_p99_us: of(&self.solves, 0.99),
+            solve_max_us: of(&self.solves, 1.0),
             real_time_factor: if wall > 0.0 { duration / wall } else { 0.0 },
             deadline_misses,
             solver_iteration_limit: counters.iteration_limit,
@@ -206,6 +220,11 @@ impl fmt::Display for RunSummary {
             f,
             "cycle time: median {:.0} µs, p99 {:.0} µs, max {:.0} µs; real-time factor {:.2}",
             self.cycle_median_us, self.cycle_p99_us, self.cycle_max_us, self.real_time_factor
+        )?;
+        writeln!(
+            f,
+            "solve time: median {:.0} µs, p99 {:.0} µs, max {:.0} µs",
+            self.solve_median_us, self.solve_p99_us, self.solve_max_us
         )?;
         if self.deadline_misses > 0 {
             writeln!(f, "deadline misses: {}", self.deadline_misses)?;
