@@ -451,12 +451,15 @@ fn fill_problem(
 
     // Schedule levels: limits as inequalities, tasks as weighted equalities.
     for (level_index, level) in levels.iter().enumerate() {
-        let hqp = &mut problem.levels[level_index + 1];
+        let Some(h) = level.hqp else {
+            continue;
+        };
+        let hqp = &mut problem.levels[h];
         let mut row = 0;
         for (slot, limit) in level.limits.iter().enumerate() {
             row = limit.write_rows(
                 hqp,
-                &mut inequality_labels[level_index + 1],
+                &mut inequality_labels[h],
                 RowOwner::Limit {
                     level: level_index,
                     slot,
@@ -499,7 +502,7 @@ fn fill_problem(
                 }
                 let blended = alpha * desired + (1.0 - alpha) * previous;
                 hqp.equalities.b[row] = scale * (blended - space.drift[r]);
-                equality_labels[level_index + 1][row] = RowLabel::new(
+                equality_labels[h][row] = RowLabel::new(
                     RowOwner::Task {
                         level: level_index,
                         slot,

@@ -59,8 +59,8 @@ pub(super) fn record(controller: &mut Controller, phase: usize, t: f64) {
                 });
             }
         }
-        let worst_task = if level > 0 {
-            stack.levels[level - 1]
+        let worst_task = if let Some(schedule_level) = stack.schedule_level_of[level] {
+            stack.levels[schedule_level]
                 .tasks
                 .iter()
                 .enumerate()
@@ -150,9 +150,9 @@ pub(super) fn summarise(controller: &Controller) -> Vec<LevelDiagnostic> {
             if stats.infeasible_cycles == 0 {
                 continue;
             }
-            let subject = match stats.worst_task {
-                Some((slot, residual)) if level > 0 => {
-                    let task = &stack.levels[level - 1].tasks[slot];
+            let subject = match (stats.worst_task, stack.schedule_level_of[level]) {
+                (Some((slot, residual)), Some(schedule_level)) => {
+                    let task = &stack.levels[schedule_level].tasks[slot];
                     format!(
                         "`{}` (level {level}) cannot reach its target: residual {residual:.3e}",
                         task.name

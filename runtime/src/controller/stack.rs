@@ -43,6 +43,8 @@ pub struct StackLevel {
     pub tasks: Vec<TaskSlot>,
     /// The limits.
     pub limits: Vec<LimitBlock>,
+    /// Its HQP level, `None` for a level without rows (left out of the problem).
+    pub hqp: Option<usize>,
 }
 
 /// Everything one phase needs, allocated when the controller is built.
@@ -68,6 +70,8 @@ pub struct PhaseStack {
     pub instance_slots: Vec<(usize, usize)>,
     /// The names of the HQP levels.
     pub level_names: Vec<String>,
+    /// The schedule level of each HQP level (`None` for the top level).
+    pub schedule_level_of: Vec<Option<usize>>,
 }
 
 impl PhaseStack {
@@ -103,6 +107,7 @@ impl PhaseStack {
         let mut capacities = vec![top];
         let mut level_names = vec!["dynamics and contacts".to_string()];
         let mut levels = Vec::with_capacity(phase.levels.len());
+        let mut schedule_level_of = vec![None];
         let mut instance_slots = vec![(0, 0); references.instance_count(index)];
         for (level_index, level) in phase.levels.iter().enumerate() {
             let mut tasks = Vec::with_capacity(level.tasks.len());
@@ -138,10 +143,21 @@ impl PhaseStack {
                 .iter()
                 .map(|limit| LimitBlock::new(model, limit))
                 .collect::<Result<Vec<_>, _>>()?;
-            capacities.push(LevelCapacity {
+            let capacity = LevelCapacity {
                 equalities: tasks.iter().map(|t| t.space.dim()).sum(),
                 inequalities: limits.iter().map(|l| l.rows()).sum(),
-            });
+            };
+            if capacity.equalities + capacity.inequalities == 0 {
+                levels.push(StackLevel {
+                    tasks,
+                    limits,
+                    hqp: None,
+                });
+                continue;
+            }
+            let hqp = capacities.len();
+            capacities.push(capacity);
+            schedule_level_of.push(Some(level_index));
             let names: Vec<&str> = tasks
                 .iter()
                 .map(|t| t.name.as_str())
@@ -152,7 +168,11 @@ impl PhaseStack {
             } else {
                 names.join(", ")
             });
-            levels.push(StackLevel { tasks, limits });
+            levels.push(StackLevel {
+                tasks,
+                limits,
+                hqp: Some(hqp),
+            });
         }
         let mut problem = Problem::new(n, &capacities);
         for (level, name) in problem.levels.iter_mut().zip(&level_names) {
@@ -176,6 +196,7 @@ impl PhaseStack {
             force_map: DMatrix::zeros(nv, nf),
             instance_slots,
             level_names,
+            schedule_level_of,
         })
     }
 
