@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use sot_compiler::report::{render_human, HumanStyle};
-use sot_runtime::schedule::{MAX_CONTROL_PERIOD, MIN_CONTROL_PERIOD};
+use sot_runtime::schedule::{Schedule, MAX_CONTROL_PERIOD, MIN_CONTROL_PERIOD};
 
 use super::load;
 
@@ -44,21 +44,6 @@ pub fn run(args: Args) -> ExitCode {
         );
         return ExitCode::from(2);
     }
-    let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
-    let style = HumanStyle { color, width: 100 };
-    let source = match std::fs::read_to_string(&args.file) {
-        Ok(source) => source,
-        Err(error) => {
-            eprintln!("error: cannot read `{}`: {error}", args.file.display());
-            return ExitCode::from(2);
-        }
-    };
-    let name = args.file.display().to_string();
-    let checked = sot_compiler::check_source(&source);
-    if checked.has_errors() {
-        eprint!("{}", render_human(&checked.problems, &name, &source, style));
-        return ExitCode::from(1);
-    }
     let to_stdout = args.output.as_deref() == Some(Path::new("-"));
     let output = args
         .output
@@ -71,17 +56,54 @@ pub fn run(args: Args) -> ExitCode {
             .parent()
             .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
     };
-    let loaded = match load::load(&args.file, &checked.piece, &schedule_dir) {
+    let schedule = match compile_file(&args.file, period, &schedule_dir) {
+        Ok(schedule) => schedule,
+        Err(status) => return ExitCode::from(status),
+    };
+    let text = schedule.to_json_string();
+    if to_stdout {
+        let _ = std::io::stdout().lock().write_all(text.as_bytes());
+        return ExitCode::SUCCESS;
+    }
+    if let Err(error) = std::fs::write(&output, text) {
+        eprintln!("error: cannot write `{}`: {error}", output.display());
+        return ExitCode::from(2);
+    }
+    eprintln!("wrote {}", output.display());
+    ExitCode::SUCCESS
+}
+
+/// Checks and compiles the piece at `file` into a schedule whose relative paths start at
+/// `schedule_dir`, printing its diagnostics (warnings too) on standard error.
+///
+/// On failure, returns the exit status: 1 for errors in the input, 2 for IO errors.
+pub fn compile_file(file: &Path, period: f64, schedule_dir: &Path) -> Result<Schedule, u8> {
+    let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
+    let style = HumanStyle { color, width: 100 };
+    let source = match std::fs::read_to_string(file) {
+        Ok(source) => source,
+        Err(error) => {
+            eprintln!("error: cannot read `{}`: {error}", file.display());
+            return Err(2);
+        }
+    };
+    let name = file.display().to_string();
+    let checked = sot_compiler::check_source(&source);
+    if checked.has_errors() {
+        eprint!("{}", render_human(&checked.problems, &name, &source, style));
+        return Err(1);
+    }
+    let loaded = match load::load(file, &checked.piece, schedule_dir) {
         Ok(Some(loaded)) => loaded,
         Ok(None) => {
             eprintln!(
                 "error: `{name}` declares no robot\n  help: add `robot rb = urdf \"path/to/robot.urdf\" {{ base: free_flyer }}`"
             );
-            return ExitCode::from(1);
+            return Err(1);
         }
         Err(failure) => {
             eprint!("{}", failure.message);
-            return ExitCode::from(failure.status);
+            return Err(failure.status);
         }
     };
     let mut inputs = loaded.inputs();
@@ -94,23 +116,13 @@ pub fn run(args: Args) -> ExitCode {
         );
     }
     let Some(schedule) = compiled.schedule else {
-        return ExitCode::from(1);
+        return Err(1);
     };
     if let Err(error) = schedule.validate() {
         eprintln!(
             "error: the compiled schedule is invalid: {error}\n  note: this is a bug of sotc; please report it with the piece"
         );
-        return ExitCode::from(1);
+        return Err(1);
     }
-    let text = schedule.to_json_string();
-    if to_stdout {
-        let _ = std::io::stdout().lock().write_all(text.as_bytes());
-        return ExitCode::SUCCESS;
-    }
-    if let Err(error) = std::fs::write(&output, text) {
-        eprintln!("error: cannot write `{}`: {error}", output.display());
-        return ExitCode::from(2);
-    }
-    eprintln!("wrote {}", output.display());
-    ExitCode::SUCCESS
+    Ok(schedule)
 }

@@ -17,7 +17,7 @@ use sot_runtime::controller::{Controller, ControllerOptions};
 use sot_runtime::model::{BaseKind, Model};
 use sot_runtime::run::{run as run_schedule, RunOptions, RunSummary};
 use sot_runtime::schedule::sampled::Trajectories;
-use sot_runtime::schedule::{ContactShape, RobotBase, Schedule};
+use sot_runtime::schedule::{ContactShape, RobotBase, Schedule, DEFAULT_CONTROL_PERIOD};
 use sot_runtime::sim::{Foot, SimOptions, Simulator};
 
 /// The backend that executes the schedule.
@@ -39,7 +39,8 @@ pub enum Mode {
 /// Arguments of `sotc run`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The compiled schedule (`sotc compile` output).
+    /// The piece (`.sot`, compiled first) or its compiled schedule (`sotc compile` output).
+    #[arg(value_name = "PIECE_OR_SCHEDULE")]
     schedule: PathBuf,
     /// The backend.
     #[arg(long, value_enum, default_value = "sim")]
@@ -105,7 +106,27 @@ fn io_failure(what: &str, path: &Path, error: std::io::Error, help: &str) -> Fai
     )
 }
 
-/// Loads the schedule and its robot, runs it, and writes the three output files.
+/// Reads and validates a compiled schedule file.
+fn load_schedule(path: &Path) -> Result<Schedule, Failure> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        io_failure(
+            "read schedule",
+            path,
+            e,
+            "check the path, or compile the piece with `sotc compile`",
+        )
+    })?;
+    Schedule::from_json_str(&text).map_err(|e| {
+        fail(
+            1,
+            Report::new(e).with_source_code(NamedSource::new(name, text.clone())),
+        )
+    })
+}
+
+/// Loads the schedule (compiling it first when given a `.sot` piece) and its robot, runs it,
+/// and writes the three output files.
 pub fn execute(args: &Args) -> Result<RunSummary, Failure> {
     if let Some(duration) = args.duration {
         if !(duration.is_finite() && duration > 0.0) {
@@ -118,22 +139,18 @@ pub fn execute(args: &Args) -> Result<RunSummary, Failure> {
         }
     }
     let path = &args.schedule;
-    let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        io_failure(
-            "read schedule",
-            path,
-            e,
-            "check the path, or compile the piece with `sotc compile`",
-        )
-    })?;
-    let schedule = Schedule::from_json_str(&text).map_err(|e| {
-        fail(
-            1,
-            Report::new(e).with_source_code(NamedSource::new(name, text.clone())),
-        )
-    })?;
     let dir = path.parent().unwrap_or(Path::new("."));
+    let schedule = if path.extension().is_some_and(|ext| ext == "sot") {
+        // A piece is compiled first, with the schedule's relative paths starting at its folder.
+        super::compile::compile_file(path, DEFAULT_CONTROL_PERIOD, dir).map_err(|status| {
+            Failure {
+                status,
+                message: String::new(),
+            }
+        })?
+    } else {
+        load_schedule(path)?
+    };
     let urdf_path = dir.join(&schedule.robot.urdf);
     let urdf = std::fs::read(&urdf_path).map_err(|e| {
         io_failure(
@@ -318,4 +335,57 @@ mod tests {
             failure.message
         );
     }
+
+    #[test]
+    fn a_piece_is_compiled_then_run() {
+        let urdf = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../models/humanoid30/humanoid30.urdf")
+            .canonicalize()
+            .expect("the humanoid model exists");
+        let dir = std::env::temp_dir().join("sotc_run_test_piece");
+        std::fs::create_dir_all(&dir).unwrap();
+        let piece = dir.join("stand.sot");
+        let source = STAND_PIECE.replace("URDF", &urdf.display().to_string());
+        std::fs::write(&piece, source).unwrap();
+        let mut run = args("unused");
+        run.schedule = piece;
+        run.out = dir.join("out");
+        let summary = execute(&run).expect("the piece compiles and runs");
+        assert!(!summary.fell);
+        assert_eq!(summary.cycles, 20, "0.1 s at the default 5 ms period");
+        assert!(run.out.join("log.csv").is_file());
+    }
+
+    #[test]
+    fn a_piece_with_errors_fails_with_status_1() {
+        let dir = std::env::temp_dir().join("sotc_run_test_bad_piece");
+        std::fs::create_dir_all(&dir).unwrap();
+        let piece = dir.join("bad.sot");
+        std::fs::write(&piece, "task com = com(axes: xyz) { kp: -1 }\n").unwrap();
+        let mut run = args("unused");
+        run.schedule = piece;
+        run.out = dir.join("out");
+        assert_eq!(execute(&run).unwrap_err().status, 1);
+        assert!(!run.out.exists(), "nothing is run, so nothing is written");
+    }
+
+    /// Standing in double support, with `URDF` in place of the model's path.
+    const STAND_PIECE: &str = r#"robot rb = urdf "URDF" { base: free_flyer }
+frame lsole = rb.frame("l_sole")
+frame rsole = rb.frame("r_sole")
+contact left_foot = plane(lsole) { size: 23 cm x 13 cm, friction: 0.8, normal_force: 5 N .. 800 N }
+contact right_foot = plane(rsole) { size: 23 cm x 13 cm, friction: 0.8, normal_force: 5 N .. 800 N }
+task com = com(axes: xyz) { kp: 30, ref: initial }
+task posture = posture(rb.joints) { kp: 8, ref: initial }
+limit torque = torque within urdf
+stack main {
+    level torque
+    level com
+    level posture
+}
+timeline {
+    at 0 s: contact left_foot, right_foot; stack main
+    at 2 s: end
+}
+"#;
 }
