@@ -40,7 +40,9 @@ impl Rng {
 }
 
 fn frame(model: &Model, name: &str) -> FrameRef {
-    let id = model.frame_id(name).unwrap_or_else(|| panic!("no frame `{name}`"));
+    let id = model
+        .frame_id(name)
+        .unwrap_or_else(|| panic!("no frame `{name}`"));
     FrameRef {
         name: name.to_string(),
         index: id.0 as u32,
