@@ -12,7 +12,7 @@ use crate::dynamics::{self, Data, ReferenceFrame};
 use crate::model::{JointId, JointKind, Model};
 use crate::sim::contact::Shape;
 use crate::sim::simulator::BodyFrame;
-use crate::spatial::Se3;
+use crate::spatial::{Motion, Se3};
 
 /// An actuated joint: a moving joint with one degree of freedom.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,6 +37,9 @@ pub(crate) struct Robot {
     free_flyer: bool,
     /// The velocity indices from each one to the root, in decreasing order, (nv).
     paths: Vec<Vec<usize>>,
+    /// `shared[a * nv + b]`: the number of velocity indices the paths of `a` and `b` have in
+    /// common (the path of their nearest common ancestor), (nv × nv).
+    shared: Vec<usize>,
 }
 
 fn isometry(X: &Se3) -> Isometry3<f64> {
@@ -56,12 +59,20 @@ impl Robot {
             .is_some_and(|j| j.kind == JointKind::FreeFlyer);
         let paths = (0..model.nv)
             .map(|k| std::iter::successors(Some(k), |&j| model.v_parent[j]).collect())
-            .collect();
+            .collect::<Vec<Vec<usize>>>();
+        let nv = model.nv;
+        let mut shared = vec![0; nv * nv];
+        for a in 0..nv {
+            for b in 0..nv {
+                shared[a * nv + b] = paths[a].iter().filter(|k| paths[b].contains(k)).count();
+            }
+        }
         Self {
             model,
             data,
             free_flyer,
             paths,
+            shared,
         }
     }
 
@@ -248,6 +259,19 @@ impl Robot {
     /// Jacobian of anything moved by dof `k` and its ancestors only.
     pub fn path(&self, k: usize) -> &[usize] {
         &self.paths[k]
+    }
+
+    /// The number of velocity indices the paths of `a` and `b` share: the paths, read from the
+    /// root, agree on that many entries and then part.
+    pub fn shared(&self, a: usize, b: usize) -> usize {
+        self.shared[a * self.model.nv + b]
+    }
+
+    /// Column `k` of the Jacobian in the world frame at the world origin (the motion subspace of
+    /// dof `k`), after [`Robot::kinematics`] or [`Robot::mass_matrix`]. The velocity of a point
+    /// `p_W` moved by dof `k` alone is `linear + angular × p_W` per unit of `v[k]`.
+    pub fn world_column(&self, k: usize) -> &Motion {
+        &self.data.J[k]
     }
 
     /// With `M̃ = Lᵀ D L` from [`Robot::factor`], replaces `x` (nv) by `L⁻ᵀ x`, the first half of

@@ -70,7 +70,10 @@ pub(crate) struct Workspace {
     pub Jt: DMatrix<f64>,
     /// `Z = L⁻ᵀ Jᵀ` with `M̃ = Lᵀ D L`, (nv × rows).
     pub Z: DMatrix<f64>,
-    /// `D⁻¹ Z`, (nv × rows).
+    /// Column i of `Z` packed along row i's path read from the root: entry c is
+    /// `Z[path[n − 1 − c], i]` for the path of length n, (nv × rows, n entries used).
+    pub Zc: DMatrix<f64>,
+    /// `D⁻¹ Z` packed like `Zc`, (nv × rows).
     pub Zs: DMatrix<f64>,
     /// Delassus matrix `J M̃⁻¹ Jᵀ`, top-left (m × m) used, (rows × rows).
     pub W: DMatrix<f64>,
@@ -297,6 +300,7 @@ impl Simulator {
                 J: Matrix6xX::zeros(nv),
                 Jt: DMatrix::zeros(nv, rows),
                 Z: DMatrix::zeros(nv, rows),
+                Zc: DMatrix::zeros(nv, rows),
                 Zs: DMatrix::zeros(nv, rows),
                 W: DMatrix::zeros(rows, rows),
                 row_dof: vec![0; rows],

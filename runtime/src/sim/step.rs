@@ -27,6 +27,24 @@ impl Simulator {
     }
 }
 
+/// `Σ a_k b_k` over slices of one length, in four interleaved partial sums so that it vectorises.
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut sum = [0.0; 4];
+    let (a4, b4) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = a4
+        .remainder()
+        .iter()
+        .zip(b4.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in a4.zip(b4) {
+        for k in 0..4 {
+            sum[k] += x[k] * y[k];
+        }
+    }
+    (sum[0] + sum[1]) + (sum[2] + sum[3]) + tail
+}
+
 /// A joint closer than this to a position limit gets a limit row (rad or m).
 const LIMIT_MARGIN: f64 = 0.05;
 
@@ -117,7 +135,6 @@ impl Simulator {
                 .normalize();
             let t2 = n.cross(&t1);
             let c = &self.options.contact;
-            let mut jacobian_body = usize::MAX;
             for (body, range, bound) in &self.body_groups {
                 // Broad phase: a body whose bounding sphere is beyond the margin has no contact;
                 // its candidates get that sphere's distance, a lower bound of theirs.
@@ -136,28 +153,18 @@ impl Simulator {
                         ws.warm[i] = [0.0; 3];
                         continue;
                     }
-                    if jacobian_body != cand.body {
-                        self.robot.body_jacobian(cand.body, &mut ws.J);
-                        jacobian_body = cand.body;
-                    }
-                    // Row d of a point: dᵀ J_lin + (r × d)ᵀ J_ang, r = p_WC − p_WB.
-                    let r = p_WC - self.robot.body_origin(cand.body);
+                    // Row d of a point p_WC: dᵀ v_O + (p_WC × d)ᵀ ω for each column [v_O; ω] of
+                    // the world Jacobian at the world origin: a body point moves at v_O + ω × p_WC.
                     let dof = self.robot.last_dof(cand.body);
                     let nv = ws.J.ncols();
-                    let J = ws.J.as_slice();
                     for (k, d) in [n, t1, t2].iter().enumerate() {
-                        let rd = r.cross(d);
+                        let pd = p_WC.cross(d);
                         let column =
                             &mut ws.Jt.as_mut_slice()[(rows + k) * nv..(rows + k + 1) * nv];
                         column.fill(0.0);
                         for &j in self.robot.path(dof) {
-                            let c = &J[6 * j..6 * j + 6];
-                            column[j] = d.x * c[0]
-                                + d.y * c[1]
-                                + d.z * c[2]
-                                + rd.x * c[3]
-                                + rd.y * c[4]
-                                + rd.z * c[5];
+                            let s = self.robot.world_column(j);
+                            column[j] = d.dot(&s.linear) + pd.dot(&s.angular);
                         }
                     }
                     // Non-penetration after the step: φ + h u_n ≥ 0 for a gap, and a penetration
@@ -238,28 +245,34 @@ impl Simulator {
         self.robot.solve_half_full(ws.half.as_mut_slice());
         for i in 0..m {
             let path = self.robot.path(ws.row_dof[i]);
+            let n = path.len();
             let jt = &ws.Jt.as_slice()[i * nv..(i + 1) * nv];
             let z = &mut ws.Z.as_mut_slice()[i * nv..(i + 1) * nv];
             z.copy_from_slice(jt);
             self.robot.solve_half(z, path);
-            let zs = &mut ws.Zs.as_mut_slice()[i * nv..(i + 1) * nv];
-            zs.fill(0.0);
+            let zc = &mut ws.Zc.as_mut_slice()[i * nv..i * nv + n];
+            let zs = &mut ws.Zs.as_mut_slice()[i * nv..i * nv + n];
             let mut b = 0.0;
-            for &k in path {
-                zs[k] = ws.Z[(k, i)] * ws.column[k];
-                b += jt[k] * self.v[k] + zs[k] * ws.half[k];
+            for (a, &k) in path.iter().enumerate() {
+                let s = z[k] * ws.column[k];
+                zc[n - 1 - a] = z[k];
+                zs[n - 1 - a] = s;
+                b += jt[k] * self.v[k] + s * ws.half[k];
             }
             ws.b[i] = b;
         }
-        // W_ij = Σ_k Z_ki D_k⁻¹ Z_kj over the dofs k supporting row i (its body's path to the
-        // root): Z = L⁻ᵀ Jᵀ is zero elsewhere, since L⁻ᵀ only moves entries towards the root.
+        // W_ij = Σ_k Z_ki D_k⁻¹ Z_kj over the dofs k supporting both rows: Z = L⁻ᵀ Jᵀ is zero
+        // off a row's path to the root, since L⁻ᵀ only moves entries towards the root, so the sum
+        // runs over the path of the rows' nearest common ancestor, the first entries of both
+        // packed columns.
         let rows = ws.W.nrows();
         for i in 0..m {
-            let path = self.robot.path(ws.row_dof[i]);
-            let z = &ws.Z.as_slice()[i * nv..(i + 1) * nv];
+            let di = ws.row_dof[i];
+            let z = &ws.Zc.as_slice()[i * nv..(i + 1) * nv];
             for j in i..m {
-                let zs = &ws.Zs.as_slice()[j * nv..(j + 1) * nv];
-                let w: f64 = path.iter().map(|&k| z[k] * zs[k]).sum();
+                let shared = self.robot.shared(di, ws.row_dof[j]);
+                let zs = &ws.Zs.as_slice()[j * nv..j * nv + shared];
+                let w = dot(&z[..shared], zs);
                 let W = ws.W.as_mut_slice();
                 W[j * rows + i] = w;
                 W[i * rows + j] = w;
