@@ -42,12 +42,19 @@ impl Simulator {
     fn update_sensors(&mut self) {
         self.robot.kinematics(&self.q);
         if let Some(imu) = self.imu {
-            self.robot.body_jacobian(imu.body, &mut self.ws.J);
+            // The body's twist [v_O; ω] at the world origin is Σ_k J_k v_k over its path (none for
+            // the world body), and the IMU origin p moves at v_O + ω × p.
+            let (mut linear, mut omega) = (Vector3::zeros(), Vector3::zeros());
+            if imu.body != 0 {
+                for &k in self.robot.path(self.robot.last_dof(imu.body)) {
+                    let s = self.robot.world_column(k);
+                    linear += s.linear * self.v[k];
+                    omega += s.angular * self.v[k];
+                }
+            }
             let X_WB = self.robot.body_pose(imu.body);
-            let V = &self.ws.J * &self.v;
-            let omega: Vector3<f64> = V.fixed_rows::<3>(3).into();
-            let r = X_WB.rotation * imu.X_BF.translation.vector;
-            let velocity = V.fixed_rows::<3>(0) + omega.cross(&r);
+            let p = X_WB * nalgebra::Point3::from(imu.X_BF.translation.vector);
+            let velocity = linear + omega.cross(&p.coords);
             let R_WI = X_WB.rotation * imu.X_BF.rotation;
             let acceleration = (velocity - self.sensors_now.imu_velocity) / self.options.period;
             self.sensors_now.imu_velocity = velocity;

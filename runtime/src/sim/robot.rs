@@ -12,7 +12,7 @@ use crate::dynamics::{self, Data, ReferenceFrame};
 use crate::model::{JointId, JointKind, Model};
 use crate::sim::contact::Shape;
 use crate::sim::simulator::BodyFrame;
-use crate::spatial::{Motion, Se3};
+use crate::spatial::{Motion, Se3, SpatialInertia};
 
 /// An actuated joint: a moving joint with one degree of freedom.
 #[derive(Debug, Clone, PartialEq)]
@@ -237,11 +237,46 @@ impl Robot {
         );
     }
 
-    /// Computes the mass matrix M(q) (nv × nv) and the body placements at q, and returns M for
-    /// the caller to add its diagonal terms before [`Robot::factor`].
-    pub fn mass_matrix(&mut self, q: &DVector<f64>) -> &mut DMatrix<f64> {
-        dynamics::crba(&self.model, &mut self.data, q);
-        &mut self.data.M
+    /// The mass matrix M(q) (nv × nv) by CRBA, right after [`Robot::nle`] at the same q, whose
+    /// pass left the body placements, the world Jacobian columns and the world inertias `oY`:
+    /// only the composite pass runs, so the kinematics is computed once per step. The result is
+    /// that of [`dynamics::crba`] to the bit. Returned for the caller to add its diagonal terms
+    /// before [`Robot::factor`].
+    pub fn mass_matrix_after_nle(&mut self) -> &mut DMatrix<f64> {
+        let (model, data) = (&self.model, &mut self.data);
+        let n = model.njoints();
+        // Ic_i = I_i + Σ Ic_c over the children c (Featherstone, RBDA 2008, Eq. 6.16), in W.
+        data.oYcrb[0] = SpatialInertia::zero();
+        for i in 1..n {
+            data.oYcrb[i] = data.oY[i];
+        }
+        for i in (1..n).rev() {
+            let joint = &model.joints[i];
+            let Yc = data.oYcrb[i];
+            for k in joint.idx_v..joint.idx_v + joint.nv {
+                data.Ag_W[k] = Yc.mul_motion(&data.J[k]);
+            }
+            let p = joint.parent.0;
+            data.oYcrb[p] += Yc;
+        }
+        // M_rc = S_rᵀ Ic S_c for c in the subtree of r (Featherstone, RBDA 2008, Table 6.2).
+        let nv = model.nv;
+        let M = data.M.as_mut_slice();
+        M.fill(0.0);
+        for i in 1..n {
+            let joint = &model.joints[i];
+            let start = joint.idx_v;
+            let end = start + model.nv_subtree[i];
+            for r in start..start + joint.nv {
+                let S_r = data.J[r];
+                for c in r..end {
+                    let m = S_r.dot(&data.Ag_W[c]);
+                    M[r * nv + c] = m;
+                    M[c * nv + r] = m;
+                }
+            }
+        }
+        &mut data.M
     }
 
     /// Factorises the matrix left by [`Robot::mass_matrix`] (tree-sparse `Lᵀ D L`); `false` when
@@ -333,5 +368,32 @@ fn base_prefix(name: &str, first: bool) -> &str {
         "base"
     } else {
         name
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::StateSampler;
+    use crate::model::BaseKind;
+
+    /// The composite pass after RNEA gives CRBA's mass matrix exactly, at random states.
+    #[test]
+    fn mass_matrix_after_nle_is_crba() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../models/humanoid30/humanoid30.urdf"
+        );
+        let (model, _) = Model::from_urdf_file(path, BaseKind::FreeFlyer).expect("humanoid loads");
+        let mut robot = Robot::new(model.clone(), model.gravity);
+        let mut reference = Data::new(&model);
+        let mut sampler = StateSampler::new(7);
+        for _ in 0..5 {
+            let q = sampler.configuration(&model);
+            let v = sampler.vector(model.nv, 1.0);
+            robot.nle(&q, &v);
+            let M = robot.mass_matrix_after_nle().clone();
+            assert_eq!(M, *dynamics::crba(&model, &mut reference, &q));
+        }
     }
 }

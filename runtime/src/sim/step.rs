@@ -83,7 +83,7 @@ impl Simulator {
         ws.force.copy_from(self.robot.nle(&self.q, &self.v));
         ws.force.neg_mut();
         let command = &self.pipeline.applied;
-        let m = self.robot.mass_matrix(&self.q);
+        let m = self.robot.mass_matrix_after_nle();
         for (k, &iv) in self.info.actuated_v_index.iter().enumerate() {
             let p = &self.props[k];
             let mut tau = command.tau[k] - p.damping * self.v[iv];
