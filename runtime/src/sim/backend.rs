@@ -65,20 +65,25 @@ impl Simulator {
         }
         for (s, sensor) in self.sensors.iter().enumerate() {
             // Sum of the contact forces on the sensor's body, moved to the sensor frame.
-            let X_WS = self.robot.body_pose(sensor.body) * sensor.X_BF;
+            let p_WS = self
+                .robot
+                .body_point(sensor.body, &sensor.X_BF.translation.vector);
             let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
             for (c, f) in self.candidates.iter().zip(&self.contact_force) {
                 if c.body == sensor.body && *f != Vector3::zeros() {
                     let p = self.robot.body_point(c.body, &c.p_BC);
                     force += f;
-                    torque += (p - X_WS.translation.vector).cross(f);
+                    torque += (p - p_WS).cross(f);
                 }
             }
             let mut w = Vector6::zeros();
-            w.fixed_rows_mut::<3>(0)
-                .copy_from(&X_WS.rotation.inverse_transform_vector(&force));
-            w.fixed_rows_mut::<3>(3)
-                .copy_from(&X_WS.rotation.inverse_transform_vector(&torque));
+            // R_WSᵀ x = R_BFᵀ R_WBᵀ x.
+            let to_sensor = |x: &Vector3<f64>| {
+                let x_B = self.robot.body_rotation(sensor.body).tr_mul(x);
+                sensor.X_BF.rotation.inverse_transform_vector(&x_B)
+            };
+            w.fixed_rows_mut::<3>(0).copy_from(&to_sensor(&force));
+            w.fixed_rows_mut::<3>(3).copy_from(&to_sensor(&torque));
             self.sensors_now.wrenches[s] = w;
         }
     }

@@ -215,6 +215,11 @@ impl Robot {
         isometry(&self.data.oMi[body])
     }
 
+    /// Rotation `R_WB` of body `body`, after [`Robot::kinematics`].
+    pub fn body_rotation(&self, body: usize) -> &nalgebra::Matrix3<f64> {
+        &self.data.oMi[body].rotation
+    }
+
     /// World coordinates `p_W` of the point `p_B` of body `body`, after [`Robot::kinematics`].
     pub fn body_point(&self, body: usize, p_B: &Vector3<f64>) -> Vector3<f64> {
         self.data.oMi[body].act_point(p_B)

@@ -372,9 +372,9 @@ impl Simulator {
                 .filter(|(body, _, _)| *body == foot.body)
                 .flat_map(|(_, range, _)| range.clone())
                 .any(|i| self.candidates[i].foot == Some(k) && self.ws.distance[i] <= touch);
-            let p = (self.robot.body_pose(foot.body) * foot.X_BF)
-                .translation
-                .vector;
+            let p = self
+                .robot
+                .body_point(foot.body, &foot.X_BF.translation.vector);
             self.fall
                 .check_foot(self.t, k, in_contact, p, ground.normal);
         }
