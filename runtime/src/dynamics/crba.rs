@@ -13,12 +13,19 @@ use super::Data;
 /// because every inertia is expressed in W.
 pub(crate) fn composite_pass(model: &Model, data: &mut Data, q: &DVector<f64>) {
     positions_pass(model, data, q);
+    for i in 1..model.njoints() {
+        data.oY[i] = model.joints[i].inertia.spatial_in(&data.oMi[i]);
+    }
+    composites(model, data);
+}
+
+/// The composite part of [`composite_pass`], from the world inertias `oY` and the world motion
+/// subspaces `J` already in `data`.
+fn composites(model: &Model, data: &mut Data) {
     let n = model.njoints();
     data.oYcrb[0] = crate::spatial::SpatialInertia::zero();
     for i in 1..n {
-        let Y = model.joints[i].inertia.spatial_in(&data.oMi[i]);
-        data.oY[i] = Y;
-        data.oYcrb[i] = Y;
+        data.oYcrb[i] = data.oY[i];
     }
     for i in (1..n).rev() {
         let joint = &model.joints[i];
@@ -36,6 +43,21 @@ pub(crate) fn composite_pass(model: &Model, data: &mut Data, q: &DVector<f64>) {
 /// `M_kl = S_k^T Ic_j(l) S_l` for k supporting l (Featherstone, RBDA 2008, Table 6.2).
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &DVector<f64>) -> &'d DMatrix<f64> {
     composite_pass(model, data, q);
+    assemble(model, data)
+}
+
+/// The mass matrix at the configuration of the last [`rnea`](super::rnea) or
+/// [`nle`](super::nle) call on `data`, reusing the placements, motion subspaces and world
+/// inertias that pass left, so that a step needing both b(q, v) and M(q) runs the kinematics
+/// once. Bit-identical to [`crba`] at that configuration.
+pub fn crba_after_rnea<'d>(model: &Model, data: &'d mut Data) -> &'d mut DMatrix<f64> {
+    composites(model, data);
+    assemble(model, data);
+    &mut data.M
+}
+
+/// Fills `data.M` from the momenta `Ag_W` of the composite pass.
+fn assemble<'d>(model: &Model, data: &'d mut Data) -> &'d DMatrix<f64> {
     let nv = model.nv;
     let M = data.M.as_mut_slice();
     M.fill(0.0);

@@ -29,7 +29,7 @@ pub use centroidal::{
 };
 pub use configuration::{difference, integrate, normalize};
 pub use cop::{center_of_pressure, zmp, ContactWrench};
-pub use crba::crba;
+pub use crba::{crba, crba_after_rnea};
 pub use data::Data;
 pub use jacobian::{compute_joint_jacobians, frame_jacobian, joint_jacobian};
 pub use kinematics::{

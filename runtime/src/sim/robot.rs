@@ -12,7 +12,7 @@ use crate::dynamics::{self, Data, ReferenceFrame};
 use crate::model::{JointId, JointKind, Model};
 use crate::sim::contact::Shape;
 use crate::sim::simulator::BodyFrame;
-use crate::spatial::{Motion, Se3, SpatialInertia};
+use crate::spatial::{Motion, Se3};
 
 /// An actuated joint: a moving joint with one degree of freedom.
 #[derive(Debug, Clone, PartialEq)]
@@ -248,40 +248,7 @@ impl Robot {
     /// that of [`dynamics::crba`] to the bit. Returned for the caller to add its diagonal terms
     /// before [`Robot::factor`].
     pub fn mass_matrix_after_nle(&mut self) -> &mut DMatrix<f64> {
-        let (model, data) = (&self.model, &mut self.data);
-        let n = model.njoints();
-        // Ic_i = I_i + Σ Ic_c over the children c (Featherstone, RBDA 2008, Eq. 6.16), in W.
-        data.oYcrb[0] = SpatialInertia::zero();
-        for i in 1..n {
-            data.oYcrb[i] = data.oY[i];
-        }
-        for i in (1..n).rev() {
-            let joint = &model.joints[i];
-            let Yc = data.oYcrb[i];
-            for k in joint.idx_v..joint.idx_v + joint.nv {
-                data.Ag_W[k] = Yc.mul_motion(&data.J[k]);
-            }
-            let p = joint.parent.0;
-            data.oYcrb[p] += Yc;
-        }
-        // M_rc = S_rᵀ Ic S_c for c in the subtree of r (Featherstone, RBDA 2008, Table 6.2).
-        let nv = model.nv;
-        let M = data.M.as_mut_slice();
-        M.fill(0.0);
-        for i in 1..n {
-            let joint = &model.joints[i];
-            let start = joint.idx_v;
-            let end = start + model.nv_subtree[i];
-            for r in start..start + joint.nv {
-                let S_r = data.J[r];
-                for c in r..end {
-                    let m = S_r.dot(&data.Ag_W[c]);
-                    M[r * nv + c] = m;
-                    M[c * nv + r] = m;
-                }
-            }
-        }
-        &mut data.M
+        dynamics::crba_after_rnea(&self.model, &mut self.data)
     }
 
     /// Factorises the matrix left by [`Robot::mass_matrix`] (tree-sparse `Lᵀ D L`); `false` when
