@@ -2,39 +2,14 @@
 //! watches the controller through phase changes and a ramped task insertion, on the humanoid
 //! in the simulator, and a second run reproduces every torque bit for bit.
 
+mod alloc_counter;
 mod scenario_support;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use scenario_support::{humanoid, phased, posture, simulator, task};
 use sot_runtime::backend::{Backend, Command, RobotState};
 use sot_runtime::controller::{Controller, ControllerOptions};
 use sot_runtime::schedule::sampled::Trajectories;
 use sot_runtime::schedule::Schedule;
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 fn schedule(model: &sot_runtime::model::Model) -> Schedule {
     let com = task(
@@ -96,9 +71,9 @@ fn run(schedule: &Schedule) -> (Vec<Vec<f64>>, usize) {
     let cycles = (schedule.horizon / schedule.control_period).round() as usize;
     for cycle in 0..cycles {
         sim.read_state(&mut state).unwrap();
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = alloc_counter::count();
         let output = controller.step(state.t, &state.q, &state.v);
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        let after = alloc_counter::count();
         if cycle > 0 {
             allocations += after - before;
         }

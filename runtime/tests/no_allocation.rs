@@ -3,37 +3,12 @@
 
 #![allow(non_snake_case)]
 
+mod alloc_counter;
 mod common_models;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::{DVector, Matrix6xX};
 use sot_runtime::dynamics::{self, ContactWrench, Data, ReferenceFrame, StateSampler};
 use sot_runtime::spatial::Force;
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 #[test]
 fn no_algorithm_allocates_on_a_preallocated_data() {
@@ -56,7 +31,7 @@ fn no_algorithm_allocates_on_a_preallocated_data() {
     }];
     let f_ext = vec![Force::zero(); model.njoints()];
 
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = alloc_counter::count();
     for _ in 0..3 {
         dynamics::forward_kinematics(&model, &mut data, &q, &v, &a);
         dynamics::update_frame_placements(&model, &mut data);
@@ -102,7 +77,7 @@ fn no_algorithm_allocates_on_a_preallocated_data() {
         dynamics::normalize(&model, &mut q_out);
         let _ = dynamics::center_of_pressure(&contacts, 0.0);
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = alloc_counter::count();
     assert_eq!(
         after - before,
         0,

@@ -2,10 +2,8 @@
 //! (resolving `initial`, refitting splines), activation factors, contact force bounds and
 //! reference evaluation, counted by a counting global allocator over a whole piece.
 
+mod alloc_counter;
 mod schedule_support;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use sot_runtime::schedule::eval::{ReferenceSample, References};
 use sot_runtime::schedule::sampled::Trajectories;
@@ -13,38 +11,6 @@ use sot_runtime::schedule::timeline::Timeline;
 use sot_runtime::schedule::Schedule;
 
 use schedule_support::{fixture_text, fixtures};
-
-/// Counts allocations while `COUNTING` is set.
-struct CountingAllocator;
-
-static COUNTING: AtomicBool = AtomicBool::new(false);
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        }
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        }
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 #[test]
 fn running_a_whole_schedule_allocates_nothing() {
@@ -63,7 +29,7 @@ fn running_a_whole_schedule_allocates_nothing() {
     let mut checksum = 0.0;
     let mut entered = usize::MAX;
 
-    COUNTING.store(true, Ordering::SeqCst);
+    let before = alloc_counter::count();
     for step in 0..=steps {
         let t = step as f64 * schedule.control_period;
         let phase = timeline.phase_at(t);
@@ -84,19 +50,15 @@ fn running_a_whole_schedule_allocates_nothing() {
                 alpha.value * sample.value.iter().sum::<f64>() + sample.d2.iter().sum::<f64>();
         }
     }
-    COUNTING.store(false, Ordering::SeqCst);
+    let during = alloc_counter::count() - before;
 
     assert!(checksum.is_finite());
-    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), 0, "the cycle allocated");
+    assert_eq!(during, 0, "the cycle allocated");
 
     // The counter does see allocations: a fresh sample allocates its three vectors.
-    COUNTING.store(true, Ordering::SeqCst);
+    let before = alloc_counter::count();
     let fresh = std::hint::black_box(ReferenceSample::new(3));
-    COUNTING.store(false, Ordering::SeqCst);
+    let during = alloc_counter::count() - before;
     assert_eq!(fresh.value.len(), 3);
-    assert_eq!(
-        ALLOCATIONS.load(Ordering::SeqCst),
-        3,
-        "three vectors were allocated"
-    );
+    assert_eq!(during, 3, "three vectors were allocated");
 }

@@ -1,37 +1,12 @@
 //! The simulator does not allocate per step: a counting global allocator watches the humanoid
 //! standing (servo), falling (many contacts, joint limits, events) and being logged.
 
+mod alloc_counter;
 mod sim_support;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use sim_support::humanoid_sim;
 use sot_runtime::backend::{Backend, Command, CommandMode, RobotState};
 use sot_runtime::sim::{CsvLog, NoiseOptions, SimOptions};
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 #[test]
 fn control_periods_and_logging_do_not_allocate() {
@@ -61,26 +36,23 @@ fn control_periods_and_logging_do_not_allocate() {
         sim.advance().unwrap();
         log.write_row(sim).unwrap();
     };
-    assert!(
-        ALLOCATIONS.load(Ordering::SeqCst) > 0,
-        "the counter sees the setup"
-    );
+    assert!(alloc_counter::count() > 0, "the counter sees the setup");
     // Standing.
     for tick in 0..50 {
         cycle(&mut sim, &mut command, tick);
     }
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = alloc_counter::count();
     for tick in 50..250 {
         cycle(&mut sim, &mut command, tick);
     }
-    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst) - before, 0, "standing");
+    assert_eq!(alloc_counter::count() - before, 0, "standing");
     // Falling: zero torque, the robot crumples onto the ground.
     command.mode = CommandMode::Torque;
     command.tau.fill(0.0);
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = alloc_counter::count();
     for tick in 250..1000 {
         cycle(&mut sim, &mut command, tick);
     }
-    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst) - before, 0, "falling");
+    assert_eq!(alloc_counter::count() - before, 0, "falling");
     assert!(sim.fallen());
 }
