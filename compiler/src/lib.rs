@@ -5,6 +5,7 @@
 
 pub mod check;
 pub mod lower;
+pub mod paths;
 pub mod report;
 pub mod stdlib;
 

@@ -146,33 +146,7 @@ pub fn without_spans(debug: &str) -> String {
     out
 }
 
-/// `target` relative to the directory `base` (both absolute and normalised), `/` separated.
-pub fn relative_path(base: &Path, target: &Path) -> String {
-    let normal = |path: &Path| {
-        let mut out = PathBuf::new();
-        for component in path.components() {
-            match component {
-                std::path::Component::ParentDir => {
-                    out.pop();
-                }
-                std::path::Component::CurDir => {}
-                other => out.push(other),
-            }
-        }
-        out
-    };
-    let (base, target) = (normal(base), normal(target));
-    let base: Vec<_> = base.components().collect();
-    let target: Vec<_> = target.components().collect();
-    let common = base.iter().zip(&target).take_while(|(a, b)| a == b).count();
-    let mut parts: Vec<String> = vec!["..".to_string(); base.len() - common];
-    parts.extend(
-        target[common..]
-            .iter()
-            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
-    );
-    parts.join("/")
-}
+pub use sot_compiler::paths::relative_path;
 
 /// Checks and compiles the piece at `path` (absolute) as `sotc compile` does, with the schedule
 /// beside the piece and the URDF named relative to the workspace root in messages. Returns the

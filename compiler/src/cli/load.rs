@@ -2,9 +2,10 @@
 //! as a model) and the trajectory files, with their paths made relative to the schedule.
 
 use std::collections::BTreeMap;
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 
 use sot_compiler::lower::{files_named, robot_request};
+use sot_compiler::paths::relative_path;
 use sot_compiler::{FileInput, Inputs, RobotInput};
 use sot_lang::ast::Piece;
 use sot_runtime::model::{BaseKind, Model};
@@ -41,39 +42,18 @@ impl Loaded {
     }
 }
 
-/// Lexically normalised absolute form of a path (`..` and `.` removed).
+/// The absolute form of `path`, from the current directory when relative.
 fn absolute(path: &Path) -> PathBuf {
-    let joined = if path.is_absolute() {
+    if path.is_absolute() {
         path.to_path_buf()
     } else {
         std::env::current_dir().unwrap_or_default().join(path)
-    };
-    let mut out = PathBuf::new();
-    for component in joined.components() {
-        match component {
-            Component::ParentDir => {
-                out.pop();
-            }
-            Component::CurDir => {}
-            other => out.push(other),
-        }
     }
-    out
 }
 
 /// `target` relative to the directory `base`, with `/` separators.
 pub fn relative(base: &Path, target: &Path) -> String {
-    let (base, target) = (absolute(base), absolute(target));
-    let base: Vec<_> = base.components().collect();
-    let target: Vec<_> = target.components().collect();
-    let common = base.iter().zip(&target).take_while(|(a, b)| a == b).count();
-    let mut parts: Vec<String> = vec!["..".to_string(); base.len() - common];
-    parts.extend(
-        target[common..]
-            .iter()
-            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
-    );
-    parts.join("/")
+    relative_path(&absolute(base), &absolute(target))
 }
 
 /// Loads the robot and files of `piece` (read from `piece_path`) for a schedule written into
