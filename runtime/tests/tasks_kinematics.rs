@@ -1,14 +1,16 @@
 //! Kinematic consistency of every task kernel on the free-flyer humanoid: the error's rate, the
-//! task acceleration `J a + J̇ v`, and a kinematic closed loop against finite differences.
+//! task acceleration `J a + J̇ v`, and a kinematic closed loop against finite differences. The
+//! gaze is also checked with a moving target, and outside its cone; the distance at zero.
 
 mod common_models;
 
-use nalgebra::{DMatrix, DVector, Matrix6xX};
-use sot_runtime::dynamics::{forward_kinematics, integrate, Data};
+use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
+use sot_runtime::dynamics::{forward_kinematics, forward_kinematics_positions, integrate, Data};
 use sot_runtime::model::Model;
+use sot_runtime::schedule::eval::ReferenceSample;
 use sot_runtime::schedule::robot::{FrameRef, JointRef};
 use sot_runtime::schedule::task::{Axis, Feature};
-use sot_runtime::tasks::{TaskKernel, TaskSpace};
+use sot_runtime::tasks::{FeatureOrder, TaskKernel, TaskSpace, GAZE_MAX_ANGLE};
 
 /// Step of the central finite differences (s).
 const FD_STEP: f64 = 1e-5;
@@ -46,6 +48,15 @@ fn frame(model: &Model, name: &str) -> FrameRef {
     FrameRef {
         name: name.to_string(),
         index: id.0 as u32,
+    }
+}
+
+/// The humanoid's camera frame with its optical axis along the frame's x axis (forward in the
+/// neutral posture).
+fn gaze(model: &Model) -> Feature {
+    Feature::Gaze {
+        frame: frame(model, "gaze"),
+        axis: [1.0, 0.0, 0.0],
     }
 }
 
@@ -99,45 +110,76 @@ fn features(model: &Model) -> Vec<(&'static str, Feature)> {
         ),
         ("posture", Feature::Posture { joints }),
         ("angular momentum", Feature::AngularMomentum { axes: xyz }),
+        ("gaze", gaze(model)),
+        (
+            "hand distance",
+            Feature::Distance {
+                a: frame(model, "l_hand"),
+                b: frame(model, "r_hand"),
+            },
+        ),
+        (
+            "foot to knee distance",
+            Feature::Distance {
+                a: frame(model, "r_sole"),
+                b: frame(model, "l_knee_link"),
+            },
+        ),
     ]
 }
 
-/// A kernel with its buffers.
+/// A kernel with its buffers. The reference moves as `r₀ + ṙ t + ½ r̈ t²` (static unless a
+/// test sets the rates).
 struct Probe<'m> {
     model: &'m Model,
     data: Data,
     kernel: TaskKernel,
     jacobian6: Matrix6xX<f64>,
     space: TaskSpace,
-    reference: Vec<f64>,
-    zero_rate: Vec<f64>,
+    base: ReferenceSample,
+    sample: ReferenceSample,
 }
 
 impl<'m> Probe<'m> {
     fn new(model: &'m Model, feature: &Feature) -> Probe<'m> {
         let kernel = TaskKernel::new(model, feature).expect("kernel");
-        let dim = kernel.dim();
+        let dim = kernel.reference_dim();
         Probe {
             model,
             data: Data::new(model),
+            space: kernel.new_space(model.nv),
             kernel,
             jacobian6: Matrix6xX::zeros(model.nv),
-            space: TaskSpace::new(dim, model.nv),
-            reference: vec![0.0; dim],
-            zero_rate: vec![0.0; dim],
+            base: ReferenceSample::new(dim),
+            sample: ReferenceSample::new(dim),
         }
     }
 
-    /// Holds the reference at the feature's value at `(q, v)`.
-    fn hold(&mut self, q: &DVector<f64>, v: &DVector<f64>) {
-        let mut out = vec![0.0; self.kernel.dim()];
+    /// Holds the reference at the feature's value at `(q, v)`; a gaze looks at `gaze_target`
+    /// (in the camera basis of its frame at q).
+    fn hold(&mut self, q: &DVector<f64>, v: &DVector<f64>, gaze_target: Vector3<f64>) {
+        let mut out = vec![0.0; self.kernel.reference_dim()];
         self.kernel
             .value(self.model, &mut self.data, q, v, &mut out);
-        self.reference = out;
+        if let TaskKernel::Gaze(g) = &self.kernel {
+            forward_kinematics_positions(self.model, &mut self.data, q);
+            let placement = sot_runtime::dynamics::frame_placement(self.model, &self.data, g.frame);
+            let p = placement.translation + placement.rotation * g.basis * gaze_target;
+            out.copy_from_slice(p.as_slice());
+        }
+        self.base.value = out;
+        self.base.d1.fill(0.0);
+        self.base.d2.fill(0.0);
     }
 
-    /// Evaluates the kernel at `(q, v)` as the controller does.
-    fn evaluate(&mut self, q: &DVector<f64>, v: &DVector<f64>) -> &TaskSpace {
+    /// Evaluates the kernel at `(q, v)` and time `t` of the reference, as the controller does.
+    fn evaluate_at(&mut self, q: &DVector<f64>, v: &DVector<f64>, t: f64) -> &TaskSpace {
+        for k in 0..self.base.value.len() {
+            let (r0, r1, r2) = (self.base.value[k], self.base.d1[k], self.base.d2[k]);
+            self.sample.value[k] = r0 + r1 * t + 0.5 * r2 * t * t;
+            self.sample.d1[k] = r1 + r2 * t;
+            self.sample.d2[k] = r2;
+        }
         let zero = DVector::zeros(self.model.nv);
         forward_kinematics(self.model, &mut self.data, q, v, &zero);
         self.kernel.evaluate(
@@ -145,18 +187,37 @@ impl<'m> Probe<'m> {
             &mut self.data,
             q,
             v,
-            &self.reference,
-            &self.zero_rate,
+            &self.sample,
             &mut self.jacobian6,
             &mut self.space,
         );
         &self.space
     }
 
+    fn evaluate(&mut self, q: &DVector<f64>, v: &DVector<f64>) -> &TaskSpace {
+        self.evaluate_at(q, v, 0.0)
+    }
+
     /// The error at `(q, v)`.
     fn error(&mut self, q: &DVector<f64>, v: &DVector<f64>) -> DVector<f64> {
         self.evaluate(q, v).error.clone()
     }
+
+    /// The error at `(q, v)` and reference time `t`.
+    fn error_at(&mut self, q: &DVector<f64>, v: &DVector<f64>, t: f64) -> DVector<f64> {
+        self.evaluate_at(q, v, t).error.clone()
+    }
+}
+
+/// A gaze target inside the camera's cone, in the camera basis: within 0.4 of the depth
+/// sideways, 0.5 m to 2 m ahead.
+fn target_in_view(rng: &mut Rng) -> Vector3<f64> {
+    let depth = 1.25 + 0.75 * rng.uniform();
+    Vector3::new(
+        0.4 * depth * rng.uniform(),
+        0.4 * depth * rng.uniform(),
+        depth,
+    )
 }
 
 fn random_state(model: &Model, rng: &mut Rng) -> (DVector<f64>, DVector<f64>) {
@@ -185,12 +246,13 @@ fn error_rate_is_jacobian_times_velocity() {
         for state in 0..STATES {
             let (q, v) = random_state(&model, &mut rng);
             // The reference is held at the current value, where the SO(3) log is unbiased.
-            probe.hold(&q, &v);
+            let target = target_in_view(&mut rng);
+            probe.hold(&q, &v, target);
             let space = probe.evaluate(&q, &v);
             let jv = &space.jacobian * &v;
-            let first_order = space.first_order;
+            let order = space.order;
             let rate = space.error_rate.clone();
-            if first_order {
+            if order != FeatureOrder::Acceleration {
                 continue;
             }
             let plus = shifted(&model, &q, &(&v * FD_STEP));
@@ -219,10 +281,11 @@ fn task_acceleration_is_jacobian_times_acceleration_plus_drift() {
         for state in 0..STATES {
             let (q, v) = random_state(&model, &mut rng);
             let a = rng.vector(model.nv, 2.0);
-            probe.hold(&q, &v);
+            let target = target_in_view(&mut rng);
+            probe.hold(&q, &v, target);
             let space = probe.evaluate(&q, &v);
             let predicted = &space.jacobian * &a + &space.drift;
-            let first_order = space.first_order;
+            let first_order = space.order == FeatureOrder::Rate;
             // q(t) = q ⊕ (v t + a t²/2) has velocity v and acceleration a at t = 0.
             let at = |t: f64| shifted(&model, &q, &(&v * t + &a * (0.5 * t * t)));
             let v_at = |t: f64| &v + &a * t;
@@ -252,7 +315,7 @@ fn kinematic_closed_loop_drives_each_error_to_zero() {
         let mut probe = Probe::new(&model, &feature);
         let (q_target, _) = random_state(&model, &mut rng);
         let zero = DVector::zeros(model.nv);
-        probe.hold(&q_target, &zero);
+        probe.hold(&q_target, &zero, Vector3::new(0.0, 0.0, 1.2));
         let mut q = shifted(&model, &q_target, &rng.vector(model.nv, 0.15));
         let mut v = rng.vector(model.nv, 0.3);
         let start = probe.error(&q, &v).norm();
@@ -260,7 +323,7 @@ fn kinematic_closed_loop_drives_each_error_to_zero() {
         let mut q_next = q.clone();
         for _ in 0..(duration / dt) as usize {
             let space = probe.evaluate(&q, &v);
-            let desired = if space.first_order {
+            let desired = if space.order == FeatureOrder::Rate {
                 -kp * &space.error
             } else {
                 -kp * &space.error - kv * &space.error_rate
@@ -278,4 +341,127 @@ fn kinematic_closed_loop_drives_each_error_to_zero() {
             "{name}: error {start:.3e} at the start, {end:.3e} after {duration} s"
         );
     }
+}
+
+/// Gaze with a moving target: the error rate and `J a + drift` include the target's velocity
+/// and acceleration, against finite differences in time of the error along `q(t)` and `p(t)`.
+#[test]
+fn gaze_follows_a_moving_target_to_second_order() {
+    let model = common_models::humanoid();
+    let mut rng = Rng(0x5eed_0004);
+    let h = 1e-4;
+    let mut probe = Probe::new(&model, &gaze(&model));
+    for state in 0..STATES {
+        let (q, v) = random_state(&model, &mut rng);
+        let a = rng.vector(model.nv, 2.0);
+        let target = target_in_view(&mut rng);
+        probe.hold(&q, &v, target);
+        for k in 0..3 {
+            probe.base.d1[k] = 0.5 * rng.uniform();
+            probe.base.d2[k] = 2.0 * rng.uniform();
+        }
+        let space = probe.evaluate(&q, &v);
+        assert_eq!(
+            space.singular_evaluations, 0,
+            "state {state}: target in view"
+        );
+        let rate = space.error_rate.clone();
+        let predicted = &space.jacobian * &a + &space.drift;
+        let at = |t: f64| shifted(&model, &q, &(&v * t + &a * (0.5 * t * t)));
+        let fd_rate = (probe.error_at(&at(h), &v, h) - probe.error_at(&at(-h), &v, -h)) / (2.0 * h);
+        let fd_acceleration = (probe.error_at(&at(h), &v, h) - probe.error_at(&q, &v, 0.0) * 2.0
+            + probe.error_at(&at(-h), &v, -h))
+            / (h * h);
+        let scale = v.norm() + 1.0;
+        assert!(
+            (&rate - &fd_rate).norm() <= RATE_TOLERANCE * scale * 10.0,
+            "state {state}: error rate {rate:?}, finite difference {fd_rate:?}"
+        );
+        let scale = a.norm() + v.norm_squared() + 3.0;
+        assert!(
+            (&predicted - &fd_acceleration).norm() <= ACCELERATION_TOLERANCE * scale,
+            "state {state}: J a + drift = {predicted:?}, finite difference {fd_acceleration:?}"
+        );
+    }
+}
+
+/// Outside the cone (beside or behind the camera) the error saturates at the cone's
+/// magnitude, with no NaN, the evaluation is counted, and the rows are turning rates whose
+/// drift is consistent: `J a + drift` is the time derivative of the error rate.
+#[test]
+fn gaze_outside_its_cone_saturates_and_counts() {
+    let model = common_models::humanoid();
+    let mut rng = Rng(0x5eed_0005);
+    let h = 1e-4;
+    let mut probe = Probe::new(&model, &gaze(&model));
+    let targets = [
+        Vector3::new(0.3, -0.2, -1.0),
+        Vector3::new(0.0, 0.0, -1.5),
+        Vector3::new(-1.0, 0.1, 0.2),
+    ];
+    for (state, target) in targets.into_iter().enumerate() {
+        let (q, v) = random_state(&model, &mut rng);
+        let a = rng.vector(model.nv, 2.0);
+        probe.hold(&q, &v, target);
+        let before = probe.space.singular_evaluations;
+        let space = probe.evaluate(&q, &v);
+        assert_eq!(
+            space.singular_evaluations,
+            before + 1,
+            "state {state}: counted"
+        );
+        let magnitude = space.error.norm();
+        assert!(
+            (magnitude - GAZE_MAX_ANGLE.tan()).abs() < 1e-12,
+            "state {state}: saturated error {magnitude}"
+        );
+        assert!(space.jacobian.iter().all(|x| x.is_finite()));
+        assert!(space.drift.iter().all(|x| x.is_finite()));
+        let predicted = &space.jacobian * &a + &space.drift;
+        let at = |t: f64| shifted(&model, &q, &(&v * t + &a * (0.5 * t * t)));
+        let v_at = |t: f64| &v + &a * t;
+        let rate_plus = probe.evaluate(&at(h), &v_at(h)).error_rate.clone();
+        let rate_minus = probe.evaluate(&at(-h), &v_at(-h)).error_rate.clone();
+        let fd = (rate_plus - rate_minus) / (2.0 * h);
+        let scale = a.norm() + v.norm_squared();
+        assert!(
+            (&predicted - &fd).norm() <= ACCELERATION_TOLERANCE * scale,
+            "state {state}: J a + drift = {predicted:?}, finite difference {fd:?}"
+        );
+    }
+    // A target at the camera's origin: zero rows, counted, no NaN.
+    let (q, v) = random_state(&model, &mut rng);
+    probe.hold(&q, &v, Vector3::zeros());
+    let before = probe.space.singular_evaluations;
+    let space = probe.evaluate(&q, &v);
+    assert_eq!(space.singular_evaluations, before + 1);
+    assert!(space
+        .error
+        .iter()
+        .chain(space.jacobian.iter())
+        .all(|x| *x == 0.0));
+}
+
+/// Two frames at the same place: the distance kernel counts the evaluation and gives finite
+/// rows.
+#[test]
+fn distance_between_coincident_frames_is_counted_not_nan() {
+    let model = common_models::humanoid();
+    let mut rng = Rng(0x5eed_0006);
+    let feature = Feature::Distance {
+        a: frame(&model, "r_hand"),
+        b: frame(&model, "r_hand"),
+    };
+    let mut probe = Probe::new(&model, &feature);
+    let (q, v) = random_state(&model, &mut rng);
+    probe.hold(&q, &v, Vector3::zeros());
+    let space = probe.evaluate(&q, &v);
+    assert_eq!(space.singular_evaluations, 1);
+    assert_eq!(space.error[0], 0.0);
+    assert!(space
+        .jacobian
+        .iter()
+        .chain(space.drift.iter())
+        .chain(space.error_rate.iter())
+        .all(|x| x.is_finite()));
 }

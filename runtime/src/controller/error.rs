@@ -21,7 +21,7 @@ pub enum ControllerError {
     #[error("limit `{limit}` is a `{kind}` limit, which the controller cannot enforce yet")]
     #[diagnostic(
         code(sot::controller::unsupported_limit),
-        help("use `joint_position`, `joint_velocity` or `joint_torque` limits")
+        help("bound joints, or a `com`, `position`, `posture`, `distance`, `angular_momentum` or `contact_force` feature")
     )]
     UnsupportedLimit {
         /// The limit's name.

@@ -26,7 +26,7 @@ use crate::schedule::robot::RobotBase;
 use crate::schedule::sampled::Trajectories;
 use crate::schedule::timeline::Timeline;
 use crate::schedule::Schedule;
-use crate::tasks::KinematicsNeed;
+use crate::tasks::{FeatureOrder, KinematicsNeed};
 
 pub use diagnostics::{Blocker, Counters, LevelDiagnostic, LevelStats, RowLabel, RowOwner};
 pub use error::ControllerError;
@@ -276,11 +276,11 @@ impl Controller {
         let after_kinematics = Instant::now();
         for pass in [KinematicsNeed::Frames, KinematicsNeed::OwnPasses] {
             for level in stack.levels.iter_mut() {
+                for limit in level.limits.iter_mut() {
+                    limit.evaluate(model, data, (q, v), pass, frame_jacobian);
+                }
                 for slot in level.tasks.iter_mut() {
-                    let need = slot.kernel.need();
-                    let in_pass = need == pass
-                        || (pass == KinematicsNeed::Frames && need == KinematicsNeed::Nothing);
-                    if !in_pass {
+                    if !slot.kernel.need().runs_in(pass) {
                         continue;
                     }
                     slot.activation = timeline
@@ -293,8 +293,7 @@ impl Controller {
                         data,
                         q,
                         v,
-                        &slot.sample.value,
-                        &slot.sample.d1,
+                        &slot.sample,
                         frame_jacobian,
                         &mut slot.space,
                     );
@@ -347,6 +346,10 @@ impl Controller {
             }
             self.output.point_count = point;
             self.ddq_prev.copy_from(&self.output.ddq);
+            for slot in stack.levels.iter_mut().flat_map(|l| l.tasks.iter_mut()) {
+                slot.kernel
+                    .record_solution(x_f, &slot.sample.value, &mut slot.space);
+            }
         }
         self.output.solved = solved;
         self.output.phase = phase;
@@ -410,6 +413,7 @@ fn fill_problem(
     let stack = &mut phases[phase];
     let PhaseStack {
         problem,
+        solver,
         contacts,
         levels,
         force_map,
@@ -417,6 +421,8 @@ fn fill_problem(
         inequality_labels,
         ..
     } = stack;
+
+    let x_prev = &solver.solution().x;
 
     // Top level: floating-base dynamics rows, contact accelerations, contact forces.
     let top = &mut problem.levels[0];
@@ -483,12 +489,14 @@ fn fill_problem(
             for r in 0..space.dim() {
                 // ẍ* = ẍ_ref − kp e − kv ė (seed paper, section II-A); a first-order feature
                 // uses ẋ_ref − kp e. Blend: ẍ_d = α ẍ* + (1 − α) ẍ₀ with ẍ₀ = J q̈_prev + J̇ q̇.
-                let desired = if space.first_order {
-                    task.sample.d1[r] - task.gains.kp * space.error[r]
-                } else {
-                    task.sample.d2[r]
-                        - task.gains.kp * space.error[r]
-                        - task.gains.kv * space.error_rate[r]
+                let desired = match space.order {
+                    FeatureOrder::Acceleration => {
+                        space.feedforward[r]
+                            - task.gains.kp * space.error[r]
+                            - task.gains.kv * space.error_rate[r]
+                    }
+                    FeatureOrder::Rate => space.feedforward[r] - task.gains.kp * space.error[r],
+                    FeatureOrder::Value => space.feedforward[r],
                 };
                 let c = hqp.equalities.a.row_mut(row);
                 let mut previous = space.drift[r];
@@ -497,8 +505,16 @@ fn fill_problem(
                     c[j] = scale * jij;
                     previous += jij * ddq_prev[j];
                 }
-                for cj in c[nv..].iter_mut() {
-                    *cj = 0.0;
+                // Force rows: ẍ₀ is the previous solution's value W f_prev.
+                let forces = space.force_jacobian.ncols();
+                for (j, cj) in c[nv..].iter_mut().enumerate() {
+                    let wij = if j < forces {
+                        space.force_jacobian[(r, j)]
+                    } else {
+                        0.0
+                    };
+                    *cj = scale * wij;
+                    previous += wij * x_prev.get(nv + j).copied().unwrap_or(0.0);
                 }
                 let blended = alpha * desired + (1.0 - alpha) * previous;
                 hqp.equalities.b[row] = scale * (blended - space.drift[r]);

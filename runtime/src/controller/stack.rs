@@ -6,7 +6,7 @@ use nalgebra::DMatrix;
 use crate::hqp::{LevelCapacity, Problem, Solver};
 use crate::model::Model;
 use crate::schedule::eval::{ReferenceSample, References};
-use crate::schedule::task::Gains;
+use crate::schedule::task::{Feature, Gains};
 use crate::schedule::Phase;
 use crate::tasks::{KernelError, TaskKernel, TaskSpace};
 
@@ -112,26 +112,35 @@ impl PhaseStack {
         for (level_index, level) in phase.levels.iter().enumerate() {
             let mut tasks = Vec::with_capacity(level.tasks.len());
             for (position, task) in level.tasks.iter().enumerate() {
-                let kernel = TaskKernel::new(model, &task.feature).map_err(|e| match e {
+                let kernel = match &task.feature {
+                    Feature::ContactForce { contact } => contacts
+                        .iter()
+                        .find(|c| &c.name == contact)
+                        .map(|c| TaskKernel::contact_force(&c.points, c.plane, c.offset - nv, nf))
+                        .ok_or_else(|| KernelError::UnknownContact(contact.clone())),
+                    feature => TaskKernel::new(model, feature),
+                }
+                .map_err(|e| match e {
                     KernelError::Unsupported(kind) => ControllerError::UnsupportedFeature {
                         task: task.name.clone(),
                         kind,
                     },
-                    KernelError::BadIndex(name) => ControllerError::BadIndex {
-                        item: task.name.clone(),
-                        name,
-                    },
+                    KernelError::BadIndex(name) | KernelError::UnknownContact(name) => {
+                        ControllerError::BadIndex {
+                            item: task.name.clone(),
+                            name,
+                        }
+                    }
                 })?;
                 let instance = references
                     .instance_of(index, level_index, position)
                     .expect("every task of a phase has an instance");
                 instance_slots[instance] = (level_index, position);
-                let dim = kernel.dim();
                 tasks.push(TaskSlot {
                     name: task.name.clone(),
                     instance,
-                    space: TaskSpace::new(dim, nv),
-                    sample: ReferenceSample::new(dim),
+                    space: kernel.new_space(nv),
+                    sample: ReferenceSample::new(kernel.reference_dim()),
                     kernel,
                     gains: task.gains,
                     weight: task.weight,
@@ -141,7 +150,7 @@ impl PhaseStack {
             let limits = level
                 .limits
                 .iter()
-                .map(|limit| LimitBlock::new(model, limit))
+                .map(|limit| LimitBlock::new(model, limit, &contacts, nf))
                 .collect::<Result<Vec<_>, _>>()?;
             let capacity = LevelCapacity {
                 equalities: tasks.iter().map(|t| t.space.dim()).sum(),

@@ -5,7 +5,7 @@ use nalgebra::DVector;
 use crate::dynamics::{centroidal_drift, centroidal_map, Data};
 use crate::model::Model;
 
-use super::TaskSpace;
+use super::{FeatureOrder, TaskSpace};
 
 /// The angular momentum about the CoM `k = A_g,ω q̇` (Orin, Goswami and Lee 2013). It is a
 /// first-order feature: the law is `k̇* = k̇_ref − kp (k − k_ref)` on the rows
@@ -49,7 +49,7 @@ impl AngularMomentumTask {
     ) {
         let drift = centroidal_drift(model, data, q, v);
         centroidal_map(model, data, q);
-        space.first_order = true;
+        space.order = FeatureOrder::Rate;
         for (row, &axis) in self.axes.iter().enumerate() {
             let mut k = 0.0;
             for (col, vj) in v.iter().enumerate() {
