@@ -1,6 +1,8 @@
 //! The control cycle allocates nothing and is deterministic: a counting global allocator
 //! watches the controller through phase changes and a ramped task insertion, on the humanoid
-//! in the simulator, and a second run reproduces every torque bit for bit.
+//! in the simulator, and a second run reproduces every torque bit for bit. A second schedule
+//! uses a gaze task, a contact-force task ramped in, and distance, CoM, momentum and force
+//! limits.
 
 mod alloc_counter;
 mod scenario_support;
@@ -52,6 +54,88 @@ fn schedule(model: &sot_runtime::model::Model) -> Schedule {
     )
 }
 
+/// A schedule with the features that are neither frame placements nor joints.
+fn feature_schedule(model: &sot_runtime::model::Model) -> Schedule {
+    let frame = |name: &str| {
+        format!(
+            r#"{{"name": "{name}", "index": {}}}"#,
+            model.frame_id(name).unwrap().0
+        )
+    };
+    let com = task(
+        "com",
+        r#"{"kind": "com", "axes": ["x", "y"]}"#,
+        30.0,
+        r#"{"kind": "initial"}"#,
+    );
+    let look = task(
+        "look",
+        &format!(
+            r#"{{"kind": "gaze", "frame": {}, "axis": [1.0, 0.0, 0.0]}}"#,
+            frame("r_hand")
+        ),
+        20.0,
+        r#"{"kind": "expression", "components": [{"op": "const", "value": 2.0},
+            {"op": "sin", "amplitude": 0.3, "frequency": 1.0, "phase": 0.0},
+            {"op": "const", "value": 0.8}]}"#,
+    );
+    let share = task(
+        "share",
+        r#"{"kind": "contact_force", "contact": "right_foot"}"#,
+        1.0,
+        r#"{"kind": "constant", "value": [0.0, 0.0, 300.0, 0.0, 0.0, 0.0]}"#,
+    );
+    let limits = format!(
+        r#"{{"tasks": [], "limits": [
+        {{"name": "palms", "kind": {{"kind": "feature", "feature": {{"kind": "distance",
+            "a": {}, "b": {}}}, "lower": [0.05], "upper": [null]}}}},
+        {{"name": "height", "kind": {{"kind": "feature", "feature": {{"kind": "com",
+            "axes": ["z"]}}, "lower": [0.3], "upper": [null]}}}},
+        {{"name": "spin", "kind": {{"kind": "feature", "feature": {{"kind": "angular_momentum",
+            "axes": ["x", "y", "z"]}}, "lower": [-50.0, -50.0, -50.0], "upper": [50.0, 50.0, 50.0]}}}},
+        {{"name": "grip", "kind": {{"kind": "feature", "feature": {{"kind": "contact_force",
+            "contact": "left_foot"}}, "lower": [-500.0, -500.0, 10.0, -100.0, -100.0, -100.0],
+            "upper": [500.0, 500.0, 700.0, 100.0, 100.0, 100.0]}}}}]}}"#,
+        frame("l_hand"),
+        frame("r_hand")
+    );
+    let com_level = format!(r#"{{"tasks": [{com}], "limits": []}}"#);
+    let look_level = format!(r#"{{"tasks": [{look}], "limits": []}}"#);
+    let share_level = format!(r#"{{"tasks": [{look}, {share}], "limits": []}}"#);
+    let posture_level = format!(r#"{{"tasks": [{}], "limits": []}}"#, posture(model, 10.0));
+    phased(
+        model,
+        &[
+            (
+                0.0,
+                0.3,
+                vec![
+                    limits.clone(),
+                    com_level.clone(),
+                    look_level,
+                    posture_level.clone(),
+                ],
+            ),
+            (
+                0.3,
+                0.5,
+                vec![
+                    limits.clone(),
+                    com_level.clone(),
+                    share_level.clone(),
+                    posture_level.clone(),
+                ],
+            ),
+            (
+                0.5,
+                0.8,
+                vec![limits, com_level, share_level, posture_level],
+            ),
+        ],
+        r#"{"start": 0.3, "end": 0.5, "change": {"kind": "insert_task", "task": "share", "level": 3}}"#,
+    )
+}
+
 /// Runs the schedule and returns the torques of every cycle, counting the allocations made
 /// inside `Controller::step` after the first cycle.
 fn run(schedule: &Schedule) -> (Vec<Vec<f64>>, usize) {
@@ -93,6 +177,24 @@ fn the_control_cycle_allocates_nothing_and_is_deterministic() {
     let (first, allocations) = run(&schedule);
     assert_eq!(allocations, 0, "allocations inside Controller::step");
     assert_eq!(first.len(), 160);
+    let (second, _) = run(&schedule);
+    assert!(
+        first
+            .iter()
+            .zip(&second)
+            .all(|(a, b)| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())),
+        "two runs give the same torques bit for bit"
+    );
+}
+
+#[test]
+fn the_cycle_with_gaze_force_tasks_and_feature_limits_allocates_nothing_and_is_deterministic() {
+    let model = humanoid();
+    let schedule = feature_schedule(&model);
+    let (first, allocations) = run(&schedule);
+    assert_eq!(allocations, 0, "allocations inside Controller::step");
+    assert_eq!(first.len(), 160);
+    assert!(first.iter().flatten().all(|tau| tau.is_finite()));
     let (second, _) = run(&schedule);
     assert!(
         first
