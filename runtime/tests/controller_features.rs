@@ -2,7 +2,7 @@
 //! simulator, in double support, each measured from the simulator's own state and sensors:
 //! the head tracks a moving point, a hand pulled towards the other stops at a distance limit,
 //! the CoM asked lower stops at a height limit, and the right foot's measured force moves to
-//! its reference.
+//! its reference while a force limit caps it in another run.
 #![allow(non_snake_case)]
 
 #[path = "scenario_support/mod.rs"]
@@ -43,6 +43,11 @@ const FORCE_SHARE: f64 = 0.6;
 /// Largest distance of the right foot's mean measured normal force to its reference, as a
 /// fraction of the weight, once the task is in.
 const FORCE_TOLERANCE: f64 = 0.03;
+/// The right foot's cap on its normal force, as a share of the weight.
+const FORCE_CAP_SHARE: f64 = 0.4;
+/// How far above its cap the measured force may go in any cycle after the first 0.1 s, as a
+/// fraction of the weight: the simulator's contact forces are not the controller's.
+const FORCE_CAP_TOLERANCE: f64 = 0.02;
 
 fn frame_ref(model: &Model, name: &str) -> String {
     let id = model.frame_id(name).expect("frame exists").0;
@@ -351,6 +356,73 @@ fn a_height_limit_stops_the_com_asked_lower() {
     );
 }
 
+/// The index of the right ankle's force sensor.
+fn right_ankle_sensor(sim: &Simulator) -> usize {
+    sim.info()
+        .wrench_frames
+        .iter()
+        .position(|f| f == "r_ankle_ft")
+        .expect("right ankle sensor")
+}
+
+/// The ground's force on the right foot in W, measured by its ankle sensor (N).
+fn right_foot_force(
+    model: &Model,
+    data: &mut Data,
+    sample: &CycleSample,
+    sensor: usize,
+) -> Vector3<f64> {
+    let (_, R_WS) = measured(model, data, &sample.state.q, "r_ankle_ft");
+    let w = sample.state.wrenches[sensor];
+    R_WS * Vector3::new(w[0], w[1], w[2])
+}
+
+#[test]
+fn a_force_limit_caps_the_measured_foot_force() {
+    let model = humanoid();
+    let weight = model.total_mass() * 9.81;
+    let cap = FORCE_CAP_SHARE * weight;
+    let grip = format!(
+        r#"{{"name": "grip", "kind": {{"kind": "feature",
+            "feature": {{"kind": "contact_force", "contact": "right_foot"}},
+            "lower": [-1000.0, -1000.0, 0.0, -200.0, -200.0, -200.0],
+            "upper": [1000.0, 1000.0, {cap:?}, 200.0, 200.0, 200.0]}}}}"#
+    );
+    let schedule = double_support(
+        &model,
+        2.0,
+        &[
+            format!(r#"{{"tasks": [], "limits": [{grip}]}}"#),
+            format!(r#"{{"tasks": [{}], "limits": []}}"#, com_hold()),
+            format!(r#"{{"tasks": [{}], "limits": []}}"#, posture(&model, 10.0)),
+        ],
+    );
+    let sim = simulator(&model);
+    let sensor = right_ankle_sensor(&sim);
+    let mut data = Data::new(&model);
+    let (mut largest, mut sum, mut count) = (0.0f64, 0.0, 0usize);
+    let (summary, _) = run_from(&model, &schedule, sim, |sample| {
+        if sample.t >= 0.1 {
+            let f = right_foot_force(&model, &mut data, sample, sensor);
+            largest = largest.max(f.z);
+            sum += f.z;
+            count += 1;
+        }
+    });
+    let mean = sum / count as f64;
+    println!("right foot normal force mean {mean:.1} N, largest {largest:.1} N, cap {cap:.1} N");
+    assert!(!summary.fell, "the robot fell: {:?}", summary.fall);
+    assert!((summary.duration - 2.0).abs() < 1e-9);
+    assert!(
+        largest <= cap + FORCE_CAP_TOLERANCE * weight,
+        "the right foot carried {largest} N, above its {cap} N cap"
+    );
+    assert!(
+        mean >= cap - FORCE_CAP_TOLERANCE * weight,
+        "the cap is not what holds the force: mean {mean} N, cap {cap} N"
+    );
+}
+
 #[test]
 fn a_force_task_moves_the_measured_foot_force_to_its_reference() {
     let model = humanoid();
@@ -388,19 +460,11 @@ fn a_force_task_moves_the_measured_foot_force_to_its_reference() {
         r#"{"start": 1.0, "end": 1.5, "change": {"kind": "insert_task", "task": "share", "level": 2}}"#,
     );
     let sim = simulator(&model);
-    let sensor = sim
-        .info()
-        .wrench_frames
-        .iter()
-        .position(|f| f == "r_ankle_ft")
-        .expect("right ankle sensor");
+    let sensor = right_ankle_sensor(&sim);
     let mut data = Data::new(&model);
     let (mut before, mut after) = ((0.0, 0usize), (0.0, 0usize));
     let (summary, _) = run_from(&model, &schedule, sim, |sample| {
-        // The sensor measures the ground's force on the foot; its world z is the normal force.
-        let (_, R_WS) = measured(&model, &mut data, &sample.state.q, "r_ankle_ft");
-        let w = sample.state.wrenches[sensor];
-        let f: Vector3<f64> = R_WS * Vector3::new(w[0], w[1], w[2]);
+        let f = right_foot_force(&model, &mut data, sample, sensor);
         if (0.5..1.0).contains(&sample.t) {
             before = (before.0 + f.z, before.1 + 1);
         } else if sample.t >= 2.0 {
