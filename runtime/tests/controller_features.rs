@@ -1,6 +1,6 @@
 //! The gaze task, distance and feature limits and contact-force regularisation in the
 //! simulator, in double support, each measured from the simulator's own state and sensors:
-//! the head tracks a moving point, a hand pulled towards the other stops at a distance limit,
+//! the head tracks a moving point (and survives a target behind it), a hand pulled towards the other stops at a distance limit,
 //! the CoM asked lower stops at a height limit, and the right foot's measured force moves to
 //! its reference while a force limit caps it in another run.
 #![allow(non_snake_case)]
@@ -219,6 +219,50 @@ fn head_tracks_a_moving_point_while_standing() {
         look.space.singular_evaluations, 0,
         "the target stayed in the cone"
     );
+    assert_eq!(controller.counters().singular_features, 0);
+}
+
+#[test]
+fn a_gaze_target_behind_the_head_is_counted_and_the_robot_stays_up() {
+    let model = humanoid();
+    let sim = simulator(&model);
+    let mut data = Data::new(&model);
+    let (head, _) = measured(&model, &mut data, sim.q(), "gaze");
+    let look = task(
+        "look",
+        &format!(
+            r#"{{"kind": "gaze", "frame": {}, "axis": [1.0, 0.0, 0.0]}}"#,
+            frame_ref(&model, "r_hand")
+        ),
+        30.0,
+        &format!(
+            r#"{{"kind": "constant", "value": [{:?}, {:?}, {:?}]}}"#,
+            head.x - 3.0,
+            head.y + 0.5,
+            head.z
+        ),
+    );
+    let schedule = double_support(
+        &model,
+        2.0,
+        &[
+            format!(r#"{{"tasks": [{}], "limits": []}}"#, com_hold()),
+            format!(r#"{{"tasks": [{look}], "limits": []}}"#),
+            format!(r#"{{"tasks": [{}], "limits": []}}"#, posture(&model, 10.0)),
+        ],
+    );
+    let schedule = with_frame(&schedule, &model, "gaze", "look");
+    let mut finite = true;
+    let (summary, controller) = run_from(&model, &schedule, sim, |sample| {
+        finite &= sample.tau.iter().all(|tau| tau.is_finite());
+    });
+    let singular = controller.counters().singular_features;
+    println!("{singular} singular gaze evaluations of {}", summary.cycles);
+    assert!(!summary.fell, "the robot fell: {:?}", summary.fall);
+    assert!((summary.duration - 2.0).abs() < 1e-9);
+    assert!(finite, "every torque is finite");
+    assert!(singular > 0, "the target behind the head is counted");
+    assert_eq!(summary.solver_invalid_input, 0);
 }
 
 #[test]

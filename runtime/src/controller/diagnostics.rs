@@ -127,6 +127,9 @@ pub struct Counters {
     pub top_infeasible_cycles: u64,
     /// Actuated torques at their limit, summed over cycles.
     pub torque_saturations: u64,
+    /// Task and limit features evaluated at a singular point (a gaze target outside the
+    /// camera's cone, two frames at the same place), summed over cycles.
+    pub singular_features: u64,
 }
 
 /// One line of the end-of-run diagnostics summary.

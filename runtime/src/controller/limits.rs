@@ -238,7 +238,8 @@ impl LimitBlock {
     }
 
     /// Evaluates a feature limit's kernel at `(q, v)` when its kinematics need is `pass` (see
-    /// [`TaskKernel::evaluate`]); joint limits need nothing. Allocates nothing.
+    /// [`TaskKernel::evaluate`]); joint limits need nothing. Returns 1 when the feature was
+    /// evaluated at a singular point, else 0. Allocates nothing.
     pub fn evaluate(
         &mut self,
         model: &Model,
@@ -246,20 +247,23 @@ impl LimitBlock {
         (q, v): (&DVector<f64>, &DVector<f64>),
         pass: KinematicsNeed,
         frame_jacobian: &mut Matrix6xX<f64>,
-    ) {
-        if let LimitQuantity::Feature(bound) = &mut self.quantity {
-            if bound.kernel.need().runs_in(pass) {
-                bound.kernel.evaluate(
-                    model,
-                    data,
-                    q,
-                    v,
-                    &bound.zero,
-                    frame_jacobian,
-                    &mut bound.space,
-                );
-            }
+    ) -> u64 {
+        let LimitQuantity::Feature(bound) = &mut self.quantity else {
+            return 0;
+        };
+        let before = bound.space.singular_evaluations;
+        if bound.kernel.need().runs_in(pass) {
+            bound.kernel.evaluate(
+                model,
+                data,
+                q,
+                v,
+                &bound.zero,
+                frame_jacobian,
+                &mut bound.space,
+            );
         }
+        bound.space.singular_evaluations - before
     }
 
     /// Writes the rows from `row`, with `M` and `b` of the dynamics and the force map `G`

@@ -264,6 +264,7 @@ impl Controller {
             phases,
             frame_jacobian,
             zero_nv,
+            counters,
             ..
         } = self;
         let stack = &mut phases[phase];
@@ -277,7 +278,8 @@ impl Controller {
         for pass in [KinematicsNeed::Frames, KinematicsNeed::OwnPasses] {
             for level in stack.levels.iter_mut() {
                 for limit in level.limits.iter_mut() {
-                    limit.evaluate(model, data, (q, v), pass, frame_jacobian);
+                    counters.singular_features +=
+                        limit.evaluate(model, data, (q, v), pass, frame_jacobian);
                 }
                 for slot in level.tasks.iter_mut() {
                     if !slot.kernel.need().runs_in(pass) {
@@ -288,6 +290,7 @@ impl Controller {
                         .factor(t)
                         .value;
                     references.evaluate(phase, slot.instance, t, &mut slot.sample);
+                    let singular = slot.space.singular_evaluations;
                     slot.kernel.evaluate(
                         model,
                         data,
@@ -297,6 +300,7 @@ impl Controller {
                         frame_jacobian,
                         &mut slot.space,
                     );
+                    counters.singular_features += slot.space.singular_evaluations - singular;
                 }
             }
         }
