@@ -492,7 +492,8 @@ fn fill_problem(
             let space = &task.space;
             for r in 0..space.dim() {
                 // ẍ* = ẍ_ref − kp e − kv ė (seed paper, section II-A); a first-order feature
-                // uses ẋ_ref − kp e. Blend: ẍ_d = α ẍ* + (1 − α) ẍ₀ with ẍ₀ = J q̈_prev + J̇ q̇.
+                // uses ẋ_ref − kp e, a force its reference. Blend: ẍ_d = α ẍ* + (1 − α) ẍ₀
+                // with ẍ₀ = J q̈_prev + J̇ q̇ (+ W f_prev for forces).
                 let desired = match space.order {
                     FeatureOrder::Acceleration => {
                         space.feedforward[r]
@@ -509,7 +510,6 @@ fn fill_problem(
                     c[j] = scale * jij;
                     previous += jij * ddq_prev[j];
                 }
-                // Force rows: ẍ₀ is the previous solution's value W f_prev.
                 let forces = space.force_jacobian.ncols();
                 for (j, cj) in c[nv..].iter_mut().enumerate() {
                     let wij = if j < forces {
