@@ -23,8 +23,9 @@ use sot_runtime::tasks::{KinematicsNeed, TaskKernel, TaskSpace};
 /// Control period of the Taylor check (s).
 const PERIOD: f64 = 0.005;
 /// Largest distance of the feature after one period at its row's bound to the bound (m): the
-/// Taylor expansion's remainder (third order in the step) for a bound 1 mm away.
-const TAYLOR_TOLERANCE: f64 = 1e-6;
+/// expansion's third-order remainder at velocities of 0.2 per entry, well below what a missing
+/// drift (`½ δt² J̇ q̇`, 2e-7 m and more at these states) would leave.
+const TAYLOR_TOLERANCE: f64 = 1e-7;
 /// Largest difference between the kernel's wrench through `J_cᵀ` and the force map (N, N m).
 const WRENCH_TOLERANCE: f64 = 1e-9;
 
@@ -69,13 +70,21 @@ fn contact(model: &Model, shape: &str) -> Contact {
 /// The feature value the limit bounds, computed without the kernels.
 fn measured(model: &Model, q: &DVector<f64>, which: &str) -> f64 {
     let mut data = Data::new(model);
-    if which == "com" {
-        return com(model, &mut data, q).z;
+    let place = |data: &Data, name: &str| {
+        frame_placement(model, data, model.frame_id(name).unwrap()).translation
+    };
+    match which {
+        "com" => com(model, &mut data, q).z,
+        "hand height" => {
+            forward_kinematics_positions(model, &mut data, q);
+            place(&data, "r_hand").z
+        }
+        "knee" => q[model.joints[model.joint_id("l_knee").unwrap().0].idx_q],
+        _ => {
+            forward_kinematics_positions(model, &mut data, q);
+            (place(&data, "l_hand") - place(&data, "r_hand")).norm()
+        }
     }
-    forward_kinematics_positions(model, &mut data, q);
-    let a = frame_placement(model, &data, model.frame_id("l_hand").unwrap()).translation;
-    let b = frame_placement(model, &data, model.frame_id("r_hand").unwrap()).translation;
-    (a - b).norm()
 }
 
 #[test]
@@ -83,9 +92,20 @@ fn a_feature_limit_row_at_its_bound_lands_the_feature_on_the_bound_after_one_per
     let model = common_models::humanoid();
     let nv = model.nv;
     let mut rng = Rng(0x5eed_0101);
-    for (which, feature) in [
-        ("com", r#"{"kind": "com", "axes": ["z"]}"#.to_string()),
+    let knee = format!(
+        r#"{{"kind": "posture", "joints": [{{"name": "l_knee", "index": {}}}]}}"#,
+        model.joint_id("l_knee").unwrap().0
+    );
+    let hand = format!(
+        r#"{{"kind": "position", "frame": {}, "axes": ["z"]}}"#,
+        frame(&model, "r_hand")
+    );
+    for (which, component, feature) in [
+        ("com", "z", r#"{"kind": "com", "axes": ["z"]}"#.to_string()),
+        ("hand height", "z", hand),
+        ("knee", "l_knee", knee),
         (
+            "distance",
             "distance",
             format!(
                 r#"{{"kind": "distance", "a": {}, "b": {}}}"#,
@@ -98,9 +118,18 @@ fn a_feature_limit_row_at_its_bound_lands_the_feature_on_the_bound_after_one_per
             let mut q = model.neutral();
             let q0 = q.clone();
             integrate(&model, &q0, &rng.vector(nv, 0.3), 1.0, &mut q);
-            let v = rng.vector(nv, 0.5);
+            let v = rng.vector(nv, 0.2);
             let x0 = measured(&model, &q, which);
-            let bound = x0 - 0.001;
+            // The bound sits 0.1 mm short of where the feature goes without acceleration, from
+            // a central difference of the measured feature along v.
+            let h = 1e-6;
+            let along = |t: f64| {
+                let mut out = q.clone();
+                integrate(&model, &q, &(&v * t), 1.0, &mut out);
+                measured(&model, &out, which)
+            };
+            let x_dot = (along(h) - along(-h)) / (2.0 * h);
+            let bound = x0 + PERIOD * x_dot - 1e-4;
             let spec = limit(&format!(
                 r#"{{"name": "bound", "kind": {{"kind": "feature", "feature": {feature},
                     "lower": [{bound:?}], "upper": [null]}}}}"#
@@ -133,10 +162,7 @@ fn a_feature_limit_row_at_its_bound_lands_the_feature_on_the_bound_after_one_per
             );
             assert_eq!(rows, 1);
             assert_eq!(labels[0], RowLabel::new(owner, 0));
-            assert_eq!(
-                block.joints,
-                [if which == "com" { "z" } else { "distance" }]
-            );
+            assert_eq!(block.joints, [component]);
             let ineq = &problem.levels[0].inequalities;
             let c = DVector::from_row_slice(ineq.c.row(0));
             // The smallest q̈ on the bound: c q̈ = lower.
