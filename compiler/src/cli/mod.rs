@@ -14,6 +14,8 @@ mod fmt;
 mod hqp;
 mod load;
 mod model;
+mod progress;
+mod row_writer;
 mod run;
 mod schedule;
 mod sim;

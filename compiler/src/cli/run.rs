@@ -3,13 +3,15 @@
 //!
 //! Exit status: 0 when the run completed (a fall is a result, not an error), 1 when the schedule,
 //! the robot model or the trajectories have errors or the controller cannot execute the
-//! schedule, 2 on usage or IO errors.
+//! schedule, 2 on usage or IO errors, 130 when Ctrl-C (SIGINT) or SIGTERM stopped the run (the
+//! log so far and both summaries are written). A second Ctrl-C exits at once with 130.
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 use miette::{GraphicalReportHandler, GraphicalTheme, NamedSource, Report};
 use sot_runtime::backend::CommandMode;
@@ -19,6 +21,12 @@ use sot_runtime::run::{run as run_schedule, RunOptions, RunSummary};
 use sot_runtime::schedule::sampled::Trajectories;
 use sot_runtime::schedule::{ContactShape, RobotBase, Schedule, DEFAULT_CONTROL_PERIOD};
 use sot_runtime::sim::{Foot, SimOptions, Simulator};
+
+use super::progress::Progress;
+use super::row_writer::RowWriter;
+
+/// The exit status of a run stopped by a signal: 128 + SIGINT, as shells report it.
+pub const INTERRUPTED: u8 = 130;
 
 /// The backend that executes the schedule.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -70,17 +78,45 @@ pub struct Failure {
 
 /// Runs `sotc run`.
 pub fn run(args: Args) -> ExitCode {
-    match execute(&args) {
+    let stop = Arc::new(AtomicBool::new(false));
+    if let Err(error) = stop_on_signals(&stop) {
+        eprintln!("warning: Ctrl-C will not stop the run cleanly: {error}");
+    }
+    match execute(&args, &stop) {
         Ok(summary) => {
             print!("{summary}");
             println!("wrote {}", args.out.display());
-            ExitCode::SUCCESS
+            if summary.interrupted {
+                eprintln!(
+                    "interrupted at {:.3} s; the log holds the {} cycles run so far",
+                    summary.duration, summary.cycles
+                );
+                ExitCode::from(INTERRUPTED)
+            } else {
+                ExitCode::SUCCESS
+            }
         }
         Err(failure) => {
             eprint!("{}", failure.message);
             ExitCode::from(failure.status)
         }
     }
+}
+
+/// Makes SIGINT (Ctrl-C) and SIGTERM set `stop`, which the run loop reads every cycle; a second
+/// signal, once `stop` is set, exits at once with [`INTERRUPTED`].
+fn stop_on_signals(stop: &Arc<AtomicBool>) -> std::io::Result<()> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    for signal in [SIGINT, SIGTERM] {
+        // Registered first, so it sees the flag as it was before this signal set it.
+        signal_hook::flag::register_conditional_shutdown(
+            signal,
+            i32::from(INTERRUPTED),
+            Arc::clone(stop),
+        )?;
+        signal_hook::flag::register(signal, Arc::clone(stop))?;
+    }
+    Ok(())
 }
 
 fn fail(status: u8, report: Report) -> Failure {
@@ -126,8 +162,9 @@ fn load_schedule(path: &Path) -> Result<Schedule, Failure> {
 }
 
 /// Loads the schedule (compiling it first when given a `.sot` piece) and its robot, runs it,
-/// and writes the three output files.
-pub fn execute(args: &Args) -> Result<RunSummary, Failure> {
+/// and writes the three output files. The run stops early, writing all three, when `stop` is
+/// set.
+pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
     if let Some(duration) = args.duration {
         if !(duration.is_finite() && duration > 0.0) {
             return Err(fail(
@@ -226,8 +263,7 @@ pub fn execute(args: &Args) -> Result<RunSummary, Failure> {
             "choose a writable `--out` directory",
         )
     })?;
-    let mut log = BufWriter::new(file);
-    let stop = AtomicBool::new(false);
+    let mut log = RowWriter::new(file);
     let options = RunOptions {
         duration: args.duration,
         realtime: args.realtime,
@@ -237,16 +273,24 @@ pub fn execute(args: &Args) -> Result<RunSummary, Failure> {
         },
         stop_on_fall: true,
     };
+    let duration = args.duration.unwrap_or(schedule.horizon);
+    let mut progress = Progress::new((duration / schedule.control_period).round() as u64);
+    let mut completed = 0;
     let summary = run_schedule(
         &mut controller,
         &mut sim,
         &schedule,
         options,
         Some(&mut log),
-        &stop,
-        |_| {},
-    )
-    .map_err(|e| fail(2, Report::new(e)))?;
+        stop,
+        |_| {
+            completed += 1;
+            progress.cycle(completed);
+        },
+    );
+    progress.finish();
+    let summary = summary.map_err(|e| fail(2, Report::new(e)))?;
+    drop(log);
     let json_path = args.out.join("summary.json");
     let json = serde_json::to_string_pretty(&summary).expect("the summary serialises");
     std::fs::write(&json_path, json + "\n").map_err(|e| {
@@ -281,6 +325,10 @@ pub fn execute(args: &Args) -> Result<RunSummary, Failure> {
 mod tests {
     use super::*;
 
+    fn execute_now(args: &Args) -> Result<RunSummary, Failure> {
+        execute(args, &AtomicBool::new(false))
+    }
+
     fn args(schedule: &str) -> Args {
         Args {
             schedule: Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -296,7 +344,7 @@ mod tests {
 
     #[test]
     fn a_missing_schedule_is_an_io_error_with_status_2() {
-        let failure = execute(&args("tests/schedule/no_such.schedule.json")).unwrap_err();
+        let failure = execute_now(&args("tests/schedule/no_such.schedule.json")).unwrap_err();
         assert_eq!(failure.status, 2);
         assert!(
             failure.message.contains("cannot read schedule"),
@@ -309,7 +357,7 @@ mod tests {
     fn a_short_stand_run_writes_the_log_and_both_summaries() {
         let mut run = args("runtime/tests/scenario_support/stand.schedule.json");
         run.out = std::env::temp_dir().join("sotc_run_test_stand");
-        let summary = execute(&run).expect("the stand schedule runs");
+        let summary = execute_now(&run).expect("the stand schedule runs");
         assert!(!summary.fell);
         assert_eq!(summary.cycles, 20);
         let log = std::fs::read_to_string(run.out.join("log.csv")).unwrap();
@@ -327,7 +375,7 @@ mod tests {
     fn a_non_positive_duration_is_a_usage_error_with_status_2() {
         let mut run = args("runtime/tests/scenario_support/stand.schedule.json");
         run.duration = Some(-1.0);
-        let failure = execute(&run).unwrap_err();
+        let failure = execute_now(&run).unwrap_err();
         assert_eq!(failure.status, 2);
         assert!(
             failure.message.contains("--duration"),
@@ -350,7 +398,7 @@ mod tests {
         let mut run = args("unused");
         run.schedule = piece;
         run.out = dir.join("out");
-        let summary = execute(&run).expect("the piece compiles and runs");
+        let summary = execute_now(&run).expect("the piece compiles and runs");
         assert!(!summary.fell);
         assert_eq!(summary.cycles, 20, "0.1 s at the default 5 ms period");
         assert!(run.out.join("log.csv").is_file());
@@ -365,7 +413,7 @@ mod tests {
         let mut run = args("unused");
         run.schedule = piece;
         run.out = dir.join("out");
-        assert_eq!(execute(&run).unwrap_err().status, 1);
+        assert_eq!(execute_now(&run).unwrap_err().status, 1);
         assert!(!run.out.exists(), "nothing is run, so nothing is written");
     }
 
