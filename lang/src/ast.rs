@@ -240,6 +240,8 @@ pub enum ActionKind {
     SwitchStack(Ident),
     /// `end`: the piece ends.
     End,
+    /// `flight`: the robot is meant to have no contact during the entry's `from ... to` window.
+    Flight,
 }
 
 /// Where an inserted or moved task goes in the current stack.

@@ -231,6 +231,12 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/E0407.md"),
     },
     Code {
+        code: "E0420",
+        severity: Severity::Error,
+        summary: "flight without a time window",
+        explanation: include_str!("codes/E0420.md"),
+    },
+    Code {
         code: "E0501",
         severity: Severity::Error,
         summary: "unknown link or frame of the URDF",
@@ -313,6 +319,18 @@ pub const CODES: &[Code] = &[
         severity: Severity::Error,
         summary: "joint listed twice",
         explanation: include_str!("codes/E0514.md"),
+    },
+    Code {
+        code: "E0520",
+        severity: Severity::Error,
+        summary: "contact during a declared flight",
+        explanation: include_str!("codes/E0520.md"),
+    },
+    Code {
+        code: "E0521",
+        severity: Severity::Error,
+        summary: "flight of a fixed-base robot",
+        explanation: include_str!("codes/E0521.md"),
     },
     Code {
         code: "W0001",

@@ -363,6 +363,7 @@ fn action_text(action: &Action) -> String {
         }
         ActionKind::SwitchStack(stack) => format!("stack {stack}"),
         ActionKind::End => "end".to_string(),
+        ActionKind::Flight => "flight".to_string(),
     };
     if let Some(blend) = &action.blend {
         text.push_str(&format!(" over {}", expr_text(blend)));

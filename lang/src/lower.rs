@@ -215,7 +215,7 @@ impl Lowerer {
                     blend = Some(self.expr_of_time(children(part).next().expect("time")))
                 }
                 Rule::position => position = Some(self.position(part)),
-                Rule::kw_end => {}
+                Rule::kw_end | Rule::kw_flight => {}
                 _ => reference = Some(self.expr(part)),
             }
         }
@@ -237,6 +237,7 @@ impl Lowerer {
                 reference: reference.expect("follow reference"),
             },
             Rule::switch_stack => ActionKind::SwitchStack(first()),
+            Rule::flight => ActionKind::Flight,
             _ => ActionKind::End,
         };
         Action { kind, blend, span }

@@ -450,6 +450,17 @@ pub enum CheckError {
         #[label("zero duration: the torques jump")]
         span: Span,
     },
+    /// `flight` in an `at` entry, which has no window for the flight.
+    #[error("`flight` needs a time window")]
+    #[diagnostic(
+        code(E0420),
+        help("declare the flight over the time without contact, e.g. `from 2 s to 2.3 s: flight`")
+    )]
+    FlightAtInstant {
+        /// The `flight` action.
+        #[label("an `at` entry is an instant")]
+        span: Span,
+    },
 }
 
 impl CheckError {
@@ -483,7 +494,8 @@ impl CheckError {
             | DuplicateEntry { span, .. }
             | UnknownModule { span, .. }
             | Unused { span, .. }
-            | InstantBlend { span } => *span,
+            | InstantBlend { span }
+            | FlightAtInstant { span } => *span,
             MismatchedDimensions { left_span, .. } => *left_span,
             InvertedBounds { lower_span, .. } => *lower_span,
             EmptyInterval { from_span, .. } => *from_span,

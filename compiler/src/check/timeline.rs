@@ -157,6 +157,12 @@ impl Checker<'_> {
                     ActionKind::SwitchStack(stack) => {
                         self.expect_decl(stack, "a stack", |k| k == DeclKind::Stack);
                     }
+                    ActionKind::Flight => {
+                        if stop_expr.is_none() {
+                            self.problems
+                                .push(CheckError::FlightAtInstant { span: action.span });
+                        }
+                    }
                     ActionKind::End => {
                         if let (Some(start), None) = (start, end) {
                             end = Some((start, action.span));

@@ -228,7 +228,7 @@ pub enum LowerError {
     #[diagnostic(
         code(W0501),
         severity(Warning),
-        help("make a contact before this time, or release the last contact later; without contact a free-flyer robot falls")
+        help("make a contact before this time, or release the last contact later; without contact a free-flyer robot falls; if the robot is meant to fly, declare it: `from {from} to {until}: flight`")
     )]
     NoContact {
         /// When the contact-free stretch starts.
@@ -237,6 +237,32 @@ pub enum LowerError {
         until: String,
         /// The action that leaves the robot without contact.
         #[label("no contact after this")]
+        span: Span,
+    },
+    /// A contact active during a declared flight.
+    #[error("contact `{contact}` is active at {time}, during a declared flight")]
+    #[diagnostic(code(E0520))]
+    FlightWithContact {
+        /// The contact.
+        contact: String,
+        /// The first time of the flight at which it is active.
+        time: String,
+        /// The `flight` action.
+        #[label("flight declared here")]
+        span: Span,
+        /// What to change.
+        #[help]
+        help: String,
+    },
+    /// A flight declared for a robot bolted to the world.
+    #[error("a fixed-base robot cannot fly")]
+    #[diagnostic(
+        code(E0521),
+        help("remove the `flight` action, or declare the robot with `base: free_flyer`")
+    )]
+    FlightOnFixedBase {
+        /// The `flight` action.
+        #[label("the robot's base is `fixed`")]
         span: Span,
     },
     /// A level that the levels above leave no freedom.
@@ -281,6 +307,8 @@ impl LowerError {
             | NoEnd { span }
             | DuplicateJoint { span, .. }
             | NoContact { span, .. }
+            | FlightWithContact { span, .. }
+            | FlightOnFixedBase { span }
             | OverConstrained { span, .. } => *span,
         }
     }

@@ -1,11 +1,13 @@
-//! The checks of the phases a piece lowers to: a free-flyer robot with no contact (W0501),
-//! and a level that the contacts and the levels above leave no freedom (W0502).
+//! The checks of the phases a piece lowers to: a free-flyer robot with no contact and no
+//! declared flight (W0501), a contact during a declared flight (E0520), and a level that the
+//! contacts and the levels above leave no freedom (W0502).
 
 use sot_lang::ast::ItemKind;
 use sot_lang::Span;
 use sot_runtime::schedule::{Change, Feature, Phase, Task, Transition};
 
 use super::error::LowerError;
+use super::timeline::Flight;
 use super::Lowerer;
 
 fn seconds(value: f64) -> String {
@@ -13,8 +15,44 @@ fn seconds(value: f64) -> String {
 }
 
 impl Lowerer<'_, '_> {
-    /// Warns about stretches without any contact on a free-flyer robot.
-    pub(super) fn support(&mut self, phases: &[Phase], releases: &[(f64, Span)], horizon: f64) {
+    /// Reports contacts during declared flights, and warns about stretches without any
+    /// contact on a free-flyer robot that no declared flight covers.
+    pub(super) fn support(
+        &mut self,
+        phases: &[Phase],
+        releases: &[(f64, Span)],
+        flights: &[Flight],
+        horizon: f64,
+    ) {
+        for flight in flights {
+            let touching = phases.iter().find(|phase| {
+                phase.start < flight.end && phase.end > flight.start && !phase.contacts.is_empty()
+            });
+            if let Some(phase) = touching {
+                let contact = &phase.contacts[0].name;
+                let time = phase.start.max(flight.start);
+                // When the contacts active at the flight's start have all ended, if they do.
+                let free_from = phases
+                    .iter()
+                    .find(|p| p.end > time && p.start < flight.end && p.contacts.is_empty())
+                    .map(|p| p.start.max(time));
+                let help = match free_from {
+                    Some(free) if phase.start <= flight.start => format!(
+                        "start the flight at {}, when the last release ends, or release `{contact}` earlier",
+                        seconds(free)
+                    ),
+                    _ => format!(
+                        "release `{contact}` before the flight, or make it after the flight ends"
+                    ),
+                };
+                self.report(LowerError::FlightWithContact {
+                    contact: contact.clone(),
+                    time: seconds(time),
+                    span: flight.span,
+                    help,
+                });
+            }
+        }
         let timeline_span = self
             .piece
             .items
@@ -32,15 +70,25 @@ impl Lowerer<'_, '_> {
                 index += 1;
             }
             let until = phases.get(index).map_or(horizon, |phase| phase.start);
-            let span = releases
-                .iter()
-                .find(|(time, _)| *time == from)
-                .map_or(timeline_span, |(_, span)| *span);
-            self.report(LowerError::NoContact {
-                from: seconds(from),
-                until: seconds(until),
-                span,
-            });
+            for (from, until) in uncovered(from, until, flights) {
+                // The release that left the robot without contact, or the flight that ended.
+                let span = releases
+                    .iter()
+                    .find(|(time, _)| *time == from)
+                    .map(|(_, span)| *span)
+                    .or_else(|| {
+                        flights
+                            .iter()
+                            .find(|flight| flight.end == from)
+                            .map(|flight| flight.span)
+                    })
+                    .unwrap_or(timeline_span);
+                self.report(LowerError::NoContact {
+                    from: seconds(from),
+                    until: seconds(until),
+                    span,
+                });
+            }
         }
     }
 
@@ -102,5 +150,56 @@ impl Lowerer<'_, '_> {
                     .sum::<usize>();
             }
         }
+    }
+}
+
+/// The parts of `[from, until)` that no declared flight covers, in time order.
+fn uncovered(from: f64, until: f64, flights: &[Flight]) -> Vec<(f64, f64)> {
+    let mut windows: Vec<(f64, f64)> = flights
+        .iter()
+        .filter(|flight| flight.start < until && flight.end > from)
+        .map(|flight| (flight.start, flight.end))
+        .collect();
+    windows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut parts = Vec::new();
+    let mut cursor = from;
+    for (start, end) in windows {
+        if start > cursor {
+            parts.push((cursor, start.min(until)));
+        }
+        cursor = cursor.max(end);
+    }
+    if cursor < until {
+        parts.push((cursor, until));
+    }
+    parts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn flight(start: f64, end: f64) -> Flight {
+        Flight {
+            start,
+            end,
+            span: Span::new(0, 0),
+        }
+    }
+
+    #[test]
+    fn declared_flights_cover_parts_of_a_contact_free_stretch() {
+        assert_eq!(uncovered(1.0, 2.0, &[]), vec![(1.0, 2.0)]);
+        assert_eq!(uncovered(1.0, 2.0, &[flight(1.0, 2.0)]), vec![]);
+        assert_eq!(uncovered(1.0, 2.0, &[flight(0.5, 2.5)]), vec![]);
+        assert_eq!(
+            uncovered(1.0, 2.0, &[flight(1.5, 1.7), flight(1.2, 1.4)]),
+            vec![(1.0, 1.2), (1.4, 1.5), (1.7, 2.0)]
+        );
+        assert_eq!(
+            uncovered(1.0, 2.0, &[flight(1.0, 1.5), flight(1.4, 1.8)]),
+            vec![(1.8, 2.0)]
+        );
+        assert_eq!(uncovered(1.0, 2.0, &[flight(3.0, 4.0)]), vec![(1.0, 2.0)]);
     }
 }

@@ -70,6 +70,19 @@ struct State<'p> {
     transitions: Vec<Transition>,
     /// The action that left the robot without contact, with its time.
     releases: Vec<(f64, Span)>,
+    /// The declared flights: their windows and `flight` actions.
+    flights: Vec<Flight>,
+}
+
+/// A declared flight: `from start to end: flight`.
+#[derive(Clone, Copy)]
+pub(super) struct Flight {
+    /// Start of the window (s).
+    pub start: f64,
+    /// End of the window (s).
+    pub end: f64,
+    /// The `flight` action.
+    pub span: Span,
 }
 
 impl State<'_> {
@@ -195,6 +208,16 @@ impl<'p> Lowerer<'p, '_> {
     ) {
         match &action.kind {
             ActionKind::End => {}
+            ActionKind::Flight => {
+                // `flight` in an `at` entry is an error of the checks before lowering.
+                if during {
+                    state.flights.push(Flight {
+                        start,
+                        end,
+                        span: action.span,
+                    });
+                }
+            }
             ActionKind::MakeContact(names) => {
                 for name in names {
                     if state.contacts.contains_key(&name.name) {
@@ -808,6 +831,11 @@ impl<'p> Lowerer<'p, '_> {
             RobotBase::Fixed
         };
         let phases = plan.phases(horizon, base);
+        if !free_flyer {
+            for flight in &state.flights {
+                self.report(LowerError::FlightOnFixedBase { span: flight.span });
+            }
+        }
         // The phase warnings wait until the errors are fixed: a contact or task that failed to
         // lower would make them wrong.
         let errors = self.problems.iter().any(|problem| {
@@ -818,7 +846,7 @@ impl<'p> Lowerer<'p, '_> {
         });
         if !errors {
             if free_flyer {
-                self.support(&phases, &state.releases, horizon);
+                self.support(&phases, &state.releases, &state.flights, horizon);
             }
             let spans: Vec<Span> = levels.iter().map(|slot| state.slot_spans[*slot]).collect();
             self.budget(&phases, &spans, &transitions);
