@@ -48,6 +48,17 @@ impl Diagnostic for WithSource<'_> {
     fn source_code(&self) -> Option<&dyn SourceCode> {
         Some(self.source)
     }
+    fn related<'b>(&'b self) -> Option<Box<dyn Iterator<Item = &'b dyn Diagnostic> + 'b>> {
+        self.problem.related()
+    }
+}
+
+/// The place in the URDF that a problem points to, if any.
+fn urdf_site(problem: &Problem) -> Option<&crate::lower::urdf_site::UrdfSite> {
+    match problem {
+        Problem::Lower(error) => error.urdf(),
+        _ => None,
+    }
 }
 
 /// How to render problems for people.
@@ -121,24 +132,34 @@ fn range_json(source: &str, start: usize, end: usize) -> Value {
     })
 }
 
-/// The problems of the file `name` as JSON objects, one per problem.
+/// The problems of the file `name` as JSON objects, one per problem. Each label names its
+/// `file`: the piece, or the URDF for the label where the URDF defines a name.
 pub fn render_json(problems: &[Problem], name: &str, source: &str) -> Vec<Value> {
     problems
         .iter()
         .map(|problem| {
             let span = problem.span();
-            let labels: Vec<Value> = problem
+            let mut labels: Vec<Value> = problem
                 .labels()
                 .into_iter()
                 .flatten()
                 .map(|label| {
                     let start = label.offset();
                     json!({
+                        "file": name,
                         "message": label.label(),
                         "range": range_json(source, start, start + label.len()),
                     })
                 })
                 .collect();
+            if let Some(site) = urdf_site(problem) {
+                let (start, end) = site.range();
+                labels.push(json!({
+                    "file": site.file(),
+                    "message": site.label(),
+                    "range": range_json(site.text(), start, end),
+                }));
+            }
             json!({
                 "file": name,
                 "severity": if problem.is_error() { "error" } else { "warning" },

@@ -5,6 +5,8 @@ use miette::Diagnostic;
 use sot_lang::Span;
 use thiserror::Error;
 
+use super::urdf_site::UrdfSite;
+
 /// A problem found against the robot model or while lowering. Warnings have severity `Warning`.
 #[derive(Clone, Debug, PartialEq, Error, Diagnostic)]
 pub enum LowerError {
@@ -20,6 +22,9 @@ pub enum LowerError {
         /// The closest name, with where the URDF defines it.
         #[help]
         help: String,
+        /// Where the URDF defines the name, shown as a second snippet.
+        #[related]
+        urdf: Option<UrdfSite>,
     },
     /// A joint name that the URDF does not define, or a joint that does not move.
     #[error("the robot has no moving joint `{name}`")]
@@ -33,6 +38,9 @@ pub enum LowerError {
         /// The closest name, with where the URDF defines it.
         #[help]
         help: String,
+        /// Where the URDF defines the name, shown as a second snippet.
+        #[related]
+        urdf: Option<UrdfSite>,
     },
     /// A posture reference angle outside the joint's URDF range.
     #[error("the posture reference of `{joint}` is outside its URDF range")]
@@ -52,6 +60,9 @@ pub enum LowerError {
         /// Where the URDF defines the joint.
         #[help]
         help: String,
+        /// Where the URDF defines the name, shown as a second snippet.
+        #[related]
+        urdf: Option<UrdfSite>,
     },
     /// An explicit joint bound beyond the URDF's limit.
     #[error("the bound {value} on `{joint}` lies outside its URDF limit")]
@@ -71,6 +82,9 @@ pub enum LowerError {
         /// Where the URDF defines the joint.
         #[help]
         help: String,
+        /// Where the URDF defines the name, shown as a second snippet.
+        #[related]
+        urdf: Option<UrdfSite>,
     },
     /// `within urdf` on a joint whose URDF has no such limit.
     #[error("`within urdf` needs the {what} limit of `{joint}`, which the URDF does not give")]
@@ -86,6 +100,9 @@ pub enum LowerError {
         /// Where to add it.
         #[help]
         help: String,
+        /// Where the URDF defines the name, shown as a second snippet.
+        #[related]
+        urdf: Option<UrdfSite>,
     },
     /// A trajectory file that cannot be used: unreadable, malformed, or without a column.
     #[error("cannot use trajectory `{file}`: {reason}")]
@@ -320,5 +337,20 @@ pub(crate) fn components(count: usize) -> String {
         "1 component".to_string()
     } else {
         format!("{count} components")
+    }
+}
+
+impl LowerError {
+    /// The URDF site of the problem, if it points into the URDF.
+    pub fn urdf(&self) -> Option<&UrdfSite> {
+        use LowerError::*;
+        match self {
+            UnknownFrame { urdf, .. }
+            | UnknownJoint { urdf, .. }
+            | PostureOutOfRange { urdf, .. }
+            | BoundOutsideUrdf { urdf, .. }
+            | MissingUrdfLimit { urdf, .. } => urdf.as_ref(),
+            _ => None,
+        }
     }
 }

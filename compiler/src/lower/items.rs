@@ -329,12 +329,17 @@ impl<'p> Lowerer<'p, '_> {
                     };
                     if !present {
                         let joint_name = self.robot.input.model.joint(*joint).name.clone();
-                        let place = self.robot.place_of(&joint_name);
+                        let urdf = self.robot.site(
+                            &joint_name,
+                            format!("`{joint_name}` is defined in the URDF"),
+                            "its `<limit>` goes in this element",
+                        );
                         self.report(LowerError::MissingUrdfLimit {
                             what: kind.limit_word(),
                             span: *urdf_span,
+                            urdf,
                             help: format!(
-                                "add `<limit lower=\"...\" upper=\"...\" velocity=\"...\" effort=\"...\"/>` to joint `{joint_name}` at {place}, or give explicit bounds"
+                                "add `<limit lower=\"...\" upper=\"...\" velocity=\"...\" effort=\"...\"/>` to joint `{joint_name}`, or give explicit bounds"
                             ),
                             joint: joint_name,
                         });
@@ -502,15 +507,18 @@ impl<'p> Lowerer<'p, '_> {
         upper: f64,
     ) {
         let name = self.robot.input.model.joint(joint).name.clone();
-        let place = self.robot.place_of(&name);
+        let urdf = self.robot.site(
+            &name,
+            format!("`{name}` and its limits are defined in the URDF"),
+            "defined here",
+        );
         let unit = kind.unit();
         self.report(LowerError::BoundOutsideUrdf {
+            urdf,
             value: format!("{value} {unit}"),
             lower: format!("{lower} {unit}"),
             upper: format!("{upper} {unit}"),
-            help: format!(
-                "keep the bound within the URDF's limit, or use `within urdf`; note: `{name}` is defined at {place}"
-            ),
+            help: "keep the bound within the URDF's limit, or use `within urdf`".to_string(),
             joint: name,
             span,
         });

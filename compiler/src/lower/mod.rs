@@ -10,6 +10,7 @@ mod phase_checks;
 mod reference;
 pub mod robot;
 mod timeline;
+pub mod urdf_site;
 mod values;
 
 use std::collections::{BTreeMap, HashMap, HashSet};
@@ -286,11 +287,12 @@ impl<'p> Lowerer<'p, '_> {
     pub(crate) fn resolve_frame(&mut self, name: &str, span: Span) -> Option<FrameId> {
         match self.robot.frame(name) {
             Ok(id) => Some(id),
-            Err(help) => {
+            Err(unknown) => {
                 self.report(LowerError::UnknownFrame {
                     name: name.to_string(),
                     span,
-                    help,
+                    help: unknown.help,
+                    urdf: unknown.urdf,
                 });
                 None
             }
@@ -301,11 +303,12 @@ impl<'p> Lowerer<'p, '_> {
     pub(crate) fn resolve_joint(&mut self, name: &str, span: Span) -> Option<JointId> {
         match self.robot.joint(name) {
             Ok(id) => Some(id),
-            Err(help) => {
+            Err(unknown) => {
                 self.report(LowerError::UnknownJoint {
                     name: name.to_string(),
                     span,
-                    help,
+                    help: unknown.help,
+                    urdf: unknown.urdf,
                 });
                 None
             }

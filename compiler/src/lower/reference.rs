@@ -302,17 +302,19 @@ impl Lowerer<'_, '_> {
             }
             let (lower, upper) = self.robot.position_limits(id);
             if *value < lower || *value > upper {
-                let place = self.robot.place_of(&joint.name);
+                let urdf = self.robot.site(
+                    &joint.name,
+                    format!("`{}` and its limits are defined in the URDF", joint.name),
+                    "defined here",
+                );
                 self.report(LowerError::PostureOutOfRange {
+                    urdf,
                     joint: joint.name.clone(),
                     value: format!("{value} rad"),
                     span: element_spans.get(index).copied().unwrap_or(expr.span),
                     lower: format!("{lower}"),
                     upper: format!("{upper}"),
-                    help: format!(
-                        "bring the angle of `{}` within its limits; note: the joint is defined at {place}",
-                        joint.name
-                    ),
+                    help: format!("bring the angle of `{}` within its limits", joint.name),
                 });
             }
         }

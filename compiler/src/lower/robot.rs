@@ -3,12 +3,15 @@
 //! "did you mean", and the nominal configuration used to evaluate frames at compile time.
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use nalgebra::{DVector, Vector3};
 use sot_lang::suggest::did_you_mean;
 use sot_runtime::dynamics::{self, Data};
 use sot_runtime::model::{FrameId, JointId, Model};
 use sot_runtime::spatial::Se3;
+
+use super::urdf_site::{UrdfSite, UrdfSource};
 
 /// The robot as the compiler core receives it: the CLI reads the files and loads the model.
 #[derive(Clone, Copy, Debug)]
@@ -41,6 +44,10 @@ pub struct UrdfIndex {
     pub link_lines: HashMap<String, u32>,
     /// The 1-based line of each `<joint>` and the limits it writes.
     pub joints: HashMap<String, (u32, WrittenLimits)>,
+    /// The byte range of the `name` value of each `<link>`.
+    pub link_names: HashMap<String, (usize, usize)>,
+    /// The byte range of the `name` value of each `<joint>`.
+    pub joint_names: HashMap<String, (usize, usize)>,
 }
 
 impl UrdfIndex {
@@ -60,9 +67,14 @@ impl UrdfIndex {
                 continue;
             };
             let line = document.text_pos_at(node.range().start).row;
+            let range = node
+                .attribute_node("name")
+                .map(|attribute| attribute.range_value())
+                .map_or((0, 0), |range| (range.start, range.end));
             match node.tag_name().name() {
                 "link" => {
                     index.link_lines.insert(name.to_string(), line);
+                    index.link_names.insert(name.to_string(), range);
                 }
                 "joint" => {
                     let mut written = WrittenLimits::default();
@@ -73,6 +85,7 @@ impl UrdfIndex {
                         written.effort = limit.has_attribute("effort");
                     }
                     index.joints.insert(name.to_string(), (line, written));
+                    index.joint_names.insert(name.to_string(), range);
                 }
                 _ => {}
             }
@@ -91,6 +104,18 @@ pub struct Robot<'a> {
     data: Data,
     /// The nominal configuration, (nq).
     pub q_nominal: DVector<f64>,
+    /// The URDF text under its display path, for the URDF snippets of diagnostics.
+    source: UrdfSource,
+}
+
+/// A name the robot does not have: the help of the error, and where the URDF defines the
+/// closest name, if there is one.
+#[derive(Debug)]
+pub struct Unknown {
+    /// What to change.
+    pub help: String,
+    /// The definition of the suggested name.
+    pub urdf: Option<UrdfSite>,
 }
 
 impl<'a> Robot<'a> {
@@ -102,6 +127,10 @@ impl<'a> Robot<'a> {
             index: UrdfIndex::new(input.urdf_text),
             data: Data::new(model),
             q_nominal: model.neutral(),
+            source: Arc::new(miette::NamedSource::new(
+                input.display_path,
+                input.urdf_text.to_string(),
+            )),
             input,
         };
         robot.update();
@@ -147,47 +176,60 @@ impl<'a> Robot<'a> {
     }
 
     /// Resolves a link or frame name, or gives the help of the error.
-    pub fn frame(&self, name: &str) -> Result<FrameId, String> {
+    pub fn frame(&self, name: &str) -> Result<FrameId, Unknown> {
         let model = self.input.model;
         if let Some(id) = model.frame_id(name) {
             return Ok(id);
         }
         let names = model.frames.iter().skip(1).map(|frame| frame.name.as_str());
         Err(match did_you_mean(name, names) {
-            Some(best) => format!(
-                "did you mean `{best}`? note: `{best}` is defined at {}",
-                self.place_of(best)
-            ),
-            None => format!(
+            Some(best) => Unknown {
+                help: format!("did you mean `{best}`?"),
+                urdf: self.defined(best),
+            },
+            None => Unknown {
+                help: format!(
                 "name a `<link>` or a fixed joint's frame of {}; `sotc model info {}` lists them",
                 self.input.display_path, self.input.display_path
             ),
+                urdf: None,
+            },
         })
     }
 
     /// Resolves a moving joint's name, or gives the help of the error.
-    pub fn joint(&self, name: &str) -> Result<JointId, String> {
+    pub fn joint(&self, name: &str) -> Result<JointId, Unknown> {
         let model = self.input.model;
         match model.joint_id(name) {
             Some(id) if id.0 > 0 && model.joint(id).nv > 0 && model.joint(id).nq != 7 => {
                 return Ok(id)
             }
             Some(_) => {
-                return Err(format!(
+                return Err(Unknown {
+                    help: format!(
                 "`{name}` is not an actuated joint; name a revolute, continuous or prismatic joint"
-            ))
+            ),
+                    urdf: self.site(
+                        name,
+                        format!("`{name}` is defined in the URDF"),
+                        "not a moving joint",
+                    ),
+                })
             }
             None => {}
         }
         Err(match did_you_mean(name, self.actuated_names()) {
-            Some(best) => format!(
-                "did you mean `{best}`? note: `{best}` is defined at {}",
-                self.place_of(best)
-            ),
-            None => format!(
-                "name a moving `<joint>` of {}; `sotc model info {}` lists them",
-                self.input.display_path, self.input.display_path
-            ),
+            Some(best) => Unknown {
+                help: format!("did you mean `{best}`?"),
+                urdf: self.defined(best),
+            },
+            None => Unknown {
+                help: format!(
+                    "name a moving `<joint>` of {}; `sotc model info {}` lists them",
+                    self.input.display_path, self.input.display_path
+                ),
+                urdf: None,
+            },
         })
     }
 
@@ -210,23 +252,25 @@ impl<'a> Robot<'a> {
             .map(|joint| joint.name.as_str())
     }
 
-    /// `file:line` of a link or joint, for notes.
-    pub fn place_of(&self, name: &str) -> String {
-        let line = self
+    /// Where the URDF defines a link, a joint or a fixed joint's frame (`<name>_joint`): the
+    /// `name` value of its element, with a heading and a label for the diagnostic.
+    pub fn site(&self, name: &str, message: String, label: &str) -> Option<UrdfSite> {
+        let &(start, end) = self
             .index
-            .link_lines
+            .link_names
             .get(name)
-            .or_else(|| self.index.joints.get(name).map(|(line, _)| line))
-            .or_else(|| {
-                self.index
-                    .joints
-                    .get(&format!("{name}_joint"))
-                    .map(|(line, _)| line)
-            });
-        match line {
-            Some(line) => format!("{}:{line}", self.input.display_path),
-            None => self.input.display_path.to_string(),
-        }
+            .or_else(|| self.index.joint_names.get(name))
+            .or_else(|| self.index.joint_names.get(&format!("{name}_joint")))?;
+        (end > start).then(|| UrdfSite::new(self.source.clone(), start, end, message, label))
+    }
+
+    /// The site of the definition of `name`, for a "did you mean" suggestion.
+    pub fn defined(&self, name: &str) -> Option<UrdfSite> {
+        self.site(
+            name,
+            format!("`{name}` is defined in the URDF"),
+            "defined here",
+        )
     }
 
     /// The limits the URDF writes for a joint.
