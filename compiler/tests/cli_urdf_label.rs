@@ -62,3 +62,14 @@ fn human_output_shows_the_urdf_snippet() {
     );
     assert!(text.contains("<joint name=\"l_elbow\""), "{text}");
 }
+
+#[test]
+fn explain_knows_the_urdf_loader_codes() {
+    let output = sotc(&["explain", "urdf::cycle"]);
+    assert_eq!(output.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(text.starts_with("urdf::cycle (error): "), "{text}");
+    let output = sotc(&["explain", "urdf::cycel"]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("did you mean `urdf::cycle`?"));
+}

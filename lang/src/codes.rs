@@ -2,7 +2,9 @@
 //!
 //! Every phase (syntax, checks, and the checks against the robot added later) takes its codes
 //! from this one list. A code is never reused; `sotc explain CODE` prints the explanation,
-//! which lives in `codes/CODE.md`.
+//! which lives in `codes/CODE.md`. The URDF loader (in the runtime, which does not depend on
+//! this crate) names its codes `urdf::*`; they are listed here under those names, with their
+//! explanations in `codes/urdf_NAME.md`.
 
 /// Whether a code is an error or a warning.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -356,11 +358,134 @@ pub const CODES: &[Code] = &[
         summary: "level without freedom",
         explanation: include_str!("codes/W0502.md"),
     },
+    Code {
+        code: "urdf::accepted",
+        severity: Severity::Warning,
+        summary: "defect accepted in lenient mode",
+        explanation: include_str!("codes/urdf_accepted.md"),
+    },
+    Code {
+        code: "urdf::cycle",
+        severity: Severity::Error,
+        summary: "joints form a cycle",
+        explanation: include_str!("codes/urdf_cycle.md"),
+    },
+    Code {
+        code: "urdf::duplicate_name",
+        severity: Severity::Error,
+        summary: "name defined twice",
+        explanation: include_str!("codes/urdf_duplicate_name.md"),
+    },
+    Code {
+        code: "urdf::empty",
+        severity: Severity::Error,
+        summary: "URDF without links",
+        explanation: include_str!("codes/urdf_empty.md"),
+    },
+    Code {
+        code: "urdf::invalid",
+        severity: Severity::Error,
+        summary: "invalid URDF",
+        explanation: include_str!("codes/urdf_invalid.md"),
+    },
+    Code {
+        code: "urdf::invalid_inertia",
+        severity: Severity::Error,
+        summary: "physically impossible inertia",
+        explanation: include_str!("codes/urdf_invalid_inertia.md"),
+    },
+    Code {
+        code: "urdf::io",
+        severity: Severity::Error,
+        summary: "URDF file unreadable",
+        explanation: include_str!("codes/urdf_io.md"),
+    },
+    Code {
+        code: "urdf::massless_link",
+        severity: Severity::Warning,
+        summary: "massless moving link",
+        explanation: include_str!("codes/urdf_massless_link.md"),
+    },
+    Code {
+        code: "urdf::massless_subtree",
+        severity: Severity::Error,
+        summary: "joint moves a massless subtree",
+        explanation: include_str!("codes/urdf_massless_subtree.md"),
+    },
+    Code {
+        code: "urdf::mimic",
+        severity: Severity::Warning,
+        summary: "mimic joint loaded as independent",
+        explanation: include_str!("codes/urdf_mimic.md"),
+    },
+    Code {
+        code: "urdf::missing_limit",
+        severity: Severity::Warning,
+        summary: "joint without limits",
+        explanation: include_str!("codes/urdf_missing_limit.md"),
+    },
+    Code {
+        code: "urdf::missing_link",
+        severity: Severity::Error,
+        summary: "joint names a missing link",
+        explanation: include_str!("codes/urdf_missing_link.md"),
+    },
+    Code {
+        code: "urdf::negative_mass",
+        severity: Severity::Error,
+        summary: "negative mass",
+        explanation: include_str!("codes/urdf_negative_mass.md"),
+    },
+    Code {
+        code: "urdf::not_finite",
+        severity: Severity::Error,
+        summary: "non-finite number",
+        explanation: include_str!("codes/urdf_not_finite.md"),
+    },
+    Code {
+        code: "urdf::several_parents",
+        severity: Severity::Error,
+        summary: "link with two parent joints",
+        explanation: include_str!("codes/urdf_several_parents.md"),
+    },
+    Code {
+        code: "urdf::several_roots",
+        severity: Severity::Error,
+        summary: "several root links",
+        explanation: include_str!("codes/urdf_several_roots.md"),
+    },
+    Code {
+        code: "urdf::unsupported_joint",
+        severity: Severity::Error,
+        summary: "unsupported joint type",
+        explanation: include_str!("codes/urdf_unsupported_joint.md"),
+    },
+    Code {
+        code: "urdf::xml",
+        severity: Severity::Error,
+        summary: "malformed XML",
+        explanation: include_str!("codes/urdf_xml.md"),
+    },
+    Code {
+        code: "urdf::zero_axis",
+        severity: Severity::Error,
+        summary: "zero joint axis",
+        explanation: include_str!("codes/urdf_zero_axis.md"),
+    },
+    Code {
+        code: "urdf::zero_range",
+        severity: Severity::Warning,
+        summary: "joint with a zero range",
+        explanation: include_str!("codes/urdf_zero_range.md"),
+    },
 ];
 
-/// The code with this name, e.g. `lookup("E0102")`.
+/// The code with this name, e.g. `lookup("E0102")` or `lookup("urdf::cycle")`; case does not
+/// matter.
 pub fn lookup(code: &str) -> Option<&'static Code> {
-    CODES.iter().find(|candidate| candidate.code == code)
+    CODES
+        .iter()
+        .find(|candidate| candidate.code.eq_ignore_ascii_case(code))
 }
 
 #[cfg(test)]
@@ -388,7 +513,8 @@ mod tests {
 
     #[test]
     fn severity_follows_the_prefix() {
-        for code in CODES {
+        // The URDF loader's codes (`urdf::*`) keep the loader's names and severities.
+        for code in CODES.iter().filter(|code| !code.code.starts_with("urdf::")) {
             let expected = if code.code.starts_with('W') {
                 Severity::Warning
             } else {

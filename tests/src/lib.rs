@@ -220,3 +220,37 @@ mod tests {
         assert_eq!(without_spans("a@1..20 b@3..4"), "a b");
     }
 }
+
+/// The `.urdf` files of the URDF loader's ui tests, `tests/ui/urdf/`, sorted.
+pub fn urdf_ui_files() -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(workspace_root().join("tests/ui/urdf"))
+        .expect("tests/ui/urdf is readable")
+        .map(|entry| entry.expect("a directory entry").path())
+        .filter(|path| path.extension().is_some_and(|ext| ext == "urdf"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// The annotations of a URDF ui file: XML comments `<!-- error[urdf::cycle] -->`, as
+/// `(severity, code)` pairs, sorted.
+pub fn urdf_annotations(text: &str) -> Vec<(String, String)> {
+    let mut found = Vec::new();
+    for comment in text.split("<!--").skip(1) {
+        let Some((inside, _)) = comment.split_once("-->") else {
+            continue;
+        };
+        let inside = inside.trim();
+        let Some((severity, rest)) = inside.split_once('[') else {
+            continue;
+        };
+        if !matches!(severity, "error" | "warning") {
+            continue;
+        }
+        if let Some((code, _)) = rest.split_once(']') {
+            found.push((severity.to_string(), code.to_string()));
+        }
+    }
+    found.sort();
+    found
+}

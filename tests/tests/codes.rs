@@ -1,5 +1,6 @@
 //! Meta-test of the code registry: every code has a long explanation and a ui test, and every
-//! code a ui test announces is in the registry.
+//! code a ui test announces is in the registry. The URDF loader's codes (`urdf::*`) are tested
+//! by the files of `tests/ui/urdf/`.
 
 use std::collections::BTreeSet;
 
@@ -38,6 +39,16 @@ fn every_code_has_a_ui_test_and_every_tested_code_is_registered() {
             };
             assert_eq!(expectation.severity, severity, "severity of {}", code.code);
             tested.insert(expectation.code);
+        }
+    }
+    for path in sot_tests::urdf_ui_files() {
+        let text = String::from_utf8_lossy(&std::fs::read(&path).expect("a readable fixture"))
+            .into_owned();
+        for (severity, name) in sot_tests::urdf_annotations(&text) {
+            let code = lookup(&name)
+                .unwrap_or_else(|| panic!("{} announces unknown code {name}", path.display()));
+            assert_eq!(severity, code.severity.word(), "severity of {name}");
+            tested.insert(name);
         }
     }
     let untested: Vec<&str> = CODES

@@ -9,14 +9,14 @@ use sot_lang::suggest::did_you_mean;
 /// Arguments of `sotc explain`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The code, e.g. `E0102` (case does not matter).
+    /// The code, e.g. `E0102` or `urdf::cycle` (case does not matter).
     code: String,
 }
 
 /// Runs `sotc explain`: exit 0 with the explanation, 2 for an unknown code.
 pub fn run(args: Args) -> ExitCode {
-    let wanted = args.code.trim().to_ascii_uppercase();
-    match lookup(&wanted) {
+    let wanted = args.code.trim();
+    match lookup(wanted) {
         Some(code) => {
             let mut out = std::io::stdout().lock();
             // A closed pipe (e.g. `| head`) is not an error.
@@ -32,9 +32,13 @@ pub fn run(args: Args) -> ExitCode {
         }
         None => {
             eprintln!("error: unknown diagnostic code `{}`", args.code);
-            match did_you_mean(&wanted, CODES.iter().map(|code| code.code)) {
+            let upper = wanted.to_ascii_uppercase();
+            let codes = || CODES.iter().map(|code| code.code);
+            match did_you_mean(wanted, codes()).or_else(|| did_you_mean(&upper, codes())) {
                 Some(best) => eprintln!("help: did you mean `{best}`?"),
-                None => eprintln!("help: codes look like `E0102`; see `docs/language.md`"),
+                None => eprintln!(
+                    "help: codes look like `E0102` or `urdf::cycle`; see `docs/language.md`"
+                ),
             }
             ExitCode::from(2)
         }

@@ -1,0 +1,7 @@
+<?xml version="1.0"?>
+<!-- A joint whose child link does not exist. -->
+<!-- error[urdf::missing_link] -->
+<robot name="r">
+  <link name="a"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="j" type="revolute"><parent link="a"/><child link="ghost"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+</robot>
