@@ -74,8 +74,12 @@ impl Checked {
 pub fn check_source(source: &str) -> Checked {
     let mut parsed = sot_lang::parse(source);
     let problems: Vec<Problem> = if parsed.errors.is_empty() {
+        let qualifiers = check::qualified::qualifiers(&parsed.piece);
         let (use_spans, unknown_modules) = stdlib::expand(&mut parsed.piece);
         let mut problems: Vec<Problem> = unknown_modules.into_iter().map(Problem::from).collect();
+        let (unknown_members, qualifier_spans) =
+            check::qualified::resolve(&mut parsed.piece, &qualifiers);
+        problems.extend(unknown_members.into_iter().map(Problem::from));
         // What a module declares and the piece does not use is not worth a warning.
         problems.extend(
             check::check_piece(&parsed.piece)
@@ -83,6 +87,10 @@ pub fn check_source(source: &str) -> Checked {
                 .filter(|problem| {
                     !(matches!(problem, CheckError::Unused { .. })
                         && use_spans.contains(&problem.span()))
+                })
+                .filter(|problem| {
+                    !(matches!(problem, CheckError::UndefinedName { .. })
+                        && qualifier_spans.contains(&problem.span()))
                 })
                 .map(Problem::from),
         );

@@ -5,6 +5,7 @@ mod calls;
 pub mod error;
 mod infer;
 mod items;
+pub(crate) mod qualified;
 pub mod scope;
 mod timeline;
 pub mod types;

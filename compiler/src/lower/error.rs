@@ -256,6 +256,19 @@ pub enum LowerError {
         #[label("no contact after this")]
         span: Span,
     },
+    /// `task.ref` references that come back to a task.
+    #[error("the references form a cycle: {chain}")]
+    #[diagnostic(
+        code(E0109),
+        help("give one task of the cycle its own reference, e.g. a constant or `initial`")
+    )]
+    CyclicReference {
+        /// The tasks of the cycle, in backticks, joined by arrows.
+        chain: String,
+        /// The `task.ref` that closes the cycle.
+        #[label("refers back here")]
+        span: Span,
+    },
     /// A contact active during a declared flight.
     #[error("contact `{contact}` is active at {time}, during a declared flight")]
     #[diagnostic(code(E0520))]
@@ -326,6 +339,7 @@ impl LowerError {
             | NoContact { span, .. }
             | FlightWithContact { span, .. }
             | FlightOnFixedBase { span }
+            | CyclicReference { span, .. }
             | OverConstrained { span, .. } => *span,
         }
     }

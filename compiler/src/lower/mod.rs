@@ -9,6 +9,7 @@ mod items;
 mod phase_checks;
 mod reference;
 pub mod robot;
+mod task_ref;
 mod timeline;
 pub mod urdf_site;
 mod values;
@@ -180,6 +181,8 @@ pub(crate) struct Lowerer<'p, 'r> {
     /// The problems found.
     pub problems: Vec<LowerError>,
     reported: HashSet<(usize, usize, String)>,
+    /// The tasks whose `ref` is being evaluated through `task.ref`, to detect cycles.
+    pub ref_chain: Vec<String>,
 }
 
 /// Checks a piece against its robot and lowers it. The piece must have passed the checks
@@ -198,6 +201,7 @@ pub fn lower(piece: &Piece, inputs: Inputs<'_>) -> (Option<Schedule>, Vec<LowerE
         frame_table: BTreeMap::new(),
         joint_table: BTreeMap::new(),
         problems: Vec::new(),
+        ref_chain: Vec::new(),
         reported: HashSet::new(),
     };
     lowerer.collect();

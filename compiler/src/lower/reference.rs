@@ -116,6 +116,25 @@ impl Lowerer<'_, '_> {
         }
     }
 
+    /// The size of the full space of a feature.
+    pub(super) fn feature_len(&self, feature: &Feature) -> usize {
+        self.space_len(feature)
+    }
+
+    /// The feature's value at the nominal configuration, as constant components.
+    pub(super) fn nominal_components(&mut self, feature: &Feature) -> Components {
+        constants(&self.nominal(feature))
+    }
+
+    /// Evaluates a reference in the feature's full space (for `task.ref`).
+    pub(super) fn reference_components(
+        &mut self,
+        feature: &Feature,
+        expr: &Expr,
+    ) -> Option<Components> {
+        self.reference_value(feature, expr)
+    }
+
     fn space_len(&self, feature: &Feature) -> usize {
         match self.space(feature) {
             Space::Point | Space::Rotation => 3,
@@ -147,11 +166,11 @@ impl Lowerer<'_, '_> {
     ) -> Option<Generator> {
         let before = self.problems.len();
         let generator = self.generator_inner(feature, expr, span);
-        if generator.is_none() && self.problems.len() == before {
+        if generator.is_none() && self.problems.len() == before && !self.in_reported_cycle(expr) {
             self.report(LowerError::Unsupported {
                 what: format!("this reference of a `{}` task", feature.kind_name()),
                 span: expr.span,
-                help: "use `initial`, a constant, a time expression, a spline or `track(...)`; `mocap(...)` and `task.ref` are not compiled yet".to_string(),
+                help: "use `initial`, a constant, a time expression, a spline, `track(...)`, `mocap(...)` or another task's `ref`".to_string(),
             });
         }
         generator
@@ -326,6 +345,9 @@ impl Lowerer<'_, '_> {
         match &expr.kind {
             ExprKind::Initial => return Some(constants(&self.nominal(feature))),
             ExprKind::Paren(inner) => return self.reference_value(feature, inner),
+            ExprKind::Field(base, field) if field.name == "ref" => {
+                return self.task_reference(feature, base, expr)
+            }
             ExprKind::Binary(lhs, op @ (BinaryOp::Add | BinaryOp::Sub), rhs)
                 if contains_reference(lhs) =>
             {
@@ -602,6 +624,7 @@ fn contains_reference(expr: &Expr) -> bool {
         ExprKind::Paren(inner) => contains_reference(inner),
         ExprKind::Binary(lhs, _, _) => contains_reference(lhs),
         ExprKind::Call(..) => call_parts(expr).is_some_and(|(f, _)| f == "above"),
+        ExprKind::Field(_, field) => field.name == "ref",
         _ => false,
     }
 }
