@@ -114,6 +114,9 @@ pub struct Compiled {
     pub problems: Vec<Problem>,
     /// The schedule, when the piece has no error.
     pub schedule: Option<Schedule>,
+    /// Files the schedule references that the compiler derives (trajectories converted from
+    /// motion capture), by path relative to the schedule; the CLI writes them beside it.
+    pub generated: std::collections::BTreeMap<String, Vec<u8>>,
 }
 
 impl Compiled {
@@ -135,14 +138,16 @@ pub fn compile_checked(checked: Checked, inputs: Inputs<'_>) -> Compiled {
             piece,
             problems,
             schedule: None,
+            generated: Default::default(),
         };
     }
-    let (schedule, lowered) = lower::lower(&piece, inputs);
+    let (schedule, lowered, generated) = lower::lower_with_generated(&piece, inputs);
     problems.extend(lowered.into_iter().map(Problem::from));
     problems.sort_by_key(Problem::span);
     Compiled {
         piece,
         problems,
         schedule,
+        generated,
     }
 }

@@ -239,6 +239,12 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/E0420.md"),
     },
     Code {
+        code: "E0421",
+        severity: Severity::Error,
+        summary: "piece of zero length",
+        explanation: include_str!("codes/E0421.md"),
+    },
+    Code {
         code: "E0501",
         severity: Severity::Error,
         summary: "unknown link or frame of the URDF",

@@ -201,26 +201,6 @@ pub fn compile_source_at(source: &str, dir: &Path) -> sot_compiler::Compiled {
     sot_compiler::compile_checked(checked, inputs)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn annotations_point_at_the_line_above() {
-        let source = "let a = 5 cm + 2 s\n#       ^^^^ error[E0201]: x\n#^ warning[W0001]: y\n";
-        let found = annotations(source);
-        assert_eq!(found.len(), 2);
-        assert_eq!((found[0].line, found[0].column), (1, 2));
-        assert_eq!(found[1].column, 9);
-        assert_eq!(found[1].code, "E0201");
-    }
-
-    #[test]
-    fn spans_are_removed_from_debug_dumps() {
-        assert_eq!(without_spans("a@1..20 b@3..4"), "a b");
-    }
-}
-
 /// The `.urdf` files of the URDF loader's ui tests, `tests/ui/urdf/`, sorted.
 pub fn urdf_ui_files() -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(workspace_root().join("tests/ui/urdf"))
@@ -253,4 +233,24 @@ pub fn urdf_annotations(text: &str) -> Vec<(String, String)> {
     }
     found.sort();
     found
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn annotations_point_at_the_line_above() {
+        let source = "let a = 5 cm + 2 s\n#       ^^^^ error[E0201]: x\n#^ warning[W0001]: y\n";
+        let found = annotations(source);
+        assert_eq!(found.len(), 2);
+        assert_eq!((found[0].line, found[0].column), (1, 2));
+        assert_eq!(found[1].column, 9);
+        assert_eq!(found[1].code, "E0201");
+    }
+
+    #[test]
+    fn spans_are_removed_from_debug_dumps() {
+        assert_eq!(without_spans("a@1..20 b@3..4"), "a b");
+    }
 }

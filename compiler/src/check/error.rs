@@ -450,6 +450,17 @@ pub enum CheckError {
         #[label("zero duration: the torques jump")]
         span: Span,
     },
+    /// `end` at time zero or before: the piece has no length.
+    #[error("the piece ends before it starts")]
+    #[diagnostic(
+        code(E0421),
+        help("end the piece after its last motion, e.g. `at 4 s: end`")
+    )]
+    EmptyPiece {
+        /// The `end` action.
+        #[label("the piece's length would be zero")]
+        span: Span,
+    },
     /// `flight` in an `at` entry, which has no window for the flight.
     #[error("`flight` needs a time window")]
     #[diagnostic(
@@ -495,7 +506,8 @@ impl CheckError {
             | UnknownModule { span, .. }
             | Unused { span, .. }
             | InstantBlend { span }
-            | FlightAtInstant { span } => *span,
+            | FlightAtInstant { span }
+            | EmptyPiece { span } => *span,
             MismatchedDimensions { left_span, .. } => *left_span,
             InvertedBounds { lower_span, .. } => *lower_span,
             EmptyInterval { from_span, .. } => *from_span,

@@ -164,6 +164,10 @@ impl Checker<'_> {
                         }
                     }
                     ActionKind::End => {
+                        if start.is_some_and(|start| start <= 0.0) {
+                            self.problems
+                                .push(CheckError::EmptyPiece { span: action.span });
+                        }
                         if let (Some(start), None) = (start, end) {
                             end = Some((start, action.span));
                         }

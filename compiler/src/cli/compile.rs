@@ -118,6 +118,21 @@ pub fn compile_file(file: &Path, period: f64, schedule_dir: &Path) -> Result<Sch
     let Some(schedule) = compiled.schedule else {
         return Err(1);
     };
+    // Trajectories converted from motion capture go beside the schedule, which names them.
+    for (path, bytes) in &compiled.generated {
+        let target = schedule_dir.join(path);
+        let written = target
+            .parent()
+            .map_or(Ok(()), std::fs::create_dir_all)
+            .and_then(|()| std::fs::write(&target, bytes));
+        if let Err(error) = written {
+            eprintln!(
+                "error: cannot write `{}`: {error}\n  help: the schedule needs this trajectory converted from motion capture; choose a writable output directory",
+                target.display()
+            );
+            return Err(2);
+        }
+    }
     if let Err(error) = schedule.validate() {
         eprintln!(
             "error: the compiled schedule is invalid: {error}\n  note: this is a bug of sotc; please report it with the piece"

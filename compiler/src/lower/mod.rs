@@ -4,8 +4,10 @@
 //! Like the rest of the core it does no IO: the CLI reads the URDF and the trajectory files
 //! the piece names ([`files_named`]) and hands over their bytes.
 
+mod bvh;
 pub mod error;
 mod items;
+mod mocap;
 mod phase_checks;
 mod reference;
 pub mod robot;
@@ -90,7 +92,7 @@ pub fn files_named(piece: &Piece) -> Vec<String> {
     fn visit(expr: &Expr, out: &mut Vec<String>) {
         match &expr.kind {
             ExprKind::Call(callee, arguments) => {
-                if matches!(&callee.kind, ExprKind::Path(p) if p.len() == 1 && p[0].name == "track")
+                if matches!(&callee.kind, ExprKind::Path(p) if p.len() == 1 && matches!(p[0].name.as_str(), "track" | "mocap"))
                 {
                     if let Some(ExprKind::String(path)) = arguments.first().map(|a| &a.value.kind) {
                         if !out.contains(path) {
@@ -183,11 +185,25 @@ pub(crate) struct Lowerer<'p, 'r> {
     reported: HashSet<(usize, usize, String)>,
     /// The tasks whose `ref` is being evaluated through `task.ref`, to detect cycles.
     pub ref_chain: Vec<String>,
+    /// Files the lowering derives (trajectories converted from motion capture), by path
+    /// relative to the schedule.
+    pub generated: BTreeMap<String, Vec<u8>>,
 }
 
 /// Checks a piece against its robot and lowers it. The piece must have passed the checks
 /// without errors. Returns the schedule when no error was found, and every problem found.
 pub fn lower(piece: &Piece, inputs: Inputs<'_>) -> (Option<Schedule>, Vec<LowerError>) {
+    let (schedule, problems, _) = lower_with_generated(piece, inputs);
+    (schedule, problems)
+}
+
+/// [`lower`], also returning the files the schedule references that the lowering derives
+/// (trajectories converted from motion capture), by path relative to the schedule. The caller
+/// writes them beside the schedule.
+pub fn lower_with_generated(
+    piece: &Piece,
+    inputs: Inputs<'_>,
+) -> (Option<Schedule>, Vec<LowerError>, BTreeMap<String, Vec<u8>>) {
     let mut lowerer = Lowerer {
         piece,
         robot: Robot::new(inputs.robot),
@@ -202,6 +218,7 @@ pub fn lower(piece: &Piece, inputs: Inputs<'_>) -> (Option<Schedule>, Vec<LowerE
         joint_table: BTreeMap::new(),
         problems: Vec::new(),
         ref_chain: Vec::new(),
+        generated: BTreeMap::new(),
         reported: HashSet::new(),
     };
     lowerer.collect();
@@ -254,7 +271,7 @@ pub fn lower(piece: &Piece, inputs: Inputs<'_>) -> (Option<Schedule>, Vec<LowerE
         }
         _ => None,
     };
-    (schedule, problems)
+    (schedule, problems, std::mem::take(&mut lowerer.generated))
 }
 
 /// The lowered timeline.

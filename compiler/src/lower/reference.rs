@@ -239,6 +239,9 @@ impl Lowerer<'_, '_> {
         if let Some(("track", arguments)) = call_parts(expr) {
             return self.track(feature, expr, arguments, span);
         }
+        if let Some(("mocap", arguments)) = call_parts(expr) {
+            return self.mocap(feature, expr, arguments, span);
+        }
         let components = self.reference_value(feature, expr)?;
         let selected = self.select(feature, components, expr)?;
         let all: Option<Vec<f64>> = selected.iter().map(constant).collect();
