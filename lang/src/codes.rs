@@ -191,6 +191,12 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/E0304.md"),
     },
     Code {
+        code: "E0305",
+        severity: Severity::Error,
+        summary: "too few contact points",
+        explanation: include_str!("codes/E0305.md"),
+    },
+    Code {
         code: "E0401",
         severity: Severity::Error,
         summary: "timeline out of order",

@@ -3,14 +3,17 @@
 //! Comments are placed at line granularity: a comment that ends a line of the source stays at
 //! the end of that line, and any other comment goes on its own line before the next item,
 //! property, level or timeline entry. At most one blank line is kept wherever the source had
-//! one. Formatting a formatted piece gives it back unchanged.
+//! one. A call that would pass the line width puts one argument per line, with a trailing
+//! comma, and a long spline one key per line. Formatting a formatted piece gives it back
+//! unchanged.
 
 use crate::ast::*;
 use crate::comments::Comment;
 use crate::parse::parse;
 use crate::syntax_error::SyntaxError;
 
-/// Lines longer than this put their `{ ... }` properties one per line.
+/// Lines longer than this put their `{ ... }` properties, call arguments and spline keys one
+/// per line.
 const MAX_WIDTH: usize = 100;
 /// One level of indentation.
 const INDENT: &str = "    ";
@@ -149,46 +152,49 @@ impl Printer<'_> {
                 self.with_properties(head, &robot.properties, has_block, item.span.end);
             }
             ItemKind::Let(binding) | ItemKind::Frame(binding) => {
-                let head = format!(
-                    "{} {} = {}",
-                    item.keyword(),
-                    binding.name,
-                    expr_text(&binding.value)
-                );
+                let prefix = format!("{} {} = ", item.keyword(), binding.name);
+                let used = self.indent * INDENT.len() + prefix.len();
+                let head = format!("{prefix}{}", block_expr(&binding.value, self.indent, used));
                 self.out.push_str(&head);
                 self.end_line(item.span.end);
             }
             ItemKind::Contact(binding) | ItemKind::Task(binding) => {
-                let head = format!(
-                    "{} {} = {}",
-                    item.keyword(),
-                    binding.name,
-                    expr_text(&binding.value)
-                );
+                let prefix = format!("{} {} = ", item.keyword(), binding.name);
+                let used = self.indent * INDENT.len() + prefix.len();
+                let head = format!("{prefix}{}", block_expr(&binding.value, self.indent, used));
                 self.with_properties(head, &binding.properties, binding.has_block, item.span.end);
             }
             ItemKind::Limit(limit) => {
-                let constraint = match &limit.constraint {
+                let mut text = format!("limit {} = ", limit.name);
+                let indent = self.indent;
+                // Each operand may break its calls, counting the columns of the line so far.
+                let push = |text: &mut String, expr: &Expr| {
+                    let used = indent * INDENT.len() + last_line_width(text);
+                    text.push_str(&block_expr(expr, indent, used));
+                };
+                match &limit.constraint {
                     Constraint::WithinUrdf { feature, .. } => {
-                        format!("{} within urdf", expr_text(feature))
+                        push(&mut text, feature);
+                        text.push_str(" within urdf");
                     }
                     Constraint::Within { feature, range } => {
-                        format!("{} within {}", expr_text(feature), expr_text(range))
+                        push(&mut text, feature);
+                        text.push_str(" within ");
+                        push(&mut text, range);
                     }
                     Constraint::Compare { first, rest } => {
-                        let mut text = expr_text(first);
+                        push(&mut text, first);
                         for (comparison, operand) in rest {
                             let symbol = match comparison {
                                 Comparison::AtMost => "<=",
                                 Comparison::AtLeast => ">=",
                             };
-                            text.push_str(&format!(" {symbol} {}", expr_text(operand)));
+                            text.push_str(&format!(" {symbol} "));
+                            push(&mut text, operand);
                         }
-                        text
                     }
-                };
-                self.out
-                    .push_str(&format!("limit {} = {constraint}", limit.name));
+                }
+                self.out.push_str(&text);
                 self.end_line(item.span.end);
             }
             ItemKind::Stack(stack) => {
@@ -387,9 +393,65 @@ fn action_block(action: &Action, indent: usize, used: usize) -> String {
     text
 }
 
-/// An expression on one line, except a spline that would pass the line width after `used`
-/// columns: that one gets a key per line, indented one level deeper than `indent`.
+/// The width of the last line of `text`, in characters.
+fn last_line_width(text: &str) -> usize {
+    text.rsplit('\n').next().unwrap_or("").chars().count()
+}
+
+/// An expression on one line when it fits after `used` columns of a line indented by
+/// `indent`. Otherwise a call gets one argument per line and a spline one key per line, each
+/// indented one level deeper than `indent` and itself broken when it does not fit; the left
+/// operand of a binary operator, or of a range, is broken before the right one.
 fn block_expr(expr: &Expr, indent: usize, used: usize) -> String {
+    let inline = expr_text(expr);
+    // A spline keeps one column of margin, as it always has.
+    let width = match expr.kind {
+        ExprKind::Spline { .. } => MAX_WIDTH - 1,
+        _ => MAX_WIDTH,
+    };
+    if used + inline.chars().count() <= width {
+        return inline;
+    }
+    match &expr.kind {
+        ExprKind::Call(callee, arguments) if !arguments.is_empty() => {
+            let mut text = format!("{}(\n", expr_text(callee));
+            let inner = (indent + 1) * INDENT.len();
+            for argument in arguments {
+                for _ in 0..=indent {
+                    text.push_str(INDENT);
+                }
+                let name = argument
+                    .name
+                    .as_ref()
+                    .map_or(String::new(), |name| format!("{name}: "));
+                text.push_str(&name);
+                text.push_str(&block_expr(&argument.value, indent + 1, inner + name.len()));
+                text.push_str(",\n");
+            }
+            for _ in 0..indent {
+                text.push_str(INDENT);
+            }
+            text.push(')');
+            text
+        }
+        ExprKind::Binary(lhs, op, rhs) => {
+            let mut text = block_expr(lhs, indent, used);
+            text.push_str(&format!(" {} ", op.symbol()));
+            let column = if text.contains('\n') {
+                indent * INDENT.len() + last_line_width(&text)
+            } else {
+                used + last_line_width(&text)
+            };
+            text.push_str(&block_expr(rhs, indent, column));
+            text
+        }
+        ExprKind::Spline { .. } => spline_block(expr, indent),
+        _ => inline,
+    }
+}
+
+/// A spline with one key per line, indented one level deeper than `indent`.
+fn spline_block(expr: &Expr, indent: usize) -> String {
     let inline = expr_text(expr);
     let ExprKind::Spline {
         interpolation,
@@ -398,7 +460,7 @@ fn block_expr(expr: &Expr, indent: usize, used: usize) -> String {
     else {
         return inline;
     };
-    if used + inline.chars().count() < MAX_WIDTH || keys.is_empty() {
+    if keys.is_empty() {
         return inline;
     }
     let mut text = String::from("spline");

@@ -76,3 +76,27 @@ fn formatting_normalises_layout_but_not_meaning() {
         "task com = com(axes: xy) {\n    kp: 30,  #gain\n    ref: initial,\n}  # trailing\n\nlet a = 5 cm\n"
     );
 }
+
+#[test]
+fn calls_longer_than_the_line_put_one_argument_per_line() {
+    let long = "task arms = posture(rb.joints(\"l_shoulder_pitch\", \"r_shoulder_pitch\")) {\n    kp: 10,\n    ref: track(\"fast_arms.csv\", columns: [\"l_shoulder_pitch\", \"r_shoulder_pitch\", \"l_elbow\"], time: \"t\"),  # recorded\n}\nlimit shoulder_speed = -3.5 rad/s <= joint_velocity(rb.joints(\"l_shoulder_pitch\", \"r_shoulder_pitch\", \"l_elbow\")) <= 3.5 rad/s\n";
+    let formatted = format_source(long).expect("parses");
+    assert_eq!(
+        formatted,
+        "task arms = posture(rb.joints(\"l_shoulder_pitch\", \"r_shoulder_pitch\")) {\n    kp: 10,\n    ref: track(\n        \"fast_arms.csv\",\n        columns: [\"l_shoulder_pitch\", \"r_shoulder_pitch\", \"l_elbow\"],\n        time: \"t\",\n    ),  # recorded\n}\nlimit shoulder_speed = -3.5 rad/s <= joint_velocity(\n    rb.joints(\"l_shoulder_pitch\", \"r_shoulder_pitch\", \"l_elbow\"),\n) <= 3.5 rad/s\n"
+    );
+    assert!(formatted.lines().all(|line| line.chars().count() <= 100));
+    assert_eq!(format_source(&formatted).expect("parses"), formatted);
+}
+
+#[test]
+fn a_comment_inside_a_broken_call_is_kept() {
+    let source = "task arms = posture(rb.joints) {\n    kp: 10,\n    ref: track(\"fast_arms.csv\",  # the file\n        columns: [\"l_shoulder_pitch\", \"r_shoulder_pitch\", \"l_elbow\", \"r_elbow\"], time: \"t\"),\n}\n";
+    let formatted = format_source(source).expect("parses");
+    assert_eq!(comment_texts(source), comment_texts(&formatted));
+    assert_eq!(format_source(&formatted).expect("parses"), formatted);
+    assert_eq!(
+        without_spans(&format!("{:#?}", sot_lang::parse(source).piece.items)),
+        without_spans(&format!("{:#?}", sot_lang::parse(&formatted).piece.items)),
+    );
+}

@@ -450,6 +450,19 @@ pub enum CheckError {
         #[label("zero duration: the torques jump")]
         span: Span,
     },
+    /// A plane contact with fewer than three points, which span no polygon.
+    #[error("a plane contact needs at least 3 points, not {count}")]
+    #[diagnostic(
+        code(E0305),
+        help("use `points: 4` (the sole's corners), or a `point(...)` contact for a single point")
+    )]
+    TooFewPoints {
+        /// The number given.
+        count: usize,
+        /// The `points` value.
+        #[label("{count} points span no support polygon")]
+        span: Span,
+    },
     /// `end` at time zero or before: the piece has no length.
     #[error("the piece ends before it starts")]
     #[diagnostic(
@@ -507,7 +520,8 @@ impl CheckError {
             | Unused { span, .. }
             | InstantBlend { span }
             | FlightAtInstant { span }
-            | EmptyPiece { span } => *span,
+            | EmptyPiece { span }
+            | TooFewPoints { span, .. } => *span,
             MismatchedDimensions { left_span, .. } => *left_span,
             InvertedBounds { lower_span, .. } => *lower_span,
             EmptyInterval { from_span, .. } => *from_span,

@@ -241,6 +241,11 @@ impl Checker<'_> {
                     span: points.value.span,
                     help: Some("use a whole number of points, e.g. `points: 4`".to_string()),
                 });
+            } else if count < 3.0 {
+                self.problems.push(CheckError::TooFewPoints {
+                    count: count as usize,
+                    span: points.value.span,
+                });
             }
         }
     }
