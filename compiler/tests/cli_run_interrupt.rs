@@ -87,6 +87,10 @@ fn sigint_stops_the_run_with_a_complete_log_and_both_summaries() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(130), "{stderr}");
     assert!(stderr.contains("interrupted at"), "{stderr}");
+    assert!(
+        !stderr.contains("cycles,") && !stderr.contains('\u{1b}'),
+        "no progress bar when stderr is not a terminal: {stderr}"
+    );
 
     let text = std::fs::read_to_string(&log).expect("the log is on disk");
     assert!(text.ends_with('\n'), "the last row is complete");
