@@ -43,6 +43,69 @@ fn rows_on_disk(log: &Path) -> usize {
         .unwrap_or(0)
 }
 
+/// Checks that `text` is a CSV log with its header and whole rows only; returns the row count.
+fn whole_rows(text: &str) -> usize {
+    assert!(text.ends_with('\n'), "the last row is complete");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    assert_eq!(header[0], "t");
+    assert_eq!(header.last(), Some(&"solve_us"), "the header is intact");
+    let mut rows = 0;
+    for (k, line) in lines.enumerate() {
+        assert_eq!(
+            line.split(',').count(),
+            header.len(),
+            "row {k} has every column"
+        );
+        rows += 1;
+    }
+    rows
+}
+
+#[test]
+fn a_killed_run_leaves_whole_rows_on_disk() {
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../models/humanoid30/humanoid30.urdf")
+        .canonicalize()
+        .expect("the humanoid model exists");
+    let dir = std::env::temp_dir().join(format!("sotc-run-kill-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let piece = dir.join("long_stand.sot");
+    std::fs::write(
+        &piece,
+        LONG_STAND.replace("URDF", &urdf.display().to_string()),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sotc"))
+        .arg("run")
+        .arg(&piece)
+        .arg("--out")
+        .arg(&out)
+        .env("NO_COLOR", "1")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("sotc starts");
+    let log = out.join("log.csv");
+    let start = Instant::now();
+    while rows_on_disk(&log) < ROWS_BEFORE_INTERRUPT {
+        assert!(
+            start.elapsed() < START_TIMEOUT,
+            "no rows in {START_TIMEOUT:?}"
+        );
+        assert!(child.try_wait().unwrap().is_none(), "sotc exited early");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // SIGKILL cannot be handled: what is on disk is what the writer flushed before.
+    child.kill().expect("the child is killed");
+    let status = child.wait().expect("sotc is reaped");
+    assert!(!status.success());
+    let rows = whole_rows(&std::fs::read_to_string(&log).expect("the log"));
+    assert!(rows >= ROWS_BEFORE_INTERRUPT);
+    std::fs::remove_dir_all(&dir).expect("the scratch directory is removed");
+}
+
 #[test]
 fn sigint_stops_the_run_with_a_complete_log_and_both_summaries() {
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR"))
