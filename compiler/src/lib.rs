@@ -74,8 +74,12 @@ impl Checked {
 pub fn check_source(source: &str) -> Checked {
     let mut parsed = sot_lang::parse(source);
     let problems: Vec<Problem> = if parsed.errors.is_empty() {
+        let qualifiers = check::qualified::qualifiers(&parsed.piece);
         let (use_spans, unknown_modules) = stdlib::expand(&mut parsed.piece);
         let mut problems: Vec<Problem> = unknown_modules.into_iter().map(Problem::from).collect();
+        let (unknown_members, qualifier_spans) =
+            check::qualified::resolve(&mut parsed.piece, &qualifiers);
+        problems.extend(unknown_members.into_iter().map(Problem::from));
         // What a module declares and the piece does not use is not worth a warning.
         problems.extend(
             check::check_piece(&parsed.piece)
@@ -83,6 +87,10 @@ pub fn check_source(source: &str) -> Checked {
                 .filter(|problem| {
                     !(matches!(problem, CheckError::Unused { .. })
                         && use_spans.contains(&problem.span()))
+                })
+                .filter(|problem| {
+                    !(matches!(problem, CheckError::UndefinedName { .. })
+                        && qualifier_spans.contains(&problem.span()))
                 })
                 .map(Problem::from),
         );
@@ -106,6 +114,9 @@ pub struct Compiled {
     pub problems: Vec<Problem>,
     /// The schedule, when the piece has no error.
     pub schedule: Option<Schedule>,
+    /// Files the schedule references that the compiler derives (trajectories converted from
+    /// motion capture), by path relative to the schedule; the CLI writes them beside it.
+    pub generated: std::collections::BTreeMap<String, Vec<u8>>,
 }
 
 impl Compiled {
@@ -127,14 +138,16 @@ pub fn compile_checked(checked: Checked, inputs: Inputs<'_>) -> Compiled {
             piece,
             problems,
             schedule: None,
+            generated: Default::default(),
         };
     }
-    let (schedule, lowered) = lower::lower(&piece, inputs);
+    let (schedule, lowered, generated) = lower::lower_with_generated(&piece, inputs);
     problems.extend(lowered.into_iter().map(Problem::from));
     problems.sort_by_key(Problem::span);
     Compiled {
         piece,
         problems,
         schedule,
+        generated,
     }
 }

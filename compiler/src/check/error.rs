@@ -450,6 +450,41 @@ pub enum CheckError {
         #[label("zero duration: the torques jump")]
         span: Span,
     },
+    /// A plane contact with fewer than three points, which span no polygon.
+    #[error("a plane contact needs at least 3 points, not {count}")]
+    #[diagnostic(
+        code(E0305),
+        help("use `points: 4` (the sole's corners), or a `point(...)` contact for a single point")
+    )]
+    TooFewPoints {
+        /// The number given.
+        count: usize,
+        /// The `points` value.
+        #[label("{count} points span no support polygon")]
+        span: Span,
+    },
+    /// `end` at time zero or before: the piece has no length.
+    #[error("the piece ends before it starts")]
+    #[diagnostic(
+        code(E0421),
+        help("end the piece after its last motion, e.g. `at 4 s: end`")
+    )]
+    EmptyPiece {
+        /// The `end` action.
+        #[label("the piece's length would be zero")]
+        span: Span,
+    },
+    /// `flight` in an `at` entry, which has no window for the flight.
+    #[error("`flight` needs a time window")]
+    #[diagnostic(
+        code(E0420),
+        help("declare the flight over the time without contact, e.g. `from 2 s to 2.3 s: flight`")
+    )]
+    FlightAtInstant {
+        /// The `flight` action.
+        #[label("an `at` entry is an instant")]
+        span: Span,
+    },
 }
 
 impl CheckError {
@@ -483,7 +518,10 @@ impl CheckError {
             | DuplicateEntry { span, .. }
             | UnknownModule { span, .. }
             | Unused { span, .. }
-            | InstantBlend { span } => *span,
+            | InstantBlend { span }
+            | FlightAtInstant { span }
+            | EmptyPiece { span }
+            | TooFewPoints { span, .. } => *span,
             MismatchedDimensions { left_span, .. } => *left_span,
             InvertedBounds { lower_span, .. } => *lower_span,
             EmptyInterval { from_span, .. } => *from_span,

@@ -157,7 +157,17 @@ impl Checker<'_> {
                     ActionKind::SwitchStack(stack) => {
                         self.expect_decl(stack, "a stack", |k| k == DeclKind::Stack);
                     }
+                    ActionKind::Flight => {
+                        if stop_expr.is_none() {
+                            self.problems
+                                .push(CheckError::FlightAtInstant { span: action.span });
+                        }
+                    }
                     ActionKind::End => {
+                        if start.is_some_and(|start| start <= 0.0) {
+                            self.problems
+                                .push(CheckError::EmptyPiece { span: action.span });
+                        }
                         if let (Some(start), None) = (start, end) {
                             end = Some((start, action.span));
                         }

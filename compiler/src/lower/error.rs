@@ -5,6 +5,8 @@ use miette::Diagnostic;
 use sot_lang::Span;
 use thiserror::Error;
 
+use super::urdf_site::UrdfSite;
+
 /// A problem found against the robot model or while lowering. Warnings have severity `Warning`.
 #[derive(Clone, Debug, PartialEq, Error, Diagnostic)]
 pub enum LowerError {
@@ -20,6 +22,9 @@ pub enum LowerError {
         /// The closest name, with where the URDF defines it.
         #[help]
         help: String,
+        /// Where the URDF defines the name, shown as a second snippet.
+        #[related]
+        urdf: Option<UrdfSite>,
     },
     /// A joint name that the URDF does not define, or a joint that does not move.
     #[error("the robot has no moving joint `{name}`")]
@@ -33,6 +38,9 @@ pub enum LowerError {
         /// The closest name, with where the URDF defines it.
         #[help]
         help: String,
+        /// Where the URDF defines the name, shown as a second snippet.
+        #[related]
+        urdf: Option<UrdfSite>,
     },
     /// A posture reference angle outside the joint's URDF range.
     #[error("the posture reference of `{joint}` is outside its URDF range")]
@@ -52,6 +60,9 @@ pub enum LowerError {
         /// Where the URDF defines the joint.
         #[help]
         help: String,
+        /// Where the URDF defines the name, shown as a second snippet.
+        #[related]
+        urdf: Option<UrdfSite>,
     },
     /// An explicit joint bound beyond the URDF's limit.
     #[error("the bound {value} on `{joint}` lies outside its URDF limit")]
@@ -71,6 +82,9 @@ pub enum LowerError {
         /// Where the URDF defines the joint.
         #[help]
         help: String,
+        /// Where the URDF defines the name, shown as a second snippet.
+        #[related]
+        urdf: Option<UrdfSite>,
     },
     /// `within urdf` on a joint whose URDF has no such limit.
     #[error("`within urdf` needs the {what} limit of `{joint}`, which the URDF does not give")]
@@ -86,6 +100,9 @@ pub enum LowerError {
         /// Where to add it.
         #[help]
         help: String,
+        /// Where the URDF defines the name, shown as a second snippet.
+        #[related]
+        urdf: Option<UrdfSite>,
     },
     /// A trajectory file that cannot be used: unreadable, malformed, or without a column.
     #[error("cannot use trajectory `{file}`: {reason}")]
@@ -228,7 +245,7 @@ pub enum LowerError {
     #[diagnostic(
         code(W0501),
         severity(Warning),
-        help("make a contact before this time, or release the last contact later; without contact a free-flyer robot falls")
+        help("make a contact before this time, or release the last contact later; without contact a free-flyer robot falls; if the robot is meant to fly, declare it: `from {from} to {until}: flight`")
     )]
     NoContact {
         /// When the contact-free stretch starts.
@@ -237,6 +254,45 @@ pub enum LowerError {
         until: String,
         /// The action that leaves the robot without contact.
         #[label("no contact after this")]
+        span: Span,
+    },
+    /// `task.ref` references that come back to a task.
+    #[error("the references form a cycle: {chain}")]
+    #[diagnostic(
+        code(E0109),
+        help("give one task of the cycle its own reference, e.g. a constant or `initial`")
+    )]
+    CyclicReference {
+        /// The tasks of the cycle, in backticks, joined by arrows.
+        chain: String,
+        /// The `task.ref` that closes the cycle.
+        #[label("refers back here")]
+        span: Span,
+    },
+    /// A contact active during a declared flight.
+    #[error("contact `{contact}` is active at {time}, during a declared flight")]
+    #[diagnostic(code(E0520))]
+    FlightWithContact {
+        /// The contact.
+        contact: String,
+        /// The first time of the flight at which it is active.
+        time: String,
+        /// The `flight` action.
+        #[label("flight declared here")]
+        span: Span,
+        /// What to change.
+        #[help]
+        help: String,
+    },
+    /// A flight declared for a robot bolted to the world.
+    #[error("a fixed-base robot cannot fly")]
+    #[diagnostic(
+        code(E0521),
+        help("remove the `flight` action, or declare the robot with `base: free_flyer`")
+    )]
+    FlightOnFixedBase {
+        /// The `flight` action.
+        #[label("the robot's base is `fixed`")]
         span: Span,
     },
     /// A level that the levels above leave no freedom.
@@ -281,6 +337,9 @@ impl LowerError {
             | NoEnd { span }
             | DuplicateJoint { span, .. }
             | NoContact { span, .. }
+            | FlightWithContact { span, .. }
+            | FlightOnFixedBase { span }
+            | CyclicReference { span, .. }
             | OverConstrained { span, .. } => *span,
         }
     }
@@ -292,5 +351,20 @@ pub(crate) fn components(count: usize) -> String {
         "1 component".to_string()
     } else {
         format!("{count} components")
+    }
+}
+
+impl LowerError {
+    /// The URDF site of the problem, if it points into the URDF.
+    pub fn urdf(&self) -> Option<&UrdfSite> {
+        use LowerError::*;
+        match self {
+            UnknownFrame { urdf, .. }
+            | UnknownJoint { urdf, .. }
+            | PostureOutOfRange { urdf, .. }
+            | BoundOutsideUrdf { urdf, .. }
+            | MissingUrdfLimit { urdf, .. } => urdf.as_ref(),
+            _ => None,
+        }
     }
 }
