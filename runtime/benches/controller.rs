@@ -1,7 +1,8 @@
 //! The full control cycle on the humanoid in double support (2 plane contacts = 8 contact
 //! points, joint position, velocity and torque limits, CoM and posture tasks), at a state
 //! reached after 1 s of a lateral CoM sway in the simulator; plus the shares of dynamics,
-//! task evaluation and solve, printed before the benchmark.
+//! task evaluation and solve, printed before the benchmark. With `SOT_HQP_PROBLEM=FILE` it
+//! writes the cycle's HQP problem to `FILE` instead (see `write_problem`).
 
 #[path = "../tests/scenario_support/mod.rs"]
 mod scenario_support;
@@ -58,8 +59,46 @@ fn setup() -> (Controller, RobotState) {
     (controller, state)
 }
 
+/// Writes the HQP problem of the benchmark cycle in the JSON form of `sotc hqp solve`, so that
+/// the solver's own tests and benchmark run on the controller's stack
+/// (`runtime/tests/hqp_support/controller_stack.json`).
+fn write_problem(controller: &Controller, path: &str) {
+    let bound =
+        |v: &[f64]| -> Vec<Option<f64>> { v.iter().map(|x| x.is_finite().then_some(*x)).collect() };
+    let problem = &controller.phases()[0].problem;
+    let levels: Vec<serde_json::Value> = problem
+        .levels
+        .iter()
+        .map(|level| {
+            let (eq, ineq) = (&level.equalities, &level.inequalities);
+            let a: Vec<&[f64]> = (0..eq.rows()).map(|i| eq.a.row(i)).collect();
+            let c: Vec<&[f64]> = (0..ineq.rows()).map(|i| ineq.c.row(i)).collect();
+            serde_json::json!({
+                "name": level.name,
+                "equalities": {"A": a, "b": &eq.b[..eq.rows()]},
+                "inequalities": {
+                    "C": c,
+                    "lower": bound(&ineq.lower[..ineq.rows()]),
+                    "upper": bound(&ineq.upper[..ineq.rows()]),
+                },
+            })
+        })
+        .collect();
+    let json = serde_json::json!({"n": problem.n(), "levels": levels});
+    std::fs::write(
+        path,
+        serde_json::to_string(&json).expect("finite data") + "\n",
+    )
+    .expect("the problem file is writable");
+}
+
 fn main() {
     let (mut controller, state) = setup();
+    if let Ok(path) = std::env::var("SOT_HQP_PROBLEM") {
+        controller.step(state.t, &state.q, &state.v);
+        write_problem(&controller, &path);
+        return;
+    }
     let (mut dynamics, mut tasks, mut problem, mut solve) = (
         Duration::ZERO,
         Duration::ZERO,

@@ -247,3 +247,11 @@ fn the_humanoid_stack_satisfies_its_optimality_conditions_over_warm_cycles() {
         assert!(check_kkt(&problem, &solution.x, &format!("cycle {cycle}")));
     }
 }
+
+#[test]
+fn the_controller_stack_satisfies_its_optimality_conditions() {
+    let problem = hqp_support::fixture::controller_stack();
+    let solution = Solver::for_problem(&problem).solve(&problem).clone();
+    assert_eq!(solution.status, Status::Optimal);
+    assert!(check_kkt(&problem, &solution.x, "controller stack"));
+}

@@ -498,8 +498,16 @@ pub fn givens(a: f64, b: f64) -> (f64, f64, f64) {
     if b == 0.0 {
         return (1.0, 0.0, a);
     }
-    let r = a.hypot(b);
-    (a / r, b / r, r)
+    // √(a² + b²) directly when neither square can overflow or underflow; `hypot` (several
+    // times slower) otherwise.
+    let m = a.abs().max(b.abs());
+    let r = if m > 1e-150 && m < 1e150 {
+        (a * a + b * b).sqrt()
+    } else {
+        a.hypot(b)
+    };
+    let inv = 1.0 / r;
+    (a * inv, b * inv, r)
 }
 
 #[cfg(test)]

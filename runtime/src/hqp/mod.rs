@@ -33,7 +33,7 @@ mod solver;
 pub use problem::{
     Defect, Equalities, Inequalities, Level, LevelCapacity, Problem, Regularization, RowMatrix,
 };
-pub use solution::{ActiveRow, Conflict, LevelReport, Solution, Status};
+pub use solution::{ActiveRow, Conflict, LevelReport, Solution, Status, WarmStartReport};
 pub use solver::{Settings, Solver};
 
 /// The block a row belongs to.

@@ -49,6 +49,20 @@ pub struct LevelReport {
     pub conflicts: Vec<Conflict>,
 }
 
+/// How the searches of one solve (one per level, then the regularisation) used the working
+/// sets remembered from the previous solve. All zero for a cold solve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct WarmStartReport {
+    /// Searches whose remembered working set gave a point that keeps every row of the levels
+    /// above (or that had nothing to change).
+    pub accepted: usize,
+    /// Searches whose first jump crossed rows of the levels above, and that held those rows and
+    /// jumped again, successfully.
+    pub repaired: usize,
+    /// Searches that fell back to their start point and searched from there.
+    pub rejected: usize,
+}
+
 /// The solution of a hierarchical problem; storage is reused from one solve to the next.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Solution {
@@ -58,6 +72,8 @@ pub struct Solution {
     pub levels: Vec<LevelReport>,
     /// Least-squares steps and working-set removals taken.
     pub iterations: usize,
+    /// How the searches used the working sets remembered from the previous solve.
+    pub warm_start: WarmStartReport,
     /// Outcome.
     pub status: Status,
 }

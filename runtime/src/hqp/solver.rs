@@ -18,7 +18,7 @@ use super::kernels::{axpy, dot, dot_rows, norm, norm_inf};
 use super::least_squares::LeastSquares;
 use super::{
     Bound, Defect, LevelCapacity, LevelReport, Problem, Regularization, RowKind, RowRef, Solution,
-    Status,
+    Status, WarmStartReport,
 };
 
 mod report;
@@ -37,6 +37,9 @@ const DUAL_TOL: f64 = 1e-9;
 const FIX_TOL: f64 = 1e-9;
 /// Relative violation of a held-above row that a warm start may leave.
 const FEAS_TOL: f64 = 1e-9;
+/// Relative slack of an undamped level under which it is at its least possible value, zero:
+/// the search stops there without testing multipliers, which are then rounding noise.
+const ZERO_SLACK_TOL: f64 = 1e-11;
 /// Relative slack above which a level is reported infeasible with its conflicts.
 const SLACK_TOL: f64 = 1e-9;
 /// Relative multiplier weight above which a row is reported as a conflict.
@@ -139,6 +142,9 @@ pub struct Solver {
     /// Sum of the magnitudes of the terms of `g`: the scale of the multipliers, which does not
     /// vanish by cancellation when the level's rows conflict among themselves.
     g_scale: f64,
+    /// Whether the current objective is a level's slack at zero (within [`ZERO_SLACK_TOL`]):
+    /// its global minimum, whatever the multipliers.
+    zero_slack: bool,
     /// Scratch in the range or the null space, `(n)`.
     d: Vec<f64>,
     /// Step in the null space, `(n)`.
@@ -205,6 +211,7 @@ impl Solver {
             p: vec![0.0; n],
             g: vec![0.0; n],
             g_scale: 0.0,
+            zero_slack: false,
             d: vec![0.0; n],
             dz: vec![0.0; n],
             nu: vec![0.0; n],
@@ -223,6 +230,7 @@ impl Solver {
                 x: vec![0.0; n],
                 levels,
                 iterations: 0,
+                warm_start: WarmStartReport::default(),
                 status: Status::Optimal,
             },
         }
@@ -257,6 +265,7 @@ impl Solver {
     /// status is [`Status::InvalidInput`] with [`Defect::Shape`]). Allocates nothing.
     pub fn solve(&mut self, problem: &Problem) -> &Solution {
         self.iterations = 0;
+        self.solution.warm_start = WarmStartReport::default();
         for report in &mut self.solution.levels {
             report.conflicts.clear();
             report.active.clear();
@@ -275,7 +284,15 @@ impl Solver {
             }
         }
         self.factor.reset();
-        self.x.fill(0.0);
+        // A warm start begins at the previous solution: on a slightly changed problem the
+        // remembered working sets then land near it, and the levels whose optimum is not a point
+        // keep it. A damped level depends on where the levels above end, so it starts from zero.
+        let warm = self.settings.warm_start && self.has_warm;
+        if warm && problem.levels.iter().all(|level| level.damping == 0.0) {
+            self.x.copy_from_slice(&self.solution.x);
+        } else {
+            self.x.fill(0.0);
+        }
         self.state.fill(RowState::Pending);
         self.skipped.clear();
         let levels = problem.levels.len();
@@ -555,10 +572,13 @@ impl Solver {
                     *gi = mu2 * (a - b);
                     scale += gi.abs();
                 }
+                let (mut slack, mut targets) = (0.0, 0.0f64);
                 for i in 0..eq.rows() {
                     let w = dot(eq.a.row(i), &self.x) - eq.b[i];
                     axpy(w, eq.a.row(i), &mut self.g);
                     scale += w.abs() * norm(eq.a.row(i));
+                    slack += w * w;
+                    targets = targets.max(eq.b[i].abs());
                 }
                 for i in 0..ineq.rows() {
                     let index = self.offsets[k] + i;
@@ -567,9 +587,12 @@ impl Solver {
                         let w = dot(ineq.c.row(i), &self.x) - target;
                         axpy(w, ineq.c.row(i), &mut self.g);
                         scale += w.abs() * self.row_norm[index];
+                        slack += w * w;
+                        targets = targets.max(target.abs());
                     }
                 }
                 self.g_scale = scale;
+                self.zero_slack = mu2 == 0.0 && slack.sqrt() <= ZERO_SLACK_TOL * (1.0 + targets);
             }
             Objective::Regularization => {
                 self.g.copy_from_slice(&self.x);
@@ -577,6 +600,7 @@ impl Solver {
                     axpy(-1.0, t, &mut self.g);
                 }
                 self.g_scale = norm(&self.g);
+                self.zero_slack = false;
             }
         }
     }
@@ -643,7 +667,7 @@ impl Solver {
     /// degenerate step the lowest row index among the negative ones (Bland's rule).
     fn release_candidate(&self, degenerate: bool) -> Option<usize> {
         let gn = self.g_scale;
-        if gn == 0.0 {
+        if gn == 0.0 || self.zero_slack {
             return None;
         }
         let mut best: Option<(usize, usize, f64)> = None;

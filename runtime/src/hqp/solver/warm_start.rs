@@ -3,7 +3,11 @@
 use super::{Objective, RowState, Solver, FEAS_TOL};
 use crate::hqp::factor::Tag;
 use crate::hqp::kernels::{axpy, dot};
-use crate::hqp::Problem;
+use crate::hqp::{Bound, Problem};
+
+/// Rounds of repair of a warm start whose jump violates rows of the levels above: the violated
+/// rows join the working set and the jump is taken again.
+const WARM_REPAIRS: usize = 3;
 
 impl Solver {
     /// Tries the working set of the previous solve: releases the held rows it does not hold,
@@ -16,17 +20,16 @@ impl Solver {
             Objective::Regularization => (problem.levels.len(), problem.levels.len()),
         };
         self.released.clear();
-        let mut position = 0;
-        while position < self.factor.rank() {
+        // From the last row down: a removal rotates only the rows after it, and the rows released
+        // are mostly the ones added last.
+        for position in (0..self.factor.rank()).rev() {
             if let Tag::Held { index, bound } = self.factor.tags()[position] {
                 if !self.warm_held[slot].contains(&(index, bound)) {
                     self.factor.remove(position);
                     self.state[index] = RowState::Hard(None);
                     self.released.push((index, bound));
-                    continue;
                 }
             }
-            position += 1;
         }
         if !self.released.is_empty() {
             self.readd_skipped(problem);
@@ -64,6 +67,7 @@ impl Solver {
         }
         let added = self.factor.rank() - base;
         if added == 0 && !soft_guess && self.released.is_empty() {
+            self.solution.warm_start.accepted += 1;
             return Some(false);
         }
         if self.iterations >= self.settings.max_iterations {
@@ -71,34 +75,53 @@ impl Solver {
         }
         self.iterations += 1;
         self.x_save.copy_from_slice(&self.x);
-        // Onto the bounds of the added rows: T d = [0; bounds − C x], least norm.
-        let rank = self.factor.rank();
-        self.nu[..base].fill(0.0);
-        for j in base..rank {
-            if let Tag::Held { index, bound } = self.factor.tags()[j] {
-                let (level, row) = self.owner(index);
-                let c = problem.levels[level].inequalities.c.row(row);
-                self.nu[j] = Self::bound_value(problem, level, row, bound) - dot(c, &self.x);
+        for round in 0..=WARM_REPAIRS {
+            self.x.copy_from_slice(&self.x_save);
+            // Onto the bounds of the added rows: T d = [0; bounds − C x], least norm.
+            let rank = self.factor.rank();
+            self.nu[..base].fill(0.0);
+            for j in base..rank {
+                if let Tag::Held { index, bound } = self.factor.tags()[j] {
+                    let (level, row) = self.owner(index);
+                    let c = problem.levels[level].inequalities.c.row(row);
+                    self.nu[j] = Self::bound_value(problem, level, row, bound) - dot(c, &self.x);
+                }
             }
+            self.factor.range_step(&mut self.nu, &mut self.d);
+            axpy(1.0, &self.d, &mut self.x);
+            self.direction(problem, objective);
+            axpy(1.0, &self.p, &mut self.x);
+            self.refresh_cx(problem, objective);
+            if self.satisfies_rows_above(problem, above) {
+                let report = &mut self.solution.warm_start;
+                if round == 0 {
+                    report.accepted += 1;
+                } else {
+                    report.repaired += 1;
+                }
+                let changed = self.update_soft(problem, objective);
+                return Some(!changed);
+            }
+            if round == WARM_REPAIRS || self.iterations >= self.settings.max_iterations {
+                break;
+            }
+            // Repair: hold the rows that the jump violates at the bound they cross, and jump
+            // again from the same point.
+            if !self.hold_violated_rows(problem, above) {
+                break;
+            }
+            self.iterations += 1;
         }
-        self.factor.range_step(&mut self.nu, &mut self.d);
-        axpy(1.0, &self.d, &mut self.x);
-        self.direction(problem, objective);
-        axpy(1.0, &self.p, &mut self.x);
-        self.refresh_cx(problem, objective);
-        if self.satisfies_rows_above(problem, above) {
-            let changed = self.update_soft(problem, objective);
-            return Some(!changed);
-        }
+        self.solution.warm_start.rejected += 1;
         self.x.copy_from_slice(&self.x_save);
         self.refresh_cx(problem, objective);
-        for j in base..rank {
+        for j in base..self.factor.rank() {
             if let Tag::Held { index, .. } = self.factor.tags()[j] {
                 self.state[index] = RowState::Hard(None);
             }
         }
         self.factor.truncate(base);
-        for w in 0..self.released.len() {
+        for w in (0..self.released.len()).rev() {
             let (index, bound) = self.released[w];
             let (level, row) = self.owner(index);
             let c = problem.levels[level].inequalities.c.row(row);
@@ -113,6 +136,35 @@ impl Solver {
             self.update_soft(problem, objective);
         }
         Some(false)
+    }
+
+    /// Adds to the working set, at the bound it crosses, every row of the levels above `above`
+    /// that `x` violates and that is neither held nor fixed; returns whether any was added.
+    fn hold_violated_rows(&mut self, problem: &Problem, above: usize) -> bool {
+        let mut any = false;
+        for k in 0..above {
+            let ineq = &problem.levels[k].inequalities;
+            for i in 0..ineq.rows() {
+                let index = self.offsets[k] + i;
+                if self.state[index] != RowState::Hard(None) {
+                    continue;
+                }
+                let v = self.cx[index];
+                let (l, u) = (ineq.lower[i], ineq.upper[i]);
+                let bound = if v - u > FEAS_TOL * (1.0 + u.abs()) {
+                    Bound::Upper
+                } else if l - v > FEAS_TOL * (1.0 + l.abs()) {
+                    Bound::Lower
+                } else {
+                    continue;
+                };
+                if self.factor.add(ineq.c.row(i), Tag::Held { index, bound }) {
+                    self.state[index] = RowState::Hard(Some(bound));
+                    any = true;
+                }
+            }
+        }
+        any
     }
 
     /// Whether `x` satisfies, within tolerance, every inequality row of the levels above `above`
