@@ -11,7 +11,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::kernels::{
-    axpy, combine_rows, dot, dot_rows, givens, householder, norm, reflect_columns,
+    axpy, combine_rows, dot, dot_rows, dot_rows_sparse, givens, householder, norm, reflect_columns,
     reflect_columns_chain, reflect_rows, rotate_rows,
 };
 use super::{Bound, RowRef};
@@ -158,7 +158,7 @@ impl Factor {
         if self.identity {
             v.copy_from_slice(row);
         } else {
-            dot_rows(v, &self.qt, n, 0, row);
+            dot_rows_sparse(v, &self.qt, n, row);
         }
         let r = self.rank;
         let row_norm = norm(row);
@@ -193,7 +193,7 @@ impl Factor {
         let mut m = 0;
         for (row, z_part, tag) in rows {
             let w = &mut self.block[m * n..(m + 1) * n];
-            dot_rows(&mut w[..r0], &self.qt, n, 0, row);
+            dot_rows_sparse(&mut w[..r0], &self.qt, n, row);
             w[r0..].copy_from_slice(&z_part[..n - r0]);
             self.block_norm[m] = norm(row);
             // The tag waits in the tags list, past the rows held, until its row is added.
@@ -251,7 +251,7 @@ impl Factor {
         }
         let (n, r) = (self.n, self.rank);
         let v = &mut self.scratch;
-        dot_rows(v, &self.qt, n, 0, row);
+        dot_rows_sparse(v, &self.qt, n, row);
         // row Q = [cᵀ L, 0]: back substitution of Lᵀ c = v[..r], in place.
         solve_lower_transposed(&self.l, n, &mut v[..r]);
         let mut best: Option<(usize, f64)> = None;
@@ -328,7 +328,7 @@ impl Factor {
                 j_row.copy_from_slice(m_row);
                 continue;
             }
-            dot_rows(j_row, &self.qt[r * n..], n, 0, m_row);
+            dot_rows_sparse(j_row, &self.qt[r * n..], n, m_row);
         }
     }
 

@@ -397,6 +397,36 @@ unsafe fn combine_rows_avx2(
     combine_rows_body(out, scale, coefficients, data, stride, col)
 }
 
+/// Largest number of nonzeros for which [`dot_rows_sparse`] gathers columns instead of taking
+/// dense products: bounds, friction faces and posture rows have one to four.
+const SPARSE_NONZEROS: usize = 6;
+
+/// [`dot_rows`] with `col = 0` for a vector `x` that is often sparse: when it has at most
+/// [`SPARSE_NONZEROS`] nonzeros, `out[i]` sums the products of those columns only, in index
+/// order (the same result as the dense product up to the order of the additions).
+pub fn dot_rows_sparse(out: &mut [f64], data: &[f64], stride: usize, x: &[f64]) {
+    let mut nonzeros = [0usize; SPARSE_NONZEROS];
+    let mut count = 0;
+    for (i, &v) in x.iter().enumerate() {
+        if v != 0.0 {
+            if count == SPARSE_NONZEROS {
+                return dot_rows(out, data, stride, 0, x);
+            }
+            nonzeros[count] = i;
+            count += 1;
+        }
+    }
+    let nonzeros = &nonzeros[..count];
+    for (j, o) in out.iter_mut().enumerate() {
+        let row = &data[j * stride..j * stride + x.len()];
+        let mut s = 0.0;
+        for &i in nonzeros {
+            s += row[i] * x[i];
+        }
+        *o = s;
+    }
+}
+
 /// `out[i] = data[i, col..col + x.len()] · x` for the rows of a row-major matrix with row length
 /// `stride`: a block of columns times a vector.
 pub fn dot_rows(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
@@ -524,6 +554,35 @@ mod tests {
         assert!((row[0] - beta).abs() < 1e-14);
         assert!(row[1..].iter().all(|x| x.abs() < 1e-14));
         assert!((beta.abs() - norm(&original)).abs() < 1e-14);
+    }
+
+    #[test]
+    fn sparse_row_products_match_the_dense_ones() {
+        let (rows, n) = (5, 23);
+        let data: Vec<f64> = (0..rows * n)
+            .map(|k| ((k * 29) % 13) as f64 - 6.1)
+            .collect();
+        for nonzeros in [0, 1, 2, SPARSE_NONZEROS, SPARSE_NONZEROS + 1, n] {
+            let x: Vec<f64> = (0..n)
+                .map(|j| {
+                    if j * nonzeros / n != (j + 1) * nonzeros / n {
+                        0.7 - j as f64
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            assert_eq!(x.iter().filter(|v| **v != 0.0).count(), nonzeros);
+            let (mut sparse, mut dense) = (vec![1.0; rows], vec![2.0; rows]);
+            dot_rows_sparse(&mut sparse, &data, n, &x);
+            dot_rows(&mut dense, &data, n, 0, &x);
+            for (a, b) in sparse.iter().zip(&dense) {
+                assert!(
+                    (a - b).abs() <= 1e-13 * (1.0 + b.abs()),
+                    "{nonzeros}: {a} vs {b}"
+                );
+            }
+        }
     }
 
     #[test]
