@@ -368,7 +368,12 @@ impl Solver {
 
     /// `C x` of the inequality rows of the levels that a search on `objective` tests.
     fn refresh_cx(&mut self, problem: &Problem, objective: Objective) {
-        for k in 0..Self::tested_levels(problem, objective) {
+        self.refresh_cx_levels(problem, 0..Self::tested_levels(problem, objective));
+    }
+
+    /// `C x` of the inequality rows of the levels `levels`.
+    fn refresh_cx_levels(&mut self, problem: &Problem, levels: std::ops::Range<usize>) {
+        for k in levels {
             let ineq = &problem.levels[k].inequalities;
             let at = self.offsets[k];
             let cx = &mut self.cx[at..at + ineq.rows()];
@@ -394,7 +399,12 @@ impl Solver {
     /// One active-set search; `false` when the iteration cap is hit.
     fn search(&mut self, problem: &Problem, objective: Objective) -> bool {
         self.x0.copy_from_slice(&self.x);
-        self.refresh_cx(problem, objective);
+        // The search above kept `C x` of its levels current, and `x` has not moved since: only
+        // the rows of a new level need it.
+        match objective {
+            Objective::Level(k) => self.refresh_cx_levels(problem, k..k + 1),
+            Objective::Regularization => {}
+        }
         if let Objective::Level(k) = objective {
             let rows = problem.levels[k].inequalities.rows();
             for i in 0..rows {
