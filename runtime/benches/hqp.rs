@@ -1,13 +1,17 @@
 //! Benchmarks of the HQP solver on a humanoid-size stack (n = 70; 18 equality rows on top, 130
 //! two-sided inequality rows, then tasks of 3, 6, 6 and 30 rows), cold and warm-started from the
 //! previous cycle's active set, beside the baseline: the same optimum as a cascade of QPs solved
-//! by clarabel.
+//! by clarabel. The controller's own stack (`tests/hqp_support/controller_stack.json`: 60
+//! variables, 18 + 42 rows on top, 90 limit rows, CoM 2 and posture 30 rows) runs cold and
+//! warm too; clarabel's cascade fails on it (a numerical error at the CoM level), so it has no
+//! baseline here.
 
 #[path = "../tests/hqp_support/mod.rs"]
 mod hqp_support;
 
 use divan::Bencher;
 use hqp_support::cascade::cascade;
+use hqp_support::fixture::controller_stack;
 use hqp_support::random::humanoid_problem;
 use sot_runtime::hqp::Solver;
 
@@ -52,4 +56,24 @@ fn hqp_warm(bencher: Bencher) {
 fn cascade_clarabel(bencher: Bencher) {
     let problem = humanoid_problem(SEED, 0, 0.0);
     bencher.bench_local(|| cascade(&problem).map(|r| r.x.len()));
+}
+
+/// The controller's stack, every solve from an empty active set.
+#[divan::bench]
+fn controller_stack_cold(bencher: Bencher) {
+    let problem = controller_stack();
+    let mut solver = Solver::for_problem(&problem);
+    bencher.bench_local(|| {
+        solver.forget_active_set();
+        solver.solve(&problem).iterations
+    });
+}
+
+/// The controller's stack solved again, warm-started from the previous solve.
+#[divan::bench]
+fn controller_stack_warm(bencher: Bencher) {
+    let problem = controller_stack();
+    let mut solver = Solver::for_problem(&problem);
+    solver.solve(&problem);
+    bencher.bench_local(|| solver.solve(&problem).iterations);
 }
