@@ -104,6 +104,20 @@ fn avx2() -> bool {
     }
 }
 
+/// Whether the CPU runs AVX-512F, so that [`dot_rows`] takes its 512-bit build (the
+/// compiler's own 512-bit builds of the other kernels measured no faster).
+#[inline(always)]
+fn avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx512f")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// Runs a batched kernel body in a build for AVX2 when the CPU has it, else in the baseline
 /// build. The body is the same code; only the vector width changes.
 macro_rules! dispatch {
@@ -430,6 +444,11 @@ pub fn dot_rows_sparse(out: &mut [f64], data: &[f64], stride: usize, x: &[f64]) 
 /// `out[i] = data[i, col..col + x.len()] · x` for the rows of a row-major matrix with row length
 /// `stride`: a block of columns times a vector.
 pub fn dot_rows(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx512() {
+        // SAFETY: the CPU supports AVX-512F, checked at run time just above.
+        return unsafe { dot_rows_avx512(out, data, stride, col, x) };
+    }
     dispatch!(dot_rows_avx2, dot_rows_body(out, data, stride, col, x))
 }
 
@@ -518,6 +537,73 @@ unsafe fn dot_rows_avx2(out: &mut [f64], data: &[f64], stride: usize, col: usize
     }
     for (k, o) in out.iter_mut().enumerate().skip(i) {
         *o = dot(row(k), x);
+    }
+}
+
+/// [`dot_rows_body`] with AVX-512 intrinsics: eight lanes per load and a masked load for the
+/// last `width % 8` columns. The sums are grouped by lanes of eight, so the last bits can differ
+/// from the AVX2 build.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn dot_rows_avx512(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
+    use std::arch::x86_64::{
+        __m512d, __mmask8, _mm512_add_pd, _mm512_loadu_pd, _mm512_maskz_loadu_pd, _mm512_mul_pd,
+        _mm512_reduce_add_pd, _mm512_setzero_pd,
+    };
+    let width = x.len();
+    let full = width - width % 8;
+    let tail = ((1u32 << (width % 8)) - 1) as __mmask8;
+    let row = |i: usize| data[i * stride + col..i * stride + col + width].as_ptr();
+    let xp = x.as_ptr();
+    // Σ over the columns of one row pointer against x, into `acc`.
+    let accumulate = |acc: &mut __m512d, r: *const f64, xv: __m512d, c: usize| {
+        // SAFETY: c + 8 ≤ full ≤ width, the length of x and of every row slice.
+        *acc = _mm512_add_pd(*acc, _mm512_mul_pd(_mm512_loadu_pd(r.add(c)), xv));
+    };
+    let accumulate_tail = |acc: &mut __m512d, r: *const f64, xv: __m512d| {
+        // SAFETY: the mask reads only the width % 8 columns past `full`; masked-out lanes are
+        // neither read nor faulted.
+        *acc = _mm512_add_pd(
+            *acc,
+            _mm512_mul_pd(_mm512_maskz_loadu_pd(tail, r.add(full)), xv),
+        );
+    };
+    let mut i = 0;
+    while i + 4 <= out.len() {
+        let rows = [row(i), row(i + 1), row(i + 2), row(i + 3)];
+        let mut acc = [_mm512_setzero_pd(); 4];
+        let mut c = 0;
+        while c < full {
+            let xv = _mm512_loadu_pd(xp.add(c));
+            for (a, &r) in acc.iter_mut().zip(&rows) {
+                accumulate(a, r, xv, c);
+            }
+            c += 8;
+        }
+        if tail != 0 {
+            let xv = _mm512_maskz_loadu_pd(tail, xp.add(full));
+            for (a, &r) in acc.iter_mut().zip(&rows) {
+                accumulate_tail(a, r, xv);
+            }
+        }
+        for a in acc {
+            out[i] = _mm512_reduce_add_pd(a);
+            i += 1;
+        }
+    }
+    while i < out.len() {
+        let r = row(i);
+        let mut acc = _mm512_setzero_pd();
+        let mut c = 0;
+        while c < full {
+            accumulate(&mut acc, r, _mm512_loadu_pd(xp.add(c)), c);
+            c += 8;
+        }
+        if tail != 0 {
+            accumulate_tail(&mut acc, r, _mm512_maskz_loadu_pd(tail, xp.add(full)));
+        }
+        out[i] = _mm512_reduce_add_pd(acc);
+        i += 1;
     }
 }
 
