@@ -1,14 +1,14 @@
 //! The full control cycle on the humanoid in double support (2 plane contacts = 8 contact
 //! points, joint position, velocity and torque limits, CoM and posture tasks), at a state
 //! reached after 1 s of a lateral CoM sway in the simulator; plus the shares of dynamics,
-//! task evaluation and solve, with the solver's iterations and warm starts, over 500 moving
-//! cycles, printed before the benchmark. With `SOT_HQP_PROBLEM=FILE` it
+//! task evaluation and solve, the median and p99 of the cycle, and the solver's iterations and
+//! warm starts, over 500 moving cycles, printed before the benchmark. With `SOT_HQP_PROBLEM=FILE` it
 //! writes the cycle's HQP problem to `FILE` instead (see `write_problem`).
 
 #[path = "../tests/scenario_support/mod.rs"]
 mod scenario_support;
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use nalgebra::DVector;
 use scenario_support::{double_support, humanoid, posture, simulator, task};
@@ -125,9 +125,12 @@ fn main() {
     );
     let (mut iterations, mut warm) = (0, WarmStartReport::default());
     let cycles = 500;
+    let mut durations = Vec::with_capacity(cycles);
     for cycle in 0..cycles {
         let (t, q, v) = &samples[cycle % samples.len()];
+        let start = Instant::now();
         controller.step(*t, q, v);
+        durations.push(start.elapsed());
         let timing = controller.timing();
         dynamics += timing.dynamics;
         tasks += timing.tasks;
@@ -140,6 +143,12 @@ fn main() {
         warm.rejected += solution.warm_start.rejected;
     }
     let total = (dynamics + tasks + problem + solve).as_secs_f64();
+    durations.sort();
+    println!(
+        "moving cycles: median {:.1} µs, p99 {:.1} µs over {cycles}",
+        durations[cycles / 2].as_secs_f64() * 1e6,
+        durations[cycles * 99 / 100].as_secs_f64() * 1e6
+    );
     println!(
         "moving cycles: dynamics {:.1} %, tasks {:.1} %, problem rows {:.1} %, solve {:.1} %; \
          {:.1} solver iterations per cycle; warm-started searches: {} accepted, {} repaired, \
