@@ -1,5 +1,6 @@
 //! Proves that `Solver::solve` allocates nothing once the solver is built: a counting global
-//! allocator around cold, warm, infeasible, capped and ill-posed solves.
+//! allocator around cold, warm (repaired ones among them), infeasible, capped and ill-posed
+//! solves.
 
 mod alloc_counter;
 mod hqp_support;
@@ -13,9 +14,12 @@ use alloc_counter::allocations;
 fn solving_allocates_nothing_once_the_solver_is_built() {
     let cycles: Vec<_> = (0..6).map(|c| humanoid_problem(2, c, 1e-2)).collect();
     let mut solver = Solver::for_problem(&cycles[0]);
+    let mut repaired = 0;
     let count = allocations(|| {
         for p in &cycles {
-            assert_eq!(solver.solve(p).status, Status::Optimal);
+            let solution = solver.solve(p);
+            assert_eq!(solution.status, Status::Optimal);
+            repaired += solution.warm_start.repaired;
         }
         solver.forget_active_set();
         solver.solve(&cycles[0]);
@@ -29,6 +33,7 @@ fn solving_allocates_nothing_once_the_solver_is_built() {
         ));
     });
     assert_eq!(count, 0, "{count} allocations in the humanoid solves");
+    assert!(repaired > 0, "the warm starts counted took no repair");
 
     // Random problems with infeasible levels, dependent rows, ties and rows switched off.
     let mut rng = Rng::new(23);
