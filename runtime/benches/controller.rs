@@ -162,7 +162,6 @@ fn main() {
         warm.repaired,
         warm.rejected
     );
-    drop(state);
     divan::main();
 }
 
