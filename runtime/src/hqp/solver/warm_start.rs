@@ -1,4 +1,5 @@
-//! Warm start of a level's search from the working set of the previous solve.
+//! Warm start of a level's search from the working set of the previous solve, repaired when
+//! it crosses rows of the levels above.
 
 use super::{Objective, RowState, Solver, FEAS_TOL};
 use crate::hqp::factor::Tag;
@@ -12,8 +13,10 @@ const WARM_REPAIRS: usize = 3;
 impl Solver {
     /// Tries the working set of the previous solve: releases the held rows it does not hold,
     /// holds its rows at their bounds, takes the least-squares step, and keeps the result when it
-    /// satisfies every row of the levels above. Returns whether the iterate is then at the
-    /// minimum of its working set, `None` at the cap.
+    /// satisfies every row of the levels above. When it does not, the rows it crosses are held
+    /// too and the jump is taken again (at most [`WARM_REPAIRS`] times) before the search falls
+    /// back to its start point. Returns whether the iterate is then at the minimum of its working
+    /// set, `None` at the cap.
     pub(super) fn warm_jump(&mut self, problem: &Problem, objective: Objective) -> Option<bool> {
         let (slot, above) = match objective {
             Objective::Level(k) => (k, k),
