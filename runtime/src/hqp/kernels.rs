@@ -104,6 +104,20 @@ fn avx2() -> bool {
     }
 }
 
+/// Whether the CPU runs AVX-512F, so that [`dot_rows`] takes its 512-bit build (the
+/// compiler's own 512-bit builds of the other kernels measured no faster).
+#[inline(always)]
+fn avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx512f")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// Runs a batched kernel body in a build for AVX2 when the CPU has it, else in the baseline
 /// build. The body is the same code; only the vector width changes.
 macro_rules! dispatch {
@@ -397,9 +411,44 @@ unsafe fn combine_rows_avx2(
     combine_rows_body(out, scale, coefficients, data, stride, col)
 }
 
+/// Largest number of nonzeros for which [`dot_rows_sparse`] gathers columns instead of taking
+/// dense products: bounds, friction faces and posture rows have one to four.
+const SPARSE_NONZEROS: usize = 6;
+
+/// [`dot_rows`] with `col = 0` for a vector `x` that is often sparse: when it has at most
+/// [`SPARSE_NONZEROS`] nonzeros, `out[i]` sums the products of those columns only, in index
+/// order (the same result as the dense product up to the order of the additions).
+pub fn dot_rows_sparse(out: &mut [f64], data: &[f64], stride: usize, x: &[f64]) {
+    let mut nonzeros = [0usize; SPARSE_NONZEROS];
+    let mut count = 0;
+    for (i, &v) in x.iter().enumerate() {
+        if v != 0.0 {
+            if count == SPARSE_NONZEROS {
+                return dot_rows(out, data, stride, 0, x);
+            }
+            nonzeros[count] = i;
+            count += 1;
+        }
+    }
+    let nonzeros = &nonzeros[..count];
+    for (j, o) in out.iter_mut().enumerate() {
+        let row = &data[j * stride..j * stride + x.len()];
+        let mut s = 0.0;
+        for &i in nonzeros {
+            s += row[i] * x[i];
+        }
+        *o = s;
+    }
+}
+
 /// `out[i] = data[i, col..col + x.len()] · x` for the rows of a row-major matrix with row length
 /// `stride`: a block of columns times a vector.
 pub fn dot_rows(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx512() {
+        // SAFETY: the CPU supports AVX-512F, checked at run time just above.
+        return unsafe { dot_rows_avx512(out, data, stride, col, x) };
+    }
     dispatch!(dot_rows_avx2, dot_rows_body(out, data, stride, col, x))
 }
 
@@ -491,6 +540,73 @@ unsafe fn dot_rows_avx2(out: &mut [f64], data: &[f64], stride: usize, col: usize
     }
 }
 
+/// [`dot_rows_body`] with AVX-512 intrinsics: eight lanes per load and a masked load for the
+/// last `width % 8` columns. The sums are grouped by lanes of eight, so the last bits can differ
+/// from the AVX2 build.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn dot_rows_avx512(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
+    use std::arch::x86_64::{
+        __m512d, __mmask8, _mm512_add_pd, _mm512_loadu_pd, _mm512_maskz_loadu_pd, _mm512_mul_pd,
+        _mm512_reduce_add_pd, _mm512_setzero_pd,
+    };
+    let width = x.len();
+    let full = width - width % 8;
+    let tail = ((1u32 << (width % 8)) - 1) as __mmask8;
+    let row = |i: usize| data[i * stride + col..i * stride + col + width].as_ptr();
+    let xp = x.as_ptr();
+    // Σ over the columns of one row pointer against x, into `acc`.
+    let accumulate = |acc: &mut __m512d, r: *const f64, xv: __m512d, c: usize| {
+        // SAFETY: c + 8 ≤ full ≤ width, the length of x and of every row slice.
+        *acc = _mm512_add_pd(*acc, _mm512_mul_pd(_mm512_loadu_pd(r.add(c)), xv));
+    };
+    let accumulate_tail = |acc: &mut __m512d, r: *const f64, xv: __m512d| {
+        // SAFETY: the mask reads only the width % 8 columns past `full`; masked-out lanes are
+        // neither read nor faulted.
+        *acc = _mm512_add_pd(
+            *acc,
+            _mm512_mul_pd(_mm512_maskz_loadu_pd(tail, r.add(full)), xv),
+        );
+    };
+    let mut i = 0;
+    while i + 4 <= out.len() {
+        let rows = [row(i), row(i + 1), row(i + 2), row(i + 3)];
+        let mut acc = [_mm512_setzero_pd(); 4];
+        let mut c = 0;
+        while c < full {
+            let xv = _mm512_loadu_pd(xp.add(c));
+            for (a, &r) in acc.iter_mut().zip(&rows) {
+                accumulate(a, r, xv, c);
+            }
+            c += 8;
+        }
+        if tail != 0 {
+            let xv = _mm512_maskz_loadu_pd(tail, xp.add(full));
+            for (a, &r) in acc.iter_mut().zip(&rows) {
+                accumulate_tail(a, r, xv);
+            }
+        }
+        for a in acc {
+            out[i] = _mm512_reduce_add_pd(a);
+            i += 1;
+        }
+    }
+    while i < out.len() {
+        let r = row(i);
+        let mut acc = _mm512_setzero_pd();
+        let mut c = 0;
+        while c < full {
+            accumulate(&mut acc, r, _mm512_loadu_pd(xp.add(c)), c);
+            c += 8;
+        }
+        if tail != 0 {
+            accumulate_tail(&mut acc, r, _mm512_maskz_loadu_pd(tail, xp.add(full)));
+        }
+        out[i] = _mm512_reduce_add_pd(acc);
+        i += 1;
+    }
+}
+
 /// A plane rotation `(c, s)` with `[c s; -s c] [a; b] = [r; 0]`, and `r`.
 ///
 /// Golub and Van Loan 2013, Algorithm 5.1.3.
@@ -498,8 +614,16 @@ pub fn givens(a: f64, b: f64) -> (f64, f64, f64) {
     if b == 0.0 {
         return (1.0, 0.0, a);
     }
-    let r = a.hypot(b);
-    (a / r, b / r, r)
+    // √(a² + b²) directly when neither square can overflow or underflow; `hypot` (several
+    // times slower) otherwise.
+    let m = a.abs().max(b.abs());
+    let r = if m > 1e-150 && m < 1e150 {
+        (a * a + b * b).sqrt()
+    } else {
+        a.hypot(b)
+    };
+    let inv = 1.0 / r;
+    (a * inv, b * inv, r)
 }
 
 #[cfg(test)]
@@ -516,6 +640,35 @@ mod tests {
         assert!((row[0] - beta).abs() < 1e-14);
         assert!(row[1..].iter().all(|x| x.abs() < 1e-14));
         assert!((beta.abs() - norm(&original)).abs() < 1e-14);
+    }
+
+    #[test]
+    fn sparse_row_products_match_the_dense_ones() {
+        let (rows, n) = (5, 23);
+        let data: Vec<f64> = (0..rows * n)
+            .map(|k| ((k * 29) % 13) as f64 - 6.1)
+            .collect();
+        for nonzeros in [0, 1, 2, SPARSE_NONZEROS, SPARSE_NONZEROS + 1, n] {
+            let x: Vec<f64> = (0..n)
+                .map(|j| {
+                    if j * nonzeros / n != (j + 1) * nonzeros / n {
+                        0.7 - j as f64
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            assert_eq!(x.iter().filter(|v| **v != 0.0).count(), nonzeros);
+            let (mut sparse, mut dense) = (vec![1.0; rows], vec![2.0; rows]);
+            dot_rows_sparse(&mut sparse, &data, n, &x);
+            dot_rows(&mut dense, &data, n, 0, &x);
+            for (a, b) in sparse.iter().zip(&dense) {
+                assert!(
+                    (a - b).abs() <= 1e-13 * (1.0 + b.abs()),
+                    "{nonzeros}: {a} vs {b}"
+                );
+            }
+        }
     }
 
     #[test]

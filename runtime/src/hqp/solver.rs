@@ -14,13 +14,14 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::factor::{Added, Factor, Tag};
-use super::kernels::{axpy, dot, dot_rows, norm, norm_inf};
+use super::kernels::{axpy, dot, norm, norm_inf};
 use super::least_squares::LeastSquares;
 use super::{
     Bound, Defect, LevelCapacity, LevelReport, Problem, Regularization, RowKind, RowRef, Solution,
-    Status,
+    Status, WarmStartReport,
 };
 
+mod products;
 mod report;
 mod warm_start;
 
@@ -37,6 +38,9 @@ const DUAL_TOL: f64 = 1e-9;
 const FIX_TOL: f64 = 1e-9;
 /// Relative violation of a held-above row that a warm start may leave.
 const FEAS_TOL: f64 = 1e-9;
+/// Relative slack of an undamped level under which it is at its least possible value, zero:
+/// the search stops there without testing multipliers, which are then rounding noise.
+const ZERO_SLACK_TOL: f64 = 1e-11;
 /// Relative slack above which a level is reported infeasible with its conflicts.
 const SLACK_TOL: f64 = 1e-9;
 /// Relative multiplier weight above which a row is reported as a conflict.
@@ -126,6 +130,11 @@ pub struct Solver {
     state: Vec<RowState>,
     /// Norm of each inequality row, by global index.
     row_norm: Vec<f64>,
+    /// Nonzero columns of each sparse inequality row, by global index.
+    row_columns: Vec<[u32; products::SPARSE_NONZEROS]>,
+    /// Number of nonzeros of each inequality row ([`products::DENSE`] for a dense one), by
+    /// global index.
+    row_counts: Vec<u8>,
     /// Iterate, `(n)`.
     x: Vec<f64>,
     /// Iterate at the start of the current level, `(n)`.
@@ -139,6 +148,9 @@ pub struct Solver {
     /// Sum of the magnitudes of the terms of `g`: the scale of the multipliers, which does not
     /// vanish by cancellation when the level's rows conflict among themselves.
     g_scale: f64,
+    /// Whether the current objective is a level's slack at zero (within [`ZERO_SLACK_TOL`]):
+    /// its global minimum, whatever the multipliers.
+    zero_slack: bool,
     /// Scratch in the range or the null space, `(n)`.
     d: Vec<f64>,
     /// Step in the null space, `(n)`.
@@ -199,12 +211,15 @@ impl Solver {
             cx: vec![0.0; total_ineq],
             state: vec![RowState::Pending; total_ineq],
             row_norm: vec![0.0; total_ineq],
+            row_columns: vec![[0; products::SPARSE_NONZEROS]; total_ineq],
+            row_counts: vec![products::DENSE; total_ineq],
             x: vec![0.0; n],
             x0: vec![0.0; n],
             x_save: vec![0.0; n],
             p: vec![0.0; n],
             g: vec![0.0; n],
             g_scale: 0.0,
+            zero_slack: false,
             d: vec![0.0; n],
             dz: vec![0.0; n],
             nu: vec![0.0; n],
@@ -223,6 +238,7 @@ impl Solver {
                 x: vec![0.0; n],
                 levels,
                 iterations: 0,
+                warm_start: WarmStartReport::default(),
                 status: Status::Optimal,
             },
         }
@@ -257,6 +273,7 @@ impl Solver {
     /// status is [`Status::InvalidInput`] with [`Defect::Shape`]). Allocates nothing.
     pub fn solve(&mut self, problem: &Problem) -> &Solution {
         self.iterations = 0;
+        self.solution.warm_start = WarmStartReport::default();
         for report in &mut self.solution.levels {
             report.conflicts.clear();
             report.active.clear();
@@ -271,11 +288,21 @@ impl Solver {
         for (k, level) in problem.levels.iter().enumerate() {
             let c = &level.inequalities.c;
             for i in 0..c.rows() {
-                self.row_norm[self.offsets[k] + i] = norm(c.row(i));
+                let index = self.offsets[k] + i;
+                self.row_norm[index] = norm(c.row(i));
+                (self.row_columns[index], self.row_counts[index]) = products::pattern(c.row(i));
             }
         }
         self.factor.reset();
-        self.x.fill(0.0);
+        // A warm start begins at the previous solution: on a slightly changed problem the
+        // remembered working sets then land near it, and the levels whose optimum is not a point
+        // keep it. A damped level depends on where the levels above end, so it starts from zero.
+        let warm = self.settings.warm_start && self.has_warm;
+        if warm && problem.levels.iter().all(|level| level.damping == 0.0) {
+            self.x.copy_from_slice(&self.solution.x);
+        } else {
+            self.x.fill(0.0);
+        }
         self.state.fill(RowState::Pending);
         self.skipped.clear();
         let levels = problem.levels.len();
@@ -351,11 +378,22 @@ impl Solver {
 
     /// `C x` of the inequality rows of the levels that a search on `objective` tests.
     fn refresh_cx(&mut self, problem: &Problem, objective: Objective) {
-        for k in 0..Self::tested_levels(problem, objective) {
+        self.refresh_cx_levels(problem, 0..Self::tested_levels(problem, objective));
+    }
+
+    /// `C x` of the inequality rows of the levels `levels`.
+    fn refresh_cx_levels(&mut self, problem: &Problem, levels: std::ops::Range<usize>) {
+        for k in levels {
             let ineq = &problem.levels[k].inequalities;
             let at = self.offsets[k];
-            let cx = &mut self.cx[at..at + ineq.rows()];
-            dot_rows(cx, ineq.c.as_slice(), self.n, 0, &self.x);
+            let range = at..at + ineq.rows();
+            products::products(
+                &ineq.c,
+                &self.row_columns[range.clone()],
+                &self.row_counts[range.clone()],
+                &self.x,
+                &mut self.cx[range],
+            );
         }
     }
 
@@ -377,7 +415,12 @@ impl Solver {
     /// One active-set search; `false` when the iteration cap is hit.
     fn search(&mut self, problem: &Problem, objective: Objective) -> bool {
         self.x0.copy_from_slice(&self.x);
-        self.refresh_cx(problem, objective);
+        // The search above kept `C x` of its levels current, and `x` has not moved since: only
+        // the rows of a new level need it.
+        match objective {
+            Objective::Level(k) => self.refresh_cx_levels(problem, k..k + 1),
+            Objective::Regularization => {}
+        }
         if let Objective::Level(k) = objective {
             let rows = problem.levels[k].inequalities.rows();
             for i in 0..rows {
@@ -555,10 +598,13 @@ impl Solver {
                     *gi = mu2 * (a - b);
                     scale += gi.abs();
                 }
+                let (mut slack, mut targets) = (0.0, 0.0f64);
                 for i in 0..eq.rows() {
                     let w = dot(eq.a.row(i), &self.x) - eq.b[i];
                     axpy(w, eq.a.row(i), &mut self.g);
                     scale += w.abs() * norm(eq.a.row(i));
+                    slack += w * w;
+                    targets = targets.max(eq.b[i].abs());
                 }
                 for i in 0..ineq.rows() {
                     let index = self.offsets[k] + i;
@@ -567,9 +613,12 @@ impl Solver {
                         let w = dot(ineq.c.row(i), &self.x) - target;
                         axpy(w, ineq.c.row(i), &mut self.g);
                         scale += w.abs() * self.row_norm[index];
+                        slack += w * w;
+                        targets = targets.max(target.abs());
                     }
                 }
                 self.g_scale = scale;
+                self.zero_slack = mu2 == 0.0 && slack.sqrt() <= ZERO_SLACK_TOL * (1.0 + targets);
             }
             Objective::Regularization => {
                 self.g.copy_from_slice(&self.x);
@@ -577,6 +626,7 @@ impl Solver {
                     axpy(-1.0, t, &mut self.g);
                 }
                 self.g_scale = norm(&self.g);
+                self.zero_slack = false;
             }
         }
     }
@@ -602,12 +652,13 @@ impl Solver {
         for k in levels {
             let ineq = &problem.levels[k].inequalities;
             let at = self.offsets[k];
-            dot_rows(
-                &mut self.cp[at..at + ineq.rows()],
-                ineq.c.as_slice(),
-                self.n,
-                0,
+            let range = at..at + ineq.rows();
+            products::products(
+                &ineq.c,
+                &self.row_columns[range.clone()],
+                &self.row_counts[range.clone()],
                 &self.p,
+                &mut self.cp[range],
             );
             for i in 0..ineq.rows() {
                 let index = self.offsets[k] + i;
@@ -643,7 +694,7 @@ impl Solver {
     /// degenerate step the lowest row index among the negative ones (Bland's rule).
     fn release_candidate(&self, degenerate: bool) -> Option<usize> {
         let gn = self.g_scale;
-        if gn == 0.0 {
+        if gn == 0.0 || self.zero_slack {
             return None;
         }
         let mut best: Option<(usize, usize, f64)> = None;
