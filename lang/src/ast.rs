@@ -153,7 +153,9 @@ pub struct StackItem {
 pub struct Level {
     /// The tasks and limits in the level.
     pub entries: Vec<LevelEntry>,
-    /// From `level` to the end of the last entry.
+    /// The damping of the level's least-squares problem (`damping 0.05`), if given.
+    pub damping: Option<Expr>,
+    /// From `level` to the end of the last entry, or of the damping.
     pub span: Span,
 }
 

@@ -315,6 +315,42 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/E0514.md"),
     },
     Code {
+        code: "E0601",
+        severity: Severity::Error,
+        summary: "SRDF cannot be read",
+        explanation: include_str!("codes/E0601.md"),
+    },
+    Code {
+        code: "E0602",
+        severity: Severity::Error,
+        summary: "malformed SRDF",
+        explanation: include_str!("codes/E0602.md"),
+    },
+    Code {
+        code: "E0603",
+        severity: Severity::Error,
+        summary: "unknown SRDF state",
+        explanation: include_str!("codes/E0603.md"),
+    },
+    Code {
+        code: "E0604",
+        severity: Severity::Error,
+        summary: "unknown joint in the start state",
+        explanation: include_str!("codes/E0604.md"),
+    },
+    Code {
+        code: "E0605",
+        severity: Severity::Error,
+        summary: "start state outside the URDF limits",
+        explanation: include_str!("codes/E0605.md"),
+    },
+    Code {
+        code: "E0606",
+        severity: Severity::Error,
+        summary: "`start` without `srdf`",
+        explanation: include_str!("codes/E0606.md"),
+    },
+    Code {
         code: "W0001",
         severity: Severity::Warning,
         summary: "unused declaration",

@@ -206,6 +206,10 @@ impl Printer<'_> {
                         })
                         .collect();
                     self.out.push_str(&format!("level {}", entries.join(", ")));
+                    if let Some(damping) = &level.damping {
+                        self.out
+                            .push_str(&format!(" damping {}", expr_text(damping)));
+                    }
                     self.end_line(level.span.end);
                 }
                 self.close_block(item.span.end);

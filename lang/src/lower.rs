@@ -166,16 +166,26 @@ impl Lowerer {
 
     fn level(&mut self, pair: P<'_>) -> Level {
         let span = self.span(&pair);
+        let mut damping = None;
         let entries = children(pair)
-            .map(|entry| {
+            .filter_map(|entry| {
+                if entry.as_rule() == Rule::level_damping {
+                    let value = children(entry).next().expect("damping value");
+                    damping = Some(self.expr(value));
+                    return None;
+                }
                 let span = self.span(&entry);
                 let mut parts = children(entry);
                 let name = self.ident(parts.next().expect("entry name"));
                 let weight = parts.next().map(|w| self.expr(w));
-                LevelEntry { name, weight, span }
+                Some(LevelEntry { name, weight, span })
             })
             .collect();
-        Level { entries, span }
+        Level {
+            entries,
+            damping,
+            span,
+        }
     }
 
     fn entry(&mut self, pair: P<'_>) -> Entry {

@@ -20,6 +20,7 @@ pub(crate) fn is_token(rule: Rule) -> bool {
             | Rule::kw_stack
             | Rule::kw_level
             | Rule::kw_weight
+            | Rule::kw_damping
             | Rule::kw_timeline
             | Rule::kw_at
             | Rule::kw_from

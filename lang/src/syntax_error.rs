@@ -165,6 +165,7 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
         Rule::comparison => "`<=` or `>=`",
         Rule::level => "a level like `level posture`",
         Rule::level_entry => "a task or limit name",
+        Rule::level_damping => "`damping` and a number like `0.05`",
         Rule::at_entry | Rule::during_entry => "a timeline entry (`at 2 s:` or `from 2 s to 4 s:`)",
         Rule::make_contact
         | Rule::release
@@ -201,6 +202,7 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
         Rule::kw_stack => "`stack`",
         Rule::kw_level => "`level`",
         Rule::kw_weight => "`weight`",
+        Rule::kw_damping => "`damping`",
         Rule::kw_timeline => "`timeline`",
         Rule::kw_at => "`at`",
         Rule::kw_from => "`from`",

@@ -29,10 +29,13 @@ fn schedule(model: &sot_runtime::model::Model) -> Schedule {
         2.0,
         r#"{"kind": "initial"}"#,
     );
-    let com_level = format!(r#"{{"tasks": [{com}], "limits": []}}"#);
-    let hand_level = format!(r#"{{"tasks": [{hand}], "limits": []}}"#);
-    let empty = r#"{"tasks": [], "limits": []}"#.to_string();
-    let posture_level = format!(r#"{{"tasks": [{}], "limits": []}}"#, posture(model, 10.0));
+    let com_level = format!(r#"{{"tasks": [{com}], "limits": [], "damping": null}}"#);
+    let hand_level = format!(r#"{{"tasks": [{hand}], "limits": [], "damping": null}}"#);
+    let empty = r#"{"tasks": [], "limits": [], "damping": null}"#.to_string();
+    let posture_level = format!(
+        r#"{{"tasks": [{}], "limits": [], "damping": null}}"#,
+        posture(model, 10.0)
+    );
     phased(
         model,
         &[

@@ -80,8 +80,14 @@ fn humanoid_holds_its_waist_orientation_in_double_support() {
         &model,
         3.0,
         &[
-            format!(r#"{{"tasks": [{}, {waist}], "limits": []}}"#, com_hold()),
-            format!(r#"{{"tasks": [{}], "limits": []}}"#, posture(&model, 10.0)),
+            format!(
+                r#"{{"tasks": [{}, {waist}], "limits": [], "damping": null}}"#,
+                com_hold()
+            ),
+            format!(
+                r#"{{"tasks": [{}], "limits": [], "damping": null}}"#,
+                posture(&model, 10.0)
+            ),
         ],
     );
     let schedule = with_frame(&schedule, &model, "base_link", "waist");
@@ -160,9 +166,15 @@ fn humanoid_moves_its_right_hand_from_a_bent_elbow_posture() {
         &model,
         4.0,
         &[
-            format!(r#"{{"tasks": [{}], "limits": []}}"#, com_hold()),
-            format!(r#"{{"tasks": [{reach}], "limits": []}}"#),
-            format!(r#"{{"tasks": [{}], "limits": []}}"#, posture(&model, 10.0)),
+            format!(
+                r#"{{"tasks": [{}], "limits": [], "damping": null}}"#,
+                com_hold()
+            ),
+            format!(r#"{{"tasks": [{reach}], "limits": [], "damping": null}}"#),
+            format!(
+                r#"{{"tasks": [{}], "limits": [], "damping": null}}"#,
+                posture(&model, 10.0)
+            ),
         ],
     );
     let mut controller = Controller::new(

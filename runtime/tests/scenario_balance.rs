@@ -25,8 +25,11 @@ fn stand_schedule(model: &sot_runtime::model::Model) -> sot_runtime::schedule::S
         model,
         10.0,
         &[
-            format!(r#"{{"tasks": [{com_task}], "limits": []}}"#),
-            format!(r#"{{"tasks": [{}], "limits": []}}"#, posture(model, 10.0)),
+            format!(r#"{{"tasks": [{com_task}], "limits": [], "damping": null}}"#),
+            format!(
+                r#"{{"tasks": [{}], "limits": [], "damping": null}}"#,
+                posture(model, 10.0)
+            ),
         ],
     )
 }
@@ -96,8 +99,11 @@ fn humanoid_sways_its_com_five_centimetres_at_half_a_hertz() {
         &model,
         10.0,
         &[
-            format!(r#"{{"tasks": [{sway}, {hold}], "limits": []}}"#),
-            format!(r#"{{"tasks": [{}], "limits": []}}"#, posture(&model, 10.0)),
+            format!(r#"{{"tasks": [{sway}, {hold}], "limits": [], "damping": null}}"#),
+            format!(
+                r#"{{"tasks": [{}], "limits": [], "damping": null}}"#,
+                posture(&model, 10.0)
+            ),
         ],
     );
     let (mut sum_sq, mut count, mut min_margin) = (0.0, 0usize, f64::INFINITY);

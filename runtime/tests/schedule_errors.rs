@@ -367,3 +367,48 @@ fn the_schedule_is_checked_against_the_loaded_model() {
         Err(ModelMismatch::IndexMismatch { what: "frame", found, .. }) if found.contains("no frame")
     ));
 }
+
+#[test]
+fn the_start_posture_names_table_joints_once_in_index_order() {
+    let mut value = yoga();
+    let chest_yaw = json!({"joint": {"name": "chest_yaw", "index": 14}, "value": 0.1});
+    let chest_pitch = json!({"joint": {"name": "chest_pitch", "index": 15}, "value": -0.2});
+    value["robot"]["start"] = json!([chest_yaw, chest_pitch]);
+    let schedule = load(&value).expect("a sorted start posture of table joints is valid");
+    assert_eq!(schedule.robot.start[1].value, -0.2);
+    value["robot"]["start"] = json!([chest_pitch, chest_yaw]);
+    match error_of(&value) {
+        ScheduleError::Invalid { at, .. } => assert_eq!(at, "robot.start[1]"),
+        other => panic!("unexpected {other:?}"),
+    }
+    value["robot"]["start"] = json!([{"joint": {"name": "waist", "index": 14}, "value": 0.1}]);
+    match error_of(&value) {
+        ScheduleError::UnknownName { at, name, .. } => {
+            assert_eq!(
+                (at.as_str(), name.as_str()),
+                ("robot.start[0].joint", "waist")
+            );
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[test]
+fn a_level_damping_is_null_or_at_least_zero() {
+    let mut value = yoga();
+    value["phases"][0]["levels"][1]["damping"] = json!(0.05);
+    let schedule = load(&value).expect("a positive damping is valid");
+    assert_eq!(schedule.phases[0].levels[1].damping, Some(0.05));
+    value["phases"][0]["levels"][1]["damping"] = json!(-0.05);
+    match error_of(&value) {
+        ScheduleError::OutOfRange { at, value, .. } => {
+            assert_eq!((at.as_str(), value), ("phases[0].levels[1].damping", -0.05));
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    value["phases"][0]["levels"][1]
+        .as_object_mut()
+        .expect("a level object")
+        .remove("damping");
+    assert!(matches!(error_of(&value), ScheduleError::Json { .. }));
+}

@@ -33,10 +33,10 @@ fn token() -> impl Strategy<Value = String> {
         prop::sample::select(vec![
             "robot", "urdf", "let", "frame", "contact", "task", "limit", "stack", "level",
             "timeline", "at", "from", "to", "over", "insert", "remove", "move", "release",
-            "follows", "end", "within", "initial", "spline", "weight", "before", "with", "use",
-            "x", "t", "pi", "{", "}", "(", ")", "[", "]", ":", "::", ";", ",", ".", "..", "=",
-            "<=", ">=", "+", "-", "*", "/", "#", "##", "\"", "\n", " ", "cm", "s", "ms", "deg",
-            "N", "com", "rb",
+            "follows", "end", "within", "initial", "spline", "weight", "damping", "before", "with",
+            "use", "x", "t", "pi", "{", "}", "(", ")", "[", "]", ":", "::", ";", ",", ".", "..",
+            "=", "<=", ">=", "+", "-", "*", "/", "#", "##", "\"", "\n", " ", "cm", "s", "ms",
+            "deg", "N", "com", "rb",
         ])
         .prop_map(str::to_string),
         "[a-z_]{1,6}",

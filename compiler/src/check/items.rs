@@ -26,10 +26,19 @@ impl Checker<'_> {
                 let properties = self.properties(
                     &robot.properties,
                     "a robot",
-                    &["base"],
+                    &["base", "srdf", "start"],
                     &[],
                     robot.name.span,
                 );
+                for key in ["srdf", "start"] {
+                    if let Some(property) = properties.get(key) {
+                        self.expect(
+                            &property.value,
+                            |ty| *ty == Ty::Text,
+                            "a string like \"half_sitting\"",
+                        );
+                    }
+                }
                 if let Some(base) = properties.get("base") {
                     match &base.value.kind {
                         ExprKind::Path(path) if path.len() == 1 => {
@@ -401,6 +410,10 @@ impl Checker<'_> {
                     let value = self.expect_dimension(weight, Dimension::NONE);
                     self.positive(&value, weight.span, "the weight", "weight 0.5", true);
                 }
+            }
+            if let Some(damping) = &level.damping {
+                let value = self.expect_dimension(damping, Dimension::NONE);
+                self.positive(&value, damping.span, "the damping", "damping 0.05", false);
             }
         }
     }

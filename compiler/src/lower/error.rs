@@ -259,6 +259,109 @@ pub enum LowerError {
         /// Task rows in the levels above.
         rows: usize,
     },
+    /// A timeline that ends at its start.
+    #[error("the piece ends at 0 s")]
+    #[diagnostic(
+        code(E0513),
+        help("end the piece after its first entry, e.g. `at 10 s: end`")
+    )]
+    ZeroLength {
+        /// The `end` action.
+        #[label("the piece has no length")]
+        span: Span,
+    },
+    /// The SRDF that `srdf:` names cannot be read.
+    #[error("cannot read the SRDF `{file}`")]
+    #[diagnostic(code(E0601))]
+    MissingSrdf {
+        /// The path as written, relative to the piece.
+        file: String,
+        /// The path in the piece.
+        #[label("no such SRDF")]
+        span: Span,
+        /// What to change.
+        #[help]
+        help: String,
+    },
+    /// The SRDF is not well-formed XML, or a `<group_state>` in it is malformed.
+    #[error("the SRDF `{file}` is malformed at line {line}: {reason}")]
+    #[diagnostic(code(E0602))]
+    MalformedSrdf {
+        /// The path as written.
+        file: String,
+        /// The 1-based line in the SRDF.
+        line: u32,
+        /// What is wrong.
+        reason: String,
+        /// The path in the piece.
+        #[label("this SRDF")]
+        span: Span,
+        /// What to change in the SRDF.
+        #[help]
+        help: String,
+    },
+    /// `start:` names a state the SRDF does not define.
+    #[error("the SRDF `{file}` has no `group_state` `{state}`")]
+    #[diagnostic(code(E0603))]
+    UnknownState {
+        /// The SRDF.
+        file: String,
+        /// The state as written.
+        state: String,
+        /// The name in the piece.
+        #[label("not a state of the SRDF")]
+        span: Span,
+        /// The closest state, or the states there are.
+        #[help]
+        help: String,
+    },
+    /// The start state sets a joint the URDF does not have (or one that does not move).
+    #[error("the state `{state}` sets `{joint}`, which is not a moving joint of the robot")]
+    #[diagnostic(code(E0604))]
+    UnknownStateJoint {
+        /// The state.
+        state: String,
+        /// The joint as the SRDF writes it.
+        joint: String,
+        /// The `start:` value in the piece.
+        #[label("this state")]
+        span: Span,
+        /// Where the SRDF names the joint, and the closest URDF joint.
+        #[help]
+        help: String,
+    },
+    /// The start state puts a joint outside its URDF limits.
+    #[error("the state `{state}` puts `{joint}` at {value} rad, outside its URDF range")]
+    #[diagnostic(code(E0605))]
+    StateOutsideLimits {
+        /// The state.
+        state: String,
+        /// The joint.
+        joint: String,
+        /// The value, rad or m.
+        value: String,
+        /// The `start:` value in the piece.
+        #[label("`{joint}` is limited to [{lower}, {upper}]")]
+        span: Span,
+        /// The URDF's lower limit.
+        lower: String,
+        /// The URDF's upper limit.
+        upper: String,
+        /// Where the SRDF sets it and where the URDF limits it.
+        #[help]
+        help: String,
+    },
+    /// `start:` without `srdf:`.
+    #[error("`start` names a state, but the robot has no `srdf`")]
+    #[diagnostic(
+        code(E0606),
+        help("add the SRDF that defines the state, e.g. `srdf: \"../models/humanoid30/humanoid30.srdf\"`, or remove `start`")
+    )]
+    StartWithoutSrdf {
+        /// The `start:` value.
+        #[label("a state of which SRDF?")]
+        span: Span,
+    },
 }
 
 impl LowerError {
@@ -281,7 +384,14 @@ impl LowerError {
             | NoEnd { span }
             | DuplicateJoint { span, .. }
             | NoContact { span, .. }
-            | OverConstrained { span, .. } => *span,
+            | OverConstrained { span, .. }
+            | MissingSrdf { span, .. }
+            | MalformedSrdf { span, .. }
+            | UnknownState { span, .. }
+            | UnknownStateJoint { span, .. }
+            | StateOutsideLimits { span, .. }
+            | StartWithoutSrdf { span }
+            | ZeroLength { span } => *span,
         }
     }
 }

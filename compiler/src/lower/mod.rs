@@ -9,6 +9,8 @@ mod items;
 mod phase_checks;
 mod reference;
 pub mod robot;
+pub mod srdf;
+mod start;
 mod timeline;
 mod values;
 
@@ -83,7 +85,8 @@ pub fn robot_request(piece: &Piece) -> Option<RobotRequest> {
     })
 }
 
-/// The trajectory files a piece names (the first argument of each `track(...)`), in order.
+/// The files a piece names besides the URDF, in order: the robot's SRDF (`srdf: "..."`), then
+/// the trajectory files (the first argument of each `track(...)`).
 pub fn files_named(piece: &Piece) -> Vec<String> {
     fn visit(expr: &Expr, out: &mut Vec<String>) {
         match &expr.kind {
@@ -118,6 +121,13 @@ pub fn files_named(piece: &Piece) -> Vec<String> {
     let mut out = Vec::new();
     for item in &piece.items {
         match &item.kind {
+            ItemKind::Robot(robot) => {
+                if let Some(path) = start::srdf_named(robot) {
+                    if !out.contains(&path) {
+                        out.push(path);
+                    }
+                }
+            }
             ItemKind::Task(binding) | ItemKind::Let(binding) => {
                 binding
                     .properties
@@ -199,6 +209,7 @@ pub fn lower(piece: &Piece, inputs: Inputs<'_>) -> (Option<Schedule>, Vec<LowerE
         problems: Vec::new(),
         reported: HashSet::new(),
     };
+    let start = lowerer.start_posture();
     lowerer.collect();
     let plan = lowerer.timeline();
     let mut problems = lowerer.dedup();
@@ -224,6 +235,7 @@ pub fn lower(piece: &Piece, inputs: Inputs<'_>) -> (Option<Schedule>, Vec<LowerE
                         inputs.robot.urdf_text.as_bytes(),
                     ),
                     base,
+                    start,
                 },
                 control_period: inputs.control_period,
                 horizon: plan.horizon,

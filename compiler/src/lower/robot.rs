@@ -81,7 +81,9 @@ impl UrdfIndex {
     }
 }
 
-/// The robot during lowering: the model, its URDF index and its nominal frame placements.
+/// The robot during lowering: the model, its URDF index and its nominal frame placements. The
+/// nominal configuration is the start posture (the SRDF state `start:` names, or neutral) with
+/// the soles of the first contacts on the ground: the stance the runtime starts in.
 pub struct Robot<'a> {
     /// The input.
     pub input: RobotInput<'a>,
@@ -112,6 +114,16 @@ impl<'a> Robot<'a> {
         let model = self.input.model;
         dynamics::forward_kinematics_positions(model, &mut self.data, &self.q_nominal);
         dynamics::update_frame_placements(model, &mut self.data);
+    }
+
+    /// Sets the start posture: each joint at its value (rad or m), the others neutral. Call it
+    /// before [`Robot::stand_on`], which places the base for this posture.
+    pub fn set_start(&mut self, joints: &[(JointId, f64)]) {
+        let model = self.input.model;
+        for (joint, value) in joints {
+            self.q_nominal[model.joint(*joint).idx_q] = *value;
+        }
+        self.update();
     }
 
     /// Lowers a free-flyer base so that the lowest of `frames` is at height zero: the nominal

@@ -70,9 +70,24 @@ struct State<'p> {
     transitions: Vec<Transition>,
     /// The action that left the robot without contact, with its time.
     releases: Vec<(f64, Span)>,
+    /// The damping of slots while their stack was current: `(slot, damping)` lifetimes.
+    damping: Vec<Lifetime<(usize, f64)>>,
+    /// The damping of the current stack's slots, `(slot, damping, since)`.
+    open_damping: Vec<(usize, f64, f64)>,
 }
 
 impl State<'_> {
+    /// Ends the damping of the current stack's levels at `until`.
+    fn close_damping(&mut self, until: f64) {
+        for (slot, damping, from) in self.open_damping.drain(..) {
+            self.damping.push(Lifetime {
+                item: (slot, damping),
+                from,
+                until,
+            });
+        }
+    }
+
     fn new_slot(&mut self, span: Span) -> usize {
         self.slot_spans.push(span);
         self.slot_spans.len() - 1
@@ -131,17 +146,21 @@ impl<'p> Lowerer<'p, '_> {
         let mut horizon = None;
         for entry in &timeline.entries {
             for action in &entry.actions {
-                if matches!(action.kind, ActionKind::End) {
-                    horizon = horizon.or_else(|| self.entry_times(entry).map(|(t, _)| t));
+                if matches!(action.kind, ActionKind::End) && horizon.is_none() {
+                    horizon = self.entry_times(entry).map(|(t, _)| (t, action.span));
                 }
             }
         }
-        let Some(horizon) = horizon else {
+        let Some((horizon, end_span)) = horizon else {
             self.report(LowerError::NoEnd {
                 span: timeline_span,
             });
             return None;
         };
+        if horizon <= 0.0 {
+            self.report(LowerError::ZeroLength { span: end_span });
+            return None;
+        }
         let mut state = State::default();
         for entry in &timeline.entries {
             let Some((start, stop)) = self.entry_times(entry) else {
@@ -560,6 +579,12 @@ impl<'p> Lowerer<'p, '_> {
                 });
             }
         }
+        state.close_damping(start);
+        for (level, slot) in stack.levels.iter().zip(&slots) {
+            if let Some(damping) = level.damping.as_ref().and_then(|d| self.eval_constant(d)) {
+                state.open_damping.push((*slot, damping, start));
+            }
+        }
         state.current = slots;
         for (name, (slot, weight, ident)) in wanted {
             match state.open.get(&name).copied() {
@@ -726,6 +751,7 @@ impl<'p> Lowerer<'p, '_> {
 
     /// Builds the phases, maps slots to level indices, and runs the phase checks.
     fn build(&mut self, mut state: State<'p>, horizon: f64) -> Lowered {
+        state.close_damping(horizon);
         let used: std::collections::HashSet<usize> = state
             .tasks
             .iter()
@@ -793,6 +819,19 @@ impl<'p> Lowerer<'p, '_> {
                 })
                 .collect(),
             levels: levels.len(),
+            damping: state
+                .damping
+                .iter()
+                .filter(|life| life.from < life.until)
+                .filter_map(|life| {
+                    let level = *index.get(&life.item.0)?;
+                    Some(Lifetime {
+                        item: (level, life.item.1),
+                        from: life.from,
+                        until: life.until,
+                    })
+                })
+                .collect(),
             boundaries: transitions.iter().flat_map(|t| [t.start, t.end]).collect(),
         };
         let free_flyer = self

@@ -31,6 +31,9 @@ pub struct Plan {
     pub limits: Vec<Lifetime<(usize, Limit)>>,
     /// The number of levels of the stack.
     pub levels: usize,
+    /// The damping of levels `(level, damping)` while a stack that gives it is current; a
+    /// level without one here has the runtime's default.
+    pub damping: Vec<Lifetime<(usize, f64)>>,
     /// Further phase boundaries, in seconds: every transition's start and end.
     pub boundaries: Vec<f64>,
 }
@@ -46,6 +49,7 @@ impl Plan {
         times.extend(self.contacts.iter().flat_map(|c| ends(c.from, c.until)));
         times.extend(self.tasks.iter().flat_map(|t| ends(t.from, t.until)));
         times.extend(self.limits.iter().flat_map(|l| ends(l.from, l.until)));
+        times.extend(self.damping.iter().flat_map(|d| ends(d.from, d.until)));
         times.extend(self.boundaries.iter().copied());
         times.retain(|time| (0.0..=horizon).contains(time));
         times.sort_by(f64::total_cmp);
@@ -65,9 +69,15 @@ impl Plan {
                     Level {
                         tasks: Vec::new(),
                         limits: Vec::new(),
+                        damping: None,
                     };
                     self.levels
                 ];
+                for damping in self.damping.iter().filter(|d| alive(d.from, d.until)) {
+                    if let Some(level) = levels.get_mut(damping.item.0) {
+                        level.damping = Some(damping.item.1);
+                    }
+                }
                 for task in self.tasks.iter().filter(|t| alive(t.from, t.until)) {
                     if let Some(level) = levels.get_mut(task.item.0) {
                         level.tasks.push(task.item.1.clone());

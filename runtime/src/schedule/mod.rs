@@ -41,14 +41,14 @@ pub use contact::{Contact, ContactShape, ForceBounds};
 pub use error::{ModelMismatch, ScheduleError};
 pub use limit::{JointBounds, Limit, LimitKind};
 pub use reference::{Generator, Interpolation, Knot, KnotValue, Reference, TimeExpr};
-pub use robot::{FrameRef, JointRef, Robot, RobotBase};
+pub use robot::{FrameRef, JointRef, JointValue, Robot, RobotBase};
 pub use task::{Axis, Feature, Gains, Task};
 pub use transition::{Change, Transition};
 
 /// The schema version this runtime reads and writes. A schedule of any other version is refused
 /// with [`ScheduleError::UnknownVersion`]: the version changes whenever a field is added,
 /// removed or changes meaning.
-pub const SCHEMA_VERSION: u32 = 1;
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// The default control period, in seconds (5 ms).
 pub const DEFAULT_CONTROL_PERIOD: f64 = 0.005;
@@ -107,6 +107,10 @@ pub struct Level {
     pub tasks: Vec<Task>,
     /// The inequalities of the level.
     pub limits: Vec<Limit>,
+    /// The damping of the level's least-squares problem (`hqp::Level::damping`), finite and at
+    /// least zero; `None` (written `null`) leaves the runtime's default. The field is required.
+    #[serde(deserialize_with = "Option::deserialize")]
+    pub damping: Option<f64>,
 }
 
 impl Schedule {

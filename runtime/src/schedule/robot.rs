@@ -7,7 +7,7 @@ use super::error::ModelMismatch;
 use super::Schedule;
 
 /// The robot: where its URDF is, which version of it, and how its base moves.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Robot {
     /// Path of the URDF, relative to the schedule file, with `/` separators.
@@ -16,6 +16,21 @@ pub struct Robot {
     pub sha256: String,
     /// How the base is attached to the world.
     pub base: RobotBase,
+    /// The start posture: joint positions (rad or m), sorted by joint index, each joint in the
+    /// schedule's joint table; joints not listed start at their neutral position. Empty means
+    /// the URDF's neutral posture. The compiler takes it from the SRDF `group_state` that the
+    /// piece names with `start:`.
+    pub start: Vec<JointValue>,
+}
+
+/// The position of one joint in the start posture.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointValue {
+    /// The joint, as in the schedule's joint table.
+    pub joint: JointRef,
+    /// Its position, rad or m, finite.
+    pub value: f64,
 }
 
 /// How the robot's root link is attached to the world.

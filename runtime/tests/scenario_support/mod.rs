@@ -56,7 +56,8 @@ pub fn foot(model: &Model, name: &str, frame: &str) -> String {
 pub const LIMITS: &str = r#"{"tasks": [], "limits": [
     {"name": "joints", "kind": {"kind": "joint_position", "joints": [], "bounds": {"from": "urdf"}}},
     {"name": "velocity", "kind": {"kind": "joint_velocity", "joints": [], "bounds": {"from": "urdf"}}},
-    {"name": "torque", "kind": {"kind": "joint_torque", "joints": [], "bounds": {"from": "urdf"}}}]}"#;
+    {"name": "torque", "kind": {"kind": "joint_torque", "joints": [], "bounds": {"from": "urdf"}}}],
+    "damping": null}"#;
 
 /// A posture task on every actuated joint, holding the initial posture.
 pub fn posture(model: &Model, kp: f64) -> String {
@@ -118,8 +119,8 @@ pub fn phased(model: &Model, phases: &[(f64, f64, Vec<String>)], transitions: &s
         .collect();
     let horizon = phases.last().unwrap().1;
     let text = format!(
-        r#"{{"schema_version": 1,
-        "robot": {{"urdf": "../../../models/humanoid30/humanoid30.urdf", "sha256": "{}", "base": "free_flyer"}},
+        r#"{{"schema_version": 2,
+        "robot": {{"urdf": "../../../models/humanoid30/humanoid30.urdf", "sha256": "{}", "base": "free_flyer", "start": []}},
         "control_period": 0.005, "horizon": {horizon:?},
         "frames": [{}], "joints": [{}],
         "phases": [{}],

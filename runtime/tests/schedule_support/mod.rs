@@ -9,8 +9,8 @@ use sot_runtime::schedule::reference::{InitialMarker, RampLaw};
 use sot_runtime::schedule::robot::content_hash;
 use sot_runtime::schedule::{
     Axis, Change, Contact, ContactShape, Feature, ForceBounds, FrameRef, Gains, Generator,
-    Interpolation, JointBounds, JointRef, Knot, KnotValue, Level, Limit, LimitKind, Phase,
-    Reference, Robot, RobotBase, Schedule, Task, TimeExpr, Transition, SCHEMA_VERSION,
+    Interpolation, JointBounds, JointRef, JointValue, Knot, KnotValue, Level, Limit, LimitKind,
+    Phase, Reference, Robot, RobotBase, Schedule, Task, TimeExpr, Transition, SCHEMA_VERSION,
 };
 
 /// Step of the central finite differences.
@@ -331,6 +331,7 @@ fn random_schedule_from(mut rng: Rng) -> Schedule {
             let mut low = Level {
                 tasks: tasks.clone(),
                 limits: Vec::new(),
+                damping: None,
             };
             if index >= inserted_at {
                 low.tasks.push(extra.clone());
@@ -344,6 +345,7 @@ fn random_schedule_from(mut rng: Rng) -> Schedule {
                     Level {
                         tasks: Vec::new(),
                         limits: limits.clone(),
+                        damping: Some(rng.range(0.0, 0.1)),
                     },
                     low,
                 ],
@@ -368,6 +370,13 @@ fn random_schedule_from(mut rng: Rng) -> Schedule {
             urdf: "../models/humanoid30/humanoid30.urdf".into(),
             sha256: content_hash(b"urdf"),
             base: RobotBase::FreeFlyer,
+            start: joints
+                .iter()
+                .map(|joint| JointValue {
+                    joint: joint.clone(),
+                    value: rng.float(),
+                })
+                .collect(),
         },
         control_period: rng.range(0.001, 0.05),
         horizon: times[phase_count],

@@ -1,7 +1,7 @@
 //! The loader's checks: every rule of the format that a well-formed schedule obeys.
 //!
 //! Checked, in order: the control period and horizon; the robot's hash; the frame and joint
-//! tables; the phases (first at 0, contiguous, non-empty, the last ending at the horizon); the
+//! tables; the start posture; the phases (first at 0, contiguous, non-empty, the last ending at the horizon); the
 //! contents of each phase (contacts, tasks, limits, references, indices against the tables);
 //! the transitions (sorted, on phase boundaries, agreeing with the phases around them, not
 //! overlapping for the same item); and that every change between consecutive phases is
@@ -47,6 +47,7 @@ pub fn validate(schedule: &Schedule) -> Result<(), ScheduleError> {
         ));
     }
     let tables = Tables::new(schedule)?;
+    check_start(schedule, &tables)?;
     check_phase_times(schedule)?;
     for (index, phase) in schedule.phases.iter().enumerate() {
         check_phase(schedule, &tables, index, phase)?;
@@ -216,6 +217,25 @@ pub(super) fn lookup(
         }),
         Some(_) => Ok(()),
     }
+}
+
+/// The start posture: joints of the table, in increasing index order, with finite values.
+fn check_start(schedule: &Schedule, tables: &Tables) -> Result<(), ScheduleError> {
+    let mut previous: Option<u32> = None;
+    for (position, entry) in schedule.robot.start.iter().enumerate() {
+        let at = format!("robot.start[{position}]");
+        tables.joint(&format!("{at}.joint"), &entry.joint)?;
+        if previous.is_some_and(|previous| entry.joint.index <= previous) {
+            return Err(invalid(
+                &at,
+                "the start posture is not sorted by joint index, or names a joint twice",
+                "list each joint once, in increasing `index` order",
+            ));
+        }
+        previous = Some(entry.joint.index);
+        finite(&at, "value", entry.value)?;
+    }
+    Ok(())
 }
 
 fn check_phase_times(schedule: &Schedule) -> Result<(), ScheduleError> {

@@ -48,6 +48,9 @@ pub(super) fn check_phase(
     let mut task_names: BTreeMap<&str, usize> = BTreeMap::new();
     let mut limit_names = BTreeSet::new();
     for (level_index, level) in phase.levels.iter().enumerate() {
+        if let Some(damping) = level.damping {
+            non_negative(&format!("{at}.levels[{level_index}]"), "damping", damping)?;
+        }
         for (position, task) in level.tasks.iter().enumerate() {
             let at = format!("{at}.levels[{level_index}].tasks[{position}]");
             if let Some(&other) = task_names.get(task.name.as_str()) {
