@@ -84,7 +84,8 @@ fn cycle_single_support(bencher: Bencher) {
     let mut references = References::new(&schedule, &trajectories).expect("compiles");
     let timeline = Timeline::new(&schedule);
     for phase in 0..=5 {
-        references.enter_phase(phase, |_, out| out.fill(0.1));
+        let frames = |_| sot_runtime::spatial::Se3::identity();
+        references.enter_phase(phase, &mut (|_, out: &mut [f64]| out.fill(0.1), frames));
     }
     let mut samples: Vec<ReferenceSample> = (0..references.instance_count(5))
         .map(|instance| ReferenceSample::new(references.dim(5, instance)))

@@ -34,7 +34,8 @@ fn running_a_whole_schedule_allocates_nothing() {
         let t = step as f64 * schedule.control_period;
         let phase = timeline.phase_at(t);
         if phase != entered {
-            references.enter_phase(phase, |instance, out| out.fill(0.01 * instance as f64));
+            let values = |instance: usize, out: &mut [f64]| out.fill(0.01 * instance as f64);
+            references.enter_phase(phase, &mut (values, schedule_support::no_frames));
             entered = phase;
         }
         for (position, contact) in schedule.phases[phase].contacts.iter().enumerate() {
@@ -61,4 +62,54 @@ fn running_a_whole_schedule_allocates_nothing() {
     let during = alloc_counter::count() - before;
     assert_eq!(fresh.value.len(), 3);
     assert_eq!(during, 3, "three vectors were allocated");
+}
+
+#[test]
+fn resolving_anchors_when_entering_phases_allocates_nothing() {
+    let mut anchored = 0;
+    for seed in 0..40 {
+        let schedule = schedule_support::moderate_random_schedule(seed);
+        let has_anchors = schedule
+            .phases
+            .iter()
+            .flat_map(|phase| &phase.levels)
+            .flat_map(|level| &level.tasks)
+            .any(|task| !task.reference.generator.anchors().is_empty());
+        let sampled = !sot_runtime::schedule::eval::sampled_sources(&schedule).is_empty();
+        if !has_anchors || sampled {
+            continue;
+        }
+        anchored += 1;
+        let mut references = References::new(&schedule, &Trajectories::new()).expect("compiles");
+        let mut sample = ReferenceSample::new(6);
+        let before = alloc_counter::count();
+        for phase in 0..schedule.phases.len() {
+            let values = |instance: usize, out: &mut [f64]| out.fill(0.01 * instance as f64);
+            let frames = |frame: usize| {
+                sot_runtime::spatial::Se3::from_xyz_rpy([0.1, frame as f64, 0.8], [0.2, 0.1, 0.3])
+            };
+            references.enter_phase(phase, &mut (values, frames));
+            for instance in 0..references.instance_count(phase) {
+                let dim = references.dim(phase, instance);
+                if dim <= 6 {
+                    sample.value.truncate(dim);
+                    sample.d1.truncate(dim);
+                    sample.d2.truncate(dim);
+                    references.evaluate(phase, instance, schedule.phases[phase].start, &mut sample);
+                    sample.value.resize(6, 0.0);
+                    sample.d1.resize(6, 0.0);
+                    sample.d2.resize(6, 0.0);
+                }
+            }
+        }
+        let during = alloc_counter::count() - before;
+        assert_eq!(
+            during, 0,
+            "seed {seed}: entering phases with anchors allocated"
+        );
+    }
+    assert!(
+        anchored >= 5,
+        "only {anchored} schedules with anchors and no trajectory file"
+    );
 }

@@ -4,6 +4,7 @@
 
 mod schedule_support;
 
+use schedule_support::no_frames;
 use sot_runtime::schedule::blend::Activation;
 use sot_runtime::schedule::eval::{ReferenceSample, References};
 use sot_runtime::schedule::jet::Jet;
@@ -11,6 +12,7 @@ use sot_runtime::schedule::robot::content_hash;
 use sot_runtime::schedule::sampled::Trajectories;
 use sot_runtime::schedule::timeline::Timeline;
 use sot_runtime::schedule::{Generator, Schedule, TimeExpr};
+use sot_runtime::spatial::Se3;
 
 use schedule_support::{fixture_text, fixtures, Rng, EXACT_TOL, FD_STEP, FD_TOL_D1, FD_TOL_D2};
 
@@ -52,7 +54,8 @@ const INITIAL: f64 = 0.125;
 #[test]
 fn references_are_continuous_across_phase_boundaries() {
     let mut run = Run::new();
-    run.references.enter_phase(0, |_, out| out.fill(INITIAL));
+    run.references
+        .enter_phase(0, &mut (|_, out: &mut [f64]| out.fill(INITIAL), no_frames));
     let com = run.sample(0, 0, 0.0);
     assert_eq!(
         com.value,
@@ -74,13 +77,14 @@ fn references_are_continuous_across_phase_boundaries() {
         let names: Vec<String> = (0..run.references.instance_count(phase))
             .map(|i| run.task_name(phase, i).to_owned())
             .collect();
-        run.references.enter_phase(phase, |instance, out| {
+        let values = |instance: usize, out: &mut [f64]| {
             let found = lookup.iter().find(|(name, _)| *name == names[instance]);
             match found {
                 Some((_, sample)) => out.copy_from_slice(&sample.value),
                 None => out.fill(INITIAL),
             }
-        });
+        };
+        run.references.enter_phase(phase, &mut (values, no_frames));
         for (instance, name) in names.iter().enumerate() {
             let Some((_, before)) = previous.iter().find(|(other, _)| other == name) else {
                 continue;
@@ -109,8 +113,10 @@ fn references_are_continuous_across_phase_boundaries() {
 fn the_offset_reference_follows_its_base() {
     let mut run = Run::new();
     for phase in 0..=5 {
-        run.references
-            .enter_phase(phase, |_, out| out.fill(INITIAL));
+        run.references.enter_phase(
+            phase,
+            &mut (|_, out: &mut [f64]| out.fill(INITIAL), no_frames),
+        );
     }
     let t = 5.3;
     let (lhand, rhand) = (run.sample(5, 2, t), run.sample(5, 3, t));
@@ -258,7 +264,9 @@ fn kinks(generator: &Generator, samples: &[f64], out: &mut Vec<f64>) {
                 expression_kinks(component, out);
             }
         }
-        Generator::Offset { offset, .. } => kinks(offset, samples, out),
+        Generator::Offset { offset, .. } | Generator::Anchored { plus: offset, .. } => {
+            kinks(offset, samples, out)
+        }
         _ => {}
     }
 }
@@ -281,6 +289,7 @@ fn random_references_have_consistent_derivatives() {
                 for task in &mut level.tasks {
                     let generator = match &mut task.reference.generator {
                         Generator::Offset { offset, .. } => offset.as_mut(),
+                        Generator::Anchored { plus, .. } => plus.as_mut(),
                         other => other,
                     };
                     if let Generator::Sampled { sha256, .. } = generator {
@@ -295,11 +304,15 @@ fn random_references_have_consistent_derivatives() {
             .expect("valid CSV");
         let mut references = References::new(&schedule, &trajectories).expect("compiles");
         for (phase_index, phase) in schedule.phases.iter().enumerate() {
-            references.enter_phase(phase_index, |instance, out| {
+            let values = |instance: usize, out: &mut [f64]| {
                 for (component, value) in out.iter_mut().enumerate() {
                     *value = 0.1 * (instance + component) as f64 - 0.3;
                 }
-            });
+            };
+            let frames = |frame: usize| {
+                Se3::from_xyz_rpy([0.1 * frame as f64, -0.2, 0.7], [0.3, -0.1, frame as f64])
+            };
+            references.enter_phase(phase_index, &mut (values, frames));
             let tasks: Vec<_> = phase.levels.iter().flat_map(|l| l.tasks.iter()).collect();
             for (instance, task) in tasks.iter().enumerate() {
                 let mut kink_times = Vec::new();

@@ -21,11 +21,13 @@ use nalgebra::{DVector, Matrix6xX, Vector3};
 use crate::dynamics::{crba, forward_kinematics, nle, Data};
 use crate::hqp::{RowKind, Status};
 use crate::model::{JointKind, Model};
+use crate::schedule::anchor::ActivationState;
 use crate::schedule::eval::References;
 use crate::schedule::robot::RobotBase;
 use crate::schedule::sampled::Trajectories;
 use crate::schedule::timeline::Timeline;
 use crate::schedule::Schedule;
+use crate::spatial::Se3;
 use crate::tasks::KinematicsNeed;
 
 pub use diagnostics::{Blocker, Counters, LevelDiagnostic, LevelStats, RowLabel, RowOwner};
@@ -371,13 +373,14 @@ impl Controller {
             phases,
             ..
         } = self;
-        let stack = &phases[phase];
-        references.enter_phase(phase, |instance, out| {
-            let (level, slot) = stack.instance_slots[instance];
-            stack.levels[level].tasks[slot]
-                .kernel
-                .value(model, data, q, v, out);
-        });
+        let mut measured = Measured {
+            model,
+            data,
+            stack: &phases[phase],
+            q,
+            v,
+        };
+        references.enter_phase(phase, &mut measured);
         self.entered = Some(phase);
     }
 
@@ -385,6 +388,30 @@ impl Controller {
     /// some cycle, naming the task, its residual and the rows in conflict.
     pub fn diagnostics(&self) -> Vec<LevelDiagnostic> {
         report::summarise(self)
+    }
+}
+
+/// The measured state when a phase is entered, from which references resolve `initial` and
+/// their anchors.
+struct Measured<'a> {
+    model: &'a Model,
+    data: &'a mut Data,
+    stack: &'a PhaseStack,
+    q: &'a DVector<f64>,
+    v: &'a DVector<f64>,
+}
+
+impl ActivationState for Measured<'_> {
+    fn feature_value(&mut self, instance: usize, out: &mut [f64]) {
+        let (level, slot) = self.stack.instance_slots[instance];
+        self.stack.levels[level].tasks[slot]
+            .kernel
+            .value(self.model, self.data, self.q, self.v, out);
+    }
+
+    fn frame_placement(&mut self, frame: usize) -> Se3 {
+        crate::dynamics::forward_kinematics_positions(self.model, self.data, self.q);
+        crate::dynamics::frame_placement(self.model, self.data, crate::model::FrameId(frame))
     }
 }
 

@@ -2,8 +2,10 @@
 //!
 //! [`References::new`] compiles every task's generator of every phase. In the control cycle the
 //! runtime calls [`References::enter_phase`] when it enters a phase (resolving `initial` values
-//! through a callback) and [`References::evaluate`] for each task; neither allocates.
+//! and anchors from the measured state, [`ActivationState`]) and [`References::evaluate`] for
+//! each task; neither allocates.
 
+use super::anchor::{selection, ActivationState, CompiledAnchor};
 use super::jet::Jet;
 use super::reference::{Generator, KnotValue, TimeExpr};
 use super::sampled::{Trajectories, TrajectoryError};
@@ -45,13 +47,20 @@ enum Compiled {
     Constant(Vec<f64>),
     /// The instance's resolved initial value, held.
     Initial,
-    /// A spline or sampled trajectory; `initial_knots` are the knots set at activation.
+    /// A spline or sampled trajectory; `resolved_knots` are the knots set at activation, with
+    /// their anchor and the constant added to it, (dim).
     Piecewise {
         poly: Piecewise,
-        initial_knots: Vec<usize>,
+        resolved_knots: Vec<(usize, CompiledAnchor, Vec<f64>)>,
     },
     /// One time expression per component.
     Expression(Vec<TimeExpr>),
+    /// The instance's resolved anchor value plus a generator (never `Initial`, `Anchored` nor
+    /// `Offset`).
+    Anchored {
+        anchor: CompiledAnchor,
+        plus: Box<Compiled>,
+    },
     /// Another instance of the same phase plus an offset (never `Initial` nor `Offset`).
     Offset { base: usize, offset: Box<Compiled> },
 }
@@ -73,6 +82,11 @@ struct Instance {
     carry_from: Option<usize>,
     /// The feature's value when the reference took effect, (dim).
     initial: Vec<f64>,
+    /// The anchor's value when the reference took effect, and work space for anchored knots,
+    /// (dim).
+    resolved: Vec<f64>,
+    /// The index of each component in the full space of a pose, for frame anchors, (dim).
+    selection: Vec<usize>,
 }
 
 /// The compiled references of every phase of a schedule.
@@ -94,7 +108,9 @@ pub fn sampled_sources(schedule: &Schedule) -> Vec<(&str, &str, &str)> {
                 time_column,
                 ..
             } => out.push((path, sha256, time_column)),
-            Generator::Offset { offset, .. } => visit(offset, out),
+            Generator::Offset { offset: inner, .. } | Generator::Anchored { plus: inner, .. } => {
+                visit(inner, out)
+            }
             _ => {}
         }
     }
@@ -123,12 +139,17 @@ fn compile(
             knots,
         } => {
             let mut values = Vec::with_capacity(knots.len() * dim);
-            let mut initial_knots = Vec::new();
+            let mut resolved_knots = Vec::new();
             for (index, knot) in knots.iter().enumerate() {
                 match &knot.value {
                     KnotValue::Value(value) => values.extend_from_slice(value),
                     KnotValue::Initial(_) => {
-                        initial_knots.push(index);
+                        resolved_knots.push((index, CompiledAnchor::Initial, vec![0.0; dim]));
+                        values.extend(std::iter::repeat_n(0.0, dim));
+                    }
+                    KnotValue::Anchored(anchored) => {
+                        let anchor = CompiledAnchor::new(&anchored.anchor);
+                        resolved_knots.push((index, anchor, anchored.plus.clone()));
                         values.extend(std::iter::repeat_n(0.0, dim));
                     }
                 }
@@ -136,7 +157,7 @@ fn compile(
             let times = knots.iter().map(|knot| knot.t).collect();
             Compiled::Piecewise {
                 poly: Piecewise::new(*interpolation, times, values, dim),
-                initial_knots,
+                resolved_knots,
             }
         }
         Generator::Sampled {
@@ -158,10 +179,14 @@ fn compile(
             }
             Compiled::Piecewise {
                 poly: Piecewise::new(*interpolation, times, values, dim),
-                initial_knots: Vec::new(),
+                resolved_knots: Vec::new(),
             }
         }
         Generator::Expression { components } => Compiled::Expression(components.clone()),
+        Generator::Anchored { anchor, plus } => Compiled::Anchored {
+            anchor: CompiledAnchor::new(anchor),
+            plus: Box::new(compile(plus, dim, phase, trajectories)?),
+        },
         Generator::Offset { task, offset } => {
             let base = phase
                 .levels
@@ -177,14 +202,18 @@ fn compile(
     })
 }
 
-fn eval_compiled(compiled: &Compiled, initial: &[f64], component: usize, tau: f64) -> Jet {
+fn eval_compiled(compiled: &Compiled, instance: &Instance, component: usize, tau: f64) -> Jet {
     match compiled {
         Compiled::Constant(value) => Jet::constant(value[component]),
-        Compiled::Initial => Jet::constant(initial[component]),
+        Compiled::Initial => Jet::constant(instance.initial[component]),
         Compiled::Piecewise { poly, .. } => poly.eval(component, tau),
         Compiled::Expression(components) => components[component].eval(tau),
+        Compiled::Anchored { plus, .. } => {
+            Jet::constant(instance.resolved[component])
+                + eval_compiled(plus, instance, component, tau)
+        }
         // Validation forbids nested offsets; an offset here contributes nothing further.
-        Compiled::Offset { offset, .. } => eval_compiled(offset, initial, component, tau),
+        Compiled::Offset { offset, .. } => eval_compiled(offset, instance, component, tau),
     }
 }
 
@@ -194,9 +223,9 @@ fn eval_instance(instances: &[Instance], index: usize, component: usize, t: f64)
     match &instance.compiled {
         Compiled::Offset { base, offset } if *base != index => {
             eval_instance(instances, *base, component, t)
-                + eval_compiled(offset, &instance.initial, component, tau)
+                + eval_compiled(offset, instance, component, tau)
         }
-        compiled => eval_compiled(compiled, &instance.initial, component, tau),
+        compiled => eval_compiled(compiled, instance, component, tau),
     }
 }
 
@@ -235,6 +264,8 @@ impl References {
                         compiled: compile(&task.reference.generator, dim, phase, trajectories)?,
                         carry_from,
                         initial: vec![0.0; dim],
+                        resolved: vec![0.0; dim],
+                        selection: selection(&task.feature, dim),
                     });
                 }
             }
@@ -270,13 +301,10 @@ impl References {
     }
 
     /// Enters `phase`: references continuing from the previous phase (entered just before)
-    /// keep their state, and every new reference that needs `initial` gets it from
-    /// `initial(instance, out)`, which writes the task feature's current value into `out`.
-    /// Allocates nothing.
-    pub fn enter_phase<F>(&mut self, phase: usize, mut initial: F)
-    where
-        F: FnMut(usize, &mut [f64]),
-    {
+    /// keep their state, and every new reference that needs values resolved when it takes
+    /// effect (`initial`, anchors) reads them from `state`: the task feature's current value,
+    /// and frame placements. Allocates nothing.
+    pub fn enter_phase(&mut self, phase: usize, state: &mut dyn ActivationState) {
         let continuing = phase > 0 && self.entered == Some(phase - 1);
         let (before, after) = self.phases.split_at_mut(phase);
         let previous = before.last();
@@ -287,6 +315,7 @@ impl References {
             };
             if let Some(source) = source {
                 instance.initial.copy_from_slice(&source.initial);
+                instance.resolved.copy_from_slice(&source.resolved);
                 if let (Compiled::Piecewise { poly, .. }, Compiled::Piecewise { poly: from, .. }) =
                     (&mut instance.compiled, &source.compiled)
                 {
@@ -295,23 +324,39 @@ impl References {
                 continue;
             }
             let needs_initial = match &instance.compiled {
-                Compiled::Initial => true,
-                Compiled::Piecewise { initial_knots, .. } => !initial_knots.is_empty(),
+                Compiled::Initial | Compiled::Anchored { .. } => true,
+                Compiled::Piecewise { resolved_knots, .. } => !resolved_knots.is_empty(),
                 _ => false,
             };
             if !needs_initial {
                 continue;
             }
-            initial(index, &mut instance.initial);
-            if let Compiled::Piecewise {
-                poly,
-                initial_knots,
-            } = &mut instance.compiled
-            {
-                for &knot in initial_knots.iter() {
-                    poly.set_knot(knot, &instance.initial);
+            state.feature_value(index, &mut instance.initial);
+            let Instance {
+                compiled,
+                initial,
+                resolved,
+                selection,
+                ..
+            } = instance;
+            match compiled {
+                Compiled::Anchored { anchor, .. } => {
+                    anchor.resolve(selection, initial, state, resolved);
                 }
-                poly.refit();
+                Compiled::Piecewise {
+                    poly,
+                    resolved_knots,
+                } => {
+                    for (knot, anchor, plus) in resolved_knots.iter() {
+                        anchor.resolve(selection, initial, state, resolved);
+                        for (value, delta) in resolved.iter_mut().zip(plus) {
+                            *value += delta;
+                        }
+                        poly.set_knot(*knot, resolved);
+                    }
+                    poly.refit();
+                }
+                _ => {}
             }
         }
         self.entered = Some(phase);

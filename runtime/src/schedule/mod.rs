@@ -17,6 +17,7 @@
 //! the lowering split a piece into phases, and [`chart`]
 //! renders the human timeline of `sotc schedule show`.
 
+pub mod anchor;
 pub mod blend;
 pub mod build;
 pub mod chart;
@@ -40,7 +41,10 @@ use serde::{Deserialize, Serialize};
 pub use contact::{Contact, ContactShape, ForceBounds};
 pub use error::{ModelMismatch, ScheduleError};
 pub use limit::{JointBounds, Limit, LimitKind};
-pub use reference::{Generator, Interpolation, Knot, KnotValue, Reference, TimeExpr};
+pub use reference::{
+    Anchor, AnchoredKnot, Generator, Interpolation, Knot, KnotValue, Reference, RigidOffset,
+    TimeExpr,
+};
 pub use robot::{FrameRef, JointRef, JointValue, Robot, RobotBase};
 pub use task::{Axis, Feature, Gains, Task};
 pub use transition::{Change, Transition};

@@ -5,6 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::robot::FrameRef;
+
 /// A task's reference: a generator and the absolute time from which its local time counts.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -53,6 +55,15 @@ pub enum Generator {
         /// One expression per component.
         components: Vec<TimeExpr>,
     },
+    /// A value resolved when the reference takes effect (its anchor), plus a generator of local
+    /// time added component-wise.
+    Anchored {
+        /// What is resolved when the reference takes effect.
+        anchor: Anchor,
+        /// Added to the anchor's value; a constant, spline, sampled trajectory or expression
+        /// without `initial` or anchors.
+        plus: Box<Generator>,
+    },
     /// Another task's current reference plus an offset.
     Offset {
         /// The name of a task of the same phase, with a reference of the same dimension.
@@ -73,6 +84,8 @@ pub enum Interpolation {
     Cubic,
     /// A minimum-jerk quintic on each segment: zero velocity and acceleration at every knot.
     MinJerk,
+    /// Piecewise constant: each knot's value holds until the next knot, zero derivatives.
+    Step,
 }
 
 /// One keyframe of a spline.
@@ -85,14 +98,92 @@ pub struct Knot {
     pub value: KnotValue,
 }
 
-/// The value of a knot: given, or the feature's value when the reference takes effect.
+/// The value of a knot: given, the feature's value when the reference takes effect, or another
+/// value resolved then.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged, expecting = "a list of numbers or the string \"initial\"")]
+#[serde(
+    untagged,
+    expecting = "a list of numbers, the string \"initial\" or an object `{anchor, plus}`"
+)]
 pub enum KnotValue {
     /// The feature's value when the reference takes effect, written `"initial"`.
     Initial(InitialMarker),
     /// A given value, one entry per component.
     Value(Vec<f64>),
+    /// A value resolved when the reference takes effect, plus a constant.
+    Anchored(AnchoredKnot),
+}
+
+/// A knot resolved when the reference takes effect: the anchor's value plus `plus`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnchoredKnot {
+    /// What is resolved.
+    pub anchor: Anchor,
+    /// Added to the anchor's value, one entry per component.
+    pub plus: Vec<f64>,
+}
+
+/// A value of the feature resolved when the reference takes effect (at activation), from the
+/// robot's state then. Its components are the feature's selected components.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Anchor {
+    /// The feature's own value.
+    Initial,
+    /// The placement `X_WF · X_offset` of a frame of the model, in the feature's space: its
+    /// position for a point feature (`com`, `position`, `gaze`), position and rotation vector
+    /// for a `placement`, rotation vector for an `orientation`.
+    Frame {
+        /// The frame.
+        frame: FrameRef,
+        /// The offset, composed on the right (in the frame's axes).
+        offset: RigidOffset,
+    },
+    /// The point above the centre of the frames' origins (contact frames): `x` and `y` of the
+    /// centre, and the feature's own `z`, for a point feature.
+    Above {
+        /// The frames, at least one.
+        frames: Vec<FrameRef>,
+    },
+}
+
+/// A rigid offset `X_FO`: a translation and a rotation of frame `O` in frame `F`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidOffset {
+    /// `p_FO`, the translation in `F`, m.
+    pub translation: [f64; 3],
+    /// The rotation `R_FO` as a rotation vector (axis times angle), rad.
+    pub rotation: [f64; 3],
+}
+
+impl RigidOffset {
+    /// The identity offset.
+    pub const IDENTITY: RigidOffset = RigidOffset {
+        translation: [0.0; 3],
+        rotation: [0.0; 3],
+    };
+}
+
+impl Anchor {
+    /// The name of the anchor kind as written in the format.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Anchor::Initial => "initial",
+            Anchor::Frame { .. } => "frame",
+            Anchor::Above { .. } => "above",
+        }
+    }
+
+    /// Every frame the anchor names.
+    pub fn frames(&self) -> Vec<&FrameRef> {
+        match self {
+            Anchor::Initial => Vec::new(),
+            Anchor::Frame { frame, .. } => vec![frame],
+            Anchor::Above { frames } => frames.iter().collect(),
+        }
+    }
 }
 
 /// The marker string `"initial"`.
@@ -163,18 +254,35 @@ impl Generator {
             Generator::Spline { .. } => "spline",
             Generator::Sampled { .. } => "sampled",
             Generator::Expression { .. } => "expression",
+            Generator::Anchored { .. } => "anchored",
             Generator::Offset { .. } => "offset",
         }
     }
 
-    /// Whether the generator needs the feature's value when it takes effect.
+    /// Whether the generator needs values resolved when it takes effect (`initial`, or an
+    /// anchor).
     pub fn needs_initial(&self) -> bool {
         match self {
-            Generator::Initial => true,
+            Generator::Initial | Generator::Anchored { .. } => true,
             Generator::Spline { knots, .. } => knots
                 .iter()
-                .any(|knot| matches!(knot.value, KnotValue::Initial(_))),
+                .any(|knot| !matches!(knot.value, KnotValue::Value(_))),
             _ => false,
+        }
+    }
+
+    /// Every anchor of the generator (its own, and its knots').
+    pub fn anchors(&self) -> Vec<&Anchor> {
+        match self {
+            Generator::Anchored { anchor, .. } => vec![anchor],
+            Generator::Spline { knots, .. } => knots
+                .iter()
+                .filter_map(|knot| match &knot.value {
+                    KnotValue::Anchored(anchored) => Some(&anchored.anchor),
+                    _ => None,
+                })
+                .collect(),
+            _ => Vec::new(),
         }
     }
 }

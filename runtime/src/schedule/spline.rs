@@ -76,6 +76,7 @@ impl Piecewise {
                 Interpolation::Linear => self.fit_linear(component),
                 Interpolation::MinJerk => self.fit_min_jerk(component),
                 Interpolation::Cubic => self.fit_cubic(component),
+                Interpolation::Step => self.fit_step(component),
             }
         }
     }
@@ -104,6 +105,16 @@ impl Piecewise {
             c.fill(0.0);
             c[0] = y0;
             c[1] = delta / h;
+        }
+    }
+
+    fn fit_step(&mut self, component: usize) {
+        // y = y_i on [t_i, t_{i+1}): a constant per segment.
+        for segment in 0..self.times.len().saturating_sub(1) {
+            let y0 = self.value(segment, component);
+            let c = self.segment_coeffs(segment, component);
+            c.fill(0.0);
+            c[0] = y0;
         }
     }
 

@@ -8,10 +8,17 @@ use sot_runtime::schedule::jet::Jet;
 use sot_runtime::schedule::reference::{InitialMarker, RampLaw};
 use sot_runtime::schedule::robot::content_hash;
 use sot_runtime::schedule::{
-    Axis, Change, Contact, ContactShape, Feature, ForceBounds, FrameRef, Gains, Generator,
-    Interpolation, JointBounds, JointRef, JointValue, Knot, KnotValue, Level, Limit, LimitKind,
-    Phase, Reference, Robot, RobotBase, Schedule, Task, TimeExpr, Transition, SCHEMA_VERSION,
+    Anchor, AnchoredKnot, Axis, Change, Contact, ContactShape, Feature, ForceBounds, FrameRef,
+    Gains, Generator, Interpolation, JointBounds, JointRef, JointValue, Knot, KnotValue, Level,
+    Limit, LimitKind, Phase, Reference, RigidOffset, Robot, RobotBase, Schedule, Task, TimeExpr,
+    Transition, SCHEMA_VERSION,
 };
+
+/// Frame placements for schedules without frame anchors: the fixtures' references never ask,
+/// so any placement asked for is a test failure.
+pub fn no_frames(frame: usize) -> sot_runtime::spatial::Se3 {
+    panic!("a reference asked for the placement of frame {frame}, but the test gives none")
+}
 
 /// Step of the central finite differences.
 pub const FD_STEP: f64 = 1e-5;
@@ -160,7 +167,8 @@ pub fn random_generator(rng: &mut Rng, dim: usize, in_offset: bool) -> Generator
         Interpolation::Linear,
         Interpolation::Cubic,
         Interpolation::MinJerk,
-    ][rng.below(3)];
+        Interpolation::Step,
+    ][rng.below(4)];
     match rng.below(if in_offset { 4 } else { 5 }) {
         0 => Generator::Constant {
             value: rng.floats(dim),
@@ -279,6 +287,49 @@ fn random_schedule_from(mut rng: Rng) -> Schedule {
             }
         })
         .collect();
+    // References resolved at activation: a frame-anchored placement, the CoM above the sole and
+    // the hand, and a gaze spline towards an anchored knot.
+    if rng.below(2) == 0 {
+        tasks[1].reference.generator = Generator::Anchored {
+            anchor: Anchor::Frame {
+                frame: frames[1].clone(),
+                offset: RigidOffset {
+                    translation: [rng.float(), rng.float(), rng.float()],
+                    rotation: [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.float()],
+                },
+            },
+            plus: Box::new(random_generator(&mut rng, 6, true)),
+        };
+    }
+    if rng.below(2) == 0 {
+        tasks[0].reference.generator = Generator::Anchored {
+            anchor: Anchor::Above {
+                frames: vec![frames[0].clone(), frames[1].clone()],
+            },
+            plus: Box::new(random_generator(&mut rng, 2, true)),
+        };
+    }
+    if rng.below(2) == 0 {
+        tasks[2].reference.generator = Generator::Spline {
+            interpolation: Interpolation::Cubic,
+            knots: vec![
+                Knot {
+                    t: 0.0,
+                    value: KnotValue::Initial(InitialMarker::Initial),
+                },
+                Knot {
+                    t: rng.range(0.01, 2.0),
+                    value: KnotValue::Anchored(AnchoredKnot {
+                        anchor: Anchor::Frame {
+                            frame: frames[1].clone(),
+                            offset: RigidOffset::IDENTITY,
+                        },
+                        plus: rng.floats(3),
+                    }),
+                },
+            ],
+        };
+    }
     let offset_dim = 2;
     tasks.push(Task {
         name: "com_offset".into(),

@@ -32,7 +32,7 @@ pub(super) fn check_generator(
         return Err(invalid(
             at,
             &format!(
-                "an offset cannot be `{}` or hold `initial`",
+                "an offset cannot be `{}` or hold `initial` or anchors",
                 generator.kind_name()
             ),
             "make the offset a constant, spline, sampled trajectory or expression",
@@ -66,8 +66,14 @@ pub(super) fn check_generator(
                         &format!("after the previous knot's {} s", knots[position - 1].t),
                     ));
                 }
-                if let KnotValue::Value(value) = &knot.value {
-                    check_values(&format!("{knot_at}.value"), value, dim)?;
+                match &knot.value {
+                    KnotValue::Value(value) => {
+                        check_values(&format!("{knot_at}.value"), value, dim)?
+                    }
+                    KnotValue::Anchored(anchored) => {
+                        check_values(&format!("{knot_at}.value.plus"), &anchored.plus, dim)?
+                    }
+                    KnotValue::Initial(_) => {}
                 }
             }
         }
@@ -120,6 +126,9 @@ pub(super) fn check_generator(
         }
         Generator::Offset { offset, .. } => {
             check_generator(&format!("{at}.offset"), offset, dim, true)?;
+        }
+        Generator::Anchored { plus, .. } => {
+            check_generator(&format!("{at}.plus"), plus, dim, true)?;
         }
     }
     Ok(())

@@ -7,6 +7,7 @@
 //! overlapping for the same item); and that every change between consecutive phases is
 //! explained by a transition.
 
+mod anchor;
 mod generator;
 mod phase;
 mod transitions;

@@ -10,6 +10,7 @@ use super::super::robot::{JointRef, RobotBase};
 use super::super::task::Feature;
 use super::super::transition::Change;
 use super::super::{Phase, Schedule};
+use super::anchor::check_anchors;
 use super::generator::{check_generator, check_offset_base};
 use super::{finite, finite_item, invalid, non_negative, out_of_range, positive, Tables};
 
@@ -78,6 +79,12 @@ pub(super) fn check_phase(
             }
             let generator_at = format!("{at}.reference.generator");
             check_generator(&generator_at, &task.reference.generator, dim, false)?;
+            check_anchors(
+                tables,
+                &generator_at,
+                &task.reference.generator,
+                &task.feature,
+            )?;
             if let Generator::Offset { task: base, .. } = &task.reference.generator {
                 check_offset_base(&generator_at, phase, &task.name, base, dim)?;
             }
