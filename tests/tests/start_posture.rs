@@ -1,8 +1,11 @@
-//! The start posture of `robot { srdf, start }`: the schedule records the SRDF state, and the
-//! compiler evaluates frame targets in that posture with the soles on the ground.
+//! The start posture of `robot { srdf, start }`: the schedule records the SRDF state, and a
+//! frame target resolved in the start stance (the posture with the soles on the ground, as the
+//! runtime starts) is the frame's position there.
 
 use sot_runtime::dynamics::{self, Data};
 use sot_runtime::model::{BaseKind, Model};
+use sot_runtime::schedule::eval::{ReferenceSample, References};
+use sot_runtime::schedule::sampled::Trajectories;
 use sot_runtime::schedule::Generator;
 use sot_tests::{compile_file, workspace_root};
 
@@ -10,7 +13,7 @@ use sot_tests::{compile_file, workspace_root};
 const POSITION_TOL: f64 = 1e-12;
 
 #[test]
-fn frame_targets_are_taken_in_the_start_posture_standing_on_the_soles() {
+fn frame_targets_resolve_in_the_start_posture_standing_on_the_soles() {
     let piece = workspace_root().join("tests/schedule/start_half_sitting.sot");
     let (compiled, _) = compile_file(&piece);
     let schedule = compiled.schedule.expect("the piece compiles");
@@ -49,21 +52,49 @@ fn frame_targets_are_taken_in_the_start_posture_standing_on_the_soles() {
         q[model.joint(joint).idx_q] = *value;
     }
     let start_chest = chest_at(&q);
-    let target = schedule.phases[0]
+    // The chest target is resolved when the task starts: from the start stance, it is the
+    // chest's position there.
+    let torso = schedule.phases[0]
         .levels
         .iter()
         .flat_map(|level| &level.tasks)
-        .find(|task| task.name == "torso")
-        .map(|task| match &task.reference.generator {
-            Generator::Constant { value } => value.clone(),
-            other => panic!("a constant target, not {other:?}"),
-        })
+        .position(|task| task.name == "torso")
         .expect("the torso task");
+    let Generator::Anchored { anchor, .. } = &schedule.phases[0]
+        .levels
+        .iter()
+        .flat_map(|level| &level.tasks)
+        .nth(torso)
+        .expect("the torso task")
+        .reference
+        .generator
+    else {
+        panic!("a frame target is resolved when the task starts");
+    };
+    assert_eq!(anchor.kind_name(), "frame");
+    let mut references = References::new(&schedule, &Trajectories::new()).expect("compiles");
+    let mut q_stance = q.clone();
+    let sole = {
+        dynamics::forward_kinematics_positions(&model, &mut data, &q_stance);
+        dynamics::update_frame_placements(&model, &mut data);
+        data.oMf[model.frame_id("l_sole").expect("l_sole").0]
+            .translation
+            .z
+    };
+    q_stance[2] -= sole;
+    dynamics::forward_kinematics_positions(&model, &mut data, &q_stance);
+    dynamics::update_frame_placements(&model, &mut data);
+    let placements = data.oMf.clone();
+    let values = |_: usize, out: &mut [f64]| out.fill(0.0);
+    let frames = |frame: usize| placements[frame];
+    references.enter_phase(0, &mut (values, frames));
+    let mut sample = ReferenceSample::new(3);
+    references.evaluate(0, torso, 1.0, &mut sample);
     for axis in 0..3 {
         assert!(
-            (target[axis] - start_chest[axis]).abs() < POSITION_TOL,
+            (sample.value[axis] - start_chest[axis]).abs() < POSITION_TOL,
             "axis {axis}: {} against {}",
-            target[axis],
+            sample.value[axis],
             start_chest[axis]
         );
     }

@@ -4,6 +4,7 @@
 //! Like the rest of the core it does no IO: the CLI reads the URDF and the trajectory files
 //! the piece names ([`files_named`]) and hands over their bytes.
 
+mod anchor;
 pub mod error;
 mod items;
 mod phase_checks;

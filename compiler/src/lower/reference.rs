@@ -5,16 +5,20 @@
 //! A reference is first evaluated in the full space of its feature (3 for a point, 6 for a pose
 //! as `[x y z rx ry rz]`, one angle per joint for a posture), then the task's axes are selected.
 //! `initial` alone, and as a spline key, is resolved by the runtime when the reference takes
-//! effect. Inside an expression (`initial + (0 m, 5 cm, 0 m)`) schedule version 1 has no form
-//! for it, so the compiler resolves it at the nominal configuration (see `docs/language.md`).
+//! effect, and so are the anchor forms of [`super::anchor`] (`initial + offset`, frame targets,
+//! `above(...)`). `initial` deeper inside an expression has no schedule form; the compiler
+//! resolves it at the nominal stance (see `docs/language.md`).
 
 use nalgebra::{Matrix3, Vector3};
 use sot_lang::ast::{BinaryOp, Expr, ExprKind};
 use sot_runtime::schedule::reference::InitialMarker;
 use sot_runtime::schedule::sampled::SampledTable;
-use sot_runtime::schedule::{Axis, Feature, Generator, Interpolation, Knot, KnotValue, TimeExpr};
+use sot_runtime::schedule::{
+    AnchoredKnot, Axis, Feature, Generator, Interpolation, Knot, KnotValue, TimeExpr,
+};
 use sot_runtime::spatial::{log3, Se3};
 
+use super::anchor::Form;
 use super::error::LowerError;
 use super::items::call_parts;
 use super::values::{add, constant, number, Val};
@@ -169,11 +173,12 @@ impl Lowerer<'_, '_> {
                     None | Some("cubic") => Interpolation::Cubic,
                     Some("linear") => Interpolation::Linear,
                     Some("min_jerk") => Interpolation::MinJerk,
+                    Some("step") => Interpolation::Step,
                     Some(other) => {
                         self.report(LowerError::Unsupported {
                             what: format!("the `{other}` interpolation"),
                             span: interpolation.as_ref().map_or(expr.span, |i| i.span),
-                            help: "use `linear`, `cubic` or `min_jerk`".to_string(),
+                            help: "use `linear`, `cubic`, `min_jerk` or `step`".to_string(),
                         });
                         return None;
                     }
@@ -185,8 +190,8 @@ impl Lowerer<'_, '_> {
                     let value = if matches!(key.value.kind, ExprKind::Initial) {
                         KnotValue::Initial(InitialMarker::Initial)
                     } else {
-                        match self.constant_reference(feature, &key.value) {
-                            Some(value) => KnotValue::Value(value),
+                        match self.knot_value(feature, &key.value) {
+                            Some(value) => value,
                             None => {
                                 ok = false;
                                 continue;
@@ -220,6 +225,22 @@ impl Lowerer<'_, '_> {
         if let Some(("track", arguments)) = call_parts(expr) {
             return self.track(feature, expr, arguments, span);
         }
+        let dim = selection(feature).map_or(self.space_len(feature), |axes| axes.len());
+        match self.anchor_form(feature, dim, expr) {
+            Form::Anchor(anchor, plus) => {
+                let all: Option<Vec<f64>> = plus.iter().map(constant).collect();
+                let plus = match all {
+                    Some(value) => Generator::Constant { value },
+                    None => Generator::Expression { components: plus },
+                };
+                return Some(Generator::Anchored {
+                    anchor,
+                    plus: Box::new(plus),
+                });
+            }
+            Form::Failed => return None,
+            Form::NotAnchor => {}
+        }
         let components = self.reference_value(feature, expr)?;
         let selected = self.select(feature, components, expr)?;
         let all: Option<Vec<f64>> = selected.iter().map(constant).collect();
@@ -232,6 +253,29 @@ impl Lowerer<'_, '_> {
                 components: selected,
             },
         })
+    }
+
+    /// A spline key: an anchor resolved when the spline starts plus a constant, or a constant.
+    fn knot_value(&mut self, feature: &Feature, expr: &Expr) -> Option<KnotValue> {
+        let dim = selection(feature).map_or(self.space_len(feature), |axes| axes.len());
+        match self.anchor_form(feature, dim, expr) {
+            Form::Anchor(anchor, plus) => {
+                let plus: Option<Vec<f64>> = plus.iter().map(constant).collect();
+                match plus {
+                    Some(plus) => Some(KnotValue::Anchored(AnchoredKnot { anchor, plus })),
+                    None => {
+                        self.report(LowerError::Unsupported {
+                            what: "a spline key that depends on `t`".to_string(),
+                            span: expr.span,
+                            help: "give spline keys constant values".to_string(),
+                        });
+                        None
+                    }
+                }
+            }
+            Form::Failed => None,
+            Form::NotAnchor => self.constant_reference(feature, expr).map(KnotValue::Value),
+        }
     }
 
     /// A reference that must not depend on time (a spline key), selected to the task's axes.

@@ -15,8 +15,8 @@ use sot_runtime::model::FrameId;
 use sot_runtime::schedule::build::{Lifetime, Plan};
 use sot_runtime::schedule::reference::InitialMarker;
 use sot_runtime::schedule::{
-    Change, Feature, Generator, Interpolation, Knot, KnotValue, Limit, Reference, RobotBase, Task,
-    Transition,
+    AnchoredKnot, Change, Feature, Generator, Interpolation, Knot, KnotValue, Limit, Reference,
+    RobotBase, Task, Transition,
 };
 
 use super::error::LowerError;
@@ -732,6 +732,29 @@ impl<'p> Lowerer<'p, '_> {
                     },
                 ],
             }),
+            // A target resolved when the blend starts: reached from the current value too.
+            Generator::Anchored { anchor, plus } => match *plus {
+                Generator::Constant { value } => Some(Generator::Spline {
+                    interpolation: Interpolation::MinJerk,
+                    knots: vec![
+                        Knot {
+                            t: 0.0,
+                            value: KnotValue::Initial(InitialMarker::Initial),
+                        },
+                        Knot {
+                            t: duration,
+                            value: KnotValue::Anchored(AnchoredKnot {
+                                anchor,
+                                plus: value,
+                            }),
+                        },
+                    ],
+                }),
+                plus => Some(Generator::Anchored {
+                    anchor,
+                    plus: Box::new(plus),
+                }),
+            },
             other => Some(other),
         }
     }
