@@ -201,6 +201,7 @@ fn schedule() -> Schedule {
         control_period: 0.005,
         horizon: 2.0,
         frames: vec![sole(), hand()],
+        derived_frames: Vec::new(),
         joints: Vec::new(),
         phases: vec![phase(0.0, 1.0), phase(1.0, 2.0)],
         transitions: Vec::new(),

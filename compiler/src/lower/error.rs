@@ -183,14 +183,14 @@ pub enum LowerError {
         #[label("on a body welded to the world")]
         span: Span,
     },
-    /// A construct that schedule version 1 cannot express.
+    /// A construct that the schedule cannot express yet.
     #[error("{what} cannot be compiled yet")]
     #[diagnostic(code(E0512))]
     Unsupported {
         /// What, e.g. "the `step` interpolation".
         what: String,
         /// Where.
-        #[label("not supported by schedule version 1")]
+        #[label("not supported by the schedule yet")]
         span: Span,
         /// What to write instead.
         #[help]

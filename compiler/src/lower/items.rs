@@ -106,6 +106,26 @@ impl<'p> Lowerer<'p, '_> {
             .map(|property| &property.value)
     }
 
+    /// Resolves the frame of a task or distance: a model frame, or for a frame with an offset
+    /// a derived frame that the runtime adds to its model, named after the piece's `frame`.
+    pub(crate) fn task_frame(&mut self, expr: &Expr) -> Option<sot_runtime::model::FrameId> {
+        let Val::Frame(id, offset) = self.eval(expr)? else {
+            return None;
+        };
+        let identity =
+            offset.translation.norm() == 0.0 && offset.rotation == nalgebra::Matrix3::identity();
+        if identity {
+            return Some(id);
+        }
+        let name = match &expr.kind {
+            ExprKind::Path(path) if path.len() == 1 && self.frames.contains_key(&path[0].name) => {
+                path[0].name.clone()
+            }
+            _ => format!("{}_offset", self.robot.input.model.frame(id).name),
+        };
+        Some(self.robot.derive_frame(&name, id, offset))
+    }
+
     /// Resolves a frame expression to a model frame without offset, reporting an offset.
     pub(crate) fn plain_frame(&mut self, expr: &Expr) -> Option<sot_runtime::model::FrameId> {
         match self.eval(expr)? {
@@ -114,9 +134,9 @@ impl<'p> Lowerer<'p, '_> {
                     && offset.rotation == nalgebra::Matrix3::identity();
                 if !identity {
                     self.report(LowerError::Unsupported {
-                        what: "a frame with an offset, as a controlled or bounded frame,".to_string(),
+                        what: "a frame with an offset, as a contact frame,".to_string(),
                         span: expr.span,
-                        help: "control a frame of the URDF (`rb.link(...)` or `rb.frame(...)`), or add a fixed frame to the URDF".to_string(),
+                        help: "put the contact on a frame of the URDF (`rb.link(...)` or `rb.frame(...)`), or add a fixed frame to the URDF".to_string(),
                     });
                     return None;
                 }
@@ -210,7 +230,7 @@ impl<'p> Lowerer<'p, '_> {
                 axes: com_axes(arguments),
             },
             "placement" | "position" | "orientation" => {
-                let frame = self.plain_frame(first?)?;
+                let frame = self.task_frame(first?)?;
                 let frame = self.frame_ref(frame);
                 match function {
                     "placement" => Feature::Placement {
@@ -236,7 +256,7 @@ impl<'p> Lowerer<'p, '_> {
                 }
             }
             "gaze" => {
-                let frame = self.plain_frame(first?)?;
+                let frame = self.task_frame(first?)?;
                 Feature::Gaze {
                     frame: self.frame_ref(frame),
                     axis: [0.0, 0.0, 1.0],
@@ -255,8 +275,8 @@ impl<'p> Lowerer<'p, '_> {
             }
             "distance" => {
                 let mut frames = positional(arguments);
-                let a = self.plain_frame(frames.next()?)?;
-                let b = self.plain_frame(frames.next()?)?;
+                let a = self.task_frame(frames.next()?)?;
+                let b = self.task_frame(frames.next()?)?;
                 Feature::Distance {
                     a: self.frame_ref(a),
                     b: self.frame_ref(b),

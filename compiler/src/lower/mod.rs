@@ -248,6 +248,7 @@ pub fn lower(piece: &Piece, inputs: Inputs<'_>) -> (Option<Schedule>, Vec<LowerE
                         index: *index,
                     })
                     .collect(),
+                derived_frames: lowerer.derived_frames(),
                 joints: lowerer
                     .joint_table
                     .iter()
@@ -325,14 +326,48 @@ impl<'p> Lowerer<'p, '_> {
         }
     }
 
-    /// The schedule's reference to a frame, listed in the frame table.
+    /// The schedule's reference to a frame, listed in the frame table (a derived frame's
+    /// parent is listed there, and the frame itself in the derived frames).
     pub(crate) fn frame_ref(&mut self, id: FrameId) -> FrameRef {
+        if let Some((name, parent, _)) = self.robot.derived_frame(id).cloned() {
+            self.frame_ref(parent);
+            return FrameRef {
+                name,
+                index: id.0 as u32,
+            };
+        }
         let name = self.robot.input.model.frame(id).name.clone();
         self.frame_table.insert(id.0 as u32, name.clone());
         FrameRef {
             name,
             index: id.0 as u32,
         }
+    }
+
+    /// The derived frames of the schedule, in index order.
+    pub(crate) fn derived_frames(&self) -> Vec<sot_runtime::schedule::DerivedFrame> {
+        let first = self.robot.input.model.frames.len();
+        self.robot
+            .derived
+            .iter()
+            .enumerate()
+            .map(|(k, (name, parent, offset))| {
+                let r = sot_runtime::spatial::log3(&offset.rotation);
+                let p = offset.translation;
+                sot_runtime::schedule::DerivedFrame {
+                    name: name.clone(),
+                    index: (first + k) as u32,
+                    parent: FrameRef {
+                        name: self.robot.input.model.frame(*parent).name.clone(),
+                        index: parent.0 as u32,
+                    },
+                    offset: sot_runtime::schedule::RigidOffset {
+                        translation: [p.x, p.y, p.z],
+                        rotation: [r.x, r.y, r.z],
+                    },
+                }
+            })
+            .collect()
     }
 
     /// The schedule's reference to a joint, listed in the joint table.

@@ -93,6 +93,9 @@ pub struct Robot<'a> {
     data: Data,
     /// The nominal configuration, (nq).
     pub q_nominal: DVector<f64>,
+    /// Frames with an offset used as task or distance frames: `(name, parent, X_PF)`, with
+    /// the ids after the model's frames, in order.
+    pub derived: Vec<(String, FrameId, Se3)>,
 }
 
 impl<'a> Robot<'a> {
@@ -104,6 +107,7 @@ impl<'a> Robot<'a> {
             index: UrdfIndex::new(input.urdf_text),
             data: Data::new(model),
             q_nominal: model.neutral(),
+            derived: Vec::new(),
             input,
         };
         robot.update();
@@ -147,9 +151,44 @@ impl<'a> Robot<'a> {
         self.update();
     }
 
-    /// `X_WF` of a frame at the nominal configuration.
+    /// `X_WF` of a frame (of the model, or derived) at the nominal configuration.
     pub fn placement(&self, frame: FrameId) -> Se3 {
-        self.data.oMf[frame.0]
+        match self.derived_frame(frame) {
+            Some((_, parent, offset)) => self.data.oMf[parent.0].compose(offset),
+            None => self.data.oMf[frame.0],
+        }
+    }
+
+    /// The derived frame of this id, if it is one.
+    pub fn derived_frame(&self, frame: FrameId) -> Option<&(String, FrameId, Se3)> {
+        let first = self.input.model.frames.len();
+        frame.0.checked_sub(first).and_then(|k| self.derived.get(k))
+    }
+
+    /// The id of the derived frame `parent · X_PF`, added under `name` (made unique) unless an
+    /// equal one exists.
+    #[allow(non_snake_case)]
+    pub fn derive_frame(&mut self, name: &str, parent: FrameId, X_PF: Se3) -> FrameId {
+        let first = self.input.model.frames.len();
+        if let Some(k) = self.derived.iter().position(|(_, p, offset)| {
+            *p == parent
+                && offset.translation == X_PF.translation
+                && offset.rotation == X_PF.rotation
+        }) {
+            return FrameId(first + k);
+        }
+        let taken = |candidate: &str, derived: &[(String, FrameId, Se3)]| {
+            self.input.model.frame_id(candidate).is_some()
+                || derived.iter().any(|(other, _, _)| other == candidate)
+        };
+        let mut unique = name.to_string();
+        let mut suffix = 2;
+        while taken(&unique, &self.derived) {
+            unique = format!("{name}_{suffix}");
+            suffix += 1;
+        }
+        self.derived.push((unique, parent, X_PF));
+        FrameId(first + self.derived.len() - 1)
     }
 
     /// The centre of mass at the nominal configuration, m in W.
@@ -269,6 +308,9 @@ impl<'a> Robot<'a> {
 
     /// Whether a frame moves (is not welded to the world).
     pub fn moves(&self, frame: FrameId) -> bool {
+        let frame = self
+            .derived_frame(frame)
+            .map_or(frame, |(_, parent, _)| *parent);
         self.input.model.frame(frame).joint.0 != 0
     }
 }

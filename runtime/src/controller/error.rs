@@ -1,6 +1,7 @@
 //! Errors found when the controller is built from a schedule and a model.
 
 use crate::schedule::sampled::TrajectoryError;
+use crate::schedule::ModelMismatch;
 
 /// A schedule the controller cannot execute on the given model.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
@@ -59,4 +60,8 @@ pub enum ControllerError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Trajectory(#[from] TrajectoryError),
+    /// The schedule's derived frames do not fit the model.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Model(#[from] ModelMismatch),
 }

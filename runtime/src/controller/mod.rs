@@ -122,6 +122,8 @@ impl Controller {
         trajectories: &Trajectories,
         options: ControllerOptions,
     ) -> Result<Controller, ControllerError> {
+        let mut model = model;
+        schedule.add_derived_frames(&mut model)?;
         let free_flyer = model.joints.get(1).map(|j| j.kind) == Some(JointKind::FreeFlyer);
         let expected_free = schedule.robot.base == RobotBase::FreeFlyer;
         if free_flyer != expected_free {

@@ -178,6 +178,7 @@ impl Model {
         find(FrameKind::Body)
             .or_else(|| find(FrameKind::Joint))
             .or_else(|| find(FrameKind::FixedJoint))
+            .or_else(|| find(FrameKind::Operational))
             .map(FrameId)
     }
 

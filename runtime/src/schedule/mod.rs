@@ -45,7 +45,7 @@ pub use reference::{
     Anchor, AnchoredKnot, Generator, Interpolation, Knot, KnotValue, Reference, RigidOffset,
     TimeExpr,
 };
-pub use robot::{FrameRef, JointRef, JointValue, Robot, RobotBase};
+pub use robot::{DerivedFrame, FrameRef, JointRef, JointValue, Robot, RobotBase};
 pub use task::{Axis, Feature, Gains, Task};
 pub use transition::{Change, Transition};
 
@@ -78,6 +78,11 @@ pub struct Schedule {
     pub horizon: f64,
     /// Every frame the schedule names, with its index in the robot model, sorted by index.
     pub frames: Vec<FrameRef>,
+    /// Frames the runtime adds to the model at start-up, with consecutive indices after the
+    /// model's own frames ([`Schedule::add_derived_frames`]). Always written; a document
+    /// without it has none.
+    #[serde(default)]
+    pub derived_frames: Vec<DerivedFrame>,
     /// Every joint the schedule names, with its index in the robot model, sorted by index.
     pub joints: Vec<JointRef>,
     /// Contiguous time intervals covering `[0, horizon]`, in order.

@@ -3,8 +3,11 @@
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
+use super::anchor::offset_transform;
 use super::error::ModelMismatch;
+use super::reference::RigidOffset;
 use super::Schedule;
+use crate::model::{FrameId, Model};
 
 /// The robot: where its URDF is, which version of it, and how its base moves.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -51,6 +54,22 @@ pub struct FrameRef {
     pub name: String,
     /// The frame's index in the model (`FrameId`), which must agree with the schedule's table.
     pub index: u32,
+}
+
+/// A frame the schedule adds to the model at start-up: a frame of the `frames` table with a
+/// rigid offset (a piece's `frame tip = rb.link(...) + translate(...)` used as a controlled or
+/// bounded frame). Features name it by a [`FrameRef`] like any frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DerivedFrame {
+    /// The frame's name, unique among the schedule's frames and absent from the model.
+    pub name: String,
+    /// The index it gets when added: the model's frame count, then consecutive.
+    pub index: u32,
+    /// The frame it is attached to, from the `frames` table.
+    pub parent: FrameRef,
+    /// `X_PF`: its placement in the parent frame.
+    pub offset: RigidOffset,
 }
 
 /// A joint of the robot model: its name and its index in the model, resolved by the compiler.
@@ -108,8 +127,51 @@ impl Schedule {
         }
         let frames = self.frames.iter().map(|f| (&f.name, f.index));
         check_table("frame", frames, &frame_index)?;
+        for derived in &self.derived_frames {
+            if let Some(index) = frame_index(&derived.name) {
+                return Err(ModelMismatch::IndexMismatch {
+                    what: "derived frame",
+                    name: derived.name.clone(),
+                    index: derived.index,
+                    found: format!("already has a frame of that name, at index {index}"),
+                });
+            }
+        }
         let joints = self.joints.iter().map(|j| (&j.name, j.index));
         check_table("joint", joints, &joint_index)?;
+        Ok(())
+    }
+}
+
+impl Schedule {
+    /// Adds the schedule's derived frames to `model` (after [`Schedule::check_model`]), so that
+    /// their indices are valid `FrameId`s; frames already added (same name at the same index)
+    /// are kept. Fails when the model's frame count does not give a derived frame its index.
+    pub fn add_derived_frames(&self, model: &mut Model) -> Result<(), ModelMismatch> {
+        for derived in &self.derived_frames {
+            let index = derived.index as usize;
+            if model
+                .frames
+                .get(index)
+                .is_some_and(|f| f.name == derived.name)
+            {
+                continue;
+            }
+            if model.frames.len() != index || derived.parent.index as usize >= model.frames.len() {
+                return Err(ModelMismatch::IndexMismatch {
+                    what: "derived frame",
+                    name: derived.name.clone(),
+                    index: derived.index,
+                    found: format!(
+                        "has {} frames, so it would get index {}",
+                        model.frames.len(),
+                        model.frames.len()
+                    ),
+                });
+            }
+            let parent = FrameId(derived.parent.index as usize);
+            model.add_frame(&derived.name, parent, offset_transform(&derived.offset));
+        }
         Ok(())
     }
 }

@@ -122,7 +122,7 @@ pub fn phased(model: &Model, phases: &[(f64, f64, Vec<String>)], transitions: &s
         r#"{{"schema_version": 2,
         "robot": {{"urdf": "../../../models/humanoid30/humanoid30.urdf", "sha256": "{}", "base": "free_flyer", "start": []}},
         "control_period": 0.005, "horizon": {horizon:?},
-        "frames": [{}], "joints": [{}],
+        "frames": [{}], "derived_frames": [], "joints": [{}],
         "phases": [{}],
         "transitions": [{transitions}]}}"#,
         content_hash(&urdf),

@@ -432,6 +432,7 @@ fn random_schedule_from(mut rng: Rng) -> Schedule {
         control_period: rng.range(0.001, 0.05),
         horizon: times[phase_count],
         frames,
+        derived_frames: Vec::new(),
         joints,
         phases,
         transitions,

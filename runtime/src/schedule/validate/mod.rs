@@ -135,11 +135,54 @@ pub(super) struct Tables {
 
 impl Tables {
     fn new(schedule: &Schedule) -> Result<Tables, ScheduleError> {
-        let frames = table(
+        let mut frames = table(
             "frames",
             "frame",
             schedule.frames.iter().map(|f| (&f.name, f.index)),
         )?;
+        let last = schedule.frames.last().map_or(0, |f| f.index);
+        for (position, derived) in schedule.derived_frames.iter().enumerate() {
+            let at = format!("derived_frames[{position}]");
+            lookup(
+                &format!("{at}.parent"),
+                "frame",
+                "the `frames` table",
+                &frames,
+                &derived.parent.name,
+                derived.parent.index,
+            )?;
+            let expected_after = match position {
+                0 => None,
+                _ => Some(schedule.derived_frames[position - 1].index),
+            };
+            let in_order = match expected_after {
+                None => derived.index > last,
+                Some(previous) => derived.index == previous + 1,
+            };
+            if !in_order {
+                return Err(invalid(
+                    &format!("{at}.index"),
+                    "derived frames have consecutive indices after every frame of the `frames` table",
+                    "number them from the model's frame count on, in order",
+                ));
+            }
+            for (index, value) in derived
+                .offset
+                .translation
+                .iter()
+                .chain(&derived.offset.rotation)
+                .enumerate()
+            {
+                finite_item(&at, "offset", index, *value)?;
+            }
+            if frames.insert(derived.name.clone(), derived.index).is_some() {
+                return Err(ScheduleError::DuplicateName {
+                    at,
+                    what: "frame",
+                    name: derived.name.clone(),
+                });
+            }
+        }
         let joints = table(
             "joints",
             "joint",
