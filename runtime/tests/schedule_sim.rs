@@ -35,14 +35,11 @@ fn an_offset_point_rises_from_where_it_was_when_its_task_started() {
             {{"op": "product", "factors": [{{"op": "const", "value": {LIFT:?}}},
             {{"op": "ramp", "start": 0.0, "duration": 1.5, "law": "min_jerk"}}]}}]}}}}"#
     );
+    let hand_index = model.frame_id("r_hand").expect("the right palm").0;
     let reach = task(
         "reach",
         &format!(
-            r#"{{"kind": "position", "frame": {}, "axes": ["x", "y", "z"]}}"#,
-            format!(
-                r#"{{"name": "r_hand", "index": {}}}"#,
-                model.frame_id("r_hand").expect("the right palm").0
-            )
+            r#"{{"kind": "position", "frame": {{"name": "r_hand", "index": {hand_index}}}, "axes": ["x", "y", "z"]}}"#
         ),
         30.0,
         &lift,
