@@ -83,10 +83,17 @@ pub fn render(schedule: &Schedule, width: usize) -> String {
     );
     let _ = writeln!(
         out,
-        "names    frames {}, joints {} (with their model indices)",
+        "names    frames {}, joints {} (with their model indices), derived frames {}",
         schedule.frames.len(),
-        schedule.joints.len()
+        schedule.joints.len(),
+        schedule.derived_frames.len()
     );
+    match schedule.robot.start.len() {
+        0 => out.push_str("start    the neutral posture\n"),
+        count => {
+            let _ = writeln!(out, "start    {count} joints set, the others neutral");
+        }
+    }
     out.push('\n');
     render_chart(schedule, &timeline, width, &mut out);
     out.push('\n');
@@ -236,7 +243,10 @@ fn render_phases(schedule: &Schedule, out: &mut String) {
                     .map(|limit| limit.name.as_str())
                     .chain(level.tasks.iter().map(|task| task.name.as_str()))
                     .collect();
-                format!("[{}]", names.join(" "))
+                match level.damping {
+                    Some(damping) => format!("[{} damping {damping}]", names.join(" ")),
+                    None => format!("[{}]", names.join(" ")),
+                }
             })
             .collect();
         let span = format!("{} s .. {} s", phase.start, phase.end);
