@@ -20,8 +20,10 @@ fn load(value: &Value) -> Result<Schedule, ScheduleError> {
     Schedule::from_json_str(&serde_json::to_string_pretty(value).expect("serialisable"))
 }
 
+/// The hand-written fixtures write every phase's items inline; their canonical form writes each
+/// distinct item once, in the tables, and reads back to the same schedule.
 #[test]
-fn the_fixtures_are_in_canonical_form() {
+fn inline_fixtures_load_and_their_tabled_form_is_canonical() {
     for name in [
         "yoga.schedule.json",
         "hop_flight.schedule.json",
@@ -30,8 +32,34 @@ fn the_fixtures_are_in_canonical_form() {
         let text = fixture_text(name);
         let schedule = Schedule::from_json_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(schedule.schema_version, SCHEMA_VERSION);
-        assert_eq!(schedule.to_json_string(), text, "{name} is not canonical");
+        let tabled = schedule.to_json_string();
+        let again = Schedule::from_json_str(&tabled).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(again, schedule, "{name} reads back from its tabled form");
+        assert_eq!(
+            again.to_json_string(),
+            tabled,
+            "{name}: the tabled form is stable"
+        );
+        assert!(
+            tabled.len() < text.len(),
+            "{name}: the tables make it shorter"
+        );
     }
+}
+
+#[test]
+fn a_table_index_out_of_range_is_refused_with_its_place() {
+    let schedule = Schedule::from_json_str(&fixture_text("yoga.schedule.json")).expect("valid");
+    let mut value: serde_json::Value =
+        serde_json::from_str(&schedule.to_json_string()).expect("JSON");
+    value["phases"][2]["levels"][1]["tasks"][0] = serde_json::json!(99);
+    let text = serde_json::to_string_pretty(&value).expect("JSON");
+    let error = Schedule::from_json_str(&text).expect_err("an index out of range");
+    let message = error.to_string();
+    assert!(
+        message.contains("phases[2].levels[1].tasks[0]") && message.contains("99"),
+        "{message}"
+    );
 }
 
 #[test]

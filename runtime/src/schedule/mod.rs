@@ -35,6 +35,7 @@ pub mod time_expr;
 pub mod timeline;
 pub mod transition;
 pub mod validate;
+pub mod wire;
 
 use serde::{Deserialize, Serialize};
 
@@ -64,9 +65,10 @@ pub const MIN_CONTROL_PERIOD: f64 = 0.001;
 pub const MAX_CONTROL_PERIOD: f64 = 0.05;
 
 /// A compiled piece: the robot, the control period, and the phases and transitions over the
-/// horizon `[0, horizon]`.
+/// horizon `[0, horizon]`. Its text form writes each distinct contact, task and limit once, in
+/// top-level tables that the phases index ([`wire`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(into = "wire::ScheduleWire", try_from = "wire::ScheduleWire")]
 pub struct Schedule {
     /// The format version, always [`SCHEMA_VERSION`] for a schedule this runtime accepts.
     pub schema_version: u32,
@@ -81,7 +83,6 @@ pub struct Schedule {
     /// Frames the runtime adds to the model at start-up, with consecutive indices after the
     /// model's own frames ([`Schedule::add_derived_frames`]). Always written; a document
     /// without it has none.
-    #[serde(default)]
     pub derived_frames: Vec<DerivedFrame>,
     /// Every joint the schedule names, with its index in the robot model, sorted by index.
     pub joints: Vec<JointRef>,
