@@ -4,6 +4,7 @@
 //! Like the rest of the core it does no IO: the CLI reads the URDF and the trajectory files
 //! the piece names ([`files_named`]) and hands over their bytes.
 
+mod anchor;
 mod bvh;
 pub mod error;
 mod items;
@@ -11,6 +12,8 @@ mod mocap;
 mod phase_checks;
 mod reference;
 pub mod robot;
+pub mod srdf;
+mod start;
 mod task_ref;
 mod timeline;
 pub mod urdf_site;
@@ -87,7 +90,8 @@ pub fn robot_request(piece: &Piece) -> Option<RobotRequest> {
     })
 }
 
-/// The trajectory files a piece names (the first argument of each `track(...)`), in order.
+/// The files a piece names besides the URDF, in order: the robot's SRDF (`srdf: "..."`), then
+/// the trajectory files (the first argument of each `track(...)`).
 pub fn files_named(piece: &Piece) -> Vec<String> {
     fn visit(expr: &Expr, out: &mut Vec<String>) {
         match &expr.kind {
@@ -122,6 +126,13 @@ pub fn files_named(piece: &Piece) -> Vec<String> {
     let mut out = Vec::new();
     for item in &piece.items {
         match &item.kind {
+            ItemKind::Robot(robot) => {
+                if let Some(path) = start::srdf_named(robot) {
+                    if !out.contains(&path) {
+                        out.push(path);
+                    }
+                }
+            }
             ItemKind::Task(binding) | ItemKind::Let(binding) => {
                 binding
                     .properties
@@ -221,6 +232,7 @@ pub fn lower_with_generated(
         generated: BTreeMap::new(),
         reported: HashSet::new(),
     };
+    let start = lowerer.start_posture();
     lowerer.collect();
     let plan = lowerer.timeline();
     let mut problems = lowerer.dedup();
@@ -246,6 +258,7 @@ pub fn lower_with_generated(
                         inputs.robot.urdf_text.as_bytes(),
                     ),
                     base,
+                    start,
                 },
                 control_period: inputs.control_period,
                 horizon: plan.horizon,
@@ -257,6 +270,7 @@ pub fn lower_with_generated(
                         index: *index,
                     })
                     .collect(),
+                derived_frames: lowerer.derived_frames(),
                 joints: lowerer
                     .joint_table
                     .iter()
@@ -336,14 +350,48 @@ impl<'p> Lowerer<'p, '_> {
         }
     }
 
-    /// The schedule's reference to a frame, listed in the frame table.
+    /// The schedule's reference to a frame, listed in the frame table (a derived frame's
+    /// parent is listed there, and the frame itself in the derived frames).
     pub(crate) fn frame_ref(&mut self, id: FrameId) -> FrameRef {
+        if let Some((name, parent, _)) = self.robot.derived_frame(id).cloned() {
+            self.frame_ref(parent);
+            return FrameRef {
+                name,
+                index: id.0 as u32,
+            };
+        }
         let name = self.robot.input.model.frame(id).name.clone();
         self.frame_table.insert(id.0 as u32, name.clone());
         FrameRef {
             name,
             index: id.0 as u32,
         }
+    }
+
+    /// The derived frames of the schedule, in index order.
+    pub(crate) fn derived_frames(&self) -> Vec<sot_runtime::schedule::DerivedFrame> {
+        let first = self.robot.input.model.frames.len();
+        self.robot
+            .derived
+            .iter()
+            .enumerate()
+            .map(|(k, (name, parent, offset))| {
+                let r = sot_runtime::spatial::log3(&offset.rotation);
+                let p = offset.translation;
+                sot_runtime::schedule::DerivedFrame {
+                    name: name.clone(),
+                    index: (first + k) as u32,
+                    parent: FrameRef {
+                        name: self.robot.input.model.frame(*parent).name.clone(),
+                        index: parent.0 as u32,
+                    },
+                    offset: sot_runtime::schedule::RigidOffset {
+                        translation: [p.x, p.y, p.z],
+                        rotation: [r.x, r.y, r.z],
+                    },
+                }
+            })
+            .collect()
     }
 
     /// The schedule's reference to a joint, listed in the joint table.

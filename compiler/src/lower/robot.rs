@@ -94,7 +94,9 @@ impl UrdfIndex {
     }
 }
 
-/// The robot during lowering: the model, its URDF index and its nominal frame placements.
+/// The robot during lowering: the model, its URDF index and its nominal frame placements. The
+/// nominal configuration is the start posture (the SRDF state `start:` names, or neutral) with
+/// the soles of the first contacts on the ground: the stance the runtime starts in.
 pub struct Robot<'a> {
     /// The input.
     pub input: RobotInput<'a>,
@@ -106,6 +108,9 @@ pub struct Robot<'a> {
     pub q_nominal: DVector<f64>,
     /// The URDF text under its display path, for the URDF snippets of diagnostics.
     source: UrdfSource,
+    /// Frames with an offset used as task or distance frames: `(name, parent, X_PF)`, with
+    /// the ids after the model's frames, in order.
+    pub derived: Vec<(String, FrameId, Se3)>,
 }
 
 /// A name the robot does not have: the help of the error, and where the URDF defines the
@@ -131,6 +136,7 @@ impl<'a> Robot<'a> {
                 input.display_path,
                 input.urdf_text.to_string(),
             )),
+            derived: Vec::new(),
             input,
         };
         robot.update();
@@ -141,6 +147,16 @@ impl<'a> Robot<'a> {
         let model = self.input.model;
         dynamics::forward_kinematics_positions(model, &mut self.data, &self.q_nominal);
         dynamics::update_frame_placements(model, &mut self.data);
+    }
+
+    /// Sets the start posture: each joint at its value (rad or m), the others neutral. Call it
+    /// before [`Robot::stand_on`], which places the base for this posture.
+    pub fn set_start(&mut self, joints: &[(JointId, f64)]) {
+        let model = self.input.model;
+        for (joint, value) in joints {
+            self.q_nominal[model.joint(*joint).idx_q] = *value;
+        }
+        self.update();
     }
 
     /// Lowers a free-flyer base so that the lowest of `frames` is at height zero: the nominal
@@ -164,9 +180,44 @@ impl<'a> Robot<'a> {
         self.update();
     }
 
-    /// `X_WF` of a frame at the nominal configuration.
+    /// `X_WF` of a frame (of the model, or derived) at the nominal configuration.
     pub fn placement(&self, frame: FrameId) -> Se3 {
-        self.data.oMf[frame.0]
+        match self.derived_frame(frame) {
+            Some((_, parent, offset)) => self.data.oMf[parent.0].compose(offset),
+            None => self.data.oMf[frame.0],
+        }
+    }
+
+    /// The derived frame of this id, if it is one.
+    pub fn derived_frame(&self, frame: FrameId) -> Option<&(String, FrameId, Se3)> {
+        let first = self.input.model.frames.len();
+        frame.0.checked_sub(first).and_then(|k| self.derived.get(k))
+    }
+
+    /// The id of the derived frame `parent · X_PF`, added under `name` (made unique) unless an
+    /// equal one exists.
+    #[allow(non_snake_case)]
+    pub fn derive_frame(&mut self, name: &str, parent: FrameId, X_PF: Se3) -> FrameId {
+        let first = self.input.model.frames.len();
+        if let Some(k) = self.derived.iter().position(|(_, p, offset)| {
+            *p == parent
+                && offset.translation == X_PF.translation
+                && offset.rotation == X_PF.rotation
+        }) {
+            return FrameId(first + k);
+        }
+        let taken = |candidate: &str, derived: &[(String, FrameId, Se3)]| {
+            self.input.model.frame_id(candidate).is_some()
+                || derived.iter().any(|(other, _, _)| other == candidate)
+        };
+        let mut unique = name.to_string();
+        let mut suffix = 2;
+        while taken(&unique, &self.derived) {
+            unique = format!("{name}_{suffix}");
+            suffix += 1;
+        }
+        self.derived.push((unique, parent, X_PF));
+        FrameId(first + self.derived.len() - 1)
     }
 
     /// The centre of mass at the nominal configuration, m in W.
@@ -264,6 +315,25 @@ impl<'a> Robot<'a> {
         (end > start).then(|| UrdfSite::new(self.source.clone(), start, end, message, label))
     }
 
+    /// `file:line` of a link or joint, for help texts that point into the URDF.
+    pub fn place_of(&self, name: &str) -> String {
+        let line = self
+            .index
+            .link_lines
+            .get(name)
+            .or_else(|| self.index.joints.get(name).map(|(line, _)| line))
+            .or_else(|| {
+                self.index
+                    .joints
+                    .get(&format!("{name}_joint"))
+                    .map(|(line, _)| line)
+            });
+        match line {
+            Some(line) => format!("{}:{line}", self.input.display_path),
+            None => self.input.display_path.to_string(),
+        }
+    }
+
     /// The site of the definition of `name`, for a "did you mean" suggestion.
     pub fn defined(&self, name: &str) -> Option<UrdfSite> {
         self.site(
@@ -301,6 +371,9 @@ impl<'a> Robot<'a> {
 
     /// Whether a frame moves (is not welded to the world).
     pub fn moves(&self, frame: FrameId) -> bool {
+        let frame = self
+            .derived_frame(frame)
+            .map_or(frame, |(_, parent, _)| *parent);
         self.input.model.frame(frame).joint.0 != 0
     }
 }

@@ -17,6 +17,7 @@
 //! the lowering split a piece into phases, and [`chart`]
 //! renders the human timeline of `sotc schedule show`.
 
+pub mod anchor;
 pub mod blend;
 pub mod build;
 pub mod chart;
@@ -34,21 +35,25 @@ pub mod time_expr;
 pub mod timeline;
 pub mod transition;
 pub mod validate;
+pub mod wire;
 
 use serde::{Deserialize, Serialize};
 
 pub use contact::{Contact, ContactShape, ForceBounds};
 pub use error::{ModelMismatch, ScheduleError};
 pub use limit::{JointBounds, Limit, LimitKind};
-pub use reference::{Generator, Interpolation, Knot, KnotValue, Reference, TimeExpr};
-pub use robot::{FrameRef, JointRef, Robot, RobotBase};
+pub use reference::{
+    Anchor, AnchoredKnot, Generator, Interpolation, Knot, KnotValue, Reference, RigidOffset,
+    TimeExpr,
+};
+pub use robot::{DerivedFrame, FrameRef, JointRef, JointValue, Robot, RobotBase};
 pub use task::{Axis, Feature, Gains, Task};
 pub use transition::{Change, Transition};
 
 /// The schema version this runtime reads and writes. A schedule of any other version is refused
 /// with [`ScheduleError::UnknownVersion`]: the version changes whenever a field is added,
 /// removed or changes meaning.
-pub const SCHEMA_VERSION: u32 = 1;
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// The default control period, in seconds (5 ms).
 pub const DEFAULT_CONTROL_PERIOD: f64 = 0.005;
@@ -60,9 +65,10 @@ pub const MIN_CONTROL_PERIOD: f64 = 0.001;
 pub const MAX_CONTROL_PERIOD: f64 = 0.05;
 
 /// A compiled piece: the robot, the control period, and the phases and transitions over the
-/// horizon `[0, horizon]`.
+/// horizon `[0, horizon]`. Its text form writes each distinct contact, task and limit once, in
+/// top-level tables that the phases index ([`wire`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(into = "wire::ScheduleWire", try_from = "wire::ScheduleWire")]
 pub struct Schedule {
     /// The format version, always [`SCHEMA_VERSION`] for a schedule this runtime accepts.
     pub schema_version: u32,
@@ -74,6 +80,10 @@ pub struct Schedule {
     pub horizon: f64,
     /// Every frame the schedule names, with its index in the robot model, sorted by index.
     pub frames: Vec<FrameRef>,
+    /// Frames the runtime adds to the model at start-up, with consecutive indices after the
+    /// model's own frames ([`Schedule::add_derived_frames`]). Always written; a document
+    /// without it has none.
+    pub derived_frames: Vec<DerivedFrame>,
     /// Every joint the schedule names, with its index in the robot model, sorted by index.
     pub joints: Vec<JointRef>,
     /// Contiguous time intervals covering `[0, horizon]`, in order.
@@ -107,6 +117,10 @@ pub struct Level {
     pub tasks: Vec<Task>,
     /// The inequalities of the level.
     pub limits: Vec<Limit>,
+    /// The damping of the level's least-squares problem (`hqp::Level::damping`), finite and at
+    /// least zero; `None` (written `null`) leaves the runtime's default. The field is required.
+    #[serde(deserialize_with = "Option::deserialize")]
+    pub damping: Option<f64>,
 }
 
 impl Schedule {

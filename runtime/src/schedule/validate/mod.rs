@@ -1,12 +1,13 @@
 //! The loader's checks: every rule of the format that a well-formed schedule obeys.
 //!
 //! Checked, in order: the control period and horizon; the robot's hash; the frame and joint
-//! tables; the phases (first at 0, contiguous, non-empty, the last ending at the horizon); the
+//! tables; the start posture; the phases (first at 0, contiguous, non-empty, the last ending at the horizon); the
 //! contents of each phase (contacts, tasks, limits, references, indices against the tables);
 //! the transitions (sorted, on phase boundaries, agreeing with the phases around them, not
 //! overlapping for the same item); and that every change between consecutive phases is
 //! explained by a transition.
 
+mod anchor;
 mod generator;
 mod phase;
 mod transitions;
@@ -47,6 +48,7 @@ pub fn validate(schedule: &Schedule) -> Result<(), ScheduleError> {
         ));
     }
     let tables = Tables::new(schedule)?;
+    check_start(schedule, &tables)?;
     check_phase_times(schedule)?;
     for (index, phase) in schedule.phases.iter().enumerate() {
         check_phase(schedule, &tables, index, phase)?;
@@ -133,11 +135,54 @@ pub(super) struct Tables {
 
 impl Tables {
     fn new(schedule: &Schedule) -> Result<Tables, ScheduleError> {
-        let frames = table(
+        let mut frames = table(
             "frames",
             "frame",
             schedule.frames.iter().map(|f| (&f.name, f.index)),
         )?;
+        let last = schedule.frames.last().map_or(0, |f| f.index);
+        for (position, derived) in schedule.derived_frames.iter().enumerate() {
+            let at = format!("derived_frames[{position}]");
+            lookup(
+                &format!("{at}.parent"),
+                "frame",
+                "the `frames` table",
+                &frames,
+                &derived.parent.name,
+                derived.parent.index,
+            )?;
+            let expected_after = match position {
+                0 => None,
+                _ => Some(schedule.derived_frames[position - 1].index),
+            };
+            let in_order = match expected_after {
+                None => derived.index > last,
+                Some(previous) => derived.index == previous + 1,
+            };
+            if !in_order {
+                return Err(invalid(
+                    &format!("{at}.index"),
+                    "derived frames have consecutive indices after every frame of the `frames` table",
+                    "number them from the model's frame count on, in order",
+                ));
+            }
+            for (index, value) in derived
+                .offset
+                .translation
+                .iter()
+                .chain(&derived.offset.rotation)
+                .enumerate()
+            {
+                finite_item(&at, "offset", index, *value)?;
+            }
+            if frames.insert(derived.name.clone(), derived.index).is_some() {
+                return Err(ScheduleError::DuplicateName {
+                    at,
+                    what: "frame",
+                    name: derived.name.clone(),
+                });
+            }
+        }
         let joints = table(
             "joints",
             "joint",
@@ -216,6 +261,25 @@ pub(super) fn lookup(
         }),
         Some(_) => Ok(()),
     }
+}
+
+/// The start posture: joints of the table, in increasing index order, with finite values.
+fn check_start(schedule: &Schedule, tables: &Tables) -> Result<(), ScheduleError> {
+    let mut previous: Option<u32> = None;
+    for (position, entry) in schedule.robot.start.iter().enumerate() {
+        let at = format!("robot.start[{position}]");
+        tables.joint(&format!("{at}.joint"), &entry.joint)?;
+        if previous.is_some_and(|previous| entry.joint.index <= previous) {
+            return Err(invalid(
+                &at,
+                "the start posture is not sorted by joint index, or names a joint twice",
+                "list each joint once, in increasing `index` order",
+            ));
+        }
+        previous = Some(entry.joint.index);
+        finite(&at, "value", entry.value)?;
+    }
+    Ok(())
 }
 
 fn check_phase_times(schedule: &Schedule) -> Result<(), ScheduleError> {

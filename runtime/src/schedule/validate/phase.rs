@@ -10,6 +10,7 @@ use super::super::robot::{JointRef, RobotBase};
 use super::super::task::Feature;
 use super::super::transition::Change;
 use super::super::{Phase, Schedule};
+use super::anchor::check_anchors;
 use super::generator::{check_generator, check_offset_base};
 use super::{finite, finite_item, invalid, non_negative, out_of_range, positive, Tables};
 
@@ -48,6 +49,9 @@ pub(super) fn check_phase(
     let mut task_names: BTreeMap<&str, usize> = BTreeMap::new();
     let mut limit_names = BTreeSet::new();
     for (level_index, level) in phase.levels.iter().enumerate() {
+        if let Some(damping) = level.damping {
+            non_negative(&format!("{at}.levels[{level_index}]"), "damping", damping)?;
+        }
         for (position, task) in level.tasks.iter().enumerate() {
             let at = format!("{at}.levels[{level_index}].tasks[{position}]");
             if let Some(&other) = task_names.get(task.name.as_str()) {
@@ -75,6 +79,12 @@ pub(super) fn check_phase(
             }
             let generator_at = format!("{at}.reference.generator");
             check_generator(&generator_at, &task.reference.generator, dim, false)?;
+            check_anchors(
+                tables,
+                &generator_at,
+                &task.reference.generator,
+                &task.feature,
+            )?;
             if let Generator::Offset { task: base, .. } = &task.reference.generator {
                 check_offset_base(&generator_at, phase, &task.name, base, dim)?;
             }
