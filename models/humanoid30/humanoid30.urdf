@@ -458,7 +458,7 @@
   <joint name="gaze_joint" type="fixed">
     <parent link="neck_pitch_link"/>
     <child link="gaze"/>
-    <origin xyz="0.11 0 0.12" rpy="-1.570796327 0 -1.570796327"/>
+    <origin xyz="0.11 0 0.12" rpy="0 0 0"/>
   </joint>
   <link name="gaze"/>
   <joint name="head_imu_joint" type="fixed">
