@@ -1,11 +1,13 @@
 //! Balance scenarios of the controller, measured in the simulator: standing still for 10 s, and
-//! a ±5 cm lateral CoM sway at 0.5 Hz in double support.
+//! a ±5 cm lateral CoM sway at 0.5 Hz in double support, both from the SRDF's `half_sitting`
+//! posture (the straight-legged neutral posture is singular for the contact constraints).
 
 mod scenario_support;
 
 use nalgebra::Vector3;
-use scenario_support::{double_support, humanoid, posture, run_in_sim, task};
+use scenario_support::{double_support, humanoid, posture, run_half_sitting, srdf_state, task};
 use sot_runtime::dynamics::{com, Data};
+use sot_runtime::schedule::sampled::Trajectories;
 
 /// Largest horizontal foot displacement allowed while standing (m).
 const SLIP_MAX: f64 = 1e-3;
@@ -13,6 +15,8 @@ const SLIP_MAX: f64 = 1e-3;
 const COM_DRIFT_MAX: f64 = 1e-3;
 /// Largest RMS lateral CoM tracking error of the sway after its first second (m).
 const SWAY_RMS_MAX: f64 = 5e-3;
+/// No log.
+const NO_LOG: Option<&mut std::io::Sink> = None;
 
 fn stand_schedule(model: &sot_runtime::model::Model) -> sot_runtime::schedule::Schedule {
     let com_task = task(
@@ -53,13 +57,19 @@ fn humanoid_stands_still_ten_seconds_with_feet_and_com_still() {
     let schedule = stand_schedule(&model);
     let mut start: Option<(Vector3<f64>, [Vector3<f64>; 2])> = None;
     let (mut slip, mut drift): (f64, f64) = (0.0, 0.0);
-    let summary = run_in_sim(&model, &schedule, |sample, feet| {
-        let (com0, feet0) = *start.get_or_insert((sample.com, feet));
-        for (now, then) in feet.iter().zip(&feet0) {
-            slip = slip.max((now - then).xy().norm());
-        }
-        drift = drift.max((sample.com - com0).norm());
-    });
+    let summary = run_half_sitting(
+        &model,
+        &schedule,
+        &Trajectories::default(),
+        NO_LOG,
+        |sample, feet| {
+            let (com0, feet0) = *start.get_or_insert((sample.com, feet));
+            for (now, then) in feet.iter().zip(&feet0) {
+                slip = slip.max((now - then).xy().norm());
+            }
+            drift = drift.max((sample.com - com0).norm());
+        },
+    );
     println!("foot slip {:.3e} m, CoM drift {:.3e} m", slip, drift);
     assert!(!summary.fell, "the robot fell: {:?}", summary.fall);
     assert!((summary.duration - 10.0).abs() < 1e-9);
@@ -72,9 +82,9 @@ fn humanoid_stands_still_ten_seconds_with_feet_and_com_still() {
 fn humanoid_sways_its_com_five_centimetres_at_half_a_hertz() {
     let model = humanoid();
     let mut data = Data::new(&model);
-    let mut sim = scenario_support::simulator(&model);
+    let stance = double_support(&model, 10.0, &[]);
+    let sim = scenario_support::simulator_at(&model, &stance, &srdf_state(&model, "half_sitting"));
     let c0 = *com(&model, &mut data, sim.q());
-    let _ = &mut sim;
     let sway = task(
         "sway",
         r#"{"kind": "com", "axes": ["y"]}"#,
@@ -101,16 +111,22 @@ fn humanoid_sways_its_com_five_centimetres_at_half_a_hertz() {
         ],
     );
     let (mut sum_sq, mut count, mut min_margin) = (0.0, 0usize, f64::INFINITY);
-    let summary = run_in_sim(&model, &schedule, |sample, _| {
-        let reference = c0.y + 0.05 * (2.0 * std::f64::consts::PI * 0.5 * sample.t).sin();
-        if sample.t >= 1.0 {
-            sum_sq += (sample.com.y - reference).powi(2);
-            count += 1;
-        }
-        if sample.zmp_margin.is_finite() {
-            min_margin = min_margin.min(sample.zmp_margin);
-        }
-    });
+    let summary = run_half_sitting(
+        &model,
+        &schedule,
+        &Trajectories::default(),
+        NO_LOG,
+        |sample, _| {
+            let reference = c0.y + 0.05 * (2.0 * std::f64::consts::PI * 0.5 * sample.t).sin();
+            if sample.t >= 1.0 {
+                sum_sq += (sample.com.y - reference).powi(2);
+                count += 1;
+            }
+            if sample.zmp_margin.is_finite() {
+                min_margin = min_margin.min(sample.zmp_margin);
+            }
+        },
+    );
     let rms = (sum_sq / count as f64).sqrt();
     println!("sway RMS {rms:.3e} m, min ZMP margin {min_margin:.4} m");
     assert!(!summary.fell, "the robot fell: {:?}", summary.fall);

@@ -32,6 +32,9 @@ pub use diagnostics::{Blocker, Counters, LevelDiagnostic, LevelStats, RowLabel, 
 pub use error::ControllerError;
 pub use stack::{PhaseStack, StackLevel, TaskSlot};
 
+/// The default HQP damping of the task levels (see [`ControllerOptions::task_damping`]).
+pub const DEFAULT_TASK_DAMPING: f64 = 3e-3;
+
 /// Options of the controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerOptions {
@@ -42,15 +45,23 @@ pub struct ControllerOptions {
     /// The margin (m) kept between the centre of pressure and the edges of a plane contact:
     /// its corner points are moved inwards by this much.
     pub sole_inset: f64,
+    /// The HQP damping of a level with tasks whose schedule level leaves it unset
+    /// (`hqp::Level::damping`); levels of limits only are not damped.
+    pub task_damping: f64,
 }
 
 impl Default for ControllerOptions {
-    /// Sole inset 1 cm. Slack tolerance `1e-3` (m/s² or rad/s², scaled by the square root of the weight), saturation at 99.9 % of the limit.
+    /// Sole inset 1 cm. Slack tolerance `1e-2` (m/s² or rad/s², scaled by the square root of the
+    /// weight): above the slack that the damping leaves on a feasible task. Saturation at 99.9 %
+    /// of the limit. Task damping `3e-3`, measured in `docs/controller.md` ("Damping"): it makes
+    /// each level's optimum unique, which removes one-cycle torque jumps of up to 8 N m, while
+    /// the CoM and hand tasks track as without it.
     fn default() -> Self {
         ControllerOptions {
-            slack_tolerance: 1e-3,
+            slack_tolerance: 1e-2,
             saturation_fraction: 0.999,
             sole_inset: 0.01,
+            task_damping: DEFAULT_TASK_DAMPING,
         }
     }
 }
@@ -143,6 +154,7 @@ impl Controller {
                     &references,
                     free_flyer,
                     options.sole_inset,
+                    options.task_damping,
                 )
             })
             .collect::<Result<Vec<_>, _>>()?;
@@ -455,6 +467,7 @@ fn fill_problem(
             continue;
         };
         let hqp = &mut problem.levels[h];
+        hqp.damping = level.damping;
         let mut row = 0;
         for (slot, limit) in level.limits.iter().enumerate() {
             row = limit.write_rows(

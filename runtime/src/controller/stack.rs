@@ -45,6 +45,8 @@ pub struct StackLevel {
     pub limits: Vec<LimitBlock>,
     /// Its HQP level, `None` for a level without rows (left out of the problem).
     pub hqp: Option<usize>,
+    /// The HQP damping of the level (`hqp::Level::damping`).
+    pub damping: f64,
 }
 
 /// Everything one phase needs, allocated when the controller is built.
@@ -83,6 +85,7 @@ impl PhaseStack {
         references: &References,
         free_flyer: bool,
         sole_inset: f64,
+        task_damping: f64,
     ) -> Result<PhaseStack, ControllerError> {
         let nv = model.nv;
         let mut contacts = Vec::with_capacity(phase.contacts.len());
@@ -152,6 +155,7 @@ impl PhaseStack {
                     tasks,
                     limits,
                     hqp: None,
+                    damping: 0.0,
                 });
                 continue;
             }
@@ -168,10 +172,12 @@ impl PhaseStack {
             } else {
                 names.join(", ")
             });
+            let damping = if tasks.is_empty() { 0.0 } else { task_damping };
             levels.push(StackLevel {
                 tasks,
                 limits,
                 hqp: Some(hqp),
+                damping,
             });
         }
         let mut problem = Problem::new(n, &capacities);

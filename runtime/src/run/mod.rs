@@ -1,6 +1,7 @@
 //! The run loop: a schedule executed by the controller on a backend, with its log and summary.
 
 pub mod log;
+pub mod start;
 mod summary;
 pub mod support;
 
@@ -19,6 +20,7 @@ use crate::model::FrameId;
 use crate::schedule::Schedule;
 use crate::spatial::Force;
 
+pub use start::stance;
 pub use summary::{FallReport, RunSummary, TaskSummary};
 use support::SupportPolygon;
 
@@ -327,6 +329,30 @@ pub enum RunError {
         help("check that the output directory is writable")
     )]
     Log(std::io::Error),
+    /// The start posture names a joint that cannot take a start value.
+    #[error("the start posture cannot set joint `{joint}`: {reason}")]
+    #[diagnostic(
+        code(sot::run::start_joint),
+        help("list only revolute or prismatic joints, with finite values, in the start state")
+    )]
+    StartJoint {
+        /// The joint's name (or `#index`).
+        joint: String,
+        /// Why.
+        reason: String,
+    },
+    /// A plane contact's frame is not level at the start posture.
+    #[error("the sole `{frame}` is tilted by {tilt:.4} rad at the start posture")]
+    #[diagnostic(
+        code(sot::run::start_tilted),
+        help("choose a start state whose soles are flat: on a leg, hip, knee and ankle pitch sum to zero")
+    )]
+    StartTilted {
+        /// The contact frame.
+        frame: String,
+        /// Angle between the frame's z axis and the vertical (rad).
+        tilt: f64,
+    },
 }
 
 fn q_names(model: &crate::model::Model) -> Vec<String> {

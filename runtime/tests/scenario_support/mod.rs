@@ -7,7 +7,8 @@ use std::sync::atomic::AtomicBool;
 
 use nalgebra::Vector3;
 use sot_runtime::controller::{Controller, ControllerOptions};
-use sot_runtime::model::{BaseKind, Model};
+use sot_runtime::model::{BaseKind, JointId, Model};
+use sot_runtime::run::start::stance_for;
 use sot_runtime::run::{run, CycleSample, RunOptions, RunSummary};
 use sot_runtime::schedule::robot::content_hash;
 use sot_runtime::schedule::sampled::Trajectories;
@@ -141,6 +142,109 @@ pub fn simulator(model: &Model) -> Simulator {
     let mut sim = Simulator::new(model.clone(), options).expect("simulator builds");
     sim.place_on_ground();
     sim
+}
+
+/// The joint values of the SRDF state `state` of `models/humanoid30/humanoid30.srdf`.
+pub fn srdf_state(model: &Model, state: &str) -> Vec<(JointId, f64)> {
+    let text = std::fs::read_to_string(repo_path("models/humanoid30/humanoid30.srdf"))
+        .expect("the SRDF is readable");
+    let document = roxmltree::Document::parse(&text).expect("the SRDF is XML");
+    let node = document
+        .descendants()
+        .find(|n| n.has_tag_name("group_state") && n.attribute("name") == Some(state))
+        .unwrap_or_else(|| panic!("the SRDF has no state `{state}`"));
+    node.children()
+        .filter(|n| n.has_tag_name("joint"))
+        .map(|n| {
+            let name = n.attribute("name").expect("joint name");
+            let value: f64 = n.attribute("value").expect("joint value").parse().unwrap();
+            (model.joint_id(name).expect("SRDF joint in the URDF"), value)
+        })
+        .collect()
+}
+
+/// The humanoid simulator at rest in `schedule`'s start stance with the posture `joints`.
+pub fn simulator_at(model: &Model, schedule: &Schedule, joints: &[(JointId, f64)]) -> Simulator {
+    let (q, v) = stance_for(model, schedule, joints).expect("the start stance is valid");
+    let mut sim = simulator(model);
+    sim.set_state(&q, &v).expect("the start state is valid");
+    sim
+}
+
+/// Runs `schedule` in the simulator from the SRDF's `half_sitting` posture, writing the log to
+/// `log` when given, calling `observe(sample, sim_feet)` every cycle.
+pub fn run_half_sitting<O, W>(
+    model: &Model,
+    schedule: &Schedule,
+    trajectories: &Trajectories,
+    log: Option<&mut W>,
+    observe: O,
+) -> RunSummary
+where
+    O: FnMut(&CycleSample, [Vector3<f64>; 2]),
+    W: std::io::Write,
+{
+    let sim = simulator_at(model, schedule, &srdf_state(model, "half_sitting"));
+    run_on(
+        model,
+        schedule,
+        trajectories,
+        sim,
+        RunOptions::default(),
+        ControllerOptions::default(),
+        log,
+        observe,
+    )
+}
+
+/// Runs `schedule` on `sim` with `options`, calling `observe(sample, sim_feet)` every cycle with
+/// the simulator's sole positions.
+#[allow(clippy::too_many_arguments)]
+pub fn run_on<O, W>(
+    model: &Model,
+    schedule: &Schedule,
+    trajectories: &Trajectories,
+    mut sim: Simulator,
+    options: RunOptions,
+    controller_options: ControllerOptions,
+    log: Option<&mut W>,
+    mut observe: O,
+) -> RunSummary
+where
+    O: FnMut(&CycleSample, [Vector3<f64>; 2]),
+    W: std::io::Write,
+{
+    let mut controller = Controller::new(model.clone(), schedule, trajectories, controller_options)
+        .expect("controller builds");
+    let stop = AtomicBool::new(false);
+    let mut feet_model = sot_runtime::dynamics::Data::new(model);
+    let (l, r) = (
+        model.frame_id("l_sole").unwrap(),
+        model.frame_id("r_sole").unwrap(),
+    );
+    let summary = run(
+        &mut controller,
+        &mut sim,
+        schedule,
+        options,
+        log,
+        &stop,
+        |sample| {
+            sot_runtime::dynamics::forward_kinematics_positions(
+                model,
+                &mut feet_model,
+                &sample.state.q,
+            );
+            let feet = [
+                sot_runtime::dynamics::frame_placement(model, &feet_model, l).translation,
+                sot_runtime::dynamics::frame_placement(model, &feet_model, r).translation,
+            ];
+            observe(sample, feet)
+        },
+    )
+    .expect("run completes");
+    println!("{summary}");
+    summary
 }
 
 /// Runs `schedule` in the simulator, calling `observe(sample, sim_feet)` every cycle with the
