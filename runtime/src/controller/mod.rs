@@ -21,6 +21,7 @@ use nalgebra::{DVector, Matrix6xX, Vector3};
 use crate::dynamics::{crba, forward_kinematics, nle, Data};
 use crate::hqp::{RowKind, Status};
 use crate::model::{JointKind, Model};
+use crate::schedule::blend::Activation;
 use crate::schedule::eval::References;
 use crate::schedule::robot::RobotBase;
 use crate::schedule::sampled::Trajectories;
@@ -114,6 +115,8 @@ pub struct Controller {
     frame_jacobian: Matrix6xX<f64>,
     zero_nv: DVector<f64>,
     ddq_prev: DVector<f64>,
+    /// q̈ of the stack without the tasks ramping out, this cycle, (nv).
+    ddq_without: DVector<f64>,
     tau_full: DVector<f64>,
     output: Output,
     counters: Counters,
@@ -190,6 +193,7 @@ impl Controller {
             frame_jacobian: Matrix6xX::zeros(nv),
             zero_nv: DVector::zeros(nv),
             ddq_prev: DVector::zeros(nv),
+            ddq_without: DVector::zeros(nv),
             tau_full: DVector::zeros(nv),
             output: Output {
                 phase: 0,
@@ -295,10 +299,10 @@ impl Controller {
                     if !slot.kernel.need().runs_in(pass) {
                         continue;
                     }
-                    slot.activation = timeline
-                        .task_activation(phase, slot.instance)
-                        .factor(t)
-                        .value;
+                    let activation = timeline.task_activation(phase, slot.instance);
+                    slot.activation = activation.factor(t).value;
+                    slot.leaving =
+                        matches!(activation, Activation::RampOut { .. }) && slot.activation < 1.0;
                     references.evaluate(phase, slot.instance, t, &mut slot.sample);
                     slot.kernel.evaluate(
                         model,
@@ -317,7 +321,26 @@ impl Controller {
         nle(model, data, q, v);
         let after_dynamics = Instant::now();
 
-        fill_problem(self, phase, t, q, v);
+        let leaving = self.phases[phase]
+            .levels
+            .iter()
+            .flat_map(|level| &level.tasks)
+            .any(|slot| slot.leaving);
+        if leaving {
+            // A task ramping out blends towards what the stack does without it: solve once
+            // without the leaving tasks and take that q̈ as their `ẍ₀`.
+            fill_problem(self, phase, t, q, v, Blend::WithoutLeaving);
+            let stack = &mut self.phases[phase];
+            let solution = stack.solver.solve(&stack.problem);
+            if matches!(solution.status, Status::InvalidInput(_)) {
+                self.ddq_without.copy_from(&self.ddq_prev);
+            } else {
+                for i in 0..self.model.nv {
+                    self.ddq_without[i] = solution.x[i];
+                }
+            }
+        }
+        fill_problem(self, phase, t, q, v, Blend::Full);
         let after_fill = Instant::now();
         let stack = &mut self.phases[phase];
         let solution = stack.solver.solve(&stack.problem);
@@ -403,6 +426,16 @@ impl Controller {
     }
 }
 
+/// Which tasks a fill writes, and what a blending task blends with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Blend {
+    /// Every active task; a leaving task blends towards [`Controller::ddq_without`], the others
+    /// towards the previous cycle's q̈.
+    Full,
+    /// The tasks that are not ramping out.
+    WithoutLeaving,
+}
+
 /// Fills the HQP problem of `phase` for the cycle at `t`.
 fn fill_problem(
     controller: &mut Controller,
@@ -410,6 +443,7 @@ fn fill_problem(
     t: f64,
     q: &DVector<f64>,
     v: &DVector<f64>,
+    blend: Blend,
 ) {
     let Controller {
         model,
@@ -419,6 +453,7 @@ fn fill_problem(
         period,
         free_flyer,
         ddq_prev,
+        ddq_without,
         ..
     } = controller;
     let nv = model.nv;
@@ -494,10 +529,18 @@ fn fill_problem(
         let mut row = 0;
         for (slot, task) in level.tasks.iter().enumerate() {
             let alpha = task.activation;
-            if alpha <= 0.0 {
+            if alpha <= 0.0 || (task.leaving && blend == Blend::WithoutLeaving) {
                 continue;
             }
-            let scale = (task.weight * alpha).sqrt();
+            let before = if task.leaving {
+                &*ddq_without
+            } else {
+                &*ddq_prev
+            };
+            // The rows keep their weight `√w` through a blend: with a damped level, rows scaled
+            // by `√α` would yield to the damping near `α = 0` and lock their row values for the
+            // levels below, which jump when the task leaves (docs/controller.md, "Blends").
+            let scale = task.weight.sqrt();
             let space = &task.space;
             for r in 0..space.dim() {
                 // ẍ* = ẍ_ref − kp e − kv ė (seed paper, section II-A); a first-order feature
@@ -516,7 +559,7 @@ fn fill_problem(
                 for j in 0..nv {
                     let jij = space.jacobian[(r, j)];
                     c[j] = scale * jij;
-                    previous += jij * ddq_prev[j];
+                    previous += jij * before[j];
                 }
                 // Force rows: ẍ₀ is the previous solution's value W f_prev.
                 let forces = space.force_jacobian.ncols();

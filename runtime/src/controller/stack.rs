@@ -34,6 +34,8 @@ pub struct TaskSlot {
     pub weight: f64,
     /// The activation factor of the last cycle.
     pub activation: f64,
+    /// Whether the task is ramping out this cycle (`0 < α < 1`, removal).
+    pub leaving: bool,
 }
 
 /// One schedule level: weighted tasks (equalities) and limits (inequalities).
@@ -148,6 +150,7 @@ impl PhaseStack {
                     gains: task.gains,
                     weight: task.weight,
                     activation: 0.0,
+                    leaving: false,
                 });
             }
             let limits = level
