@@ -280,6 +280,7 @@ impl Controller {
             phases,
             frame_jacobian,
             zero_nv,
+            counters,
             ..
         } = self;
         let stack = &mut phases[phase];
@@ -293,7 +294,8 @@ impl Controller {
         for pass in [KinematicsNeed::Frames, KinematicsNeed::OwnPasses] {
             for level in stack.levels.iter_mut() {
                 for limit in level.limits.iter_mut() {
-                    limit.evaluate(model, data, (q, v), pass, frame_jacobian);
+                    counters.singular_features +=
+                        limit.evaluate(model, data, (q, v), pass, frame_jacobian);
                 }
                 for slot in level.tasks.iter_mut() {
                     if !slot.kernel.need().runs_in(pass) {
@@ -304,6 +306,7 @@ impl Controller {
                     slot.leaving =
                         matches!(activation, Activation::RampOut { .. }) && slot.activation < 1.0;
                     references.evaluate(phase, slot.instance, t, &mut slot.sample);
+                    let singular = slot.space.singular_evaluations;
                     slot.kernel.evaluate(
                         model,
                         data,
@@ -313,6 +316,7 @@ impl Controller {
                         frame_jacobian,
                         &mut slot.space,
                     );
+                    counters.singular_features += slot.space.singular_evaluations - singular;
                 }
             }
         }
