@@ -15,7 +15,7 @@ use miette::{GraphicalReportHandler, GraphicalTheme, NamedSource, Report};
 use sot_runtime::backend::CommandMode;
 use sot_runtime::controller::{Controller, ControllerOptions};
 use sot_runtime::model::{BaseKind, Model};
-use sot_runtime::run::{run as run_schedule, RunOptions, RunSummary};
+use sot_runtime::run::{run as run_schedule, start_state, RunOptions, RunSummary};
 use sot_runtime::schedule::sampled::Trajectories;
 use sot_runtime::schedule::{ContactShape, RobotBase, Schedule, DEFAULT_CONTROL_PERIOD};
 use sot_runtime::sim::{Foot, SimOptions, Simulator};
@@ -206,8 +206,10 @@ pub fn execute(args: &Args) -> Result<RunSummary, Failure> {
         force_sensors: sensors,
         ..SimOptions::default()
     };
+    let (q0, v0) = start_state(&model, &schedule).map_err(|e| fail(1, Report::new(e)))?;
     let mut sim = Simulator::new(model, options).map_err(|e| fail(1, Report::new(e)))?;
-    sim.place_on_ground();
+    sim.set_state(&q0, &v0)
+        .map_err(|e| fail(1, Report::new(e)))?;
 
     std::fs::create_dir_all(&args.out).map_err(|e| {
         io_failure(

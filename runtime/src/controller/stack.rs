@@ -184,7 +184,12 @@ impl PhaseStack {
             } else {
                 names.join(", ")
             });
-            let damping = if tasks.is_empty() { 0.0 } else { task_damping };
+            // The schedule's damping of the level, else the default for levels with tasks.
+            let damping = match level.damping {
+                Some(damping) => damping,
+                None if tasks.is_empty() => 0.0,
+                None => task_damping,
+            };
             levels.push(StackLevel {
                 tasks,
                 limits,

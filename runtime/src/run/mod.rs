@@ -20,7 +20,7 @@ use crate::model::FrameId;
 use crate::schedule::Schedule;
 use crate::spatial::Force;
 
-pub use start::stance;
+pub use start::{stance, start_state};
 pub use summary::{FallReport, RunSummary, TaskSummary};
 use support::SupportPolygon;
 

@@ -75,6 +75,22 @@ pub fn stance(
     Ok((q, DVector::zeros(model.nv)))
 }
 
+/// The state a run of `schedule` starts in: the schedule's start posture (`robot.start`; the
+/// neutral posture when empty), with the soles of the first phase's contacts flat on the ground
+/// at height zero, at rest. Returns `(q, v)`, (nq) and (nv).
+pub fn start_state(
+    model: &Model,
+    schedule: &Schedule,
+) -> Result<(DVector<f64>, DVector<f64>), RunError> {
+    let joints: Vec<(JointId, f64)> = schedule
+        .robot
+        .start
+        .iter()
+        .map(|value| (JointId(value.joint.index as usize), value.value))
+        .collect();
+    stance_for(model, schedule, &joints)
+}
+
 /// [`stance`] on the frames of the first phase's contacts of `schedule`.
 pub fn stance_for(
     model: &Model,

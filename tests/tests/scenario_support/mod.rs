@@ -1,0 +1,209 @@
+//! Helpers of the end-to-end scenarios: compile a piece, run it in the simulator from its start
+//! state as `sotc run` does, and record what the simulator measured in every cycle.
+#![allow(dead_code)]
+
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+use nalgebra::{DVector, Vector3};
+use sot_runtime::backend::Backend;
+use sot_runtime::controller::{Controller, ControllerOptions};
+use sot_runtime::dynamics::{forward_kinematics_positions, frame_placement, Data};
+use sot_runtime::model::{BaseKind, Model};
+use sot_runtime::run::{run, start_state, RunOptions, RunSummary};
+use sot_runtime::schedule::contact::ContactShape;
+use sot_runtime::schedule::sampled::Trajectories;
+use sot_runtime::schedule::Schedule;
+use sot_runtime::sim::{Foot, SimOptions, Simulator};
+use sot_tests::{compile_file, rendered, workspace_root};
+
+/// A compiled piece with its model and trajectory files.
+pub struct Piece {
+    /// The schedule.
+    pub schedule: Schedule,
+    /// The robot model the schedule was compiled against.
+    pub model: Model,
+    /// The trajectory files the schedule names.
+    pub trajectories: Trajectories,
+}
+
+/// Compiles the piece at `relative` (from the workspace root), which must have no errors.
+pub fn compile(relative: &str) -> Piece {
+    let path = workspace_root().join(relative);
+    let (compiled, source) = compile_file(&path);
+    let schedule = compiled.schedule.unwrap_or_else(|| {
+        panic!(
+            "{relative} does not compile:\n{}",
+            rendered(&compiled.problems, relative, &source)
+        )
+    });
+    let dir = path.parent().expect("a piece in a directory");
+    let urdf = dir.join(&schedule.robot.urdf);
+    let model = Model::from_urdf_file(&urdf, BaseKind::FreeFlyer)
+        .expect("the piece's URDF loads")
+        .0;
+    let trajectories = Trajectories::load(&schedule, dir).expect("the trajectory files load");
+    Piece {
+        schedule,
+        model,
+        trajectories,
+    }
+}
+
+/// What the simulator measured in one cycle.
+#[derive(Debug, Clone)]
+pub struct Measured {
+    /// Time (s).
+    pub t: f64,
+    /// The controller's phase.
+    pub phase: usize,
+    /// The simulator's configuration, (nq).
+    pub q: DVector<f64>,
+    /// The ZMP from the simulator's force sensors (m), when a foot bears weight.
+    pub zmp: Option<Vector3<f64>>,
+    /// Signed distance of the ZMP inside the inset support polygon of the phase's contacts (m).
+    pub zmp_margin: f64,
+    /// The torques sent, (actuated joints).
+    pub tau: DVector<f64>,
+    /// The normal force (N) each force sensor measured: the left, then the right ankle.
+    pub normal: Vec<f64>,
+}
+
+/// A run: its summary and every cycle's measurements.
+pub struct Run {
+    /// The run loop's summary.
+    pub summary: RunSummary,
+    /// One entry per cycle.
+    pub cycles: Vec<Measured>,
+}
+
+/// The simulator `sotc run` builds for `schedule`: the schedule's period, its plane contacts as
+/// feet, the ankle force sensors.
+pub fn simulator(model: &Model, schedule: &Schedule) -> Simulator {
+    let mut feet: Vec<Foot> = Vec::new();
+    for contact in schedule.phases.iter().flat_map(|p| &p.contacts) {
+        if let ContactShape::Plane { size } = contact.shape {
+            if !feet.iter().any(|f| f.frame == contact.frame.name) {
+                feet.push(Foot {
+                    frame: contact.frame.name.clone(),
+                    length: size[0],
+                    width: size[1],
+                });
+            }
+        }
+    }
+    let options = SimOptions {
+        period: schedule.control_period,
+        dt: schedule.control_period / (schedule.control_period / 1e-3).ceil(),
+        feet,
+        force_sensors: vec!["l_ankle_ft".to_string(), "r_ankle_ft".to_string()],
+        ..SimOptions::default()
+    };
+    Simulator::new(model.clone(), options).expect("the simulator builds")
+}
+
+/// Runs `piece` in the simulator from its start state with the controller `options`, to the
+/// end of the schedule (or a fall).
+pub fn run_piece(piece: &Piece, options: ControllerOptions) -> Run {
+    let model = &piece.model;
+    let mut controller =
+        Controller::new(model.clone(), &piece.schedule, &piece.trajectories, options)
+            .expect("the controller builds");
+    let mut sim = simulator(model, &piece.schedule);
+    let (q, v) = start_state(model, &piece.schedule).expect("the start state is valid");
+    sim.set_state(&q, &v)
+        .expect("the simulator takes the start state");
+    assert_eq!(sim.info().period, piece.schedule.control_period);
+    let stop = AtomicBool::new(false);
+    let mut cycles = Vec::new();
+    let summary = run(
+        &mut controller,
+        &mut sim,
+        &piece.schedule,
+        RunOptions::default(),
+        None::<&mut std::io::Sink>,
+        &stop,
+        |sample| {
+            cycles.push(Measured {
+                t: sample.t,
+                phase: sample.phase,
+                q: sample.state.q.clone(),
+                zmp: sample.zmp,
+                zmp_margin: sample.zmp_margin,
+                tau: sample.tau.clone(),
+                normal: sample.state.wrenches.iter().map(|w| w[2]).collect(),
+            })
+        },
+    )
+    .expect("the run completes");
+    println!("{summary}");
+    Run { summary, cycles }
+}
+
+/// Positions of `frames` (by name) at each cycle's measured configuration (m).
+pub fn frame_positions(model: &Model, run: &Run, frames: &[&str]) -> Vec<Vec<Vector3<f64>>> {
+    let ids: Vec<_> = frames
+        .iter()
+        .map(|f| {
+            model
+                .frame_id(f)
+                .unwrap_or_else(|| panic!("no frame `{f}`"))
+        })
+        .collect();
+    let mut data = Data::new(model);
+    run.cycles
+        .iter()
+        .map(|cycle| {
+            forward_kinematics_positions(model, &mut data, &cycle.q);
+            ids.iter()
+                .map(|&id| frame_placement(model, &data, id).translation)
+                .collect()
+        })
+        .collect()
+}
+
+/// Largest horizontal displacement (m) of each sole from where it stood at `from`, over the
+/// cycles in `[from, to)` where `on_ground(cycle)` says it is a contact.
+pub fn largest_slip(positions: &[Vec<Vector3<f64>>], from: usize, to: usize, foot: usize) -> f64 {
+    let start = positions[from][foot];
+    positions[from..to]
+        .iter()
+        .map(|p| (p[foot] - start).xy().norm())
+        .fold(0.0, f64::max)
+}
+
+/// Largest change of any torque between consecutive cycles in `[from, to)` (N m).
+pub fn largest_torque_step(run: &Run, from: usize, to: usize) -> f64 {
+    (from.max(1)..to)
+        .map(|k| (&run.cycles[k].tau - &run.cycles[k - 1].tau).amax())
+        .fold(0.0, f64::max)
+}
+
+/// Index of the first cycle at or after `t` (s).
+pub fn cycle_at(run: &Run, t: f64) -> usize {
+    run.cycles
+        .iter()
+        .position(|c| c.t >= t - 1e-9)
+        .unwrap_or(run.cycles.len())
+}
+
+/// The source path of an example, for messages.
+pub fn example(name: &str) -> String {
+    Path::new("examples").join(name).display().to_string()
+}
+
+/// Largest angle (rad) between the z axis of the frame `sole` and the vertical over the run.
+pub fn sole_tilt(model: &Model, run: &Run, sole: &str) -> f64 {
+    let id = model
+        .frame_id(sole)
+        .unwrap_or_else(|| panic!("no frame `{sole}`"));
+    let mut data = Data::new(model);
+    run.cycles
+        .iter()
+        .map(|cycle| {
+            forward_kinematics_positions(model, &mut data, &cycle.q);
+            let z = frame_placement(model, &data, id).rotation[(2, 2)];
+            z.clamp(-1.0, 1.0).acos()
+        })
+        .fold(0.0, f64::max)
+}

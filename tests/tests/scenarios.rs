@@ -1,0 +1,143 @@
+//! The scenarios of the runtime, end to end: a piece is compiled, run in the simulator from its
+//! start state as `sotc run` does, and judged on what the simulator measured (the ZMP from its
+//! force sensors, the feet and the base), never on the controller's belief.
+
+mod scenario_support;
+
+use scenario_support::{
+    compile, cycle_at, frame_positions, largest_slip, largest_torque_step, run_piece, sole_tilt,
+    Run,
+};
+use sot_runtime::controller::ControllerOptions;
+
+/// Largest horizontal displacement of a sole on the ground (m).
+const SLIP_MAX: f64 = 1e-3;
+/// Largest tilt of a sole on the ground (rad): flat.
+const TILT_MAX: f64 = 1e-2;
+/// Largest ratio of `max |Δτ|` around a transition to its steady-state value (issue 7).
+const TRANSITION_RATIO_MAX: f64 = 3.0;
+
+/// Smallest ZMP margin to the inset support polygon over the cycles in `[from, to)` (m).
+fn smallest_margin(run: &Run, from: usize, to: usize) -> f64 {
+    run.cycles[from..to]
+        .iter()
+        .map(|c| c.zmp_margin)
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn fast_arms_keep_the_feet_flat_and_the_cop_inside_the_soles() {
+    let piece = compile("examples/fast_arms.sot");
+    let run = run_piece(&piece, ControllerOptions::default());
+    let model = &piece.model;
+    let feet = frame_positions(model, &run, &["l_sole", "r_sole"]);
+    let n = run.cycles.len();
+    let slip = largest_slip(&feet, 0, n, 0).max(largest_slip(&feet, 0, n, 1));
+    let tilt = sole_tilt(model, &run, "l_sole").max(sole_tilt(model, &run, "r_sole"));
+    let margin = smallest_margin(&run, 0, n);
+    let step = largest_torque_step(&run, 1, n);
+    println!(
+        "fast arms: foot slip {slip:.2e} m, sole tilt {tilt:.2e} rad, ZMP margin {:.1} mm, \
+         max |Δτ| {step:.3} N m",
+        margin * 1e3
+    );
+    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    assert_eq!(n, 1800, "the run completes");
+    assert!(slip < SLIP_MAX, "foot slip {slip} m");
+    assert!(tilt < TILT_MAX, "sole tilt {tilt} rad");
+    assert!(
+        margin > 0.0,
+        "the ZMP left the inset soles by {} m",
+        -margin
+    );
+    let arms = run
+        .summary
+        .tasks
+        .iter()
+        .find(|t| t.name == "arms")
+        .expect("arms");
+    assert!(arms.rms < 1e-2, "arms RMS error {} rad", arms.rms);
+}
+
+#[test]
+fn an_unreachable_hand_target_yields_and_is_reported_while_the_robot_balances() {
+    let piece = compile("tests/scenarios/unreachable.sot");
+    let run = run_piece(&piece, ControllerOptions::default());
+    let feet = frame_positions(&piece.model, &run, &["l_sole", "r_sole"]);
+    let n = run.cycles.len();
+    let slip = largest_slip(&feet, 0, n, 0).max(largest_slip(&feet, 0, n, 1));
+    let margin = smallest_margin(&run, 0, n);
+    let reach = run
+        .summary
+        .tasks
+        .iter()
+        .find(|t| t.name == "reach")
+        .expect("reach");
+    println!(
+        "unreachable: foot slip {slip:.2e} m, ZMP margin {:.1} mm, hand error max {:.3} m",
+        margin * 1e3,
+        reach.max
+    );
+    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    assert_eq!(n, 1000, "the run completes");
+    assert!(slip < SLIP_MAX, "foot slip {slip} m");
+    assert!(margin > 0.0, "the ZMP left the support by {} m", -margin);
+    assert!(
+        reach.max > 0.5,
+        "the target is out of reach: error {} m",
+        reach.max
+    );
+    let named = run
+        .summary
+        .diagnostics
+        .iter()
+        .find(|d| d.contains("`reach`") && d.contains("cannot reach its target"));
+    assert!(
+        named.is_some(),
+        "no diagnostic names `reach`: {:?}",
+        run.summary.diagnostics
+    );
+    assert!(
+        !run.summary.diagnostics.iter().any(|d| d.contains("`com`")),
+        "the CoM level must not yield: {:?}",
+        run.summary.diagnostics
+    );
+}
+
+#[test]
+fn ramped_insertion_removal_and_release_keep_torque_steps_within_three_times_steady() {
+    let piece = compile("tests/scenarios/transitions.sot");
+    let run = run_piece(&piece, ControllerOptions::default());
+    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    let window =
+        |from: f64, to: f64| largest_torque_step(&run, cycle_at(&run, from), cycle_at(&run, to));
+    // The circle tracked in steady state, between its insertion and its removal.
+    let steady = window(1.6, 4.9);
+    let transitions = [
+        ("insertion of `circle` at 1 s over 0.5 s", window(1.0, 1.6)),
+        ("removal of `circle` at 5 s over 0.5 s", window(4.9, 5.6)),
+        (
+            "release of `right_foot` at 8.5 s over 0.3 s",
+            window(8.5, 8.9),
+        ),
+    ];
+    println!("steady tracking: max |Δτ| {steady:.3} N m");
+    for (what, step) in transitions {
+        println!(
+            "{what}: max |Δτ| {step:.3} N m, {:.2} × steady",
+            step / steady
+        );
+        assert!(
+            step <= TRANSITION_RATIO_MAX * steady,
+            "{what}: max |Δτ| {step} N m, steady {steady} N m"
+        );
+    }
+    let feet = frame_positions(&piece.model, &run, &["l_sole", "r_sole"]);
+    let n = run.cycles.len();
+    let slip = largest_slip(&feet, 0, n, 0);
+    assert!(slip < SLIP_MAX, "left foot slip {slip} m");
+    let single = cycle_at(&run, 8.8);
+    let margin = smallest_margin(&run, single, n);
+    println!("single support: ZMP margin {:.1} mm", margin * 1e3);
+    assert!(margin > 0.0, "the ZMP left the left sole by {} m", -margin);
+}
