@@ -5,8 +5,8 @@
 mod scenario_support;
 
 use scenario_support::{
-    compile, cycle_at, frame_positions, largest_slip, largest_torque_step, run_piece, sole_tilt,
-    Run,
+    compile, cycle_at, frame_positions, largest_slip, largest_torque_step,
+    largest_torque_step_time, run_piece, sole_tilt, Run,
 };
 use sot_runtime::controller::ControllerOptions;
 
@@ -97,11 +97,16 @@ fn an_unreachable_hand_target_yields_and_is_reported_while_the_robot_balances() 
         "no diagnostic names `reach`: {:?}",
         run.summary.diagnostics
     );
-    assert!(
-        !run.summary.diagnostics.iter().any(|d| d.contains("`com`")),
-        "the CoM level must not yield: {:?}",
-        run.summary.diagnostics
-    );
+    // The CoM level holds: the CoM's measured error stays within millimetres.
+    for name in ["com", "height"] {
+        let task = run
+            .summary
+            .tasks
+            .iter()
+            .find(|t| t.name == name)
+            .expect("CoM tasks");
+        assert!(task.max < 5e-3, "`{name}` error {} m", task.max);
+    }
 }
 
 #[test]
@@ -140,4 +145,72 @@ fn ramped_insertion_removal_and_release_keep_torque_steps_within_three_times_ste
     let margin = smallest_margin(&run, single, n);
     println!("single support: ZMP margin {:.1} mm", margin * 1e3);
     assert!(margin > 0.0, "the ZMP left the left sole by {} m", -margin);
+}
+
+/// Hands apart at most during the hold (m), and the lifted foot's distance to its target (m).
+const HANDS_APART_MAX: f64 = 0.02;
+/// Largest distance of the lifted right sole from its target during the hold (m).
+const FOOT_ERROR_MAX: f64 = 0.02;
+
+#[test]
+fn yoga_holds_the_figure_on_the_left_foot() {
+    let piece = compile("examples/yoga.sot");
+    let run = run_piece(&piece, ControllerOptions::default());
+    let model = &piece.model;
+    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    assert_eq!(run.cycles.len(), 3700, "the run completes");
+    let frames = frame_positions(model, &run, &["l_sole", "r_sole", "l_hand", "r_hand"]);
+    let n = run.cycles.len();
+    // Single support: the phases whose only contact is the left foot.
+    let single: Vec<usize> = (0..n)
+        .filter(|&k| {
+            let contacts = &piece.schedule.phases[run.cycles[k].phase].contacts;
+            contacts.len() == 1 && contacts[0].name == "left_foot"
+        })
+        .collect();
+    assert!(
+        single.len() > 1500,
+        "{} cycles in single support",
+        single.len()
+    );
+    let margin = single
+        .iter()
+        .map(|&k| run.cycles[k].zmp_margin)
+        .fold(f64::INFINITY, f64::min);
+    // The hold: from the end of the hands' and the foot's motion (shift + 3 s) for `hold`.
+    let (hold_start, hold_end) = (cycle_at(&run, 5.5), cycle_at(&run, 11.5));
+    let hands = (hold_start..hold_end)
+        .map(|k| (frames[k][2] - frames[k][3]).norm())
+        .fold(0.0, f64::max);
+    // The foot's target, `rsole + translate(12 cm, 0 m, 25 cm)` at the start stance.
+    let target = frames[0][1] + nalgebra::Vector3::new(0.12, 0.0, 0.25);
+    let foot = (hold_start..hold_end)
+        .map(|k| (frames[k][1] - target).norm())
+        .fold(0.0, f64::max);
+    let slip = largest_slip(&frames, 0, n, 0);
+    let back = cycle_at(&run, 14.5);
+    let right_slip = largest_slip(&frames, back, n, 1);
+    let right_height = frames[n - 1][1].z.abs();
+    println!(
+        "yoga: {} single-support cycles, ZMP margin {:.1} mm (inset sole), hands apart at most \
+         {:.1} mm, foot from its target at most {:.1} mm, left foot slip {slip:.2e} m, right \
+         foot back at {right_height:.1e} m, slip {right_slip:.2e} m, max |Δτ| {:.2} N m at {:.3} s",
+        single.len(),
+        margin * 1e3,
+        hands * 1e3,
+        foot * 1e3,
+        largest_torque_step_time(&run, 1, n).1,
+        largest_torque_step_time(&run, 1, n).0,
+    );
+    assert!(margin > 0.0, "the ZMP left the left sole by {} m", -margin);
+    assert!(
+        hands < HANDS_APART_MAX,
+        "hands {hands} m apart during the hold"
+    );
+    assert!(foot < FOOT_ERROR_MAX, "right foot {foot} m from its target");
+    assert!(slip < SLIP_MAX, "left foot slip {slip} m");
+    assert!(
+        right_slip < SLIP_MAX && right_height < SLIP_MAX,
+        "the right foot lands back"
+    );
 }

@@ -179,6 +179,17 @@ pub fn largest_torque_step(run: &Run, from: usize, to: usize) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The cycle in `[from, to)` (from 1) whose torques changed most from the previous cycle: its
+/// time (s) and the change (N m).
+pub fn largest_torque_step_time(run: &Run, from: usize, to: usize) -> (f64, f64) {
+    (from.max(1)..to)
+        .map(|k| {
+            let step = (&run.cycles[k].tau - &run.cycles[k - 1].tau).amax();
+            (run.cycles[k].t, step)
+        })
+        .fold((f64::NAN, 0.0), |a, b| if b.1 > a.1 { b } else { a })
+}
+
 /// Index of the first cycle at or after `t` (s).
 pub fn cycle_at(run: &Run, t: f64) -> usize {
     run.cycles
