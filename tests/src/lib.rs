@@ -164,7 +164,12 @@ pub fn compile_source_at(source: &str, dir: &Path) -> sot_compiler::Compiled {
     use sot_runtime::model::{BaseKind, Model};
     let checked = sot_compiler::check_source(source);
     let Some(request) = robot_request(&checked.piece) else {
-        panic!("the piece in {} declares no robot", dir.display());
+        // Nothing to compile against: the checks' diagnostics are the outcome.
+        return sot_compiler::Compiled {
+            piece: checked.piece,
+            problems: checked.problems,
+            schedule: None,
+        };
     };
     let urdf_path = dir.join(&request.urdf);
     let urdf_text = std::fs::read_to_string(&urdf_path)

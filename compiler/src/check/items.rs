@@ -250,6 +250,14 @@ impl Checker<'_> {
                     span: points.value.span,
                     help: Some("use a whole number of points, e.g. `points: 4`".to_string()),
                 });
+            } else if count < 3.0 {
+                // The schedule needs at least 3 corner points to bound a sole's centre of pressure.
+                self.problems.push(CheckError::WrongType {
+                    expected: "at least 3 points for a plane contact".to_string(),
+                    found: format!("`{count}`"),
+                    span: points.value.span,
+                    help: Some("use `points: 4`, the sole's corners".to_string()),
+                });
             }
         }
     }
