@@ -131,7 +131,16 @@ pub fn phased(model: &Model, phases: &[(f64, f64, Vec<String>)], transitions: &s
         joints.join(", "),
         phase_text.join(", ")
     );
-    Schedule::from_json_str(&text).unwrap_or_else(|e| panic!("test schedule is valid: {e:?}"))
+    // Levels written without a damping take the runtime's default.
+    let mut json: serde_json::Value = serde_json::from_str(&text).expect("test schedule is JSON");
+    for phase in json["phases"].as_array_mut().expect("phases") {
+        for level in phase["levels"].as_array_mut().expect("levels") {
+            let level = level.as_object_mut().expect("a level object");
+            level.entry("damping").or_insert(serde_json::Value::Null);
+        }
+    }
+    Schedule::from_json_str(&json.to_string())
+        .unwrap_or_else(|e| panic!("test schedule is valid: {e:?}"))
 }
 
 /// The humanoid simulator at its initial posture on the ground.
