@@ -65,11 +65,15 @@ pub(super) fn record(controller: &mut Controller, phase: usize, t: f64) {
                 .iter()
                 .enumerate()
                 .filter(|(_, s)| s.activation > 0.0)
-                .map(|(i, s)| (i, s.space.error.norm()))
-                .fold(None, |best: Option<(usize, f64)>, (i, e)| match best {
-                    Some((_, b)) if b >= e => best,
-                    _ => Some((i, e)),
-                })
+                .map(|(i, s)| (i, task_residual(stack, level, schedule_level, i), s))
+                .fold(
+                    None,
+                    |best: Option<(usize, f64, f64)>, (i, r, s)| match best {
+                        Some((_, _, b)) if b >= r => best,
+                        _ => Some((i, s.space.error.norm(), r)),
+                    },
+                )
+                .map(|(slot, error, _)| (slot, error))
         } else {
             None
         };
@@ -182,4 +186,30 @@ pub(super) fn summarise(controller: &Controller) -> Vec<LevelDiagnostic> {
         }
     }
     out
+}
+
+/// The residual norm `‖b − A x‖` of the rows of task `slot` of `schedule_level` in HQP level
+/// `level` at the last solution: the task's share of the level's slack, in its weighted row
+/// units. Allocates nothing.
+fn task_residual(
+    stack: &super::PhaseStack,
+    level: usize,
+    schedule_level: usize,
+    slot: usize,
+) -> f64 {
+    let equalities = &stack.problem.levels[level].equalities;
+    let x = &stack.solver.solution().x;
+    let mut sum = 0.0;
+    for row in 0..equalities.rows() {
+        let owned = matches!(
+            stack.equality_labels[level][row].owner,
+            RowOwner::Task { level: l, slot: s } if l == schedule_level && s == slot
+        );
+        if owned {
+            let a = equalities.a.row(row);
+            let ax: f64 = a.iter().zip(x.iter()).map(|(a, x)| a * x).sum();
+            sum += (equalities.b[row] - ax).powi(2);
+        }
+    }
+    sum.sqrt()
 }
