@@ -33,8 +33,13 @@ pub use diagnostics::{Blocker, Counters, LevelDiagnostic, LevelStats, RowLabel, 
 pub use error::ControllerError;
 pub use stack::{PhaseStack, StackLevel, TaskSlot};
 
-/// The default HQP damping of the task levels (see [`ControllerOptions::task_damping`]).
-pub const DEFAULT_TASK_DAMPING: f64 = 3e-3;
+/// The default HQP damping of the task levels (see [`ControllerOptions::task_damping`]): none.
+/// Measured in `docs/controller.md` ("Damping"): a damped level keeps every direction that no
+/// row of its own determines at the optimum of the levels above, so the contact forces that no
+/// task sets (how the weight is shared between the feet) follow the solver's warm start instead
+/// of the least-norm split; undamped, the strict stack passes every scenario. A piece damps the
+/// levels that need it (`level reach damping 0.05`).
+pub const DEFAULT_TASK_DAMPING: f64 = 0.0;
 
 /// Options of the controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,14 +57,11 @@ pub struct ControllerOptions {
 }
 
 impl Default for ControllerOptions {
-    /// Sole inset 1 cm. Slack tolerance `1e-2` (m/s² or rad/s², scaled by the square root of the
-    /// weight): above the slack that the damping leaves on a feasible task. Saturation at 99.9 %
-    /// of the limit. Task damping `3e-3`, measured in `docs/controller.md` ("Damping"): it makes
-    /// each level's optimum unique, which removes one-cycle torque jumps of up to 8 N m, while
-    /// the CoM and hand tasks track as without it.
+    /// Sole inset 1 cm. Slack tolerance `1e-3` (m/s² or rad/s², scaled by the square root of the
+    /// weight), saturation at 99.9 % of the limit. Task damping [`DEFAULT_TASK_DAMPING`].
     fn default() -> Self {
         ControllerOptions {
-            slack_tolerance: 1e-2,
+            slack_tolerance: 1e-3,
             saturation_fraction: 0.999,
             sole_inset: 0.01,
             task_damping: DEFAULT_TASK_DAMPING,

@@ -89,8 +89,9 @@ pub fn double_support(model: &Model, horizon: f64, levels: &[String]) -> Schedul
     phased(model, &[(0.0, horizon, levels.to_vec())], "")
 }
 
-/// A double-support schedule (its robot path relative to `runtime/tests/scenario_support/`) of phases `(start, end, levels below the limits)` and the
-/// transitions (a JSON list body).
+/// A double-support schedule (its robot path relative to `runtime/tests/scenario_support/`),
+/// starting from the SRDF's `half_sitting`, of phases `(start, end, levels below the limits)`
+/// and the transitions (a JSON list body).
 pub fn phased(model: &Model, phases: &[(f64, f64, Vec<String>)], transitions: &str) -> Schedule {
     let urdf = std::fs::read(repo_path("models/humanoid30/humanoid30.urdf")).unwrap();
     let frames: Vec<String> = ["l_sole", "r_sole", "l_hand", "r_hand"]
@@ -119,14 +120,25 @@ pub fn phased(model: &Model, phases: &[(f64, f64, Vec<String>)], transitions: &s
         })
         .collect();
     let horizon = phases.last().unwrap().1;
+    // The SRDF's `half_sitting`, so that `sotc run` starts the committed schedules there.
+    let start: Vec<String> = srdf_state(model, "half_sitting")
+        .iter()
+        .map(|&(joint, value)| {
+            format!(
+                r#"{{"joint": {{"name": "{}", "index": {}}}, "value": {value:?}}}"#,
+                model.joints[joint.0].name, joint.0
+            )
+        })
+        .collect();
     let text = format!(
         r#"{{"schema_version": 2,
-        "robot": {{"urdf": "../../../models/humanoid30/humanoid30.urdf", "sha256": "{}", "base": "free_flyer", "start": []}},
+        "robot": {{"urdf": "../../../models/humanoid30/humanoid30.urdf", "sha256": "{}", "base": "free_flyer", "start": [{}]}},
         "control_period": 0.005, "horizon": {horizon:?},
         "frames": [{}], "joints": [{}],
         "phases": [{}],
         "transitions": [{transitions}]}}"#,
         content_hash(&urdf),
+        start.join(", "),
         frames.join(", "),
         joints.join(", "),
         phase_text.join(", ")
