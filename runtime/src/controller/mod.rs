@@ -21,12 +21,14 @@ use nalgebra::{DVector, Matrix6xX, Vector3};
 use crate::dynamics::{crba, forward_kinematics, nle, Data};
 use crate::hqp::{RowKind, Status};
 use crate::model::{JointKind, Model};
+use crate::schedule::anchor::ActivationState;
 use crate::schedule::blend::Activation;
 use crate::schedule::eval::References;
 use crate::schedule::robot::RobotBase;
 use crate::schedule::sampled::Trajectories;
 use crate::schedule::timeline::Timeline;
 use crate::schedule::Schedule;
+use crate::spatial::Se3;
 use crate::tasks::{FeatureOrder, KinematicsNeed};
 
 pub use diagnostics::{Blocker, Counters, LevelDiagnostic, LevelStats, RowLabel, RowOwner};
@@ -136,6 +138,8 @@ impl Controller {
         trajectories: &Trajectories,
         options: ControllerOptions,
     ) -> Result<Controller, ControllerError> {
+        let mut model = model;
+        schedule.add_derived_frames(&mut model)?;
         let free_flyer = model.joints.get(1).map(|j| j.kind) == Some(JointKind::FreeFlyer);
         let expected_free = schedule.robot.base == RobotBase::FreeFlyer;
         if free_flyer != expected_free {
@@ -415,13 +419,14 @@ impl Controller {
             phases,
             ..
         } = self;
-        let stack = &phases[phase];
-        references.enter_phase(phase, |instance, out| {
-            let (level, slot) = stack.instance_slots[instance];
-            stack.levels[level].tasks[slot]
-                .kernel
-                .value(model, data, q, v, out);
-        });
+        let mut measured = Measured {
+            model,
+            data,
+            stack: &phases[phase],
+            q,
+            v,
+        };
+        references.enter_phase(phase, &mut measured);
         self.entered = Some(phase);
     }
 
@@ -440,6 +445,30 @@ enum Blend {
     Full,
     /// The tasks that are not ramping out.
     WithoutLeaving,
+}
+
+/// The measured state when a phase is entered, from which references resolve `initial` and
+/// their anchors.
+struct Measured<'a> {
+    model: &'a Model,
+    data: &'a mut Data,
+    stack: &'a PhaseStack,
+    q: &'a DVector<f64>,
+    v: &'a DVector<f64>,
+}
+
+impl ActivationState for Measured<'_> {
+    fn feature_value(&mut self, instance: usize, out: &mut [f64]) {
+        let (level, slot) = self.stack.instance_slots[instance];
+        self.stack.levels[level].tasks[slot]
+            .kernel
+            .value(self.model, self.data, self.q, self.v, out);
+    }
+
+    fn frame_placement(&mut self, frame: usize) -> Se3 {
+        crate::dynamics::forward_kinematics_positions(self.model, self.data, self.q);
+        crate::dynamics::frame_placement(self.model, self.data, crate::model::FrameId(frame))
+    }
 }
 
 /// Fills the HQP problem of `phase` for the cycle at `t`.

@@ -17,6 +17,7 @@
 //! the lowering split a piece into phases, and [`chart`]
 //! renders the human timeline of `sotc schedule show`.
 
+pub mod anchor;
 pub mod blend;
 pub mod build;
 pub mod chart;
@@ -40,8 +41,11 @@ use serde::{Deserialize, Serialize};
 pub use contact::{Contact, ContactShape, ForceBounds};
 pub use error::{ModelMismatch, ScheduleError};
 pub use limit::{JointBounds, Limit, LimitKind};
-pub use reference::{Generator, Interpolation, Knot, KnotValue, Reference, TimeExpr};
-pub use robot::{FrameRef, JointRef, JointValue, Robot, RobotBase};
+pub use reference::{
+    Anchor, AnchoredKnot, Generator, Interpolation, Knot, KnotValue, Reference, RigidOffset,
+    TimeExpr,
+};
+pub use robot::{DerivedFrame, FrameRef, JointRef, JointValue, Robot, RobotBase};
 pub use task::{Axis, Feature, Gains, Task};
 pub use transition::{Change, Transition};
 
@@ -74,6 +78,11 @@ pub struct Schedule {
     pub horizon: f64,
     /// Every frame the schedule names, with its index in the robot model, sorted by index.
     pub frames: Vec<FrameRef>,
+    /// Frames the runtime adds to the model at start-up, with consecutive indices after the
+    /// model's own frames ([`Schedule::add_derived_frames`]). Always written; a document
+    /// without it has none.
+    #[serde(default)]
+    pub derived_frames: Vec<DerivedFrame>,
     /// Every joint the schedule names, with its index in the robot model, sorted by index.
     pub joints: Vec<JointRef>,
     /// Contiguous time intervals covering `[0, horizon]`, in order.
