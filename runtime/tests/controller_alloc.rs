@@ -34,6 +34,7 @@ fn schedule(model: &sot_runtime::model::Model) -> Schedule {
     let com_level = format!(r#"{{"tasks": [{com}], "limits": [], "damping": null}}"#);
     let hand_level = format!(r#"{{"tasks": [{hand}], "limits": [], "damping": null}}"#);
     let empty = r#"{"tasks": [], "limits": [], "damping": null}"#.to_string();
+    let empty_after = empty.clone();
     let posture_level = format!(
         r#"{{"tasks": [{}], "limits": [], "damping": null}}"#,
         posture(model, 10.0)
@@ -51,9 +52,21 @@ fn schedule(model: &sot_runtime::model::Model) -> Schedule {
                 0.5,
                 vec![com_level.clone(), hand_level.clone(), posture_level.clone()],
             ),
-            (0.5, 0.8, vec![com_level, hand_level, posture_level]),
+            (
+                0.5,
+                0.8,
+                vec![com_level.clone(), hand_level.clone(), posture_level.clone()],
+            ),
+            // A ramped removal: the cycle also solves the stack without the leaving task.
+            (
+                0.8,
+                1.0,
+                vec![com_level.clone(), hand_level, posture_level.clone()],
+            ),
+            (1.0, 1.2, vec![com_level, empty_after, posture_level]),
         ],
-        r#"{"start": 0.3, "end": 0.5, "change": {"kind": "insert_task", "task": "hand", "level": 2}}"#,
+        r#"{"start": 0.3, "end": 0.5, "change": {"kind": "insert_task", "task": "hand", "level": 2}},
+           {"start": 0.8, "end": 1.0, "change": {"kind": "remove_task", "task": "hand", "level": 2}}"#,
     )
 }
 
@@ -153,7 +166,7 @@ fn run(schedule: &Schedule) -> (Vec<Vec<f64>>, usize) {
     let mut sim = simulator(&model);
     let mut state = RobotState::new(sim.info());
     let mut command = Command::new(sim.info());
-    let mut torques = Vec::with_capacity(200);
+    let mut torques = Vec::with_capacity(300);
     let mut allocations = 0;
     let cycles = (schedule.horizon / schedule.control_period).round() as usize;
     for cycle in 0..cycles {
@@ -169,7 +182,7 @@ fn run(schedule: &Schedule) -> (Vec<Vec<f64>>, usize) {
         sim.send_command(&command).unwrap();
         sim.advance().unwrap();
     }
-    assert!(controller.phases().len() == 3);
+    assert_eq!(controller.phases().len(), schedule.phases.len());
     (torques, allocations)
 }
 
@@ -179,7 +192,7 @@ fn the_control_cycle_allocates_nothing_and_is_deterministic() {
     let schedule = schedule(&model);
     let (first, allocations) = run(&schedule);
     assert_eq!(allocations, 0, "allocations inside Controller::step");
-    assert_eq!(first.len(), 160);
+    assert_eq!(first.len(), 240);
     let (second, _) = run(&schedule);
     assert!(
         first
