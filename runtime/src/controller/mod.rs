@@ -22,6 +22,7 @@ use crate::dynamics::{crba, forward_kinematics, nle, Data};
 use crate::hqp::{RowKind, Status};
 use crate::model::{JointKind, Model};
 use crate::schedule::anchor::ActivationState;
+use crate::schedule::blend::Activation;
 use crate::schedule::eval::References;
 use crate::schedule::robot::RobotBase;
 use crate::schedule::sampled::Trajectories;
@@ -34,6 +35,14 @@ pub use diagnostics::{Blocker, Counters, LevelDiagnostic, LevelStats, RowLabel, 
 pub use error::ControllerError;
 pub use stack::{PhaseStack, StackLevel, TaskSlot};
 
+/// The default HQP damping of the task levels (see [`ControllerOptions::task_damping`]): none.
+/// Measured in `docs/controller.md` ("Damping"): a damped level keeps every direction that no
+/// row of its own determines at the optimum of the levels above, so the contact forces that no
+/// task sets (how the weight is shared between the feet) follow the solver's warm start instead
+/// of the least-norm split; undamped, the strict stack passes every scenario. A piece damps the
+/// levels that need it (`level reach damping 0.05`).
+pub const DEFAULT_TASK_DAMPING: f64 = 0.0;
+
 /// Options of the controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerOptions {
@@ -44,15 +53,20 @@ pub struct ControllerOptions {
     /// The margin (m) kept between the centre of pressure and the edges of a plane contact:
     /// its corner points are moved inwards by this much.
     pub sole_inset: f64,
+    /// The HQP damping of a level with tasks whose schedule level leaves it unset
+    /// (`hqp::Level::damping`); levels of limits only are not damped.
+    pub task_damping: f64,
 }
 
 impl Default for ControllerOptions {
-    /// Sole inset 1 cm. Slack tolerance `1e-3` (m/s² or rad/s², scaled by the square root of the weight), saturation at 99.9 % of the limit.
+    /// Sole inset 1 cm. Slack tolerance `1e-3` (m/s² or rad/s², scaled by the square root of the
+    /// weight), saturation at 99.9 % of the limit. Task damping [`DEFAULT_TASK_DAMPING`].
     fn default() -> Self {
         ControllerOptions {
             slack_tolerance: 1e-3,
             saturation_fraction: 0.999,
             sole_inset: 0.01,
+            task_damping: DEFAULT_TASK_DAMPING,
         }
     }
 }
@@ -105,6 +119,8 @@ pub struct Controller {
     frame_jacobian: Matrix6xX<f64>,
     zero_nv: DVector<f64>,
     ddq_prev: DVector<f64>,
+    /// q̈ of the stack without the tasks ramping out, this cycle, (nv).
+    ddq_without: DVector<f64>,
     tau_full: DVector<f64>,
     output: Output,
     counters: Counters,
@@ -147,6 +163,7 @@ impl Controller {
                     &references,
                     free_flyer,
                     options.sole_inset,
+                    options.task_damping,
                 )
             })
             .collect::<Result<Vec<_>, _>>()?;
@@ -182,6 +199,7 @@ impl Controller {
             frame_jacobian: Matrix6xX::zeros(nv),
             zero_nv: DVector::zeros(nv),
             ddq_prev: DVector::zeros(nv),
+            ddq_without: DVector::zeros(nv),
             tau_full: DVector::zeros(nv),
             output: Output {
                 phase: 0,
@@ -289,10 +307,10 @@ impl Controller {
                     if !slot.kernel.need().runs_in(pass) {
                         continue;
                     }
-                    slot.activation = timeline
-                        .task_activation(phase, slot.instance)
-                        .factor(t)
-                        .value;
+                    let activation = timeline.task_activation(phase, slot.instance);
+                    slot.activation = activation.factor(t).value;
+                    slot.leaving =
+                        matches!(activation, Activation::RampOut { .. }) && slot.activation < 1.0;
                     references.evaluate(phase, slot.instance, t, &mut slot.sample);
                     let singular = slot.space.singular_evaluations;
                     slot.kernel.evaluate(
@@ -313,7 +331,26 @@ impl Controller {
         nle(model, data, q, v);
         let after_dynamics = Instant::now();
 
-        fill_problem(self, phase, t, q, v);
+        let leaving = self.phases[phase]
+            .levels
+            .iter()
+            .flat_map(|level| &level.tasks)
+            .any(|slot| slot.leaving);
+        if leaving {
+            // A task ramping out blends towards what the stack does without it: solve once
+            // without the leaving tasks and take that q̈ as their `ẍ₀`.
+            fill_problem(self, phase, t, q, v, Blend::WithoutLeaving);
+            let stack = &mut self.phases[phase];
+            let solution = stack.solver.solve(&stack.problem);
+            if matches!(solution.status, Status::InvalidInput(_)) {
+                self.ddq_without.copy_from(&self.ddq_prev);
+            } else {
+                for i in 0..self.model.nv {
+                    self.ddq_without[i] = solution.x[i];
+                }
+            }
+        }
+        fill_problem(self, phase, t, q, v, Blend::Full);
         let after_fill = Instant::now();
         let stack = &mut self.phases[phase];
         let solution = stack.solver.solve(&stack.problem);
@@ -400,6 +437,16 @@ impl Controller {
     }
 }
 
+/// Which tasks a fill writes, and what a blending task blends with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Blend {
+    /// Every active task; a leaving task blends towards [`Controller::ddq_without`], the others
+    /// towards the previous cycle's q̈.
+    Full,
+    /// The tasks that are not ramping out.
+    WithoutLeaving,
+}
+
 /// The measured state when a phase is entered, from which references resolve `initial` and
 /// their anchors.
 struct Measured<'a> {
@@ -431,6 +478,7 @@ fn fill_problem(
     t: f64,
     q: &DVector<f64>,
     v: &DVector<f64>,
+    blend: Blend,
 ) {
     let Controller {
         model,
@@ -440,6 +488,7 @@ fn fill_problem(
         period,
         free_flyer,
         ddq_prev,
+        ddq_without,
         ..
     } = controller;
     let nv = model.nv;
@@ -494,6 +543,7 @@ fn fill_problem(
             continue;
         };
         let hqp = &mut problem.levels[h];
+        hqp.damping = level.damping;
         let mut row = 0;
         for (slot, limit) in level.limits.iter().enumerate() {
             row = limit.write_rows(
@@ -514,10 +564,18 @@ fn fill_problem(
         let mut row = 0;
         for (slot, task) in level.tasks.iter().enumerate() {
             let alpha = task.activation;
-            if alpha <= 0.0 {
+            if alpha <= 0.0 || (task.leaving && blend == Blend::WithoutLeaving) {
                 continue;
             }
-            let scale = (task.weight * alpha).sqrt();
+            let before = if task.leaving {
+                &*ddq_without
+            } else {
+                &*ddq_prev
+            };
+            // The rows keep their weight `√w` through a blend: with a damped level, rows scaled
+            // by `√α` would yield to the damping near `α = 0` and lock their row values for the
+            // levels below, which jump when the task leaves (docs/controller.md, "Blends").
+            let scale = task.weight.sqrt();
             let space = &task.space;
             for r in 0..space.dim() {
                 // ẍ* = ẍ_ref − kp e − kv ė (seed paper, section II-A); a first-order feature
@@ -537,7 +595,7 @@ fn fill_problem(
                 for j in 0..nv {
                     let jij = space.jacobian[(r, j)];
                     c[j] = scale * jij;
-                    previous += jij * ddq_prev[j];
+                    previous += jij * before[j];
                 }
                 let forces = space.force_jacobian.ncols();
                 for (j, cj) in c[nv..].iter_mut().enumerate() {

@@ -34,6 +34,8 @@ pub struct TaskSlot {
     pub weight: f64,
     /// The activation factor of the last cycle.
     pub activation: f64,
+    /// Whether the task is ramping out this cycle (`0 < α < 1`, removal).
+    pub leaving: bool,
 }
 
 /// One schedule level: weighted tasks (equalities) and limits (inequalities).
@@ -45,6 +47,8 @@ pub struct StackLevel {
     pub limits: Vec<LimitBlock>,
     /// Its HQP level, `None` for a level without rows (left out of the problem).
     pub hqp: Option<usize>,
+    /// The HQP damping of the level (`hqp::Level::damping`).
+    pub damping: f64,
 }
 
 /// Everything one phase needs, allocated when the controller is built.
@@ -83,6 +87,7 @@ impl PhaseStack {
         references: &References,
         free_flyer: bool,
         sole_inset: f64,
+        task_damping: f64,
     ) -> Result<PhaseStack, ControllerError> {
         let nv = model.nv;
         let mut contacts = Vec::with_capacity(phase.contacts.len());
@@ -145,6 +150,7 @@ impl PhaseStack {
                     gains: task.gains,
                     weight: task.weight,
                     activation: 0.0,
+                    leaving: false,
                 });
             }
             let limits = level
@@ -161,6 +167,7 @@ impl PhaseStack {
                     tasks,
                     limits,
                     hqp: None,
+                    damping: 0.0,
                 });
                 continue;
             }
@@ -177,10 +184,17 @@ impl PhaseStack {
             } else {
                 names.join(", ")
             });
+            // The schedule's damping of the level, else the default for levels with tasks.
+            let damping = match level.damping {
+                Some(damping) => damping,
+                None if tasks.is_empty() => 0.0,
+                None => task_damping,
+            };
             levels.push(StackLevel {
                 tasks,
                 limits,
                 hqp: Some(hqp),
+                damping,
             });
         }
         let mut problem = Problem::new(n, &capacities);
