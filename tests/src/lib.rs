@@ -169,6 +169,7 @@ pub fn compile_source_at(source: &str, dir: &Path) -> sot_compiler::Compiled {
             piece: checked.piece,
             problems: checked.problems,
             schedule: None,
+            generated: Default::default(),
         };
     };
     let urdf_path = dir.join(&request.urdf);
