@@ -14,14 +14,13 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::factor::{Added, Factor, Tag};
-use super::kernels::{axpy, dot, norm, norm_inf};
+use super::kernels::{axpy, dot, dot_rows, norm, norm_inf};
 use super::least_squares::LeastSquares;
 use super::{
     Bound, Defect, LevelCapacity, LevelReport, Problem, Regularization, RowKind, RowRef, Solution,
     Status, WarmStartReport,
 };
 
-mod products;
 mod report;
 mod warm_start;
 
@@ -130,11 +129,6 @@ pub struct Solver {
     state: Vec<RowState>,
     /// Norm of each inequality row, by global index.
     row_norm: Vec<f64>,
-    /// Nonzero columns of each sparse inequality row, by global index.
-    row_columns: Vec<[u32; products::SPARSE_NONZEROS]>,
-    /// Number of nonzeros of each inequality row ([`products::DENSE`] for a dense one), by
-    /// global index.
-    row_counts: Vec<u8>,
     /// Iterate, `(n)`.
     x: Vec<f64>,
     /// Iterate at the start of the current level, `(n)`.
@@ -211,8 +205,6 @@ impl Solver {
             cx: vec![0.0; total_ineq],
             state: vec![RowState::Pending; total_ineq],
             row_norm: vec![0.0; total_ineq],
-            row_columns: vec![[0; products::SPARSE_NONZEROS]; total_ineq],
-            row_counts: vec![products::DENSE; total_ineq],
             x: vec![0.0; n],
             x0: vec![0.0; n],
             x_save: vec![0.0; n],
@@ -288,9 +280,7 @@ impl Solver {
         for (k, level) in problem.levels.iter().enumerate() {
             let c = &level.inequalities.c;
             for i in 0..c.rows() {
-                let index = self.offsets[k] + i;
-                self.row_norm[index] = norm(c.row(i));
-                (self.row_columns[index], self.row_counts[index]) = products::pattern(c.row(i));
+                self.row_norm[self.offsets[k] + i] = norm(c.row(i));
             }
         }
         self.factor.reset();
@@ -386,14 +376,8 @@ impl Solver {
         for k in levels {
             let ineq = &problem.levels[k].inequalities;
             let at = self.offsets[k];
-            let range = at..at + ineq.rows();
-            products::products(
-                &ineq.c,
-                &self.row_columns[range.clone()],
-                &self.row_counts[range.clone()],
-                &self.x,
-                &mut self.cx[range],
-            );
+            let cx = &mut self.cx[at..at + ineq.rows()];
+            dot_rows(cx, ineq.c.as_slice(), self.n, 0, &self.x);
         }
     }
 
@@ -652,13 +636,12 @@ impl Solver {
         for k in levels {
             let ineq = &problem.levels[k].inequalities;
             let at = self.offsets[k];
-            let range = at..at + ineq.rows();
-            products::products(
-                &ineq.c,
-                &self.row_columns[range.clone()],
-                &self.row_counts[range.clone()],
+            dot_rows(
+                &mut self.cp[at..at + ineq.rows()],
+                ineq.c.as_slice(),
+                self.n,
+                0,
                 &self.p,
-                &mut self.cp[range],
             );
             for i in 0..ineq.rows() {
                 let index = self.offsets[k] + i;
