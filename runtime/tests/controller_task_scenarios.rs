@@ -52,6 +52,12 @@ fn with_frame(
     let frames = json["frames"].as_array_mut().expect("frames table");
     frames.push(entry.clone());
     frames.sort_by_key(|f| f["index"].as_u64());
+    // The text form writes each task once, in the top-level table; phases index it.
+    for t in json["tasks"].as_array_mut().expect("tasks table") {
+        if t["name"] == task_name {
+            t["feature"]["frame"] = entry.clone();
+        }
+    }
     for phase in json["phases"].as_array_mut().expect("phases") {
         for level in phase["levels"].as_array_mut().expect("levels") {
             for t in level["tasks"].as_array_mut().expect("tasks") {
