@@ -14,7 +14,12 @@ use super::kernels::{
     axpy, combine_rows, dot, dot_rows, dot_rows_sparse, givens, householder, norm, reflect_columns,
     reflect_columns_chain, reflect_rows, rotate_rows,
 };
+use super::wy::{reflect_columns_wy, WyScratch};
 use super::{Bound, RowRef};
+
+/// Length of a block's chain of reflections from which [`Factor::add_block`] applies them to
+/// `Q` in the compact WY form rather than one pair at a time.
+const WY_MIN_CHAIN: usize = 6;
 
 /// Relative norm below which a row, projected on the null space of the rows already held, is
 /// taken as dependent on them and not added.
@@ -87,6 +92,8 @@ pub struct Factor {
     block: Vec<f64>,
     /// Norms of the rows of the block, `(max_block)`.
     block_norm: Vec<f64>,
+    /// Storage of the WY form of a block's chain.
+    wy: WyScratch,
 }
 
 impl Factor {
@@ -108,6 +115,7 @@ impl Factor {
             identity: true,
             block: vec![0.0; max_block * n],
             block_norm: vec![0.0; max_block],
+            wy: WyScratch::new(max_block.min(n), n),
         };
         f.reset();
         f
@@ -226,13 +234,17 @@ impl Factor {
             added[i] = true;
             count += 1;
         }
-        reflect_columns_chain(
-            &mut self.qt,
-            n,
-            &self.chain,
-            &self.block,
-            &mut self.chain_sum,
-        );
+        if self.chain.len() >= WY_MIN_CHAIN {
+            reflect_columns_wy(&mut self.qt, n, &self.chain, &self.block, &mut self.wy);
+        } else {
+            reflect_columns_chain(
+                &mut self.qt,
+                n,
+                &self.chain,
+                &self.block,
+                &mut self.chain_sum,
+            );
+        }
         // Tags of the rows added are in place; drop those of the rows skipped.
         self.tags.truncate(self.rank);
         if count > 0 {

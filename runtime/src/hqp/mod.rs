@@ -29,6 +29,7 @@ mod least_squares;
 mod problem;
 mod solution;
 mod solver;
+mod wy;
 
 pub use problem::{
     Defect, Equalities, Inequalities, Level, LevelCapacity, Problem, Regularization, RowMatrix,

@@ -311,10 +311,29 @@ impl Solver {
             status = Status::IterationLimit { level: levels };
         }
         self.has_warm = true;
+        if status == Status::Optimal {
+            self.keep_final_objective_rows();
+        }
         self.report(problem);
         self.solution.iterations = self.iterations;
         self.solution.status = status;
         &self.solution
+    }
+
+    /// Keeps, in the rows remembered in each level's objective, only those still at their
+    /// bound at the end of the solve: violated (fixed), or held at that bound by a level below.
+    /// A row that a level aimed at and a level below moved off its bound lies inside its bounds
+    /// at the optimum, where the next solve starts: on a slightly changed problem the search
+    /// does not need it, and guessing it would drag the iterate onto its bound for the levels
+    /// below to drag it back.
+    fn keep_final_objective_rows(&mut self) {
+        let state = &self.state;
+        for soft in &mut self.warm_soft {
+            soft.retain(|&(index, bound)| {
+                matches!(state[index], RowState::Fixed)
+                    || state[index] == RowState::Hard(Some(bound))
+            });
+        }
     }
 
     fn shape_defect(&self, problem: &Problem) -> Option<Defect> {

@@ -10,6 +10,11 @@ use crate::hqp::{Bound, Problem};
 /// rows join the working set and the jump is taken again.
 const WARM_REPAIRS: usize = 3;
 
+/// Relative distance to its bound, at the start of a search, beyond which a row held at the
+/// optimum of the level in the last solve is not held again: a level below moved the solution
+/// off it, and holding it would drag the iterate back onto the bound.
+const WARM_NEAR: f64 = 1e-2;
+
 impl Solver {
     /// Tries the working set of the previous solve: releases the held rows it does not hold,
     /// holds its rows at their bounds, takes the least-squares step, and keeps the result when it
@@ -44,9 +49,12 @@ impl Solver {
             if level >= above || row >= problem.levels[level].inequalities.rows() {
                 continue;
             }
-            if self.state[index] != RowState::Hard(None)
-                || !Self::bound_value(problem, level, row, bound).is_finite()
-            {
+            let value = Self::bound_value(problem, level, row, bound);
+            if self.state[index] != RowState::Hard(None) || !value.is_finite() {
+                continue;
+            }
+            // A row that the levels below moved well off its bound is not needed here either.
+            if (self.cx[index] - value).abs() > WARM_NEAR * (1.0 + value.abs()) {
                 continue;
             }
             let c = problem.levels[level].inequalities.c.row(row);
