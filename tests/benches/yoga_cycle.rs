@@ -1,0 +1,129 @@
+//! The full control cycle (dynamics, task evaluation, HQP) on the humanoid in the single-support
+//! phase of the yoga figure (`examples/yoga.sot`, compiled as `sotc run` compiles it): one
+//! plane contact of 4 points, 5 levels (joint position, velocity, torque and distance limits;
+//! CoM; chest orientation and gaze; both palms; posture and angular momentum), the raised right
+//! foot's placement inserted among them. The states are those of the simulator at `t` = 8 s,
+//! in the middle of the 6 s hold, reached by running the piece from its start state.
+//!
+//! Prints the median and p99 of 500 cycles and the shares of dynamics, task evaluation,
+//! problem rows and solve before the benchmark itself.
+
+#[path = "../tests/scenario_support/mod.rs"]
+mod scenario_support;
+
+use std::time::{Duration, Instant};
+
+use nalgebra::DVector;
+use scenario_support::{compile, simulator};
+use sot_runtime::backend::{Backend, Command, RobotState};
+use sot_runtime::controller::{Controller, ControllerOptions};
+use sot_runtime::run::start_state;
+
+/// Where the benchmark states are taken (s): single support, hands joined, foot raised.
+const HOLD_TIME: f64 = 8.0;
+/// Consecutive simulator states recorded from [`HOLD_TIME`] on.
+const RECORDED: usize = 32;
+
+/// A measured state: time, `q`, `v`.
+type Sample = (f64, DVector<f64>, DVector<f64>);
+
+/// The controller after running the piece to [`HOLD_TIME`], and the states of the next
+/// [`RECORDED`] cycles in ping-pong order (consecutive samples are consecutive cycles).
+fn setup() -> (Controller, Vec<Sample>) {
+    let piece = compile("examples/yoga.sot");
+    let model = &piece.model;
+    let mut controller = Controller::new(
+        model.clone(),
+        &piece.schedule,
+        &piece.trajectories,
+        ControllerOptions::default(),
+    )
+    .expect("the controller builds");
+    let mut sim = simulator(model, &piece.schedule);
+    let (q, v) = start_state(model, &piece.schedule).expect("the start state is valid");
+    sim.set_state(&q, &v)
+        .expect("the simulator takes the start state");
+    let info = sim.info().clone();
+    let backend_to_controller: Vec<Option<usize>> = info
+        .actuated_v_index
+        .iter()
+        .map(|iv| controller.actuated_v_index().iter().position(|c| c == iv))
+        .collect();
+    let mut state = RobotState::new(&info);
+    let mut command = Command::new(&info);
+    let mut recorded = Vec::with_capacity(2 * RECORDED);
+    loop {
+        sim.read_state(&mut state)
+            .expect("the simulator reports its state");
+        if state.t >= HOLD_TIME {
+            recorded.push((state.t, state.q.clone(), state.v.clone()));
+            if recorded.len() == RECORDED {
+                break;
+            }
+        }
+        let output = controller.step(state.t, &state.q, &state.v);
+        for (k, map) in backend_to_controller.iter().enumerate() {
+            command.tau[k] = map.map(|c| output.tau[c]).unwrap_or(0.0);
+        }
+        command.tick = state.tick;
+        sim.send_command(&command)
+            .expect("the simulator takes the command");
+        sim.advance().expect("the simulator advances");
+    }
+    let phase = controller.step(state.t, &state.q, &state.v).phase;
+    let contacts = controller.phases()[phase].contacts.len();
+    assert_eq!(contacts, 1, "single support at {HOLD_TIME} s");
+    let back: Vec<Sample> = recorded.iter().rev().skip(1).cloned().collect();
+    recorded.extend(back.into_iter().take(RECORDED - 2));
+    (controller, recorded)
+}
+
+fn main() {
+    let (mut controller, samples) = setup();
+    let mut shares = [Duration::ZERO; 4];
+    let cycles = 500;
+    let mut durations = Vec::with_capacity(cycles);
+    let mut levels = 0;
+    for cycle in 0..cycles {
+        let (t, q, v) = &samples[cycle % samples.len()];
+        let start = Instant::now();
+        let phase = controller.step(*t, q, v).phase;
+        durations.push(start.elapsed());
+        levels = controller.phases()[phase].problem.levels.len();
+        let timing = controller.timing();
+        for (share, part) in
+            shares
+                .iter_mut()
+                .zip([timing.dynamics, timing.tasks, timing.problem, timing.solve])
+        {
+            *share += part;
+        }
+    }
+    let total: f64 = shares.iter().map(Duration::as_secs_f64).sum();
+    let percent = |d: Duration| 100.0 * d.as_secs_f64() / total;
+    durations.sort();
+    println!(
+        "yoga single support ({levels} levels): median {:.1} µs, p99 {:.1} µs over {cycles} \
+         cycles; dynamics {:.1} %, tasks {:.1} %, problem rows {:.1} %, solve {:.1} %",
+        durations[cycles / 2].as_secs_f64() * 1e6,
+        durations[cycles * 99 / 100].as_secs_f64() * 1e6,
+        percent(shares[0]),
+        percent(shares[1]),
+        percent(shares[2]),
+        percent(shares[3]),
+    );
+    divan::main();
+}
+
+/// One warm control cycle on the next of 32 consecutive states of the hold (in ping-pong
+/// order): the problem changes from cycle to cycle as in a run.
+#[divan::bench(sample_count = 200)]
+fn cycle_yoga_single_support(bencher: divan::Bencher) {
+    let (mut controller, samples) = setup();
+    let mut cycle = 0;
+    bencher.bench_local(|| {
+        cycle = (cycle + 1) % samples.len();
+        let (t, q, v) = &samples[cycle];
+        divan::black_box(controller.step(*t, q, v).tau[0]);
+    });
+}
