@@ -11,8 +11,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::kernels::{
-    axpy, combine_rows, dot, dot_rows, dot_rows_sparse, givens, householder, norm, reflect_columns,
-    reflect_columns_chain, reflect_rows, rotate_rows,
+    axpy, combine_rows, dot, dot_rows, dot_rows2, dot_rows_sparse, givens, householder, is_sparse,
+    norm, reflect_columns, reflect_columns_chain, reflect_rows, rotate_rows,
 };
 use super::wy::{reflect_columns_wy, WyScratch};
 use super::{Bound, RowRef};
@@ -100,6 +100,8 @@ impl Factor {
     /// Allocates the factorisation of zero rows on `n` variables, taking blocks of at most
     /// `max_block` rows at once.
     pub fn new(n: usize, max_block: usize) -> Self {
+        // A warm start adds up to `n` held rows as one block.
+        let max_block = max_block.max(n);
         let mut f = Factor {
             n,
             rank: 0,
@@ -199,15 +201,88 @@ impl Factor {
     ) -> usize {
         let (n, r0) = (self.n, self.rank);
         let mut m = 0;
+        // A dense row waits for a second one: the pair's `row Y` takes one pass over `Y`.
+        let mut pending: Option<(usize, &[f64])> = None;
         for (row, z_part, tag) in rows {
             let w = &mut self.block[m * n..(m + 1) * n];
-            dot_rows_sparse(&mut w[..r0], &self.qt, n, row);
             w[r0..].copy_from_slice(&z_part[..n - r0]);
+            if is_sparse(row) {
+                dot_rows_sparse(&mut w[..r0], &self.qt, n, row);
+            } else if let Some((first, first_row)) = pending.take() {
+                let (head, tail) = self.block.split_at_mut(m * n);
+                let y = &self.qt[..r0 * n];
+                let out_first = &mut head[first * n..first * n + r0];
+                dot_rows2(out_first, &mut tail[..r0], y, n, first_row, row);
+            } else {
+                pending = Some((m, row));
+            }
             self.block_norm[m] = norm(row);
             // The tag waits in the tags list, past the rows held, until its row is added.
             self.tags.push(tag);
             m += 1;
         }
+        if let Some((first, first_row)) = pending {
+            dot_rows(
+                &mut self.block[first * n..first * n + r0],
+                &self.qt,
+                n,
+                0,
+                first_row,
+            );
+        }
+        self.reflect_block(m, added)
+    }
+
+    /// Appends rows in order, as [`Factor::add`] one by one would (the same reflections, up to
+    /// rounding), skipping the rows that depend on the rows held and on the rows before them.
+    /// Sets `added[i]` for each row; returns the number added. At most the block capacity of
+    /// rows.
+    pub fn add_rows<'a>(
+        &mut self,
+        rows: impl Iterator<Item = (&'a [f64], Tag)>,
+        added: &mut [bool],
+    ) -> usize {
+        let n = self.n;
+        let mut m = 0;
+        let mut pending: Option<(usize, &[f64])> = None;
+        for (row, tag) in rows {
+            let w = &mut self.block[m * n..(m + 1) * n];
+            if self.identity {
+                w.copy_from_slice(row);
+            } else if is_sparse(row) {
+                dot_rows_sparse(w, &self.qt, n, row);
+            } else if let Some((first, first_row)) = pending.take() {
+                let (head, tail) = self.block.split_at_mut(m * n);
+                let out_first = &mut head[first * n..(first + 1) * n];
+                dot_rows2(out_first, &mut tail[..n], &self.qt, n, first_row, row);
+            } else {
+                pending = Some((m, row));
+            }
+            self.block_norm[m] = norm(row);
+            self.tags.push(tag);
+            m += 1;
+        }
+        if let Some((first, first_row)) = pending {
+            dot_rows(
+                &mut self.block[first * n..(first + 1) * n],
+                &self.qt,
+                n,
+                0,
+                first_row,
+            );
+        }
+        self.reflect_block(m, added)
+    }
+
+    /// Capacity of [`Factor::add_block`] and [`Factor::add_rows`], in rows.
+    pub fn block_capacity(&self) -> usize {
+        self.block_norm.len()
+    }
+
+    /// The reflections of the `m` rows in `block` (coordinates `row Q`, tags pushed past the
+    /// rows held), applied to `Q` together.
+    fn reflect_block(&mut self, m: usize, added: &mut [bool]) -> usize {
+        let (n, r0) = (self.n, self.rank);
         let mut count = 0;
         self.chain.clear();
         for i in 0..m {
@@ -334,13 +409,24 @@ impl Factor {
     /// `J = M Z` for the rows `M` given by `rows`, written row-major into `out`, `(m × nullity)`.
     pub fn project_rows<'a>(&self, rows: impl Iterator<Item = &'a [f64]>, out: &mut [f64]) {
         let (n, r, z) = (self.n, self.rank, self.nullity());
+        let basis = &self.qt[r * n..];
+        // A dense row waits for a second one: the pair takes one pass over `Z`.
+        let mut pending: Option<(usize, &[f64])> = None;
         for (a, m_row) in rows.enumerate() {
-            let j_row = &mut out[a * z..(a + 1) * z];
             if self.identity {
-                j_row.copy_from_slice(m_row);
-                continue;
+                out[a * z..(a + 1) * z].copy_from_slice(m_row);
+            } else if is_sparse(m_row) {
+                dot_rows_sparse(&mut out[a * z..(a + 1) * z], basis, n, m_row);
+            } else if let Some((first, first_row)) = pending.take() {
+                let (head, tail) = out.split_at_mut(a * z);
+                let out_first = &mut head[first * z..(first + 1) * z];
+                dot_rows2(out_first, &mut tail[..z], basis, n, first_row, m_row);
+            } else {
+                pending = Some((a, m_row));
             }
-            dot_rows_sparse(j_row, &self.qt[r * n..], n, m_row);
+        }
+        if let Some((first, first_row)) = pending {
+            dot_rows(&mut out[first * z..(first + 1) * z], basis, n, 0, first_row);
         }
     }
 

@@ -607,6 +607,107 @@ unsafe fn dot_rows_avx512(out: &mut [f64], data: &[f64], stride: usize, col: usi
     }
 }
 
+/// Whether `x` has at most [`SPARSE_NONZEROS`] nonzeros, so that [`dot_rows_sparse`] gathers.
+pub fn is_sparse(x: &[f64]) -> bool {
+    let mut count = 0;
+    for &v in x {
+        if v != 0.0 {
+            count += 1;
+            if count > SPARSE_NONZEROS {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// [`dot_rows`] with `col = 0` of one matrix against two vectors at once: `out_a[i] = data[i] ·
+/// a`, `out_b[i] = data[i] · b`, with the same results as two calls (each sum in the same
+/// order), but each row of `data` loaded once for both.
+pub fn dot_rows2(
+    out_a: &mut [f64],
+    out_b: &mut [f64],
+    data: &[f64],
+    stride: usize,
+    a: &[f64],
+    b: &[f64],
+) {
+    debug_assert_eq!(out_a.len(), out_b.len());
+    debug_assert_eq!(a.len(), b.len());
+    #[cfg(target_arch = "x86_64")]
+    if avx512() {
+        // SAFETY: the CPU supports AVX-512F, checked at run time just above.
+        return unsafe { dot_rows2_avx512(out_a, out_b, data, stride, a, b) };
+    }
+    dot_rows(out_a, data, stride, 0, a);
+    dot_rows(out_b, data, stride, 0, b);
+}
+
+/// [`dot_rows2`] in the order of operations of [`dot_rows_avx512`] for each vector.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn dot_rows2_avx512(
+    out_a: &mut [f64],
+    out_b: &mut [f64],
+    data: &[f64],
+    stride: usize,
+    a: &[f64],
+    b: &[f64],
+) {
+    use std::arch::x86_64::{
+        __mmask8, _mm512_add_pd, _mm512_loadu_pd, _mm512_maskz_loadu_pd, _mm512_mul_pd,
+        _mm512_reduce_add_pd, _mm512_setzero_pd,
+    };
+    let width = a.len().min(b.len());
+    let rows = out_a.len().min(out_b.len());
+    assert!(rows == 0 || (rows - 1) * stride + width <= data.len());
+    let full = width - width % 8;
+    let tail = ((1u32 << (width % 8)) - 1) as __mmask8;
+    let (ap, bp) = (a.as_ptr(), b.as_ptr());
+    let mut i = 0;
+    while i + 4 <= rows {
+        let r = [
+            data[i * stride..i * stride + width].as_ptr(),
+            data[(i + 1) * stride..(i + 1) * stride + width].as_ptr(),
+            data[(i + 2) * stride..(i + 2) * stride + width].as_ptr(),
+            data[(i + 3) * stride..(i + 3) * stride + width].as_ptr(),
+        ];
+        let mut acc_a = [_mm512_setzero_pd(); 4];
+        let mut acc_b = [_mm512_setzero_pd(); 4];
+        let mut c = 0;
+        while c < full {
+            // SAFETY: c + 8 ≤ full ≤ width, the length of a, b and of every row slice.
+            let (xa, xb) = (_mm512_loadu_pd(ap.add(c)), _mm512_loadu_pd(bp.add(c)));
+            for j in 0..4 {
+                let v = _mm512_loadu_pd(r[j].add(c));
+                acc_a[j] = _mm512_add_pd(acc_a[j], _mm512_mul_pd(v, xa));
+                acc_b[j] = _mm512_add_pd(acc_b[j], _mm512_mul_pd(v, xb));
+            }
+            c += 8;
+        }
+        if tail != 0 {
+            // SAFETY: the mask reads only the width % 8 columns past `full`.
+            let xa = _mm512_maskz_loadu_pd(tail, ap.add(full));
+            let xb = _mm512_maskz_loadu_pd(tail, bp.add(full));
+            for j in 0..4 {
+                let v = _mm512_maskz_loadu_pd(tail, r[j].add(full));
+                acc_a[j] = _mm512_add_pd(acc_a[j], _mm512_mul_pd(v, xa));
+                acc_b[j] = _mm512_add_pd(acc_b[j], _mm512_mul_pd(v, xb));
+            }
+        }
+        for j in 0..4 {
+            out_a[i + j] = _mm512_reduce_add_pd(acc_a[j]);
+            out_b[i + j] = _mm512_reduce_add_pd(acc_b[j]);
+        }
+        i += 4;
+    }
+    if i < rows {
+        let rest = &data[i * stride..];
+        dot_rows_avx512(&mut out_a[i..rows], rest, stride, 0, a);
+        dot_rows_avx512(&mut out_b[i..rows], rest, stride, 0, b);
+    }
+}
+
 /// A plane rotation `(c, s)` with `[c s; -s c] [a; b] = [r; 0]`, and `r`.
 ///
 /// Golub and Van Loan 2013, Algorithm 5.1.3.
@@ -746,6 +847,24 @@ mod tests {
         let mut sums = vec![0.0; 2 * n];
         reflect_columns_chain(&mut chained, n, &chain, &vectors, &mut sums);
         assert_eq!(chained, single);
+    }
+
+    #[test]
+    fn two_vectors_at_once_give_the_products_one_by_one() {
+        for (rows, width, stride) in [(0, 5, 5), (3, 7, 9), (9, 70, 70), (13, 17, 20)] {
+            let data: Vec<f64> = (0..rows * stride + width)
+                .map(|k| ((k * 31) % 17) as f64 * 0.37 - 2.9)
+                .collect();
+            let a: Vec<f64> = (0..width).map(|j| 0.3 * j as f64 - 1.1).collect();
+            let b: Vec<f64> = (0..width).map(|j| 1.0 / (j as f64 + 0.7)).collect();
+            let (mut pa, mut pb) = (vec![0.0; rows], vec![0.0; rows]);
+            dot_rows2(&mut pa, &mut pb, &data, stride, &a, &b);
+            let (mut sa, mut sb) = (vec![1.0; rows], vec![1.0; rows]);
+            dot_rows(&mut sa, &data, stride, 0, &a);
+            dot_rows(&mut sb, &data, stride, 0, &b);
+            assert_eq!(pa, sa, "{rows} × {width}");
+            assert_eq!(pb, sb, "{rows} × {width}");
+        }
     }
 
     #[test]

@@ -160,6 +160,8 @@ pub struct Solver {
     warm_soft: Vec<Vec<(usize, Bound)>>,
     /// Rows released by a warm start, to hold again if it fails, `(n)` capacity.
     released: Vec<(usize, Bound)>,
+    /// Rows a warm start holds again, added as one block, `(total inequality rows)` capacity.
+    to_hold: Vec<(usize, Bound)>,
     /// Whether the warm-start lists come from a solve.
     has_warm: bool,
     /// Iterations of the current solve.
@@ -224,6 +226,7 @@ impl Solver {
                 .map(|c| Vec::with_capacity(c.inequalities))
                 .collect(),
             released: Vec::with_capacity(n),
+            to_hold: Vec::with_capacity(total_ineq),
             has_warm: false,
             iterations: 0,
             solution: Solution {

@@ -43,6 +43,7 @@ impl Solver {
             self.readd_skipped(problem);
         }
         let base = self.factor.rank();
+        self.to_hold.clear();
         for w in 0..self.warm_held[slot].len() {
             let (index, bound) = self.warm_held[slot][w];
             let (level, row) = self.owner(index);
@@ -57,9 +58,23 @@ impl Solver {
             if (self.cx[index] - value).abs() > WARM_NEAR * (1.0 + value.abs()) {
                 continue;
             }
-            let c = problem.levels[level].inequalities.c.row(row);
-            if self.factor.add(c, Tag::Held { index, bound }) {
-                self.state[index] = RowState::Hard(Some(bound));
+            self.to_hold.push((index, bound));
+        }
+        // One block, in the order of the list, as many as the block takes at a time.
+        let chunk = self.added.len().min(self.factor.block_capacity()).max(1);
+        for start in (0..self.to_hold.len()).step_by(chunk) {
+            let end = (start + chunk).min(self.to_hold.len());
+            let (offsets, levels) = (&self.offsets, &problem.levels);
+            let rows = self.to_hold[start..end].iter().map(|&(index, bound)| {
+                let level = offsets.partition_point(|&o| o <= index) - 1;
+                let c = levels[level].inequalities.c.row(index - offsets[level]);
+                (c, Tag::Held { index, bound })
+            });
+            self.factor.add_rows(rows, &mut self.added);
+            for (i, &(index, bound)) in self.to_hold[start..end].iter().enumerate() {
+                if self.added[i] {
+                    self.state[index] = RowState::Hard(Some(bound));
+                }
             }
         }
         let mut soft_guess = false;
