@@ -214,3 +214,39 @@ fn yoga_holds_the_figure_on_the_left_foot() {
         "the right foot lands back"
     );
 }
+
+#[test]
+fn contacts_on_frames_with_an_offset_carry_the_robot_in_the_simulator() {
+    // The soles are the rear 17 cm of the feet, on derived frames 3 cm behind the URDF's sole
+    // frames: the controller's contacts and the simulator's feet are both on them.
+    let piece = compile("tests/schedule/offset_soles.sot");
+    let derived: Vec<&str> = piece
+        .schedule
+        .derived_frames
+        .iter()
+        .map(|f| f.name.as_str())
+        .collect();
+    assert_eq!(derived, ["lheel", "rheel"]);
+    let run = run_piece(&piece, ControllerOptions::default());
+    let n = run.cycles.len();
+    let heels = frame_positions(&piece.model, &run, &["lheel", "rheel"]);
+    let slip = largest_slip(&heels, 0, n, 0).max(largest_slip(&heels, 0, n, 1));
+    let tilt = sole_tilt(&piece.model, &run, "lheel").max(sole_tilt(&piece.model, &run, "rheel"));
+    let margin = smallest_margin(&run, 0, n);
+    println!(
+        "offset soles: slip {slip:.2e} m, tilt {tilt:.2e} rad, ZMP margin {:.1} mm",
+        margin * 1e3
+    );
+    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    assert_eq!(n, 800, "the run completes");
+    assert!(slip < SLIP_MAX, "sole slip {slip} m");
+    assert!(tilt < TILT_MAX, "sole tilt {tilt} rad");
+    assert!(margin > 0.0, "the ZMP left the rear soles by {} m", -margin);
+    let com = run
+        .summary
+        .tasks
+        .iter()
+        .find(|t| t.name == "com")
+        .expect("com");
+    assert!(com.rms < 5e-3, "CoM RMS error {} m", com.rms);
+}

@@ -201,7 +201,7 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
         RobotBase::Fixed => BaseKind::Fixed,
         RobotBase::FreeFlyer => BaseKind::FreeFlyer,
     };
-    let (model, _warnings) =
+    let (mut model, _warnings) =
         Model::from_urdf_file(&urdf_path, base).map_err(|e| fail(1, Report::new(e)))?;
     schedule
         .check_model(
@@ -209,6 +209,11 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
             |frame| model.frame_id(frame).map(|id| id.0 as u32),
             |joint| model.joint_id(joint).map(|id| id.0 as u32),
         )
+        .map_err(|e| fail(1, Report::new(e)))?;
+    // The piece's frames with an offset (a contact on a heel point, say) exist for the start
+    // stance and the simulator's feet as for the controller.
+    schedule
+        .add_derived_frames(&mut model)
         .map_err(|e| fail(1, Report::new(e)))?;
     let trajectories = Trajectories::load(&schedule, dir).map_err(|e| fail(1, Report::new(e)))?;
     let mut controller = Controller::new(

@@ -126,26 +126,6 @@ impl<'p> Lowerer<'p, '_> {
         Some(self.robot.derive_frame(&name, id, offset))
     }
 
-    /// Resolves a frame expression to a model frame without offset, reporting an offset.
-    pub(crate) fn plain_frame(&mut self, expr: &Expr) -> Option<sot_runtime::model::FrameId> {
-        match self.eval(expr)? {
-            Val::Frame(id, offset) => {
-                let identity = offset.translation.norm() == 0.0
-                    && offset.rotation == nalgebra::Matrix3::identity();
-                if !identity {
-                    self.report(LowerError::Unsupported {
-                        what: "a frame with an offset, as a contact frame,".to_string(),
-                        span: expr.span,
-                        help: "put the contact on a frame of the URDF (`rb.link(...)` or `rb.frame(...)`), or add a fixed frame to the URDF".to_string(),
-                    });
-                    return None;
-                }
-                Some(id)
-            }
-            _ => None,
-        }
-    }
-
     pub(super) fn contact(&mut self, binding: &Binding, order: usize) {
         let Some((shape_name, arguments)) = call_parts(&binding.value) else {
             return;
@@ -153,13 +133,16 @@ impl<'p> Lowerer<'p, '_> {
         let Some(frame_expr) = positional(arguments).next() else {
             return;
         };
-        let Some(frame) = self.plain_frame(frame_expr) else {
+        // A frame with an offset (a heel point, a sole set back) becomes a derived frame, as a
+        // task's frame does.
+        let Some(frame) = self.task_frame(frame_expr) else {
             return;
         };
         if !self.robot.moves(frame) {
+            let frame = self.frame_ref(frame).name;
             self.report(LowerError::StaticContact {
                 name: binding.name.name.clone(),
-                frame: self.robot.input.model.frame(frame).name.clone(),
+                frame,
                 span: binding.value.span,
             });
             return;

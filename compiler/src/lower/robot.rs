@@ -173,7 +173,7 @@ impl<'a> Robot<'a> {
         }
         let lowest = frames
             .iter()
-            .map(|frame| self.data.oMf[frame.0].translation.z)
+            .map(|&frame| self.placement(frame).translation.z)
             .fold(f64::INFINITY, f64::min);
         let idx = self.input.model.joints[1].idx_q;
         self.q_nominal[idx + 2] -= lowest;

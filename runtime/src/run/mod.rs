@@ -341,6 +341,20 @@ pub enum RunError {
         /// Why.
         reason: String,
     },
+    /// A contact of the first phase names a frame the model does not have.
+    #[error(
+        "the first phase's contact frame #{index} is not in the model, which has {frames} frames"
+    )]
+    #[diagnostic(
+        code(sot::run::start_frame),
+        help("add the schedule's derived frames to the model first (`Schedule::add_derived_frames`), or recompile the piece against this URDF")
+    )]
+    StartFrame {
+        /// The frame's index in the schedule.
+        index: usize,
+        /// The model's frame count.
+        frames: usize,
+    },
     /// A plane contact's frame is not level at the start posture.
     #[error("the sole `{frame}` is tilted by {tilt:.4} rad at the start posture")]
     #[diagnostic(

@@ -50,6 +50,12 @@ pub fn stance(
         }
         q[j.idx_q] = value;
     }
+    if let Some(frame) = soles.iter().chain(flat).find(|f| f.0 >= model.frames.len()) {
+        return Err(RunError::StartFrame {
+            index: frame.0,
+            frames: model.frames.len(),
+        });
+    }
     let free_flyer = model.joints.get(1).map(|j| j.kind) == Some(JointKind::FreeFlyer);
     if free_flyer && !soles.is_empty() {
         let mut data = Data::new(model);

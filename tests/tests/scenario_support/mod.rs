@@ -39,9 +39,12 @@ pub fn compile(relative: &str) -> Piece {
     });
     let dir = path.parent().expect("a piece in a directory");
     let urdf = dir.join(&schedule.robot.urdf);
-    let model = Model::from_urdf_file(&urdf, BaseKind::FreeFlyer)
+    let mut model = Model::from_urdf_file(&urdf, BaseKind::FreeFlyer)
         .expect("the piece's URDF loads")
         .0;
+    schedule
+        .add_derived_frames(&mut model)
+        .expect("the piece's derived frames fit the model");
     let trajectories = Trajectories::load(&schedule, dir).expect("the trajectory files load");
     Piece {
         schedule,
