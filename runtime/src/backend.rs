@@ -186,6 +186,22 @@ impl FaultKind {
         }
     }
 
+    /// What the count means, in a few words for the run summary.
+    pub fn meaning(self) -> &'static str {
+        match self {
+            FaultKind::NonFinite => "non-finite states, replaced by the last finite one",
+            FaultKind::ExplodingVelocity => "velocities beyond the backend's bound",
+            FaultKind::ContactSolver => {
+                "simulator steps whose contact solver stopped at its sweep cap and used its last iterate"
+            }
+            FaultKind::Factorization => "mass matrices that could not be factorised",
+            FaultKind::CommandLost => "periods without a command, the last one held",
+            FaultKind::CommandLate => "commands that arrived late",
+            FaultKind::CommandRejected => "commands rejected (wrong size or non-finite)",
+            FaultKind::Link => "state messages dropped or timed out",
+        }
+    }
+
     fn index(self) -> usize {
         self as usize
     }

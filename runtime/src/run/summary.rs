@@ -5,6 +5,7 @@ use std::time::Duration;
 
 use serde::Serialize;
 
+use crate::backend::FaultKind;
 use crate::controller::Controller;
 
 /// How the robot fell.
@@ -238,7 +239,12 @@ impl fmt::Display for RunSummary {
             writeln!(f, "  {line}")?;
         }
         for (kind, n) in &self.faults {
-            writeln!(f, "backend fault `{kind}`: {n}")?;
+            let meaning = FaultKind::ALL
+                .iter()
+                .find(|k| k.name() == kind)
+                .map(|k| k.meaning())
+                .unwrap_or("counted by the backend");
+            writeln!(f, "backend fault `{kind}`: {n} ({meaning})")?;
         }
         Ok(())
     }
