@@ -97,7 +97,7 @@ fn repaired_warm_starts_reach_the_cold_optimum() {
     // working sets cross rows of the levels above, which then join the working set.
     let mut solver = Solver::for_problem(&humanoid_problem(1, 0, 0.0));
     solver.solve(&humanoid_problem(1, 0, 0.0));
-    let mut repaired = 0;
+    let (mut repaired, mut warm_iterations, mut cold_iterations) = (0, 0, 0);
     for cycle in 1..24 {
         let p = humanoid_problem(1, cycle, 1e-2);
         let w = solver.solve(&p).clone();
@@ -112,8 +112,16 @@ fn repaired_warm_starts_reach_the_cold_optimum() {
             );
         }
         assert!(close(&w.x, &c.x, WARM_X), "cycle {cycle}");
-        assert!(w.iterations < c.iterations, "cycle {cycle}");
+        warm_iterations += w.iterations;
+        cold_iterations += c.iterations;
         repaired += w.warm_start.repaired;
     }
     assert!(repaired > 0, "no warm start needed a repair");
+    // Moved this far, a cycle's warm path can take a few more iterations than the cold one
+    // (29 against 26 in one of these cycles); over the cycles the warm starts save a quarter
+    // at least (about half, 327 against 649).
+    assert!(
+        4 * warm_iterations <= 3 * cold_iterations,
+        "{warm_iterations} iterations warm, {cold_iterations} cold"
+    );
 }

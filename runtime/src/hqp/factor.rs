@@ -25,6 +25,22 @@ const WY_MIN_CHAIN: usize = 6;
 /// taken as dependent on them and not added.
 pub const RANK_TOL: f64 = 1e-10;
 
+/// [`RANK_TOL`] for a row to fix (an equality, or an inequality violated at its level's
+/// optimum). A row to fix that is this close to the rows held has its value set by them to
+/// this relative accuracy, while fixing it would lock a direction of the null space for the
+/// levels below: a decision that rounding flips at [`RANK_TOL`] (a posture row of the
+/// controller's stack, at 2e-11 to 1e-10 of its norm, entered or not depending on the order of
+/// the operations, and with it the least-norm solution moved by 5.8).
+pub const FIXED_RANK_TOL: f64 = 1e-8;
+
+/// The rank tolerance of a row of kind `tag`.
+fn rank_tol(tag: Tag) -> f64 {
+    match tag {
+        Tag::Fixed(_) => FIXED_RANK_TOL,
+        Tag::Held { .. } => RANK_TOL,
+    }
+}
+
 /// Relative weight of a held row in a dependent row's expansion above which the dependent row
 /// replaces it (see [`Factor::add_or_swap`]).
 pub const SWAP_TOL: f64 = 1e-8;
@@ -94,6 +110,11 @@ pub struct Factor {
     block_norm: Vec<f64>,
     /// Storage of the WY form of a block's chain.
     wy: WyScratch,
+    /// The reflection of the last row added alone: the version after it, its position `r` and
+    /// `τ`; its vector is `last_v[..n − r]`.
+    last_reflection: Option<(u64, usize, f64)>,
+    /// The vector of that reflection, `(n)`.
+    last_v: Vec<f64>,
 }
 
 impl Factor {
@@ -118,6 +139,8 @@ impl Factor {
             block: vec![0.0; max_block * n],
             block_norm: vec![0.0; max_block],
             wy: WyScratch::new(max_block.min(n), n),
+            last_reflection: None,
+            last_v: vec![0.0; n],
         };
         f.reset();
         f
@@ -172,11 +195,12 @@ impl Factor {
         }
         let r = self.rank;
         let row_norm = norm(row);
-        if norm(&v[r..]) <= RANK_TOL * row_norm || row_norm == 0.0 {
+        if norm(&v[r..]) <= rank_tol(tag) * row_norm || row_norm == 0.0 {
             return false;
         }
         let (tau, beta) = householder(&mut v[r..]);
         reflect_columns(&mut self.qt, n, r, &v[r..], tau, &mut self.column_sum);
+        self.last_v[..n - r].copy_from_slice(&v[r..]);
         let l_row = &mut self.l[r * n..(r + 1) * n];
         l_row[..r].copy_from_slice(&v[..r]);
         l_row[r] = beta;
@@ -184,6 +208,33 @@ impl Factor {
         self.rank += 1;
         self.version += 1;
         self.identity = false;
+        self.last_reflection = Some((self.version, r, tau));
+        true
+    }
+
+    /// Brings `J = M Z` of `m` rows, projected when the factorisation was at version `since`,
+    /// to the current null space when the only change since is one row added by
+    /// [`Factor::add`]: that row's reflection `H` of the columns of `Z`, then `J H` without its
+    /// first column (which went to `Y`), in `O(m nullity)` instead of the `O(m nullity n)` of
+    /// [`Factor::project_rows`]. Returns `false`, leaving `jz` alone, otherwise.
+    pub fn update_projection(&self, since: u64, m: usize, jz: &mut [f64]) -> bool {
+        let Some((version, r, tau)) = self.last_reflection else {
+            return false;
+        };
+        if version != self.version || since.checked_add(1) != Some(version) {
+            return false;
+        }
+        let old = self.n - r;
+        let v = &self.last_v[..old];
+        for row in jz[..m * old].chunks_exact_mut(old) {
+            if tau != 0.0 {
+                let s = tau * dot(row, v);
+                axpy(-s, v, row);
+            }
+        }
+        for a in 0..m {
+            jz.copy_within(a * old + 1..(a + 1) * old, a * (old - 1));
+        }
         true
     }
 
@@ -294,7 +345,9 @@ impl Factor {
             let (head, tail) = self.block.split_at_mut((i + 1) * n);
             let w = &mut head[i * n..];
             let row_norm = self.block_norm[i];
-            if row_norm == 0.0 || norm(&w[r..]) <= RANK_TOL * row_norm {
+            // The tag of row i waits at `r0 + i` (the swaps below touch earlier places only).
+            let tol = rank_tol(self.tags[r0 + i]);
+            if row_norm == 0.0 || norm(&w[r..]) <= tol * row_norm {
                 continue;
             }
             let (tau, beta) = householder(&mut w[r..]);
@@ -492,6 +545,39 @@ mod tests {
             kind: RowKind::Equality,
             row,
         })
+    }
+
+    #[test]
+    fn a_projection_updated_by_each_added_row_equals_a_fresh_one() {
+        let n = 9;
+        let row = |i: usize| -> Vec<f64> {
+            (0..n)
+                .map(|j| {
+                    (((i * 7 + j * 3) % 11) as f64 - 5.0) * 0.3 + if i == j { 1.0 } else { 0.0 }
+                })
+                .collect()
+        };
+        let objective: Vec<Vec<f64>> = (20..24).map(row).collect();
+        let m = objective.len();
+        let mut f = Factor::new(n, 4);
+        let mut jz = vec![0.0; m * n];
+        f.project_rows(objective.iter().map(|r| r.as_slice()), &mut jz);
+        for i in 0..6 {
+            let since = f.version();
+            assert!(f.add(&row(i), tag(i)));
+            assert!(f.update_projection(since, m, &mut jz));
+            let z = f.nullity();
+            let mut fresh = vec![0.0; m * n];
+            f.project_rows(objective.iter().map(|r| r.as_slice()), &mut fresh);
+            for (a, b) in jz[..m * z].iter().zip(&fresh[..m * z]) {
+                assert!((a - b).abs() < 1e-12, "after {} rows: {a} vs {b}", i + 1);
+            }
+        }
+        // Two changes since the projection: no update.
+        let since = f.version();
+        f.add(&row(7), tag(7));
+        f.remove(0);
+        assert!(!f.update_projection(since, m, &mut jz));
     }
 
     /// Checks `T Q = [L 0]` and `QᵀQ = I` for the rows in `rows`.

@@ -118,6 +118,11 @@ pub struct Solver {
     jz: Vec<f64>,
     /// Objective and factorisation version that `jz` was projected with.
     jz_source: Option<(Objective, u64)>,
+    /// The inequality rows (level indices) in the objective that `jz` holds after the equality
+    /// rows.
+    jz_rows: Vec<usize>,
+    /// The inequality rows in the objective now, scratch of the same capacity.
+    soft_now: Vec<usize>,
     /// Which rows a block addition took, `(max_rows)`.
     added: Vec<bool>,
     /// `C p` of each inequality row of the levels in the last ratio test, by global index.
@@ -202,6 +207,8 @@ impl Solver {
             ls: LeastSquares::new(max_rows.max(1), n),
             jz: vec![0.0; max_rows.max(1) * n],
             jz_source: None,
+            jz_rows: Vec::with_capacity(max_rows.max(1)),
+            soft_now: Vec::with_capacity(max_rows.max(1)),
             added: vec![false; max_rows.max(1)],
             cp: vec![0.0; total_ineq],
             cx: vec![0.0; total_ineq],
@@ -287,6 +294,7 @@ impl Solver {
             }
         }
         self.factor.reset();
+        self.jz_source = None;
         // A warm start begins at the previous solution: on a slightly changed problem the
         // remembered working sets then land near it, and the levels whose optimum is not a point
         // keep it. A damped level depends on where the levels above end, so it starts from zero.
@@ -540,12 +548,31 @@ impl Solver {
                 let level = &problem.levels[k];
                 let (eq, ineq) = (&level.equalities, &level.inequalities);
                 let offset = self.offsets[k];
-                let state = &self.state;
-                let soft = move |i: &usize| matches!(state[offset + i], RowState::Soft(Some(_)));
-                let rows = (0..eq.rows())
-                    .map(|i| eq.a.row(i))
-                    .chain((0..ineq.rows()).filter(soft).map(|i| ineq.c.row(i)));
-                self.factor.project_rows(rows, &mut self.jz);
+                self.soft_now.clear();
+                for i in 0..ineq.rows() {
+                    if matches!(self.state[offset + i], RowState::Soft(Some(_))) {
+                        self.soft_now.push(i);
+                    }
+                }
+                // After a row joins the working set, the same rows' projection is updated by
+                // that row's reflection rather than formed again.
+                let updated = match self.jz_source {
+                    Some((source, since))
+                        if source == objective && self.jz_rows == self.soft_now =>
+                    {
+                        let m = eq.rows() + self.soft_now.len();
+                        self.factor.update_projection(since, m, &mut self.jz)
+                    }
+                    _ => false,
+                };
+                if !updated {
+                    let rows = (0..eq.rows())
+                        .map(|i| eq.a.row(i))
+                        .chain(self.soft_now.iter().map(|&i| ineq.c.row(i)));
+                    self.factor.project_rows(rows, &mut self.jz);
+                    self.jz_rows.clear();
+                    self.jz_rows.extend_from_slice(&self.soft_now);
+                }
                 self.jz_source = Some((objective, self.factor.version()));
                 let mut m = 0;
                 let mut row_scale = 0.0f64;
