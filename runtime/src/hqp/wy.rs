@@ -148,66 +148,61 @@ unsafe fn apply_avx2(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) 
 #[inline(always)]
 fn apply_body(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
     let Chain { k, m, ut, u, t } = *chain;
-    // W = Uᵀ B.
-    let mut j = 0;
-    while j < k {
-        let rows = if j + TILE_ROWS <= k { TILE_ROWS } else { 1 };
-        let mut c = 0;
-        while c < n {
-            let cols = tile_cols(n - c);
-            match (rows, cols) {
-                (TILE_ROWS, TILE_COLS) => {
-                    product_tile::<TILE_ROWS, TILE_COLS>(w, b, n, k, m, u, j, c)
-                }
-                (TILE_ROWS, 4) => product_tile::<TILE_ROWS, 4>(w, b, n, k, m, u, j, c),
-                (TILE_ROWS, _) => product_tile::<TILE_ROWS, 1>(w, b, n, k, m, u, j, c),
-                (_, TILE_COLS) => product_tile::<1, TILE_COLS>(w, b, n, k, m, u, j, c),
-                (_, 4) => product_tile::<1, 4>(w, b, n, k, m, u, j, c),
-                _ => product_tile::<1, 1>(w, b, n, k, m, u, j, c),
-            }
-            c += cols;
-        }
-        j += rows;
-    }
-    // V = Tᵀ W (T is upper triangular), then B −= U V.
     let (w, v) = w.split_at_mut(k * n);
-    triangular_product::<true>(v, w, n, k, k, t);
-    triangular_product::<false>(b, v, n, k, m, ut);
+    // W = Uᵀ B: W[j] sums the rows i ≥ j of B, where uⱼ may be nonzero.
+    tiled_product::<true>(w, k, b, n, m, Terms::From, u, k);
+    // V = Tᵀ W (T is upper triangular), then B −= U V (U lower trapezoidal).
+    tiled_product::<true>(v, k, w, n, k, Terms::UpTo, t, k);
+    tiled_product::<false>(b, m, v, n, k, Terms::UpTo, ut, m);
 }
 
-/// `out = Σⱼ Aᵀ[j, ..] W[j, ..]` (`ASSIGN`) or `out −= …`, with `Aᵀ (k × rows)` row-major of
-/// row stride `rows` and lower trapezoidal in `A`: `Aᵀ[j, i] = 0` for `i < j`. `out` is
-/// `(rows × n)`, `W (k × n)`.
+/// Which rows of `W` a row `i` of a [`tiled_product`] sums, the others meeting zeros of `A`.
+#[derive(Clone, Copy)]
+enum Terms {
+    /// Rows `j ≥ i`.
+    From,
+    /// Rows `j ≤ i`.
+    UpTo,
+}
+
+/// `out[i] = Σⱼ A[j, i] W[j]` (`ASSIGN`) or `out[i] −= …`, for the `rows` rows of `out` and
+/// the `terms` rows `j` of `W` that `Terms` names, on register tiles. `A` is row-major with row
+/// stride `stride`; `out` and `W` have rows of length `n`.
 #[inline(always)]
-fn triangular_product<const ASSIGN: bool>(
+#[allow(clippy::too_many_arguments)]
+fn tiled_product<const ASSIGN: bool>(
     out: &mut [f64],
+    rows: usize,
     w: &[f64],
     n: usize,
-    k: usize,
-    rows: usize,
-    at: &[f64],
+    terms: usize,
+    which: Terms,
+    a: &[f64],
+    stride: usize,
 ) {
     let mut i = 0;
     while i < rows {
         let r = if i + TILE_ROWS <= rows { TILE_ROWS } else { 1 };
+        let range = match which {
+            Terms::From => i..terms,
+            Terms::UpTo => 0..terms.min(i + r),
+        };
         let mut c = 0;
         while c < n {
             let cols = tile_cols(n - c);
+            let tile = Tile {
+                i,
+                c,
+                range: range.clone(),
+                stride,
+            };
             match (r, cols) {
-                (TILE_ROWS, TILE_COLS) => {
-                    product_tile_t::<TILE_ROWS, TILE_COLS, ASSIGN>(out, w, n, k, rows, at, i, c)
-                }
-                (TILE_ROWS, 4) => {
-                    product_tile_t::<TILE_ROWS, 4, ASSIGN>(out, w, n, k, rows, at, i, c)
-                }
-                (TILE_ROWS, _) => {
-                    product_tile_t::<TILE_ROWS, 1, ASSIGN>(out, w, n, k, rows, at, i, c)
-                }
-                (_, TILE_COLS) => {
-                    product_tile_t::<1, TILE_COLS, ASSIGN>(out, w, n, k, rows, at, i, c)
-                }
-                (_, 4) => product_tile_t::<1, 4, ASSIGN>(out, w, n, k, rows, at, i, c),
-                _ => product_tile_t::<1, 1, ASSIGN>(out, w, n, k, rows, at, i, c),
+                (TILE_ROWS, TILE_COLS) => tile.run::<TILE_ROWS, TILE_COLS, ASSIGN>(out, w, n, a),
+                (TILE_ROWS, 4) => tile.run::<TILE_ROWS, 4, ASSIGN>(out, w, n, a),
+                (TILE_ROWS, _) => tile.run::<TILE_ROWS, 1, ASSIGN>(out, w, n, a),
+                (_, TILE_COLS) => tile.run::<1, TILE_COLS, ASSIGN>(out, w, n, a),
+                (_, 4) => tile.run::<1, 4, ASSIGN>(out, w, n, a),
+                _ => tile.run::<1, 1, ASSIGN>(out, w, n, a),
             }
             c += cols;
         }
@@ -227,70 +222,45 @@ fn tile_cols(left: usize) -> usize {
     }
 }
 
-/// `W[j..j + R, c..c + C] = Σᵢ U[i, j..j + R] B[i, c..c + C]`, over the rows `i ≥ j` (where
-/// the vectors `j..` may be nonzero).
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn product_tile<const R: usize, const C: usize>(
-    w: &mut [f64],
-    b: &[f64],
-    n: usize,
-    k: usize,
-    m: usize,
-    u: &[f64],
-    j: usize,
-    c: usize,
-) {
-    let mut acc = [[0.0f64; C]; R];
-    for i in j..m {
-        let bi: &[f64; C] = b[i * n + c..i * n + c + C].try_into().expect("a tile row");
-        let ui: &[f64; R] = u[i * k + j..i * k + j + R]
-            .try_into()
-            .expect("a tile column");
-        for a in 0..R {
-            for l in 0..C {
-                acc[a][l] = ui[a].mul_add(bi[l], acc[a][l]);
-            }
-        }
-    }
-    for a in 0..R {
-        w[(j + a) * n + c..(j + a) * n + c + C].copy_from_slice(&acc[a]);
-    }
-}
-
-/// One tile of [`triangular_product`]: rows `i..i + R`, columns `c..c + C`, over the rows
-/// `j < i + R` of `W` (the others meet zeros of `Aᵀ`).
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn product_tile_t<const R: usize, const C: usize, const ASSIGN: bool>(
-    out: &mut [f64],
-    w: &[f64],
-    n: usize,
-    k: usize,
-    rows: usize,
-    at: &[f64],
+/// One tile of [`tiled_product`]: rows `i..i + R` and columns `c..c + C` of `out`, summing the
+/// rows `range` of `W`.
+struct Tile {
     i: usize,
     c: usize,
-) {
-    let mut acc = [[0.0f64; C]; R];
-    for j in 0..k.min(i + R) {
-        let wj: &[f64; C] = w[j * n + c..j * n + c + C].try_into().expect("a tile row");
-        let a_j: &[f64; R] = at[j * rows + i..j * rows + i + R]
-            .try_into()
-            .expect("a tile column");
-        for a in 0..R {
-            for l in 0..C {
-                acc[a][l] = a_j[a].mul_add(wj[l], acc[a][l]);
+    range: std::ops::Range<usize>,
+    stride: usize,
+}
+
+impl Tile {
+    #[inline(always)]
+    fn run<const R: usize, const C: usize, const ASSIGN: bool>(
+        &self,
+        out: &mut [f64],
+        w: &[f64],
+        n: usize,
+        a: &[f64],
+    ) {
+        let Tile { i, c, stride, .. } = *self;
+        let mut acc = [[0.0f64; C]; R];
+        for j in self.range.clone() {
+            let wj: &[f64; C] = w[j * n + c..j * n + c + C].try_into().expect("a tile row");
+            let aj: &[f64; R] = a[j * stride + i..j * stride + i + R]
+                .try_into()
+                .expect("a tile column");
+            for x in 0..R {
+                for l in 0..C {
+                    acc[x][l] = aj[x].mul_add(wj[l], acc[x][l]);
+                }
             }
         }
-    }
-    for a in 0..R {
-        let row = &mut out[(i + a) * n + c..(i + a) * n + c + C];
-        for l in 0..C {
-            if ASSIGN {
-                row[l] = acc[a][l];
-            } else {
-                row[l] -= acc[a][l];
+        for x in 0..R {
+            let row = &mut out[(i + x) * n + c..(i + x) * n + c + C];
+            for l in 0..C {
+                if ASSIGN {
+                    row[l] = acc[x][l];
+                } else {
+                    row[l] -= acc[x][l];
+                }
             }
         }
     }
