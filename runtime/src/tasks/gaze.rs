@@ -2,10 +2,7 @@
 
 use nalgebra::{DVector, Matrix3, Matrix6xX, Vector3};
 
-use crate::dynamics::{
-    frame_classical_acceleration, frame_jacobian, frame_placement, frame_velocity, Data,
-    ReferenceFrame,
-};
+use crate::dynamics::{frame_placement, Data};
 use crate::model::{FrameId, Model};
 use crate::schedule::eval::ReferenceSample;
 
@@ -67,21 +64,7 @@ impl GazeTask {
         jacobian: &mut Matrix6xX<f64>,
         space: &mut TaskSpace,
     ) {
-        let X_WF = frame_placement(model, data, self.frame);
-        frame_jacobian(
-            model,
-            data,
-            self.frame,
-            ReferenceFrame::LocalWorldAligned,
-            jacobian,
-        );
-        let V = frame_velocity(model, data, self.frame, ReferenceFrame::LocalWorldAligned);
-        let A = frame_classical_acceleration(
-            model,
-            data,
-            self.frame,
-            ReferenceFrame::LocalWorldAligned,
-        );
+        let (X_WF, V, A) = super::frame_motion(model, data, self.frame, jacobian);
         // Camera axes in W, a_i = R_WF C e_i.
         let axes = X_WF.rotation * self.basis;
         let p = Vector3::new(sample.value[0], sample.value[1], sample.value[2]);

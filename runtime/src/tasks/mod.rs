@@ -14,10 +14,15 @@ mod posture;
 
 use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
 
-use crate::dynamics::Data;
+use crate::dynamics::{
+    frame_classical_acceleration, frame_jacobian, frame_placement, frame_velocity, Data,
+    ReferenceFrame,
+};
+use crate::model::FrameId;
 use crate::model::Model;
 use crate::schedule::eval::ReferenceSample;
 use crate::schedule::task::{Axis, Feature};
+use crate::spatial::{Motion, Se3};
 
 pub use com::ComTask;
 pub use distance::{DistanceTask, DISTANCE_MIN};
@@ -361,4 +366,21 @@ impl TaskKernel {
             t.record_solution(forces, reference, space);
         }
     }
+}
+
+/// A frame's placement `X_WF` and its spatial velocity and classical acceleration (the drift
+/// `J̇ q̇`) in `LocalWorldAligned`, after `forward_kinematics(q, v, 0)`; its Jacobian in the
+/// same frame is written into `jacobian`.
+fn frame_motion(
+    model: &Model,
+    data: &mut Data,
+    frame: FrameId,
+    jacobian: &mut Matrix6xX<f64>,
+) -> (Se3, Motion, Motion) {
+    let world = ReferenceFrame::LocalWorldAligned;
+    let X_WF = frame_placement(model, data, frame);
+    frame_jacobian(model, data, frame, world, jacobian);
+    let V = frame_velocity(model, data, frame, world);
+    let A = frame_classical_acceleration(model, data, frame, world);
+    (X_WF, V, A)
 }

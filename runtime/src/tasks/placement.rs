@@ -2,9 +2,7 @@
 
 use nalgebra::{DVector, Matrix6xX, Rotation3, Vector3};
 
-use crate::dynamics::{
-    frame_classical_acceleration, frame_jacobian, frame_velocity, Data, ReferenceFrame,
-};
+use crate::dynamics::Data;
 use crate::model::{FrameId, Model};
 use crate::spatial::log3;
 
@@ -84,21 +82,7 @@ impl PlacementTask {
         jacobian: &mut Matrix6xX<f64>,
         space: &mut TaskSpace,
     ) {
-        let X_WF = crate::dynamics::frame_placement(model, data, self.frame);
-        frame_jacobian(
-            model,
-            data,
-            self.frame,
-            ReferenceFrame::LocalWorldAligned,
-            jacobian,
-        );
-        let V = frame_velocity(model, data, self.frame, ReferenceFrame::LocalWorldAligned);
-        let A = frame_classical_acceleration(
-            model,
-            data,
-            self.frame,
-            ReferenceFrame::LocalWorldAligned,
-        );
+        let (X_WF, V, A) = super::frame_motion(model, data, self.frame, jacobian);
         let current = log3(&X_WF.rotation);
         let R_ref = self.reference_rotation(reference, &current);
         // e_R = log(R R_refᵀ) in W (Bullo and Murray 1995, proportional-derivative on SO(3)).
