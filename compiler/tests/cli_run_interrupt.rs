@@ -2,7 +2,7 @@
 #![cfg(unix)]
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// How long the run may take to write its first rows on a loaded machine.
@@ -62,20 +62,21 @@ fn whole_rows(text: &str) -> usize {
     rows
 }
 
-#[test]
-fn a_killed_run_leaves_whole_rows_on_disk() {
+/// Writes the one-minute stand into `dir`, starts `sotc run` on it with its standard output and
+/// error given by `stdio`, and returns once [`ROWS_BEFORE_INTERRUPT`] rows are on disk: the
+/// child and the path of its log.
+fn start_long_run(dir: &Path, stdio: fn() -> Stdio) -> (Child, PathBuf) {
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../models/humanoid30/humanoid30.urdf")
         .canonicalize()
         .expect("the humanoid model exists");
-    let dir = std::env::temp_dir().join(format!("sotc-run-kill-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::create_dir_all(dir).expect("a scratch directory");
     let piece = dir.join("long_stand.sot");
     std::fs::write(
         &piece,
         LONG_STAND.replace("URDF", &urdf.display().to_string()),
     )
-    .unwrap();
+    .expect("the piece is written");
     let out = dir.join("out");
     let mut child = Command::new(env!("CARGO_BIN_EXE_sotc"))
         .arg("run")
@@ -83,51 +84,8 @@ fn a_killed_run_leaves_whole_rows_on_disk() {
         .arg("--out")
         .arg(&out)
         .env("NO_COLOR", "1")
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("sotc starts");
-    let log = out.join("log.csv");
-    let start = Instant::now();
-    while rows_on_disk(&log) < ROWS_BEFORE_INTERRUPT {
-        assert!(
-            start.elapsed() < START_TIMEOUT,
-            "no rows in {START_TIMEOUT:?}"
-        );
-        assert!(child.try_wait().unwrap().is_none(), "sotc exited early");
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    // SIGKILL cannot be handled: what is on disk is what the writer flushed before.
-    child.kill().expect("the child is killed");
-    let status = child.wait().expect("sotc is reaped");
-    assert!(!status.success());
-    let rows = whole_rows(&std::fs::read_to_string(&log).expect("the log"));
-    assert!(rows >= ROWS_BEFORE_INTERRUPT);
-    std::fs::remove_dir_all(&dir).expect("the scratch directory is removed");
-}
-
-#[test]
-fn sigint_stops_the_run_with_a_complete_log_and_both_summaries() {
-    let urdf = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../models/humanoid30/humanoid30.urdf")
-        .canonicalize()
-        .expect("the humanoid model exists");
-    let dir = scratch_dir();
-    let piece = dir.join("long_stand.sot");
-    std::fs::write(
-        &piece,
-        LONG_STAND.replace("URDF", &urdf.display().to_string()),
-    )
-    .unwrap();
-    let out = dir.join("out");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_sotc"))
-        .arg("run")
-        .arg(&piece)
-        .arg("--out")
-        .arg(&out)
-        .env("NO_COLOR", "1")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
+        .stdout(stdio())
+        .stderr(stdio())
         .spawn()
         .expect("sotc starts");
     let log = out.join("log.csv");
@@ -143,6 +101,27 @@ fn sigint_stops_the_run_with_a_complete_log_and_both_summaries() {
         );
         std::thread::sleep(Duration::from_millis(20));
     }
+    (child, log)
+}
+
+#[test]
+fn a_killed_run_leaves_whole_rows_on_disk() {
+    let dir = std::env::temp_dir().join(format!("sotc-run-kill-{}", std::process::id()));
+    let (mut child, log) = start_long_run(&dir, Stdio::null);
+    // SIGKILL cannot be handled: what is on disk is what the writer flushed before.
+    child.kill().expect("the child is killed");
+    let status = child.wait().expect("sotc is reaped");
+    assert!(!status.success());
+    let rows = whole_rows(&std::fs::read_to_string(&log).expect("the log"));
+    assert!(rows >= ROWS_BEFORE_INTERRUPT);
+    std::fs::remove_dir_all(&dir).expect("the scratch directory is removed");
+}
+
+#[test]
+fn sigint_stops_the_run_with_a_complete_log_and_both_summaries() {
+    let dir = scratch_dir();
+    let (child, log) = start_long_run(&dir, Stdio::piped);
+    let out = dir.join("out");
     let pid = libc::pid_t::try_from(child.id()).expect("a pid");
     // SAFETY: `kill` has no memory effects; `pid` is our own child, which has not been reaped.
     assert_eq!(unsafe { libc::kill(pid, libc::SIGINT) }, 0);
