@@ -283,46 +283,19 @@ pub fn run_in_sim_with<O>(
     model: &Model,
     schedule: &Schedule,
     options: RunOptions,
-    mut observe: O,
+    observe: O,
 ) -> RunSummary
 where
     O: FnMut(&CycleSample, [Vector3<f64>; 2]),
 {
-    let mut controller = Controller::new(
-        model.clone(),
+    run_on(
+        model,
         schedule,
         &Trajectories::default(),
-        ControllerOptions::default(),
-    )
-    .expect("controller builds");
-    let mut sim = simulator(model);
-    let stop = AtomicBool::new(false);
-    let mut feet_model = sot_runtime::dynamics::Data::new(model);
-    let (l, r) = (
-        model.frame_id("l_sole").unwrap(),
-        model.frame_id("r_sole").unwrap(),
-    );
-    let summary = run(
-        &mut controller,
-        &mut sim,
-        schedule,
+        simulator(model),
         options,
+        ControllerOptions::default(),
         None::<&mut std::io::Sink>,
-        &stop,
-        |sample| {
-            sot_runtime::dynamics::forward_kinematics_positions(
-                model,
-                &mut feet_model,
-                &sample.state.q,
-            );
-            let feet = [
-                sot_runtime::dynamics::frame_placement(model, &feet_model, l).translation,
-                sot_runtime::dynamics::frame_placement(model, &feet_model, r).translation,
-            ];
-            observe(sample, feet)
-        },
+        observe,
     )
-    .expect("run completes");
-    println!("{summary}");
-    summary
 }
