@@ -11,7 +11,7 @@ mod scenario_support;
 use std::sync::atomic::AtomicBool;
 
 use nalgebra::{DVector, Vector3};
-use scenario_support::{double_support, humanoid, phased, posture, simulator, task};
+use scenario_support::{double_support, humanoid, phased, posture, simulator, task, with_frame};
 use sot_runtime::backend::Backend;
 use sot_runtime::controller::{Controller, ControllerOptions};
 use sot_runtime::dynamics::{com, forward_kinematics_positions, frame_placement, Data};
@@ -61,33 +61,6 @@ fn com_hold() -> String {
         30.0,
         r#"{"kind": "initial"}"#,
     )
-}
-
-/// `schedule` with `frame` added to its frame table and set as the frame of task `task_name`.
-fn with_frame(schedule: &Schedule, model: &Model, frame: &str, task_name: &str) -> Schedule {
-    let mut json: serde_json::Value =
-        serde_json::from_str(&schedule.to_json_string()).expect("schedule JSON");
-    let id = model.frame_id(frame).expect("frame exists").0;
-    let entry = serde_json::json!({"name": frame, "index": id});
-    let frames = json["frames"].as_array_mut().expect("frames table");
-    frames.push(entry.clone());
-    frames.sort_by_key(|f| f["index"].as_u64());
-    // The text form writes each task once, in the top-level table; phases index it.
-    for t in json["tasks"].as_array_mut().expect("tasks table") {
-        if t["name"] == task_name {
-            t["feature"]["frame"] = entry.clone();
-        }
-    }
-    for phase in json["phases"].as_array_mut().expect("phases") {
-        for level in phase["levels"].as_array_mut().expect("levels") {
-            for t in level["tasks"].as_array_mut().expect("tasks") {
-                if t["name"] == task_name {
-                    t["feature"]["frame"] = entry.clone();
-                }
-            }
-        }
-    }
-    Schedule::from_json_str(&json.to_string()).expect("schedule is valid")
 }
 
 /// The humanoid on the ground with the joints of `bends` at their angles (rad).

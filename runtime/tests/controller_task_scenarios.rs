@@ -6,7 +6,7 @@
 mod scenario_support;
 
 use nalgebra::Vector3;
-use scenario_support::{double_support, humanoid, posture, run_in_sim, task};
+use scenario_support::{double_support, humanoid, posture, run_in_sim, task, with_frame};
 use sot_runtime::model::Model;
 
 /// Largest horizontal foot displacement allowed (m).
@@ -36,38 +36,6 @@ fn com_hold() -> String {
         30.0,
         r#"{"kind": "initial"}"#,
     )
-}
-
-/// `schedule` with `frame` added to its frame table and set as the frame of task `task_name`.
-fn with_frame(
-    schedule: &sot_runtime::schedule::Schedule,
-    model: &Model,
-    frame: &str,
-    task_name: &str,
-) -> sot_runtime::schedule::Schedule {
-    let mut json: serde_json::Value =
-        serde_json::from_str(&schedule.to_json_string()).expect("schedule JSON");
-    let id = model.frame_id(frame).expect("frame exists").0;
-    let entry = serde_json::json!({"name": frame, "index": id});
-    let frames = json["frames"].as_array_mut().expect("frames table");
-    frames.push(entry.clone());
-    frames.sort_by_key(|f| f["index"].as_u64());
-    // The text form writes each task once, in the top-level table; phases index it.
-    for t in json["tasks"].as_array_mut().expect("tasks table") {
-        if t["name"] == task_name {
-            t["feature"]["frame"] = entry.clone();
-        }
-    }
-    for phase in json["phases"].as_array_mut().expect("phases") {
-        for level in phase["levels"].as_array_mut().expect("levels") {
-            for t in level["tasks"].as_array_mut().expect("tasks") {
-                if t["name"] == task_name {
-                    t["feature"]["frame"] = entry.clone();
-                }
-            }
-        }
-    }
-    sot_runtime::schedule::Schedule::from_json_str(&json.to_string()).expect("schedule is valid")
 }
 
 #[test]
