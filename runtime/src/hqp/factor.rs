@@ -252,35 +252,16 @@ impl Factor {
     ) -> usize {
         let (n, r0) = (self.n, self.rank);
         let mut m = 0;
-        // A dense row waits for a second one: the pair's `row Y` takes one pass over `Y`.
-        let mut pending: Option<(usize, &[f64])> = None;
+        let mut pending = None;
         for (row, z_part, tag) in rows {
-            let w = &mut self.block[m * n..(m + 1) * n];
-            w[r0..].copy_from_slice(&z_part[..n - r0]);
-            if is_sparse(row) {
-                dot_rows_sparse(&mut w[..r0], &self.qt, n, row);
-            } else if let Some((first, first_row)) = pending.take() {
-                let (head, tail) = self.block.split_at_mut(m * n);
-                let y = &self.qt[..r0 * n];
-                let out_first = &mut head[first * n..first * n + r0];
-                dot_rows2(out_first, &mut tail[..r0], y, n, first_row, row);
-            } else {
-                pending = Some((m, row));
-            }
+            self.block[m * n + r0..(m + 1) * n].copy_from_slice(&z_part[..n - r0]);
+            self.block_coordinates(m, row, r0, &mut pending);
             self.block_norm[m] = norm(row);
             // The tag waits in the tags list, past the rows held, until its row is added.
             self.tags.push(tag);
             m += 1;
         }
-        if let Some((first, first_row)) = pending {
-            dot_rows(
-                &mut self.block[first * n..first * n + r0],
-                &self.qt,
-                n,
-                0,
-                first_row,
-            );
-        }
+        self.finish_coordinates(pending, r0);
         self.reflect_block(m, added)
     }
 
@@ -295,34 +276,60 @@ impl Factor {
     ) -> usize {
         let n = self.n;
         let mut m = 0;
-        let mut pending: Option<(usize, &[f64])> = None;
+        let mut pending = None;
         for (row, tag) in rows {
-            let w = &mut self.block[m * n..(m + 1) * n];
-            if self.identity {
-                w.copy_from_slice(row);
-            } else if is_sparse(row) {
-                dot_rows_sparse(w, &self.qt, n, row);
-            } else if let Some((first, first_row)) = pending.take() {
-                let (head, tail) = self.block.split_at_mut(m * n);
-                let out_first = &mut head[first * n..(first + 1) * n];
-                dot_rows2(out_first, &mut tail[..n], &self.qt, n, first_row, row);
-            } else {
-                pending = Some((m, row));
-            }
+            self.block_coordinates(m, row, n, &mut pending);
             self.block_norm[m] = norm(row);
             self.tags.push(tag);
             m += 1;
         }
-        if let Some((first, first_row)) = pending {
+        self.finish_coordinates(pending, n);
+        self.reflect_block(m, added)
+    }
+
+    /// Writes the first `cols` coordinates `row Q` of `row` into row `m` of the block. A dense
+    /// row waits in `pending` for a second one, so that the pair takes one pass over `Q`;
+    /// [`Factor::finish_coordinates`] writes the one left waiting.
+    fn block_coordinates<'a>(
+        &mut self,
+        m: usize,
+        row: &'a [f64],
+        cols: usize,
+        pending: &mut Option<(usize, &'a [f64])>,
+    ) {
+        let n = self.n;
+        if self.identity {
+            self.block[m * n..m * n + cols].copy_from_slice(&row[..cols]);
+        } else if is_sparse(row) {
+            dot_rows_sparse(&mut self.block[m * n..m * n + cols], &self.qt, n, row);
+        } else if let Some((first, first_row)) = pending.take() {
+            let (head, tail) = self.block.split_at_mut(m * n);
+            let out_first = &mut head[first * n..first * n + cols];
+            dot_rows2(
+                out_first,
+                &mut tail[..cols],
+                &self.qt[..cols * n],
+                n,
+                first_row,
+                row,
+            );
+        } else {
+            *pending = Some((m, row));
+        }
+    }
+
+    /// The coordinates of the row [`Factor::block_coordinates`] left waiting, if any.
+    fn finish_coordinates(&mut self, pending: Option<(usize, &[f64])>, cols: usize) {
+        if let Some((first, row)) = pending {
+            let n = self.n;
             dot_rows(
-                &mut self.block[first * n..(first + 1) * n],
+                &mut self.block[first * n..first * n + cols],
                 &self.qt,
                 n,
                 0,
-                first_row,
+                row,
             );
         }
-        self.reflect_block(m, added)
     }
 
     /// Capacity of [`Factor::add_block`] and [`Factor::add_rows`], in rows.
