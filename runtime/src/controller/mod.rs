@@ -369,13 +369,9 @@ impl Controller {
             self.tau_full.gemv(1.0, &self.data.M, &self.output.ddq, 0.0);
             self.tau_full += &self.data.nle;
             let x_f = &solution.x[nv..];
-            for (i, tau) in self.tau_full.iter_mut().enumerate() {
-                let mut g = 0.0;
-                for (j, f) in x_f.iter().enumerate() {
-                    g += stack.force_map[(i, j)] * f;
-                }
-                *tau -= g;
-            }
+            let f = nalgebra::DVectorView::from_slice(x_f, x_f.len());
+            self.tau_full
+                .gemv(-1.0, &stack.force_map.columns(0, x_f.len()), &f, 1.0);
             for (k, &iv) in self.actuated_v.iter().enumerate() {
                 self.output.tau[k] = self.tau_full[iv];
                 if self.tau_full[iv].abs() >= self.options.saturation_fraction * self.effort[k] {
