@@ -57,17 +57,8 @@ fn rigid(offset: &Se3) -> RigidOffset {
 
 /// The full-space index (`x y z rx ry rz`, or the component) of each selected component.
 fn full_indices(feature: &Feature, dim: usize) -> Vec<usize> {
-    use sot_runtime::schedule::Axis;
-    let index = |axis: &Axis| match axis {
-        Axis::X => 0,
-        Axis::Y => 1,
-        Axis::Z => 2,
-        Axis::Rx => 3,
-        Axis::Ry => 4,
-        Axis::Rz => 5,
-    };
     match feature.axes() {
-        Some(axes) => axes.iter().map(index).collect(),
+        Some(axes) => axes.iter().map(|axis| axis.pose_index()).collect(),
         None => (0..dim).collect(),
     }
 }

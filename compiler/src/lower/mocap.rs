@@ -16,7 +16,7 @@ use sot_lang::ast::{Argument, Expr, ExprKind};
 use sot_lang::suggest::did_you_mean;
 use sot_runtime::schedule::robot::content_hash;
 use sot_runtime::schedule::sampled::SampledTable;
-use sot_runtime::schedule::{Axis, Feature, Generator, Interpolation};
+use sot_runtime::schedule::{Feature, Generator, Interpolation};
 use sot_runtime::spatial::log3;
 
 use super::bvh::{Bvh, Channel};
@@ -34,13 +34,7 @@ enum Target<'a> {
 /// The indices among `x, y, z` (or `rx, ry, rz`) of a point or rotation feature's axes.
 fn axis_indices(feature: &Feature) -> Vec<usize> {
     feature.axes().map_or(vec![0, 1, 2], |axes| {
-        axes.iter()
-            .map(|axis| match axis {
-                Axis::X | Axis::Rx => 0,
-                Axis::Y | Axis::Ry => 1,
-                Axis::Z | Axis::Rz => 2,
-            })
-            .collect()
+        axes.iter().map(|axis| axis.component()).collect()
     })
 }
 

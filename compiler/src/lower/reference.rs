@@ -14,7 +14,7 @@ use sot_lang::ast::{BinaryOp, Expr, ExprKind};
 use sot_runtime::schedule::reference::InitialMarker;
 use sot_runtime::schedule::sampled::SampledTable;
 use sot_runtime::schedule::{
-    AnchoredKnot, Axis, Feature, Generator, Interpolation, Knot, KnotValue, TimeExpr,
+    AnchoredKnot, Feature, Generator, Interpolation, Knot, KnotValue, TimeExpr,
 };
 use sot_runtime::spatial::{log3, Se3};
 
@@ -33,14 +33,7 @@ fn selection(feature: &Feature) -> Option<Vec<usize>> {
     let rotation_only = matches!(feature, Feature::Orientation { .. });
     Some(
         axes.iter()
-            .map(|axis| match axis {
-                Axis::X => 0,
-                Axis::Y => 1,
-                Axis::Z => 2,
-                Axis::Rx => 3,
-                Axis::Ry => 4,
-                Axis::Rz => 5,
-            })
+            .map(|axis| axis.pose_index())
             .map(|index| if rotation_only { index - 3 } else { index })
             .collect(),
     )

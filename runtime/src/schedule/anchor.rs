@@ -120,14 +120,7 @@ impl CompiledAnchor {
 /// The index of each of the feature's selected components in the full space `[x y z rx ry
 /// rz]` of a pose (a point feature's components are `x y z`); identity for other features.
 pub(super) fn selection(feature: &Feature, dim: usize) -> Vec<usize> {
-    let full = |axis: &Axis| match axis {
-        Axis::X => 0,
-        Axis::Y => 1,
-        Axis::Z => 2,
-        Axis::Rx => 3,
-        Axis::Ry => 4,
-        Axis::Rz => 5,
-    };
+    let full = |axis: &Axis| axis.pose_index();
     match feature {
         Feature::Com { axes }
         | Feature::Position { axes, .. }

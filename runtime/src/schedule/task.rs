@@ -68,6 +68,24 @@ impl Axis {
         matches!(self, Axis::Rx | Axis::Ry | Axis::Rz)
     }
 
+    /// The index of the axis in the full space `[x y z rx ry rz]` of a pose.
+    pub fn pose_index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+            Axis::Rx => 3,
+            Axis::Ry => 4,
+            Axis::Rz => 5,
+        }
+    }
+
+    /// The index of the axis among the three of its kind (`x`, `rx` 0; `y`, `ry` 1; `z`, `rz`
+    /// 2).
+    pub fn component(self) -> usize {
+        self.pose_index() % 3
+    }
+
     /// The axis as it is written in the format (`x` … `rz`).
     pub fn as_str(self) -> &'static str {
         match self {

@@ -145,13 +145,7 @@ pub enum KernelError {
 }
 
 fn axis_indices(axes: &[Axis]) -> Vec<usize> {
-    axes.iter()
-        .map(|axis| match axis {
-            Axis::X | Axis::Rx => 0,
-            Axis::Y | Axis::Ry => 1,
-            Axis::Z | Axis::Rz => 2,
-        })
-        .collect()
+    axes.iter().map(|axis| axis.component()).collect()
 }
 
 impl TaskKernel {
