@@ -370,7 +370,14 @@ impl Factor {
             count += 1;
         }
         if self.chain.len() >= WY_MIN_CHAIN {
-            reflect_columns_wy(&mut self.qt, n, &self.chain, &self.block, &mut self.wy);
+            reflect_columns_wy(
+                &mut self.qt,
+                n,
+                &self.chain,
+                &self.block,
+                &mut self.wy,
+                self.identity,
+            );
         } else {
             reflect_columns_chain(
                 &mut self.qt,

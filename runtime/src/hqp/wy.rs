@@ -53,13 +53,15 @@ impl WyScratch {
 /// The same as [`super::kernels::reflect_columns_chain`]: the chain `chain[j] = (b, r₀ + j, τⱼ)`
 /// of Householder vectors `vectors[b, r₀ + j..stride]` (row-major with row length `stride`,
 /// leading entry 1) reflects the rows `r₀..` of `data` in order, `data ← H_{k−1} ⋯ H₀ data`.
-/// The chain must fit `scratch`.
+/// The chain must fit `scratch`. With `identity`, `data` is the identity (and `r₀ = 0`): then
+/// `Uᵀ B = Uᵀ` needs no product, which saves a third of the flops.
 pub fn reflect_columns_wy(
     data: &mut [f64],
     stride: usize,
     chain: &[(usize, usize, f64)],
     vectors: &[f64],
     scratch: &mut WyScratch,
+    identity: bool,
 ) {
     let Some(&(_, r0, _)) = chain.first() else {
         return;
@@ -99,7 +101,14 @@ pub fn reflect_columns_wy(
         }
     }
     let b = &mut data[r0 * stride..];
-    apply(b, stride, &Chain { k, m, ut, u, t }, w);
+    let chain = Chain { k, m, ut, u, t };
+    if identity {
+        debug_assert!(r0 == 0 && m == stride);
+        w[..k * stride].copy_from_slice(ut);
+        apply_to_product(b, stride, &chain, w);
+    } else {
+        apply(b, stride, &chain, w);
+    }
 }
 
 /// The WY form of a chain of `k` reflections of `m` rows, row-major.
@@ -113,6 +122,35 @@ struct Chain<'a> {
     u: &'a [f64],
     /// `T (k × k)`.
     t: &'a [f64],
+}
+
+/// [`apply`] given `W = Uᵀ B` in the first `k n` entries of `w`.
+fn apply_to_product(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let fma = std::arch::is_x86_feature_detected!("fma");
+        if fma && std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F and FMA, checked at run time just above.
+            return unsafe { finish_avx512(b, n, chain, w) };
+        }
+        if fma && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 and FMA, checked at run time just above.
+            return unsafe { finish_avx2(b, n, chain, w) };
+        }
+    }
+    finish_body(b, n, chain, w)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,fma")]
+unsafe fn finish_avx512(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
+    finish_body(b, n, chain, w)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn finish_avx2(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
+    finish_body(b, n, chain, w)
 }
 
 #[inline(always)]
@@ -147,10 +185,17 @@ unsafe fn apply_avx2(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) 
 /// `B ← B − U Tᵀ Uᵀ B` with `B (m × n)` row-major.
 #[inline(always)]
 fn apply_body(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
-    let Chain { k, m, ut, u, t } = *chain;
-    let (w, v) = w.split_at_mut(k * n);
+    let Chain { k, m, u, .. } = *chain;
     // W = Uᵀ B: W[j] sums the rows i ≥ j of B, where uⱼ may be nonzero.
-    tiled_product::<true>(w, k, b, n, m, Terms::From, u, k);
+    tiled_product::<true>(&mut w[..k * n], k, b, n, m, Terms::From, u, k);
+    finish_body(b, n, chain, w);
+}
+
+/// `B ← B − U Tᵀ W` given `W = Uᵀ B` in the first `k n` entries of `w`.
+#[inline(always)]
+fn finish_body(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
+    let Chain { k, m, ut, t, .. } = *chain;
+    let (w, v) = w.split_at_mut(k * n);
     // V = Tᵀ W (T is upper triangular), then B −= U V (U lower trapezoidal).
     tiled_product::<true>(v, k, w, n, k, Terms::UpTo, t, k);
     tiled_product::<false>(b, m, v, n, k, Terms::UpTo, ut, m);
@@ -305,10 +350,45 @@ mod tests {
             }
             let mut blocked = data;
             let mut scratch = WyScratch::new(k, n);
-            reflect_columns_wy(&mut blocked, n, &chain, &vectors, &mut scratch);
+            reflect_columns_wy(&mut blocked, n, &chain, &vectors, &mut scratch, false);
             let scale = single.iter().fold(0.0f64, |s, x| s.max(x.abs()));
             for (a, b) in blocked.iter().zip(&single) {
                 assert!((a - b).abs() <= 1e-12 * scale, "{n} {r0} {k}: {a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_wy_form_of_the_identity_equals_the_reflections_one_by_one() {
+        for (n, k) in [(7, 6), (23, 9), (70, 18)] {
+            let mut identity = vec![0.0; n * n];
+            for i in 0..n {
+                identity[i * n + i] = 1.0;
+            }
+            let mut vectors = vec![0.0; k * n];
+            let mut chain = Vec::new();
+            for j in 0..k {
+                let v = &mut vectors[j * n + j..(j + 1) * n];
+                for (i, x) in v.iter_mut().enumerate() {
+                    *x = ((i * 5 + j * 3) % 7) as f64 - 3.0 + 0.2;
+                }
+                let (tau, _) = householder(v);
+                chain.push((j, j, tau));
+            }
+            let mut single = identity.clone();
+            let mut sum = vec![0.0; n];
+            for &(b, r, tau) in &chain {
+                let v = &vectors[b * n + r..(b + 1) * n];
+                reflect_columns(&mut single, n, r, v, tau, &mut sum);
+            }
+            let mut scratch = WyScratch::new(k, n);
+            let mut general = identity.clone();
+            reflect_columns_wy(&mut general, n, &chain, &vectors, &mut scratch, false);
+            let mut special = identity;
+            reflect_columns_wy(&mut special, n, &chain, &vectors, &mut scratch, true);
+            for ((a, b), c) in special.iter().zip(&single).zip(&general) {
+                assert!((a - b).abs() <= 1e-13, "{n} {k}: {a} vs {b}");
+                assert!((a - c).abs() <= 1e-13, "{n} {k}: {a} vs {c}");
             }
         }
     }
