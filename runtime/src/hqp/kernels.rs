@@ -159,11 +159,61 @@ fn reflect_rows_body(
     v: &[f64],
     tau: f64,
 ) {
-    for i in rows {
-        let row = &mut data[i * stride + col..i * stride + col + v.len()];
+    let width = v.len();
+    let mut i = rows.start;
+    // Four rows per pass: each chunk of `v` is loaded once for four products and four updates,
+    // and the four sums are independent. Each product sums as `dot` does, so the results are
+    // those of one row at a time.
+    while i + 4 <= rows.end {
+        let block = &mut data[i * stride..(i + 3) * stride + col + width];
+        let (r0, rest) = block.split_at_mut(stride);
+        let (r1, rest) = rest.split_at_mut(stride);
+        let (r2, r3) = rest.split_at_mut(stride);
+        let mut quad = [
+            &mut r0[col..col + width],
+            &mut r1[col..col + width],
+            &mut r2[col..col + width],
+            &mut r3[col..col + width],
+        ];
+        let sums = dot4(&quad, v);
+        for (row, s) in quad.iter_mut().zip(sums) {
+            axpy(-tau * s, v, row);
+        }
+        i += 4;
+    }
+    for i in i..rows.end {
+        let row = &mut data[i * stride + col..i * stride + col + width];
         let s = tau * dot(row, v);
         axpy(-s, v, row);
     }
+}
+
+/// `[dot(rows[0], v), …, dot(rows[3], v)]`, each summed in the order of [`dot`].
+#[inline(always)]
+fn dot4(rows: &[&mut [f64]; 4], v: &[f64]) -> [f64; 4] {
+    let n = v.len();
+    let full = n - n % 8;
+    let mut acc = [[0.0f64; 8]; 4];
+    let mut c = 0;
+    while c < full {
+        let x: &[f64; 8] = v[c..c + 8].try_into().expect("a chunk");
+        for (a, row) in acc.iter_mut().zip(rows.iter()) {
+            let y: &[f64; 8] = row[c..c + 8].try_into().expect("a chunk");
+            for l in 0..8 {
+                a[l] += y[l] * x[l];
+            }
+        }
+        c += 8;
+    }
+    let mut out = [0.0; 4];
+    for ((o, a), row) in out.iter_mut().zip(&acc).zip(rows.iter()) {
+        let mut s = ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]));
+        for (y, x) in row[full..n].iter().zip(&v[full..]) {
+            s += y * x;
+        }
+        *o = s;
+    }
+    out
 }
 
 #[cfg(target_arch = "x86_64")]
