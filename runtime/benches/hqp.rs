@@ -5,6 +5,11 @@
 //! variables, 18 + 42 rows on top, 90 limit rows, CoM 2 and posture 30 rows) runs cold and
 //! warm too; clarabel's cascade fails on it (a numerical error at the CoM level), so it has no
 //! baseline here.
+//!
+//! `qr_of_active_set` is a floor, not a baseline: one Householder QR (nalgebra, no `Q` formed)
+//! of the rows that hold the benchmark stack's optimum (every equality row and every active
+//! inequality row, 73 × 70). Any exact active-set method factorises those rows at least once per
+//! solve, since every coefficient changes from one cycle to the next.
 
 #[path = "../tests/hqp_support/mod.rs"]
 mod hqp_support;
@@ -49,6 +54,29 @@ fn hqp_warm(bencher: Bencher) {
         cycle = (cycle + 1) % cycles.len();
         solver.solve(&cycles[cycle]).iterations
     });
+}
+
+/// One QR of the rows active at the benchmark stack's optimum (see the module comment).
+#[divan::bench]
+fn qr_of_active_set(bencher: Bencher) {
+    let problem = humanoid_problem(SEED, 0, 0.0);
+    let mut solver = Solver::for_problem(&problem);
+    let solution = solver.solve(&problem);
+    let mut rows: Vec<&[f64]> = Vec::new();
+    for (level, report) in problem.levels.iter().zip(&solution.levels) {
+        rows.extend((0..level.equalities.rows()).map(|i| level.equalities.a.row(i)));
+        rows.extend(
+            report
+                .active
+                .iter()
+                .map(|a| level.inequalities.c.row(a.row)),
+        );
+    }
+    let n = problem.n();
+    let active = nalgebra::DMatrix::from_fn(rows.len(), n, |i, j| rows[i][j]);
+    bencher
+        .with_inputs(|| active.clone())
+        .bench_local_values(|m| m.qr());
 }
 
 /// The baseline: one clarabel QP per level, then the least-norm QP.
