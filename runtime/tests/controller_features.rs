@@ -311,11 +311,15 @@ fn a_distance_limit_stops_one_hand_pulled_to_the_other() {
         closest <= PALMS_MIN + HIT_MARGIN,
         "the limit was never reached: closest {closest} m"
     );
+    // `reach` and `hold` share level 4 and end with errors within 1 % of each other (RMS
+    // 5.63e-2 and 5.58e-2 m), so the level's diagnostic may name either: what matters is that it
+    // names the distance limit that blocks them.
     let diagnostics = controller.diagnostics();
     assert!(
-        diagnostics
-            .iter()
-            .any(|d| d.message.contains("`reach`") && d.message.contains("`palms` rows `distance`")),
+        diagnostics.iter().any(|d| {
+            (d.message.contains("`reach` (level 4)") || d.message.contains("`hold` (level 4)"))
+                && d.message.contains("`palms` rows `distance`")
+        }),
         "the diagnostics name the distance limit: {diagnostics:#?}"
     );
 }

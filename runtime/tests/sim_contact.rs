@@ -8,6 +8,7 @@ use nalgebra::{DVector, UnitQuaternion, Vector3, Vector6};
 use sim_support::test_model;
 use sot_runtime::backend::FaultKind;
 use sot_runtime::model::BaseKind;
+use sot_runtime::sim::solver::{solve, Block, SolverSettings};
 use sot_runtime::sim::{Ground, JointProperties, Push, SimOptions, Simulator};
 
 const G: f64 = 9.81;
@@ -248,4 +249,124 @@ fn armature_adds_to_the_inertia_of_its_joint() {
     let m = nalgebra::Matrix2::new(m11, m12, m12, m22);
     let expected = m.try_inverse().unwrap() * -gravity * 1e-3;
     assert!((sim.v()[0] - expected[0]).abs() < 1e-12 && (sim.v()[1] - expected[1]).abs() < 1e-12);
+}
+
+/// The contact problem of `fixtures/contact/yoga_two_feet.txt`: `W`, `b`, the warm start and
+/// the blocks.
+fn captured_problem() -> (nalgebra::DMatrix<f64>, Vec<f64>, Vec<f64>, Vec<Block>) {
+    let text = include_str!("fixtures/contact/yoga_two_feet.txt");
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let numbers = |line: &str| -> Vec<f64> {
+        line.split_whitespace()
+            .map(|x| x.parse().expect("a number"))
+            .collect()
+    };
+    let m: usize = lines.next().expect("m").trim().parse().expect("m");
+    let mut w = nalgebra::DMatrix::zeros(m, m);
+    for i in 0..m {
+        for (j, x) in numbers(lines.next().expect("a row of W"))
+            .into_iter()
+            .enumerate()
+        {
+            w[(i, j)] = x;
+        }
+    }
+    let b = numbers(lines.next().expect("b"));
+    let warm = numbers(lines.next().expect("the warm start"));
+    let blocks = lines
+        .map(|line| {
+            let fields: Vec<f64> = line
+                .split(|c: char| c == ',' || c == '{' || c == '}' || c.is_whitespace())
+                .filter_map(|x| x.parse().ok())
+                .collect();
+            Block::Contact {
+                row: fields[0] as usize,
+                mu: fields[1],
+                target: fields[2],
+            }
+        })
+        .collect();
+    (w, b, warm, blocks)
+}
+
+#[test]
+fn the_contact_solver_stops_at_its_accuracy_floor_when_redundant_corners_cycle() {
+    let (w, b, warm, blocks) = captured_problem();
+    let m = b.len();
+    let velocity = |lambda: &[f64]| -> Vec<f64> {
+        (0..m)
+            .map(|i| b[i] + (0..m).map(|j| w[(i, j)] * lambda[j]).sum::<f64>())
+            .collect()
+    };
+    // Sweeps 2000 and 2001 from the warm start: the updates still move their rows by more than
+    // the tolerance (|Δλᵢ| Wᵢᵢ), along impulses that move no velocity: the per-row test alone
+    // never stops (it failed on this problem at 1000 and at 20 000 sweeps).
+    let sweeps = |count: usize| {
+        let mut lambda = warm.clone();
+        let settings = SolverSettings {
+            max_iterations: count,
+            tolerance: 0.0,
+        };
+        solve(
+            &w,
+            &b,
+            &blocks,
+            &mut lambda,
+            &mut vec![0.0; 2 * m],
+            settings,
+        );
+        lambda
+    };
+    let (a, c) = (sweeps(2000), sweeps(2001));
+    let per_row = (0..m)
+        .map(|i| (c[i] - a[i]).abs() * w[(i, i)])
+        .fold(0.0, f64::max);
+    let moved: Vec<f64> = (0..m).map(|i| c[i] - a[i]).collect();
+    let settled = (0..m)
+        .map(|i| (0..m).map(|j| w[(i, j)] * moved[j]).sum::<f64>().abs())
+        .fold(0.0, f64::max);
+    let tolerance = SolverSettings::default().tolerance;
+    assert!(
+        per_row > tolerance,
+        "the corners no longer drift: {per_row:e}"
+    );
+    assert!(settled < 1e-12, "velocities still move: {settled:e}");
+    // The solver stops well before its cap, once the velocities have settled, at a solution of
+    // the contact problem.
+    let mut lambda = warm.clone();
+    let report = solve(
+        &w,
+        &b,
+        &blocks,
+        &mut lambda,
+        &mut vec![0.0; 2 * m],
+        SolverSettings::default(),
+    );
+    println!("{report:?}");
+    assert!(report.converged, "{report:?}");
+    assert!(report.iterations < 100, "{report:?}");
+    let u = velocity(&lambda);
+    for block in &blocks {
+        let Block::Contact { row, mu, target } = *block else {
+            unreachable!()
+        };
+        let (ln, lt) = (
+            lambda[row],
+            (lambda[row + 1].powi(2) + lambda[row + 2].powi(2)).sqrt(),
+        );
+        let gap = u[row] - target;
+        let slip = (u[row + 1].powi(2) + u[row + 2].powi(2)).sqrt();
+        assert!(
+            ln >= 0.0 && gap > -1e-6,
+            "row {row}: λn {ln:e}, un − target {gap:e}"
+        );
+        assert!(ln * gap.abs() < 1e-7, "row {row}: not complementary");
+        assert!(
+            lt <= mu * ln * (1.0 + 1e-9) + 1e-12,
+            "row {row}: outside the cone"
+        );
+        if lt < mu * ln * (1.0 - 1e-6) {
+            assert!(slip < 1e-6, "row {row}: slips {slip:e} inside the cone");
+        }
+    }
 }

@@ -84,6 +84,9 @@ pub(crate) struct Workspace {
     pub b: Vec<f64>,
     /// Impulses of each row (N·s), (rows).
     pub lambda: Vec<f64>,
+    /// Scratch of the contact solver: the row velocities and their values at the start of a
+    /// sweep, `(2 rows)`.
+    pub sweep: Vec<f64>,
     /// Blocks of the current problem.
     pub blocks: Vec<Block>,
     /// Candidate of each contact block of the current problem.
@@ -306,6 +309,7 @@ impl Simulator {
                 row_dof: vec![0; rows],
                 b: vec![0.0; rows],
                 lambda: vec![0.0; rows],
+                sweep: vec![0.0; 2 * rows],
                 blocks: Vec::with_capacity(rows),
                 active: Vec::with_capacity(candidates.len()),
                 distance: vec![0.0; candidates.len()],

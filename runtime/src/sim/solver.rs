@@ -46,14 +46,28 @@ pub enum Block {
     },
 }
 
+/// Velocity change over a sweep, as a fraction of the tolerance, under which the iteration has
+/// stopped making progress.
+pub const STALL_FRACTION: f64 = 1e-3;
+
+/// Largest fixed-point residual, as a multiple of the tolerance, at which a solve that has
+/// stopped making progress counts as converged.
+pub const STALL_FACTOR: f64 = 10.0;
+
 /// Stopping rule of the solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
     /// Iteration cap; reaching it without convergence is a counted fault.
     pub max_iterations: usize,
-    /// Converged when no row's velocity moved by more than this in a sweep (m/s or rad/s):
-    /// `|Δλ_i| W_ii ≤ tolerance`. A velocity test, unlike an impulse test, ignores the drift of
-    /// redundant contacts (four corners of a face) along impulses that change no velocity.
+    /// Converged when no update of a sweep moved its row's own velocity by more than this (m/s
+    /// or rad/s): `|Δλ_i| W_ii ≤ tolerance`, the fixed-point residual of the iteration.
+    ///
+    /// Redundant contacts (the four coplanar corners of a sole) can settle into a cycle in
+    /// which every sweep moves the impulses along directions that change no velocity while each
+    /// update stays near the tolerance: on the yoga piece's double support at 3.13 s, updates of
+    /// 1.07e-7 m/s forever, with `‖W Δλ‖∞` at 1e-16. When the velocities no longer change over a
+    /// sweep (by less than [`STALL_FRACTION`] of the tolerance) and the updates are within
+    /// [`STALL_FACTOR`] times the tolerance, the solve stops there as converged.
     pub tolerance: f64,
 }
 
@@ -77,28 +91,49 @@ pub struct SolveReport {
 
 /// Solves for `lambda` (warm start on entry), using the top-left `m × m` block of `w` and the
 /// first `m` entries of `b` and `lambda`, where `m` is the number of rows the blocks cover.
+/// `scratch` holds at least `2 m` entries: the velocities `u = b + W λ`, kept current as the
+/// impulses change (each update adds a column of `W`), and their values at the start of a sweep.
 pub fn solve(
     w: &DMatrix<f64>,
     b: &[f64],
     blocks: &[Block],
     lambda: &mut [f64],
+    scratch: &mut [f64],
     settings: SolverSettings,
 ) -> SolveReport {
     let m = lambda.len();
-    debug_assert!(w.nrows() >= m && w.ncols() >= m && b.len() >= m);
+    debug_assert!(w.nrows() >= m && w.ncols() >= m && b.len() >= m && scratch.len() >= 2 * m);
     if !b[..m].iter().all(|x| x.is_finite()) {
         return SolveReport {
             iterations: 0,
             converged: false,
         };
     }
-    // Velocity of row i: u_i = b_i + Σ_j W_ij λ_j (W symmetric, so read column i).
-    let row_velocity = |lambda: &[f64], i: usize| -> f64 {
-        let column = &w.as_slice()[i * w.nrows()..i * w.nrows() + m];
-        b[i] + column.iter().zip(lambda).map(|(a, l)| a * l).sum::<f64>()
+    let (u, start) = scratch[..2 * m].split_at_mut(m);
+    // Column j of W (W symmetric: also row j), the velocity change per unit impulse on row j.
+    let column = |j: usize| &w.as_slice()[j * w.nrows()..j * w.nrows() + m];
+    for (i, ui) in u.iter_mut().enumerate() {
+        *ui = b[i]
+            + column(i)
+                .iter()
+                .zip(&*lambda)
+                .map(|(a, l)| a * l)
+                .sum::<f64>();
+    }
+    // λ_j ← value, and every velocity with it; returns the change of row j's own velocity.
+    let set = |lambda: &mut [f64], u: &mut [f64], j: usize, value: f64| -> f64 {
+        let change = value - lambda[j];
+        lambda[j] = value;
+        if change != 0.0 {
+            for (ui, a) in u.iter_mut().zip(column(j)) {
+                *ui += a * change;
+            }
+        }
+        (change * w[(j, j)]).abs()
     };
     for iteration in 1..=settings.max_iterations {
-        let mut max_change: f64 = 0.0;
+        start.copy_from_slice(u);
+        let mut max_update: f64 = 0.0;
         for block in blocks {
             match *block {
                 Block::Contact { row, mu, target } => {
@@ -108,20 +143,15 @@ pub fn solve(
                         continue;
                     }
                     // Normal: project the diagonal Newton step on λn ≥ 0.
-                    let un = row_velocity(lambda, n);
-                    let old_n = lambda[n];
-                    let new_n = (old_n - (un - target) / w[(n, n)]).max(0.0);
-                    lambda[n] = new_n;
+                    let new_n = (lambda[n] - (u[n] - target) / w[(n, n)]).max(0.0);
+                    max_update = max_update.max(set(lambda, u, n, new_n));
                     // Tangent: a projected step with one step size for both directions, the
                     // largest eigenvalue of the 2×2 block. Its fixed points are exactly the
                     // maximal-dissipation friction impulses: the slip opposes the friction
                     // (a Newton step on an anisotropic block would not have that property).
-                    let u1 = row_velocity(lambda, t1);
-                    let u2 = row_velocity(lambda, t2);
                     let (a, c, d) = (w[(t1, t1)], w[(t1, t2)], w[(t2, t2)]);
                     let step = 0.5 * (a + d) + (0.25 * (a - d) * (a - d) + c * c).sqrt();
-                    let (old_1, old_2) = (lambda[t1], lambda[t2]);
-                    let (mut l1, mut l2) = (old_1 - u1 / step, old_2 - u2 / step);
+                    let (mut l1, mut l2) = (lambda[t1] - u[t1] / step, lambda[t2] - u[t2] / step);
                     let radius = mu * new_n;
                     let norm = (l1 * l1 + l2 * l2).sqrt();
                     if norm > radius {
@@ -129,42 +159,42 @@ pub fn solve(
                         l1 *= scale;
                         l2 *= scale;
                     }
-                    lambda[t1] = l1;
-                    lambda[t2] = l2;
-                    max_change = max_change
-                        .max((new_n - old_n).abs() * w[(n, n)])
-                        .max((l1 - old_1).abs() * a)
-                        .max((l2 - old_2).abs() * d);
+                    max_update = max_update.max(set(lambda, u, t1, l1));
+                    max_update = max_update.max(set(lambda, u, t2, l2));
                 }
                 Block::Unilateral { row, target } => {
                     if w[(row, row)].is_nan() || w[(row, row)] <= MIN_DIAGONAL {
                         continue;
                     }
-                    let u = row_velocity(lambda, row);
-                    let old = lambda[row];
-                    let new = (old - (u - target) / w[(row, row)]).max(0.0);
-                    lambda[row] = new;
-                    max_change = max_change.max((new - old).abs() * w[(row, row)]);
+                    let value = (lambda[row] - (u[row] - target) / w[(row, row)]).max(0.0);
+                    max_update = max_update.max(set(lambda, u, row, value));
                 }
                 Block::Bounded { row, limit } => {
                     if w[(row, row)].is_nan() || w[(row, row)] <= MIN_DIAGONAL {
                         continue;
                     }
-                    let u = row_velocity(lambda, row);
-                    let old = lambda[row];
-                    let new = (old - u / w[(row, row)]).clamp(-limit, limit);
-                    lambda[row] = new;
-                    max_change = max_change.max((new - old).abs() * w[(row, row)]);
+                    let value = (lambda[row] - u[row] / w[(row, row)]).clamp(-limit, limit);
+                    max_update = max_update.max(set(lambda, u, row, value));
                 }
             }
         }
-        if !max_change.is_finite() {
+        if !max_update.is_finite() {
             return SolveReport {
                 iterations: iteration,
                 converged: false,
             };
         }
-        if max_change <= settings.tolerance {
+        // The change of every row's velocity over the whole sweep, W Δλ.
+        let stalled = || {
+            let moved = u
+                .iter()
+                .zip(&*start)
+                .fold(0.0f64, |acc, (now, before)| acc.max((now - before).abs()));
+            moved <= STALL_FRACTION * settings.tolerance
+        };
+        if max_update <= settings.tolerance
+            || (max_update <= STALL_FACTOR * settings.tolerance && stalled())
+        {
             return SolveReport {
                 iterations: iteration,
                 converged: true,
@@ -206,7 +236,14 @@ mod tests {
         // Inside the cone: the impulse stops the mass entirely.
         let b = [-1.0, 0.5, 0.0];
         let mut lambda = [0.0; 3];
-        let report = solve(&w, &b, &blocks, &mut lambda, SolverSettings::default());
+        let report = solve(
+            &w,
+            &b,
+            &blocks,
+            &mut lambda,
+            &mut [0.0; 32],
+            SolverSettings::default(),
+        );
         assert!(report.converged);
         let u = velocity(&w, &b, &lambda);
         assert!(u.iter().all(|x| x.abs() < TOLERANCE), "{u:?}");
@@ -217,7 +254,14 @@ mod tests {
             target: 0.0,
         }];
         let mut lambda = [0.0; 3];
-        let report = solve(&w, &b, &blocks, &mut lambda, SolverSettings::default());
+        let report = solve(
+            &w,
+            &b,
+            &blocks,
+            &mut lambda,
+            &mut [0.0; 32],
+            SolverSettings::default(),
+        );
         assert!(report.converged);
         assert!((lambda[0] - mass).abs() < TOLERANCE);
         assert!((lambda[1] + 0.2 * mass).abs() < TOLERANCE);
@@ -235,7 +279,14 @@ mod tests {
         }];
         let b = [0.3, 1.0, -1.0];
         let mut lambda = [1.0, 0.2, 0.1];
-        let report = solve(&w, &b, &blocks, &mut lambda, SolverSettings::default());
+        let report = solve(
+            &w,
+            &b,
+            &blocks,
+            &mut lambda,
+            &mut [0.0; 32],
+            SolverSettings::default(),
+        );
         assert!(report.converged);
         assert_eq!(lambda, [0.0, 0.0, 0.0]);
     }
@@ -269,7 +320,14 @@ mod tests {
         ];
         let b = [-1.0, 0.2, 0.0, -0.5, -0.1, 0.05];
         let mut lambda = [0.0; 6];
-        let report = solve(&w, &b, &blocks, &mut lambda, SolverSettings::default());
+        let report = solve(
+            &w,
+            &b,
+            &blocks,
+            &mut lambda,
+            &mut [0.0; 32],
+            SolverSettings::default(),
+        );
         assert!(report.converged);
         let u = velocity(&w, &b, &lambda);
         for row in [0, 3] {
@@ -298,10 +356,24 @@ mod tests {
             target: 0.0,
         }];
         let mut lambda = [0.0];
-        solve(&w, &[-1.0], &blocks, &mut lambda, SolverSettings::default());
+        solve(
+            &w,
+            &[-1.0],
+            &blocks,
+            &mut lambda,
+            &mut [0.0; 32],
+            SolverSettings::default(),
+        );
         assert!((lambda[0] - 0.5).abs() < TOLERANCE);
         let mut lambda = [3.0];
-        solve(&w, &[1.0], &blocks, &mut lambda, SolverSettings::default());
+        solve(
+            &w,
+            &[1.0],
+            &blocks,
+            &mut lambda,
+            &mut [0.0; 32],
+            SolverSettings::default(),
+        );
         assert_eq!(lambda[0], 0.0);
     }
 
@@ -310,10 +382,24 @@ mod tests {
         let w = DMatrix::from_element(1, 1, 0.5);
         let blocks = [Block::Bounded { row: 0, limit: 1.0 }];
         let mut lambda = [0.0];
-        solve(&w, &[0.2], &blocks, &mut lambda, SolverSettings::default());
+        solve(
+            &w,
+            &[0.2],
+            &blocks,
+            &mut lambda,
+            &mut [0.0; 32],
+            SolverSettings::default(),
+        );
         assert!((lambda[0] + 0.4).abs() < TOLERANCE);
         let mut lambda = [0.0];
-        solve(&w, &[2.0], &blocks, &mut lambda, SolverSettings::default());
+        solve(
+            &w,
+            &[2.0],
+            &blocks,
+            &mut lambda,
+            &mut [0.0; 32],
+            SolverSettings::default(),
+        );
         assert_eq!(lambda[0], -1.0);
     }
 
@@ -331,6 +417,7 @@ mod tests {
             &[f64::NAN, 0.0, 0.0],
             &blocks,
             &mut lambda,
+            &mut [0.0; 6],
             SolverSettings::default(),
         );
         assert!(!report.converged);

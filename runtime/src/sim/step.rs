@@ -283,6 +283,7 @@ impl Simulator {
             &ws.b[..m],
             &ws.blocks,
             &mut ws.lambda[..m],
+            &mut ws.sweep[..2 * m],
             self.options.contact.solver,
         );
         self.last_iterations = report.iterations;
