@@ -101,14 +101,8 @@ pub fn reflect_columns_wy(
         }
     }
     let b = &mut data[r0 * stride..];
-    let chain = Chain { k, m, ut, u, t };
-    if identity {
-        debug_assert!(r0 == 0 && m == stride);
-        w[..k * stride].copy_from_slice(ut);
-        apply_to_product(b, stride, &chain, w);
-    } else {
-        apply(b, stride, &chain, w);
-    }
+    debug_assert!(!identity || (r0 == 0 && m == stride));
+    apply(b, stride, &Chain { k, m, ut, u, t }, w, identity);
 }
 
 /// The WY form of a chain of `k` reflections of `m` rows, row-major.
@@ -124,78 +118,47 @@ struct Chain<'a> {
     t: &'a [f64],
 }
 
-/// [`apply`] given `W = Uᵀ B` in the first `k n` entries of `w`.
-fn apply_to_product(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        let fma = std::arch::is_x86_feature_detected!("fma");
-        if fma && std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU supports AVX-512F and FMA, checked at run time just above.
-            return unsafe { finish_avx512(b, n, chain, w) };
-        }
-        if fma && std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 and FMA, checked at run time just above.
-            return unsafe { finish_avx2(b, n, chain, w) };
-        }
-    }
-    finish_body(b, n, chain, w)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,fma")]
-unsafe fn finish_avx512(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
-    finish_body(b, n, chain, w)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn finish_avx2(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
-    finish_body(b, n, chain, w)
-}
-
+/// `B ← B − U Tᵀ Uᵀ B`; with `identity`, `B = I` and `Uᵀ B = Uᵀ`.
 #[inline(always)]
-fn apply(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
+fn apply(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64], identity: bool) {
     #[cfg(target_arch = "x86_64")]
     {
         let fma = std::arch::is_x86_feature_detected!("fma");
         if fma && std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU supports AVX-512F and FMA, checked at run time just above.
-            return unsafe { apply_avx512(b, n, chain, w) };
+            return unsafe { apply_avx512(b, n, chain, w, identity) };
         }
         if fma && std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU supports AVX2 and FMA, checked at run time just above.
-            return unsafe { apply_avx2(b, n, chain, w) };
+            return unsafe { apply_avx2(b, n, chain, w, identity) };
         }
     }
-    apply_body(b, n, chain, w)
+    apply_body(b, n, chain, w, identity)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,fma")]
-unsafe fn apply_avx512(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
-    apply_body(b, n, chain, w)
+unsafe fn apply_avx512(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64], identity: bool) {
+    apply_body(b, n, chain, w, identity)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn apply_avx2(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
-    apply_body(b, n, chain, w)
+unsafe fn apply_avx2(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64], identity: bool) {
+    apply_body(b, n, chain, w, identity)
 }
 
 /// `B ← B − U Tᵀ Uᵀ B` with `B (m × n)` row-major.
 #[inline(always)]
-fn apply_body(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
-    let Chain { k, m, u, .. } = *chain;
-    // W = Uᵀ B: W[j] sums the rows i ≥ j of B, where uⱼ may be nonzero.
-    tiled_product::<true>(&mut w[..k * n], k, b, n, m, Terms::From, u, k);
-    finish_body(b, n, chain, w);
-}
-
-/// `B ← B − U Tᵀ W` given `W = Uᵀ B` in the first `k n` entries of `w`.
-#[inline(always)]
-fn finish_body(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64]) {
-    let Chain { k, m, ut, t, .. } = *chain;
+fn apply_body(b: &mut [f64], n: usize, chain: &Chain<'_>, w: &mut [f64], identity: bool) {
+    let Chain { k, m, ut, u, t } = *chain;
     let (w, v) = w.split_at_mut(k * n);
+    if identity {
+        w.copy_from_slice(&ut[..k * n]);
+    } else {
+        // W = Uᵀ B: W[j] sums the rows i ≥ j of B, where uⱼ may be nonzero.
+        tiled_product::<true>(w, k, b, n, m, Terms::From, u, k);
+    }
     // V = Tᵀ W (T is upper triangular), then B −= U V (U lower trapezoidal).
     tiled_product::<true>(v, k, w, n, k, Terms::UpTo, t, k);
     tiled_product::<false>(b, m, v, n, k, Terms::UpTo, ut, m);
