@@ -213,6 +213,24 @@ mod tests {
 
     const TOLERANCE: f64 = 1e-8;
 
+    /// [`solve`] with the default settings and its own scratch.
+    fn solve_default(
+        w: &DMatrix<f64>,
+        b: &[f64],
+        blocks: &[Block],
+        lambda: &mut [f64],
+    ) -> SolveReport {
+        let mut scratch = vec![0.0; 2 * lambda.len()];
+        solve(
+            w,
+            b,
+            blocks,
+            lambda,
+            &mut scratch,
+            SolverSettings::default(),
+        )
+    }
+
     fn velocity(w: &DMatrix<f64>, b: &[f64], lambda: &[f64]) -> Vec<f64> {
         (0..lambda.len())
             .map(|i| {
@@ -236,14 +254,7 @@ mod tests {
         // Inside the cone: the impulse stops the mass entirely.
         let b = [-1.0, 0.5, 0.0];
         let mut lambda = [0.0; 3];
-        let report = solve(
-            &w,
-            &b,
-            &blocks,
-            &mut lambda,
-            &mut [0.0; 32],
-            SolverSettings::default(),
-        );
+        let report = solve_default(&w, &b, &blocks, &mut lambda);
         assert!(report.converged);
         let u = velocity(&w, &b, &lambda);
         assert!(u.iter().all(|x| x.abs() < TOLERANCE), "{u:?}");
@@ -254,14 +265,7 @@ mod tests {
             target: 0.0,
         }];
         let mut lambda = [0.0; 3];
-        let report = solve(
-            &w,
-            &b,
-            &blocks,
-            &mut lambda,
-            &mut [0.0; 32],
-            SolverSettings::default(),
-        );
+        let report = solve_default(&w, &b, &blocks, &mut lambda);
         assert!(report.converged);
         assert!((lambda[0] - mass).abs() < TOLERANCE);
         assert!((lambda[1] + 0.2 * mass).abs() < TOLERANCE);
@@ -279,14 +283,7 @@ mod tests {
         }];
         let b = [0.3, 1.0, -1.0];
         let mut lambda = [1.0, 0.2, 0.1];
-        let report = solve(
-            &w,
-            &b,
-            &blocks,
-            &mut lambda,
-            &mut [0.0; 32],
-            SolverSettings::default(),
-        );
+        let report = solve_default(&w, &b, &blocks, &mut lambda);
         assert!(report.converged);
         assert_eq!(lambda, [0.0, 0.0, 0.0]);
     }
@@ -320,14 +317,7 @@ mod tests {
         ];
         let b = [-1.0, 0.2, 0.0, -0.5, -0.1, 0.05];
         let mut lambda = [0.0; 6];
-        let report = solve(
-            &w,
-            &b,
-            &blocks,
-            &mut lambda,
-            &mut [0.0; 32],
-            SolverSettings::default(),
-        );
+        let report = solve_default(&w, &b, &blocks, &mut lambda);
         assert!(report.converged);
         let u = velocity(&w, &b, &lambda);
         for row in [0, 3] {
@@ -356,24 +346,10 @@ mod tests {
             target: 0.0,
         }];
         let mut lambda = [0.0];
-        solve(
-            &w,
-            &[-1.0],
-            &blocks,
-            &mut lambda,
-            &mut [0.0; 32],
-            SolverSettings::default(),
-        );
+        solve_default(&w, &[-1.0], &blocks, &mut lambda);
         assert!((lambda[0] - 0.5).abs() < TOLERANCE);
         let mut lambda = [3.0];
-        solve(
-            &w,
-            &[1.0],
-            &blocks,
-            &mut lambda,
-            &mut [0.0; 32],
-            SolverSettings::default(),
-        );
+        solve_default(&w, &[1.0], &blocks, &mut lambda);
         assert_eq!(lambda[0], 0.0);
     }
 
@@ -382,24 +358,10 @@ mod tests {
         let w = DMatrix::from_element(1, 1, 0.5);
         let blocks = [Block::Bounded { row: 0, limit: 1.0 }];
         let mut lambda = [0.0];
-        solve(
-            &w,
-            &[0.2],
-            &blocks,
-            &mut lambda,
-            &mut [0.0; 32],
-            SolverSettings::default(),
-        );
+        solve_default(&w, &[0.2], &blocks, &mut lambda);
         assert!((lambda[0] + 0.4).abs() < TOLERANCE);
         let mut lambda = [0.0];
-        solve(
-            &w,
-            &[2.0],
-            &blocks,
-            &mut lambda,
-            &mut [0.0; 32],
-            SolverSettings::default(),
-        );
+        solve_default(&w, &[2.0], &blocks, &mut lambda);
         assert_eq!(lambda[0], -1.0);
     }
 
@@ -412,14 +374,7 @@ mod tests {
             target: 0.0,
         }];
         let mut lambda = [0.0; 3];
-        let report = solve(
-            &w,
-            &[f64::NAN, 0.0, 0.0],
-            &blocks,
-            &mut lambda,
-            &mut [0.0; 6],
-            SolverSettings::default(),
-        );
+        let report = solve_default(&w, &[f64::NAN, 0.0, 0.0], &blocks, &mut lambda);
         assert!(!report.converged);
     }
 }
