@@ -286,14 +286,7 @@ impl Lowerer<'_, '_> {
                 (generated, sha256, names, last)
             }
         };
-        if last + 1e-9 < span && span.is_finite() {
-            self.report(LowerError::TrajectoryTooShort {
-                file: path.clone(),
-                last: format!("{last} s"),
-                needed: format!("{span} s"),
-                span: expr.span,
-            });
-        }
+        self.check_coverage(path, last, span, expr.span);
         Some(Generator::Sampled {
             path: table_path,
             sha256,

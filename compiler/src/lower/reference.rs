@@ -61,6 +61,19 @@ enum Space {
 }
 
 impl Lowerer<'_, '_> {
+    /// Reports a trajectory (`path`, last sample at `last` s) that ends before the local time
+    /// `span` it is used for (E0507), at `at`.
+    pub(super) fn check_coverage(&mut self, path: &str, last: f64, span: f64, at: sot_lang::Span) {
+        if last + 1e-9 < span && span.is_finite() {
+            self.report(LowerError::TrajectoryTooShort {
+                file: path.to_string(),
+                last: format!("{last} s"),
+                needed: format!("{span} s"),
+                span: at,
+            });
+        }
+    }
+
     fn space(&self, feature: &Feature) -> Space {
         match feature {
             Feature::Com { .. } | Feature::Position { .. } | Feature::Gaze { .. } => Space::Point,
@@ -638,14 +651,7 @@ impl Lowerer<'_, '_> {
         }
         let times = table.column(&time_column, path).ok()?;
         let last = times.last().copied().unwrap_or(0.0);
-        if last + 1e-9 < span && span.is_finite() {
-            self.report(LowerError::TrajectoryTooShort {
-                file: path.clone(),
-                last: format!("{last} s"),
-                needed: format!("{span} s"),
-                span: expr.span,
-            });
-        }
+        self.check_coverage(path, last, span, expr.span);
         Some(Generator::Sampled {
             path: file.schedule_path.clone(),
             sha256: sot_runtime::schedule::robot::content_hash(bytes),
