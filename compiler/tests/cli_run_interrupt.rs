@@ -43,23 +43,25 @@ fn rows_on_disk(log: &Path) -> usize {
         .unwrap_or(0)
 }
 
-/// Checks that `text` is a CSV log with its header and whole rows only; returns the row count.
-fn whole_rows(text: &str) -> usize {
+/// Checks that `text` is a CSV log with its header and whole rows only, in increasing time;
+/// returns the row count and the last time.
+fn whole_rows(text: &str) -> (usize, f64) {
     assert!(text.ends_with('\n'), "the last row is complete");
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
     assert_eq!(header[0], "t");
     assert_eq!(header.last(), Some(&"solve_us"), "the header is intact");
     let mut rows = 0;
+    let mut last_t = -1.0;
     for (k, line) in lines.enumerate() {
-        assert_eq!(
-            line.split(',').count(),
-            header.len(),
-            "row {k} has every column"
-        );
+        let fields: Vec<&str> = line.split(',').collect();
+        assert_eq!(fields.len(), header.len(), "row {k} has every column");
+        let t: f64 = fields[0].parse().expect("a time");
+        assert!(t > last_t, "row {k}: time increases");
+        last_t = t;
         rows += 1;
     }
-    rows
+    (rows, last_t)
 }
 
 /// Writes the one-minute stand into `dir`, starts `sotc run` on it with its standard output and
@@ -112,7 +114,7 @@ fn a_killed_run_leaves_whole_rows_on_disk() {
     child.kill().expect("the child is killed");
     let status = child.wait().expect("sotc is reaped");
     assert!(!status.success());
-    let rows = whole_rows(&std::fs::read_to_string(&log).expect("the log"));
+    let (rows, _) = whole_rows(&std::fs::read_to_string(&log).expect("the log"));
     assert!(rows >= ROWS_BEFORE_INTERRUPT);
     std::fs::remove_dir_all(&dir).expect("the scratch directory is removed");
 }
@@ -134,22 +136,7 @@ fn sigint_stops_the_run_with_a_complete_log_and_both_summaries() {
         "no progress bar when stderr is not a terminal: {stderr}"
     );
 
-    let text = std::fs::read_to_string(&log).expect("the log is on disk");
-    assert!(text.ends_with('\n'), "the last row is complete");
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
-    assert_eq!(header[0], "t");
-    assert_eq!(header.last(), Some(&"solve_us"), "the header is intact");
-    let mut rows = 0;
-    let mut last_t = -1.0;
-    for (k, line) in lines.enumerate() {
-        let fields: Vec<&str> = line.split(',').collect();
-        assert_eq!(fields.len(), header.len(), "row {k} has every column");
-        let t: f64 = fields[0].parse().expect("a time");
-        assert!(t > last_t, "row {k}: time increases");
-        last_t = t;
-        rows += 1;
-    }
+    let (rows, last_t) = whole_rows(&std::fs::read_to_string(&log).expect("the log is on disk"));
     assert!(rows >= ROWS_BEFORE_INTERRUPT);
     assert!(last_t < 59.0, "the run stopped early, at {last_t} s");
 
