@@ -182,9 +182,11 @@ fn reflect_rows_body(
         i += 4;
     }
     for i in i..rows.end {
-        let row = &mut data[i * stride + col..i * stride + col + width];
-        let s = tau * dot(row, v);
-        axpy(-s, v, row);
+        reflect_row(
+            &mut data[i * stride + col..i * stride + col + width],
+            v,
+            tau,
+        );
     }
 }
 
