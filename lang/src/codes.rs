@@ -1,10 +1,12 @@
 //! The registry of every diagnostic code of sot, with its long explanation.
 //!
-//! Every phase (syntax, checks, and the checks against the robot added later) takes its codes
+//! Every phase (syntax, checks, the checks against the robot, and the runtime) takes its codes
 //! from this one list. A code is never reused; `sotc explain CODE` prints the explanation,
-//! which lives in `codes/CODE.md`. The URDF loader (in the runtime, which does not depend on
-//! this crate) names its codes `urdf::*`; they are listed here under those names, with their
-//! explanations in `codes/urdf_NAME.md`.
+//! which lives in `codes/CODE.md`. The runtime does not depend on this crate, so its errors
+//! write their codes in their `#[diagnostic(code(...))]` attributes: the URDF loader's
+//! `urdf::NAME` and the runtime's `sot::MODULE::NAME` are listed here under those names, with
+//! their explanations in `codes/urdf_NAME.md` and `codes/sot_MODULE_NAME.md`. A test scans
+//! every Rust file of the workspace for these attributes and fails on a code missing here.
 
 /// Whether a code is an error or a warning.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -407,6 +409,330 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/W0502.md"),
     },
     Code {
+        code: "sot::backend::command_size",
+        severity: Severity::Error,
+        summary: "command vector of the wrong length",
+        explanation: include_str!("codes/sot_backend_command_size.md"),
+    },
+    Code {
+        code: "sot::backend::state_size",
+        severity: Severity::Error,
+        summary: "state buffer of the wrong size",
+        explanation: include_str!("codes/sot_backend_state_size.md"),
+    },
+    Code {
+        code: "sot::backend::stopped",
+        severity: Severity::Error,
+        summary: "the backend stopped",
+        explanation: include_str!("codes/sot_backend_stopped.md"),
+    },
+    Code {
+        code: "sot::controller::bad_index",
+        severity: Severity::Error,
+        summary: "unknown frame or joint in the controller",
+        explanation: include_str!("codes/sot_controller_bad_index.md"),
+    },
+    Code {
+        code: "sot::controller::base_mismatch",
+        severity: Severity::Error,
+        summary: "base kind differs from the schedule's",
+        explanation: include_str!("codes/sot_controller_base_mismatch.md"),
+    },
+    Code {
+        code: "sot::controller::unsupported_feature",
+        severity: Severity::Error,
+        summary: "task feature without a kernel",
+        explanation: include_str!("codes/sot_controller_unsupported_feature.md"),
+    },
+    Code {
+        code: "sot::controller::unsupported_limit",
+        severity: Severity::Error,
+        summary: "limit the controller cannot enforce",
+        explanation: include_str!("codes/sot_controller_unsupported_limit.md"),
+    },
+    Code {
+        code: "sot::run::log",
+        severity: Severity::Error,
+        summary: "run log not written",
+        explanation: include_str!("codes/sot_run_log.md"),
+    },
+    Code {
+        code: "sot::run::period_mismatch",
+        severity: Severity::Error,
+        summary: "backend and schedule periods differ",
+        explanation: include_str!("codes/sot_run_period_mismatch.md"),
+    },
+    Code {
+        code: "sot::run::start_frame",
+        severity: Severity::Error,
+        summary: "start contact frame not in the model",
+        explanation: include_str!("codes/sot_run_start_frame.md"),
+    },
+    Code {
+        code: "sot::run::start_joint",
+        severity: Severity::Error,
+        summary: "joint cannot take a start value",
+        explanation: include_str!("codes/sot_run_start_joint.md"),
+    },
+    Code {
+        code: "sot::run::start_tilted",
+        severity: Severity::Error,
+        summary: "sole tilted at the start posture",
+        explanation: include_str!("codes/sot_run_start_tilted.md"),
+    },
+    Code {
+        code: "sot::schedule::bad_hash",
+        severity: Severity::Error,
+        summary: "malformed content hash",
+        explanation: include_str!("codes/sot_schedule_bad_hash.md"),
+    },
+    Code {
+        code: "sot::schedule::bad_index",
+        severity: Severity::Error,
+        summary: "index disagrees with the schedule's table",
+        explanation: include_str!("codes/sot_schedule_bad_index.md"),
+    },
+    Code {
+        code: "sot::schedule::bad_transition",
+        severity: Severity::Error,
+        summary: "transition does not match its phases",
+        explanation: include_str!("codes/sot_schedule_bad_transition.md"),
+    },
+    Code {
+        code: "sot::schedule::dimension_mismatch",
+        severity: Severity::Error,
+        summary: "value with the wrong number of components",
+        explanation: include_str!("codes/sot_schedule_dimension_mismatch.md"),
+    },
+    Code {
+        code: "sot::schedule::duplicate_name",
+        severity: Severity::Error,
+        summary: "name repeated where names must be unique",
+        explanation: include_str!("codes/sot_schedule_duplicate_name.md"),
+    },
+    Code {
+        code: "sot::schedule::empty_phase",
+        severity: Severity::Error,
+        summary: "phase of zero length",
+        explanation: include_str!("codes/sot_schedule_empty_phase.md"),
+    },
+    Code {
+        code: "sot::schedule::horizon_mismatch",
+        severity: Severity::Error,
+        summary: "last phase does not end at the horizon",
+        explanation: include_str!("codes/sot_schedule_horizon_mismatch.md"),
+    },
+    Code {
+        code: "sot::schedule::index_mismatch",
+        severity: Severity::Error,
+        summary: "schedule's table does not fit the model",
+        explanation: include_str!("codes/sot_schedule_index_mismatch.md"),
+    },
+    Code {
+        code: "sot::schedule::invalid",
+        severity: Severity::Error,
+        summary: "schedule breaks a rule of the format",
+        explanation: include_str!("codes/sot_schedule_invalid.md"),
+    },
+    Code {
+        code: "sot::schedule::json",
+        severity: Severity::Error,
+        summary: "schedule is not valid JSON",
+        explanation: include_str!("codes/sot_schedule_json.md"),
+    },
+    Code {
+        code: "sot::schedule::missing_version",
+        severity: Severity::Error,
+        summary: "schedule without a version",
+        explanation: include_str!("codes/sot_schedule_missing_version.md"),
+    },
+    Code {
+        code: "sot::schedule::negative_duration",
+        severity: Severity::Error,
+        summary: "negative duration",
+        explanation: include_str!("codes/sot_schedule_negative_duration.md"),
+    },
+    Code {
+        code: "sot::schedule::no_phases",
+        severity: Severity::Error,
+        summary: "schedule without phases",
+        explanation: include_str!("codes/sot_schedule_no_phases.md"),
+    },
+    Code {
+        code: "sot::schedule::out_of_range",
+        severity: Severity::Error,
+        summary: "number outside its range",
+        explanation: include_str!("codes/sot_schedule_out_of_range.md"),
+    },
+    Code {
+        code: "sot::schedule::overlapping_transitions",
+        severity: Severity::Error,
+        summary: "two blends of one item at once",
+        explanation: include_str!("codes/sot_schedule_overlapping_transitions.md"),
+    },
+    Code {
+        code: "sot::schedule::phase_gap",
+        severity: Severity::Error,
+        summary: "gap between two phases",
+        explanation: include_str!("codes/sot_schedule_phase_gap.md"),
+    },
+    Code {
+        code: "sot::schedule::phase_not_at_zero",
+        severity: Severity::Error,
+        summary: "first phase does not start at zero",
+        explanation: include_str!("codes/sot_schedule_phase_not_at_zero.md"),
+    },
+    Code {
+        code: "sot::schedule::phases_out_of_order",
+        severity: Severity::Error,
+        summary: "phases not in time order",
+        explanation: include_str!("codes/sot_schedule_phases_out_of_order.md"),
+    },
+    Code {
+        code: "sot::schedule::phases_overlap",
+        severity: Severity::Error,
+        summary: "phases overlap",
+        explanation: include_str!("codes/sot_schedule_phases_overlap.md"),
+    },
+    Code {
+        code: "sot::schedule::undeclared_flight",
+        severity: Severity::Error,
+        summary: "phase without contact not declared a flight",
+        explanation: include_str!("codes/sot_schedule_undeclared_flight.md"),
+    },
+    Code {
+        code: "sot::schedule::unexplained_change",
+        severity: Severity::Error,
+        summary: "change between phases without a transition",
+        explanation: include_str!("codes/sot_schedule_unexplained_change.md"),
+    },
+    Code {
+        code: "sot::schedule::unknown_name",
+        severity: Severity::Error,
+        summary: "name that refers to nothing",
+        explanation: include_str!("codes/sot_schedule_unknown_name.md"),
+    },
+    Code {
+        code: "sot::schedule::unknown_version",
+        severity: Severity::Error,
+        summary: "unsupported schedule version",
+        explanation: include_str!("codes/sot_schedule_unknown_version.md"),
+    },
+    Code {
+        code: "sot::schedule::unsorted_table",
+        severity: Severity::Error,
+        summary: "table not sorted by index",
+        explanation: include_str!("codes/sot_schedule_unsorted_table.md"),
+    },
+    Code {
+        code: "sot::schedule::urdf_changed",
+        severity: Severity::Error,
+        summary: "URDF changed since compilation",
+        explanation: include_str!("codes/sot_schedule_urdf_changed.md"),
+    },
+    Code {
+        code: "sot::sim::bad_option",
+        severity: Severity::Error,
+        summary: "simulator option out of range",
+        explanation: include_str!("codes/sot_sim_bad_option.md"),
+    },
+    Code {
+        code: "sot::sim::non_finite_state",
+        severity: Severity::Error,
+        summary: "initial state with NaN or infinity",
+        explanation: include_str!("codes/sot_sim_non_finite_state.md"),
+    },
+    Code {
+        code: "sot::sim::quaternion_norm",
+        severity: Severity::Error,
+        summary: "base quaternion not of unit norm",
+        explanation: include_str!("codes/sot_sim_quaternion_norm.md"),
+    },
+    Code {
+        code: "sot::sim::state_size",
+        severity: Severity::Error,
+        summary: "initial state of the wrong length",
+        explanation: include_str!("codes/sot_sim_state_size.md"),
+    },
+    Code {
+        code: "sot::sim::torque_csv",
+        severity: Severity::Error,
+        summary: "torque CSV file malformed",
+        explanation: include_str!("codes/sot_sim_torque_csv.md"),
+    },
+    Code {
+        code: "sot::sim::unknown_frame",
+        severity: Severity::Error,
+        summary: "simulator frame not in the model",
+        explanation: include_str!("codes/sot_sim_unknown_frame.md"),
+    },
+    Code {
+        code: "sot::sim::unknown_joint",
+        severity: Severity::Error,
+        summary: "simulator joint not actuated",
+        explanation: include_str!("codes/sot_sim_unknown_joint.md"),
+    },
+    Code {
+        code: "sot::trajectory::bad_header",
+        severity: Severity::Error,
+        summary: "trajectory header with an empty or repeated name",
+        explanation: include_str!("codes/sot_trajectory_bad_header.md"),
+    },
+    Code {
+        code: "sot::trajectory::bad_number",
+        severity: Severity::Error,
+        summary: "trajectory field not a finite number",
+        explanation: include_str!("codes/sot_trajectory_bad_number.md"),
+    },
+    Code {
+        code: "sot::trajectory::empty",
+        severity: Severity::Error,
+        summary: "trajectory file empty",
+        explanation: include_str!("codes/sot_trajectory_empty.md"),
+    },
+    Code {
+        code: "sot::trajectory::hash_mismatch",
+        severity: Severity::Error,
+        summary: "trajectory changed since compilation",
+        explanation: include_str!("codes/sot_trajectory_hash_mismatch.md"),
+    },
+    Code {
+        code: "sot::trajectory::io",
+        severity: Severity::Error,
+        summary: "trajectory file unreadable",
+        explanation: include_str!("codes/sot_trajectory_io.md"),
+    },
+    Code {
+        code: "sot::trajectory::no_samples",
+        severity: Severity::Error,
+        summary: "trajectory without samples",
+        explanation: include_str!("codes/sot_trajectory_no_samples.md"),
+    },
+    Code {
+        code: "sot::trajectory::not_loaded",
+        severity: Severity::Error,
+        summary: "trajectory not loaded before evaluation",
+        explanation: include_str!("codes/sot_trajectory_not_loaded.md"),
+    },
+    Code {
+        code: "sot::trajectory::ragged_row",
+        severity: Severity::Error,
+        summary: "trajectory row with the wrong number of fields",
+        explanation: include_str!("codes/sot_trajectory_ragged_row.md"),
+    },
+    Code {
+        code: "sot::trajectory::time_not_increasing",
+        severity: Severity::Error,
+        summary: "trajectory time not increasing",
+        explanation: include_str!("codes/sot_trajectory_time_not_increasing.md"),
+    },
+    Code {
+        code: "sot::trajectory::unknown_column",
+        severity: Severity::Error,
+        summary: "trajectory column missing",
+        explanation: include_str!("codes/sot_trajectory_unknown_column.md"),
+    },
+    Code {
         code: "urdf::accepted",
         severity: Severity::Warning,
         summary: "defect accepted in lenient mode",
@@ -561,8 +887,11 @@ mod tests {
 
     #[test]
     fn severity_follows_the_prefix() {
-        // The URDF loader's codes (`urdf::*`) keep the loader's names and severities.
-        for code in CODES.iter().filter(|code| !code.code.starts_with("urdf::")) {
+        // The runtime's codes (`urdf::*`, `sot::*`) keep the runtime's names and severities.
+        for code in CODES
+            .iter()
+            .filter(|code| !code.code.starts_with("urdf::") && !code.code.starts_with("sot::"))
+        {
             let expected = if code.code.starts_with('W') {
                 Severity::Warning
             } else {

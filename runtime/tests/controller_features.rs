@@ -2,7 +2,8 @@
 //! simulator, in double support, each measured from the simulator's own state and sensors:
 //! the head tracks a moving point (and survives a target behind it), a hand pulled towards the other stops at a distance limit,
 //! the CoM asked lower stops at a height limit, and the right foot's measured force moves to
-//! its reference while a force limit caps it in another run.
+//! its reference while a force limit caps it in another run. And the typed errors that stop a
+//! controller from being built or a run from going on.
 #![allow(non_snake_case)]
 
 #[path = "scenario_support/mod.rs"]
@@ -12,13 +13,18 @@ use std::sync::atomic::AtomicBool;
 
 use nalgebra::{DVector, Vector3};
 use scenario_support::{double_support, humanoid, phased, posture, simulator, task, with_frame};
-use sot_runtime::backend::Backend;
+use sot_runtime::backend::{
+    Backend, BackendError, BackendInfo, Command, FaultCounts, RobotState,
+};
 use sot_runtime::controller::{Controller, ControllerOptions};
 use sot_runtime::dynamics::{com, forward_kinematics_positions, frame_placement, Data};
 use sot_runtime::model::Model;
-use sot_runtime::run::{run, CycleSample, RunSummary};
+use sot_runtime::controller::ControllerError;
+use sot_runtime::model::BaseKind;
+use sot_runtime::run::{run, start_state, CycleSample, FallWatch, RunError, RunSummary};
+use sot_runtime::schedule::sampled::{TrajectoryError, Trajectories};
 use sot_runtime::schedule::Schedule;
-use sot_runtime::sim::Simulator;
+use sot_runtime::sim::{SimOptions, Simulator};
 
 /// Time after which the gaze error is measured (s).
 const GAZE_SETTLE: f64 = 0.5;
@@ -512,4 +518,171 @@ fn a_force_task_moves_the_measured_foot_force_to_its_reference() {
         (after - reference).abs() < FORCE_TOLERANCE * weight,
         "the right foot carries {after} N, reference {reference} N"
     );
+}
+
+/// A controller for `schedule` on `model`, without trajectories.
+fn controller_for(model: &Model, schedule: &Schedule) -> Result<Controller, ControllerError> {
+    Controller::new(
+        model.clone(),
+        schedule,
+        &Trajectories::new(),
+        ControllerOptions::default(),
+    )
+}
+
+/// Runs `controller` on `backend` for `schedule` without a log.
+fn run_without_log<B: Backend + FallWatch>(
+    controller: &mut Controller,
+    backend: &mut B,
+    schedule: &Schedule,
+) -> Result<RunSummary, RunError> {
+    let stop = AtomicBool::new(false);
+    run(
+        controller,
+        backend,
+        schedule,
+        Default::default(),
+        None::<&mut std::io::Sink>,
+        &stop,
+        |_| {},
+    )
+}
+
+#[test]
+fn a_controller_refuses_another_base_a_missing_frame_and_unloaded_trajectories() {
+    let model = humanoid();
+    let schedule = double_support(&model, 0.1, &[]);
+    let fixed = Model::from_urdf_file(
+        scenario_support::repo_path("models/humanoid30/humanoid30.urdf"),
+        BaseKind::Fixed,
+    )
+    .expect("the humanoid loads")
+    .0;
+    assert!(matches!(
+        controller_for(&fixed, &schedule),
+        Err(ControllerError::BaseMismatch {
+            expected: "free_flyer",
+            found: "fixed"
+        })
+    ));
+    let mut far = schedule.clone();
+    far.phases[0].contacts[0].frame.index = model.frames.len() as u32 + 5;
+    match controller_for(&model, &far) {
+        Err(ControllerError::BadIndex { item, name }) => {
+            assert_eq!((item.as_str(), name.as_str()), ("left_foot", "l_sole"));
+        }
+        other => panic!("expected a bad index, got {:?}", other.err()),
+    }
+    let yoga = Schedule::from_json_str(
+        &std::fs::read_to_string(scenario_support::repo_path("tests/schedule/yoga.schedule.json"))
+            .expect("the fixture is readable"),
+    )
+    .expect("the fixture loads");
+    assert!(matches!(
+        controller_for(&model, &yoga),
+        Err(ControllerError::Trajectory(TrajectoryError::NotLoaded { file }))
+            if file == "yoga_hands.csv"
+    ));
+}
+
+#[test]
+fn a_start_contact_past_the_model_frames_is_refused() {
+    let model = humanoid();
+    let mut schedule = double_support(&model, 0.1, &[]);
+    let past = model.frames.len() + 2;
+    schedule.phases[0].contacts[1].frame.index = past as u32;
+    assert!(matches!(
+        start_state(&model, &schedule),
+        Err(RunError::StartFrame { index, frames }) if index == past && frames == model.frames.len()
+    ));
+}
+
+#[test]
+fn a_run_stops_on_another_period_a_failing_log_and_a_stopped_backend() {
+    let model = humanoid();
+    let schedule = double_support(&model, 0.05, &[]);
+    let mut controller = controller_for(&model, &schedule).expect("controller builds");
+    let mut fast = Simulator::new(
+        model.clone(),
+        SimOptions {
+            period: 0.002,
+            ..SimOptions::humanoid()
+        },
+    )
+    .expect("the simulator builds");
+    assert!(matches!(
+        run_without_log(&mut controller, &mut fast, &schedule),
+        Err(RunError::PeriodMismatch { backend, schedule }) if backend == 0.002 && schedule == 0.005
+    ));
+
+    /// A log whose disk is full.
+    struct FullDisk;
+    impl std::io::Write for FullDisk {
+        fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+            Err(std::io::Error::other("no space left on device"))
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    let mut sim = simulator(&model);
+    let stop = AtomicBool::new(false);
+    let mut controller = controller_for(&model, &schedule).expect("controller builds");
+    let result = run(
+        &mut controller,
+        &mut sim,
+        &schedule,
+        Default::default(),
+        Some(&mut FullDisk),
+        &stop,
+        |_| {},
+    );
+    assert!(matches!(result, Err(RunError::Log(_))), "{:?}", result.err());
+
+    /// The simulator behind a link that drops after `cycles` periods.
+    struct Dropping {
+        sim: Simulator,
+        cycles: usize,
+    }
+    impl Backend for Dropping {
+        fn info(&self) -> &BackendInfo {
+            self.sim.info()
+        }
+        fn read_state(&mut self, state: &mut RobotState) -> Result<(), BackendError> {
+            self.sim.read_state(state)
+        }
+        fn send_command(&mut self, command: &Command) -> Result<(), BackendError> {
+            self.sim.send_command(command)
+        }
+        fn advance(&mut self) -> Result<(), BackendError> {
+            if self.cycles == 0 {
+                return Err(BackendError::Stopped {
+                    reason: "the link dropped".into(),
+                });
+            }
+            self.cycles -= 1;
+            self.sim.advance()
+        }
+        fn faults(&self) -> &FaultCounts {
+            self.sim.faults()
+        }
+    }
+    impl FallWatch for Dropping {
+        fn first_fall(&self) -> Option<(f64, String)> {
+            self.sim.first_fall()
+        }
+    }
+    let mut dropping = Dropping {
+        sim: simulator(&model),
+        cycles: 3,
+    };
+    let mut controller = controller_for(&model, &schedule).expect("controller builds");
+    let result = run_without_log(&mut controller, &mut dropping, &schedule);
+    match result {
+        Err(RunError::Backend(error @ BackendError::Stopped { .. })) => {
+            let code = miette::Diagnostic::code(&error).map(|code| code.to_string());
+            assert_eq!(code.as_deref(), Some("sot::backend::stopped"));
+        }
+        other => panic!("expected a stopped backend, got {:?}", other.err()),
+    }
 }

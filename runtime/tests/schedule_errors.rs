@@ -129,6 +129,44 @@ fn phases_out_of_order_overlapping_or_with_gaps_are_refused() {
 }
 
 #[test]
+fn no_phases_or_an_empty_phase_are_refused() {
+    let mut none = yoga();
+    none["phases"] = json!([]);
+    none["transitions"] = json!([]);
+    assert_eq!(error_of(&none), ScheduleError::NoPhases);
+    let mut empty = yoga();
+    let start = empty["phases"][1]["start"].clone();
+    empty["phases"][1]["end"] = start.clone();
+    assert_eq!(
+        error_of(&empty),
+        ScheduleError::EmptyPhase {
+            index: 1,
+            start: start.as_f64().expect("a number")
+        }
+    );
+}
+
+#[test]
+fn frame_and_joint_tables_must_be_sorted_by_index() {
+    let mut value = yoga();
+    let frames = value["frames"].as_array_mut().expect("a table");
+    frames.swap(0, 1);
+    assert_eq!(
+        error_of(&value),
+        ScheduleError::UnsortedTable { at: "frames".into() }
+    );
+    let mut value = yoga();
+    let joints = value["joints"].as_array_mut().expect("a table");
+    assert!(joints.len() >= 2, "the fixture names several joints");
+    let index = joints[0]["index"].clone();
+    joints[1]["index"] = index;
+    assert_eq!(
+        error_of(&value),
+        ScheduleError::UnsortedTable { at: "joints".into() }
+    );
+}
+
+#[test]
 fn negative_durations_are_refused() {
     let mut phase = yoga();
     phase["phases"][0]["end"] = json!(-1.0);

@@ -1,5 +1,6 @@
 //! The simulator through the `Backend` trait: latency, lost, late and rejected commands, the
-//! position servo, seeded sensor noise, and the IMU and force sensors at rest.
+//! position servo, seeded sensor noise, and the IMU and force sensors at rest; and the typed
+//! errors of building a simulator and setting its state.
 
 mod sim_support;
 
@@ -7,7 +8,7 @@ use nalgebra::DVector;
 use sim_support::test_model;
 use sot_runtime::backend::{Backend, BackendError, Command, CommandMode, FaultKind, RobotState};
 use sot_runtime::model::BaseKind;
-use sot_runtime::sim::{NoiseOptions, ServoGains, SimOptions, Simulator};
+use sot_runtime::sim::{NoiseOptions, ServoGains, SimError, SimOptions, Simulator};
 
 fn pendulum(options: SimOptions) -> Simulator {
     Simulator::new(
@@ -206,4 +207,95 @@ fn wrongly_sized_state_buffers_are_an_error() {
         sim.read_state(&mut state),
         Err(BackendError::StateSize { .. })
     ));
+}
+
+#[test]
+fn a_bad_option_is_named_before_the_simulator_is_built() {
+    let error = Simulator::new(
+        test_model("double_pendulum", BaseKind::Fixed),
+        SimOptions {
+            dt: 2e-3,
+            ..SimOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(error, SimError::BadOption { option: "dt", value, .. } if value == 2e-3),
+        "{error:?}"
+    );
+}
+
+#[test]
+fn unknown_frames_and_joints_of_the_options_get_the_closest_name() {
+    let model = || test_model("double_pendulum", BaseKind::Fixed);
+    let error = Simulator::new(
+        model(),
+        SimOptions {
+            force_sensors: vec!["lowr".into()],
+            ..SimOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert_eq!(
+        error,
+        SimError::UnknownFrame {
+            role: "force sensor",
+            name: "lowr".into(),
+            suggestion: Some("lower".into()),
+        }
+    );
+    let properties = SimOptions::default().joints;
+    let error = Simulator::new(
+        model(),
+        SimOptions {
+            joint_overrides: vec![("elbw".into(), properties)],
+            ..SimOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert_eq!(
+        error,
+        SimError::UnknownJoint {
+            name: "elbw".into(),
+            suggestion: Some("elbow".into()),
+        }
+    );
+}
+
+#[test]
+fn a_bad_initial_state_is_refused_and_the_state_kept() {
+    let mut sim = pendulum(SimOptions::default());
+    let (nq, nv) = (sim.info().nq, sim.info().nv);
+    assert_eq!(
+        sim.set_state(&DVector::zeros(nq + 1), &DVector::zeros(nv)),
+        Err(SimError::StateSize {
+            vector: "q",
+            got: nq + 1,
+            expected: nq
+        })
+    );
+    let mut v = DVector::zeros(nv);
+    v[1] = f64::INFINITY;
+    assert_eq!(
+        sim.set_state(&DVector::zeros(nq), &v),
+        Err(SimError::NonFiniteState {
+            vector: "v",
+            index: 1
+        })
+    );
+    let mut state = RobotState::new(sim.info());
+    sim.read_state(&mut state).unwrap();
+    assert!(state.v.iter().all(|x| x.is_finite()));
+
+    let mut free = Simulator::new(
+        test_model("box", BaseKind::FreeFlyer),
+        SimOptions::default(),
+    )
+    .unwrap();
+    let q = DVector::zeros(free.info().nq);
+    let v = DVector::zeros(free.info().nv);
+    assert_eq!(
+        free.set_state(&q, &v),
+        Err(SimError::QuaternionNorm { norm: 0.0 })
+    );
 }

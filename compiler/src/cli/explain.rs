@@ -9,7 +9,7 @@ use sot_lang::suggest::did_you_mean;
 /// Arguments of `sotc explain`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The code, e.g. `E0102` or `urdf::cycle` (case does not matter).
+    /// The code, e.g. `E0102`, `urdf::cycle` or `sot::schedule::json` (case does not matter).
     code: String,
 }
 
@@ -37,7 +37,7 @@ pub fn run(args: Args) -> ExitCode {
             match did_you_mean(wanted, codes()).or_else(|| did_you_mean(&upper, codes())) {
                 Some(best) => eprintln!("help: did you mean `{best}`?"),
                 None => eprintln!(
-                    "help: codes look like `E0102` or `urdf::cycle`; see `docs/language.md`"
+                    "help: codes look like `E0102`, `urdf::cycle` or `sot::schedule::json`; see `docs/language.md`"
                 ),
             }
             ExitCode::from(2)

@@ -2,6 +2,17 @@
 //!
 //! The solver stores every matrix row-major in preallocated `Vec<f64>`, so each kernel works on
 //! contiguous rows and the compiler can vectorise it.
+//!
+//! Every kernel gives the same bits on every CPU: the batched kernels dispatched to an AVX2 build
+//! run the same Rust body with another vector width (Rust neither reorders nor fuses
+//! floating-point operations), and the row products written with intrinsics follow the lane
+//! rule of [`row_products`]. `kernels/simd_bits.rs` compares every build bit for bit.
+
+mod row_products;
+#[cfg(test)]
+mod simd_bits;
+
+pub use row_products::{dot_rows, dot_rows2};
 
 /// Dot product of two slices of equal length.
 #[inline(always)]
@@ -97,20 +108,6 @@ fn avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
-
-/// Whether the CPU runs AVX-512F, so that [`dot_rows`] takes its 512-bit build (the
-/// compiler's own 512-bit builds of the other kernels measured no faster).
-#[inline(always)]
-fn avx512() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx512f")
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -493,172 +490,6 @@ pub fn dot_rows_sparse(out: &mut [f64], data: &[f64], stride: usize, x: &[f64]) 
     }
 }
 
-/// `out[i] = data[i, col..col + x.len()] · x` for the rows of a row-major matrix with row length
-/// `stride`: a block of columns times a vector.
-pub fn dot_rows(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if avx512() {
-        // SAFETY: the CPU supports AVX-512F, checked at run time just above.
-        return unsafe { dot_rows_avx512(out, data, stride, col, x) };
-    }
-    dispatch!(dot_rows_avx2, dot_rows_body(out, data, stride, col, x))
-}
-
-#[inline(always)]
-fn dot_rows_body(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
-    let width = x.len();
-    let row = |i: usize| &data[i * stride + col..i * stride + col + width];
-    let full = width - width % 4;
-    // Four rows per pass: each chunk of `x` is loaded once for four products, and the four
-    // sums stay in four-lane accumulators until the end.
-    let mut i = 0;
-    while i + 4 <= out.len() {
-        let (r0, r1, r2, r3) = (row(i), row(i + 1), row(i + 2), row(i + 3));
-        let mut acc = [[0.0f64; 4]; 4];
-        let chunks = r0
-            .chunks_exact(4)
-            .zip(r1.chunks_exact(4))
-            .zip(r2.chunks_exact(4).zip(r3.chunks_exact(4)))
-            .zip(x.chunks_exact(4));
-        for (((c0, c1), (c2, c3)), xc) in chunks {
-            for l in 0..4 {
-                acc[0][l] += c0[l] * xc[l];
-            }
-            for l in 0..4 {
-                acc[1][l] += c1[l] * xc[l];
-            }
-            for l in 0..4 {
-                acc[2][l] += c2[l] * xc[l];
-            }
-            for l in 0..4 {
-                acc[3][l] += c3[l] * xc[l];
-            }
-        }
-        for (a, r) in acc.iter().zip([r0, r1, r2, r3]) {
-            let mut s = (a[0] + a[2]) + (a[1] + a[3]);
-            for c in full..width {
-                s += r[c] * x[c];
-            }
-            out[i] = s;
-            i += 1;
-        }
-    }
-    for (k, o) in out.iter_mut().enumerate().skip(i) {
-        *o = dot(row(k), x);
-    }
-}
-
-/// [`dot_rows_body`] written with AVX2 intrinsics, in the same order of operations (so with the
-/// same result): the compiler otherwise vectorises the four rows across lanes, with shuffles.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn dot_rows_avx2(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
-    use std::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_castpd256_pd128, _mm256_extractf128_pd, _mm256_loadu_pd,
-        _mm256_mul_pd, _mm256_setzero_pd, _mm_add_pd, _mm_cvtsd_f64, _mm_unpackhi_pd,
-    };
-    let width = x.len();
-    let row = |i: usize| &data[i * stride + col..i * stride + col + width];
-    let full = width - width % 4;
-    // (l₀ + l₂) + (l₁ + l₃), as in the portable body.
-    let reduce = |a: __m256d| {
-        let pair = _mm_add_pd(_mm256_castpd256_pd128(a), _mm256_extractf128_pd::<1>(a));
-        _mm_cvtsd_f64(pair) + _mm_cvtsd_f64(_mm_unpackhi_pd(pair, pair))
-    };
-    let mut i = 0;
-    while i + 4 <= out.len() {
-        let rows = [row(i), row(i + 1), row(i + 2), row(i + 3)];
-        let mut acc = [_mm256_setzero_pd(); 4];
-        let mut c = 0;
-        while c < full {
-            // SAFETY: c + 4 ≤ full ≤ width, the length of x and of every row slice.
-            let xv = _mm256_loadu_pd(x.as_ptr().add(c));
-            for (a, r) in acc.iter_mut().zip(&rows) {
-                *a = _mm256_add_pd(*a, _mm256_mul_pd(_mm256_loadu_pd(r.as_ptr().add(c)), xv));
-            }
-            c += 4;
-        }
-        for (a, r) in acc.iter().zip(&rows) {
-            let mut s = reduce(*a);
-            for c in full..width {
-                s += r[c] * x[c];
-            }
-            out[i] = s;
-            i += 1;
-        }
-    }
-    for (k, o) in out.iter_mut().enumerate().skip(i) {
-        *o = dot(row(k), x);
-    }
-}
-
-/// [`dot_rows_body`] with AVX-512 intrinsics: eight lanes per load and a masked load for the
-/// last `width % 8` columns. The sums are grouped by lanes of eight, so the last bits can differ
-/// from the AVX2 build.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn dot_rows_avx512(out: &mut [f64], data: &[f64], stride: usize, col: usize, x: &[f64]) {
-    use std::arch::x86_64::{
-        __m512d, __mmask8, _mm512_add_pd, _mm512_loadu_pd, _mm512_maskz_loadu_pd, _mm512_mul_pd,
-        _mm512_reduce_add_pd, _mm512_setzero_pd,
-    };
-    let width = x.len();
-    let full = width - width % 8;
-    let tail = ((1u32 << (width % 8)) - 1) as __mmask8;
-    let row = |i: usize| data[i * stride + col..i * stride + col + width].as_ptr();
-    let xp = x.as_ptr();
-    // Σ over the columns of one row pointer against x, into `acc`.
-    let accumulate = |acc: &mut __m512d, r: *const f64, xv: __m512d, c: usize| {
-        // SAFETY: c + 8 ≤ full ≤ width, the length of x and of every row slice.
-        *acc = _mm512_add_pd(*acc, _mm512_mul_pd(_mm512_loadu_pd(r.add(c)), xv));
-    };
-    let accumulate_tail = |acc: &mut __m512d, r: *const f64, xv: __m512d| {
-        // SAFETY: the mask reads only the width % 8 columns past `full`; masked-out lanes are
-        // neither read nor faulted.
-        *acc = _mm512_add_pd(
-            *acc,
-            _mm512_mul_pd(_mm512_maskz_loadu_pd(tail, r.add(full)), xv),
-        );
-    };
-    let mut i = 0;
-    while i + 4 <= out.len() {
-        let rows = [row(i), row(i + 1), row(i + 2), row(i + 3)];
-        let mut acc = [_mm512_setzero_pd(); 4];
-        let mut c = 0;
-        while c < full {
-            let xv = _mm512_loadu_pd(xp.add(c));
-            for (a, &r) in acc.iter_mut().zip(&rows) {
-                accumulate(a, r, xv, c);
-            }
-            c += 8;
-        }
-        if tail != 0 {
-            let xv = _mm512_maskz_loadu_pd(tail, xp.add(full));
-            for (a, &r) in acc.iter_mut().zip(&rows) {
-                accumulate_tail(a, r, xv);
-            }
-        }
-        for a in acc {
-            out[i] = _mm512_reduce_add_pd(a);
-            i += 1;
-        }
-    }
-    while i < out.len() {
-        let r = row(i);
-        let mut acc = _mm512_setzero_pd();
-        let mut c = 0;
-        while c < full {
-            accumulate(&mut acc, r, _mm512_loadu_pd(xp.add(c)), c);
-            c += 8;
-        }
-        if tail != 0 {
-            accumulate_tail(&mut acc, r, _mm512_maskz_loadu_pd(tail, xp.add(full)));
-        }
-        out[i] = _mm512_reduce_add_pd(acc);
-        i += 1;
-    }
-}
-
 /// Whether `x` has at most [`SPARSE_NONZEROS`] nonzeros, so that [`dot_rows_sparse`] gathers.
 pub fn is_sparse(x: &[f64]) -> bool {
     let mut count = 0;
@@ -671,93 +502,6 @@ pub fn is_sparse(x: &[f64]) -> bool {
         }
     }
     true
-}
-
-/// [`dot_rows`] with `col = 0` of one matrix against two vectors at once: `out_a[i] = data[i] ·
-/// a`, `out_b[i] = data[i] · b`, with the same results as two calls (each sum in the same
-/// order), but each row of `data` loaded once for both.
-pub fn dot_rows2(
-    out_a: &mut [f64],
-    out_b: &mut [f64],
-    data: &[f64],
-    stride: usize,
-    a: &[f64],
-    b: &[f64],
-) {
-    debug_assert_eq!(out_a.len(), out_b.len());
-    debug_assert_eq!(a.len(), b.len());
-    #[cfg(target_arch = "x86_64")]
-    if avx512() {
-        // SAFETY: the CPU supports AVX-512F, checked at run time just above.
-        return unsafe { dot_rows2_avx512(out_a, out_b, data, stride, a, b) };
-    }
-    dot_rows(out_a, data, stride, 0, a);
-    dot_rows(out_b, data, stride, 0, b);
-}
-
-/// [`dot_rows2`] in the order of operations of [`dot_rows_avx512`] for each vector.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn dot_rows2_avx512(
-    out_a: &mut [f64],
-    out_b: &mut [f64],
-    data: &[f64],
-    stride: usize,
-    a: &[f64],
-    b: &[f64],
-) {
-    use std::arch::x86_64::{
-        __mmask8, _mm512_add_pd, _mm512_loadu_pd, _mm512_maskz_loadu_pd, _mm512_mul_pd,
-        _mm512_reduce_add_pd, _mm512_setzero_pd,
-    };
-    let width = a.len().min(b.len());
-    let rows = out_a.len().min(out_b.len());
-    assert!(rows == 0 || (rows - 1) * stride + width <= data.len());
-    let full = width - width % 8;
-    let tail = ((1u32 << (width % 8)) - 1) as __mmask8;
-    let (ap, bp) = (a.as_ptr(), b.as_ptr());
-    let mut i = 0;
-    while i + 4 <= rows {
-        let r = [
-            data[i * stride..i * stride + width].as_ptr(),
-            data[(i + 1) * stride..(i + 1) * stride + width].as_ptr(),
-            data[(i + 2) * stride..(i + 2) * stride + width].as_ptr(),
-            data[(i + 3) * stride..(i + 3) * stride + width].as_ptr(),
-        ];
-        let mut acc_a = [_mm512_setzero_pd(); 4];
-        let mut acc_b = [_mm512_setzero_pd(); 4];
-        let mut c = 0;
-        while c < full {
-            // SAFETY: c + 8 ≤ full ≤ width, the length of a, b and of every row slice.
-            let (xa, xb) = (_mm512_loadu_pd(ap.add(c)), _mm512_loadu_pd(bp.add(c)));
-            for j in 0..4 {
-                let v = _mm512_loadu_pd(r[j].add(c));
-                acc_a[j] = _mm512_add_pd(acc_a[j], _mm512_mul_pd(v, xa));
-                acc_b[j] = _mm512_add_pd(acc_b[j], _mm512_mul_pd(v, xb));
-            }
-            c += 8;
-        }
-        if tail != 0 {
-            // SAFETY: the mask reads only the width % 8 columns past `full`.
-            let xa = _mm512_maskz_loadu_pd(tail, ap.add(full));
-            let xb = _mm512_maskz_loadu_pd(tail, bp.add(full));
-            for j in 0..4 {
-                let v = _mm512_maskz_loadu_pd(tail, r[j].add(full));
-                acc_a[j] = _mm512_add_pd(acc_a[j], _mm512_mul_pd(v, xa));
-                acc_b[j] = _mm512_add_pd(acc_b[j], _mm512_mul_pd(v, xb));
-            }
-        }
-        for j in 0..4 {
-            out_a[i + j] = _mm512_reduce_add_pd(acc_a[j]);
-            out_b[i + j] = _mm512_reduce_add_pd(acc_b[j]);
-        }
-        i += 4;
-    }
-    if i < rows {
-        let rest = &data[i * stride..];
-        dot_rows_avx512(&mut out_a[i..rows], rest, stride, 0, a);
-        dot_rows_avx512(&mut out_b[i..rows], rest, stride, 0, b);
-    }
 }
 
 /// A plane rotation `(c, s)` with `[c s; -s c] [a; b] = [r; 0]`, and `r`.

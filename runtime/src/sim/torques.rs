@@ -235,5 +235,7 @@ mod tests {
         }
         let error = TorqueTable::parse("t,hp\n0,1\n", &joints()).unwrap_err();
         assert_eq!(error.help, "did you mean `hip`?");
+        let code = miette::Diagnostic::code(&error).map(|code| code.to_string());
+        assert_eq!(code.as_deref(), Some("sot::sim::torque_csv"));
     }
 }
