@@ -3,7 +3,7 @@
   planar2: a 2-link planar arm written for the sot project, with a closed-form mass matrix.
   Both joints turn about z; each link is a uniform rod of length l along its x axis, so
   m = (1.0, 0.8) kg, l = (0.5, 0.4) m, centres at l/2 and izz = m (3 r^2 + l^2) / 12 with r = 0.02 m.
-  The closed form is in runtime/tests/planar2_closed_form.rs.
+  The closed form is in runtime/model/tests/planar2_closed_form.rs.
 -->
 <robot name="planar2">
   <link name="base"/>

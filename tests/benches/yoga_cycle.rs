@@ -14,10 +14,9 @@ mod scenario_support;
 use std::time::{Duration, Instant};
 
 use nalgebra::DVector;
-use scenario_support::{compile, simulator};
-use sot_runtime::backend::{Backend, Command, RobotState};
-use sot_runtime::controller::{Controller, ControllerOptions};
-use sot_runtime::run::start_state;
+use scenario_support::compile;
+use sot_backend::{Backend, Command, RobotState};
+use sot_control::controller::{Controller, ControllerOptions};
 
 /// Where the benchmark states are taken (s): single support, hands joined, foot raised.
 const HOLD_TIME: f64 = 8.0;
@@ -31,18 +30,9 @@ type Sample = (f64, DVector<f64>, DVector<f64>);
 /// [`RECORDED`] cycles in ping-pong order (consecutive samples are consecutive cycles).
 fn setup() -> (Controller, Vec<Sample>) {
     let piece = compile("examples/yoga.sot");
-    let model = &piece.model;
-    let mut controller = Controller::new(
-        model.clone(),
-        &piece.schedule,
-        &piece.trajectories,
-        ControllerOptions::default(),
-    )
-    .expect("the controller builds");
-    let mut sim = simulator(model, &piece.schedule);
-    let (q, v) = start_state(model, &piece.schedule).expect("the start state is valid");
-    sim.set_state(&q, &v)
-        .expect("the simulator takes the start state");
+    let mut session = piece.session(ControllerOptions::default());
+    let mut sim = session.simulator().expect("the simulator builds");
+    let controller = session.controller_mut();
     let info = sim.info().clone();
     let backend_to_controller: Vec<Option<usize>> = info
         .actuated_v_index
@@ -75,7 +65,7 @@ fn setup() -> (Controller, Vec<Sample>) {
     assert_eq!(contacts, 1, "single support at {HOLD_TIME} s");
     let back: Vec<Sample> = recorded.iter().rev().skip(1).cloned().collect();
     recorded.extend(back.into_iter().take(RECORDED - 2));
-    (controller, recorded)
+    (session.into_controller(), recorded)
 }
 
 fn main() {

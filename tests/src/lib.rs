@@ -161,7 +161,7 @@ pub fn compile_file(path: &Path) -> (sot_compiler::Compiled, String) {
 pub fn compile_source_at(source: &str, dir: &Path) -> sot_compiler::Compiled {
     use sot_compiler::lower::{files_named, robot_request};
     use sot_compiler::{FileInput, Inputs, RobotInput};
-    use sot_runtime::model::{BaseKind, Model};
+    use sot_model::model::{BaseKind, Model};
     let checked = sot_compiler::check_source(source);
     let Some(request) = robot_request(&checked.piece) else {
         // Nothing to compile against: the checks' diagnostics are the outcome.

@@ -5,9 +5,9 @@
 
 use std::path::Path;
 
-use sot_runtime::model::{BaseKind, Model};
-use sot_runtime::schedule::chart::{render, DEFAULT_CHART_WIDTH};
-use sot_runtime::schedule::Schedule;
+use sot_cli::chart::{render, DEFAULT_CHART_WIDTH};
+use sot_model::model::{BaseKind, Model};
+use sot_schedule::Schedule;
 use sot_tests::{compile_file, rendered, workspace_root};
 
 /// Compiles a piece that must compile without errors or warnings, and returns its JSON.
@@ -40,8 +40,8 @@ fn golden(path: &Path) {
         .join(&schedule.robot.urdf);
     let bytes = std::fs::read(&urdf).expect("the URDF the schedule names, relative to it");
     let base = match schedule.robot.base {
-        sot_runtime::schedule::RobotBase::FreeFlyer => BaseKind::FreeFlyer,
-        sot_runtime::schedule::RobotBase::Fixed => BaseKind::Fixed,
+        sot_schedule::RobotBase::FreeFlyer => BaseKind::FreeFlyer,
+        sot_schedule::RobotBase::Fixed => BaseKind::Fixed,
     };
     let (model, _) = Model::from_urdf_str(&String::from_utf8_lossy(&bytes), base).expect("a URDF");
     schedule
@@ -95,7 +95,7 @@ fn the_schedule_names_files_relative_to_itself() {
         .flat_map(|phase| &phase.levels)
         .flat_map(|level| &level.tasks)
         .find_map(|task| match &task.reference.generator {
-            sot_runtime::schedule::Generator::Sampled { path, .. } => Some(path.clone()),
+            sot_schedule::Generator::Sampled { path, .. } => Some(path.clone()),
             _ => None,
         });
     assert_eq!(sampled.as_deref(), Some("fast_arms.csv"));

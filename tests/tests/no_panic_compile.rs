@@ -120,7 +120,7 @@ fn mutated_pieces_compile_without_panic_to_valid_schedules() {
             if let Some(schedule) = compiled.schedule {
                 compiled_count.set(compiled_count.get() + 1);
                 let json = schedule.to_json_string();
-                if let Err(error) = sot_runtime::schedule::Schedule::from_json_str(&json) {
+                if let Err(error) = sot_schedule::Schedule::from_json_str(&json) {
                     panic!("an invalid schedule ({error}) from:\n{mutated}");
                 }
             }

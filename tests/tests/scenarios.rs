@@ -8,7 +8,7 @@ use scenario_support::{
     compile, cycle_at, frame_positions, largest_slip, largest_torque_step,
     largest_torque_step_time, run_piece, sole_tilt, Run,
 };
-use sot_runtime::controller::ControllerOptions;
+use sot_control::controller::ControllerOptions;
 
 /// Largest horizontal displacement of a sole on the ground (m).
 const SLIP_MAX: f64 = 1e-3;

@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use miette::{GraphicalReportHandler, GraphicalTheme, NamedSource, Report};
-use sot_runtime::schedule::chart::{render, DEFAULT_CHART_WIDTH};
-use sot_runtime::schedule::Schedule;
+use sot_cli::chart::{render, DEFAULT_CHART_WIDTH};
+use sot_schedule::Schedule;
 
 /// Source files up to this many lines are shown in full in the error snapshots.
 const MAX_SHOWN_SOURCE_LINES: usize = 60;

@@ -2,11 +2,11 @@
 //! frame target resolved in the start stance (the posture with the soles on the ground, as the
 //! runtime starts) is the frame's position there.
 
-use sot_runtime::dynamics::{self, Data};
-use sot_runtime::model::{BaseKind, Model};
-use sot_runtime::schedule::eval::{ReferenceSample, References};
-use sot_runtime::schedule::sampled::Trajectories;
-use sot_runtime::schedule::Generator;
+use sot_model::dynamics::{self, Data};
+use sot_model::model::{BaseKind, Model};
+use sot_schedule::eval::{ReferenceSample, References};
+use sot_schedule::sampled::Trajectories;
+use sot_schedule::Generator;
 use sot_tests::{compile_file, workspace_root};
 
 /// How closely the compiled frame target must match the forward kinematics, m.

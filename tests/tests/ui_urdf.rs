@@ -4,7 +4,7 @@
 //! with `Strictness::Lenient`. A new file is a new test.
 
 use miette::{Diagnostic, GraphicalReportHandler, GraphicalTheme};
-use sot_runtime::model::{BaseKind, LoadOptions, Model, ModelError, Strictness};
+use sot_model::model::{BaseKind, LoadOptions, Model, ModelError, Strictness};
 use sot_tests::{urdf_annotations, urdf_ui_files, workspace_root};
 
 /// Renders a diagnostic without colour at width 80.

@@ -6,25 +6,42 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 use nalgebra::{DVector, Vector3};
-use sot_runtime::backend::Backend;
-use sot_runtime::controller::{Controller, ControllerOptions};
-use sot_runtime::dynamics::{forward_kinematics_positions, frame_placement, Data};
-use sot_runtime::model::{BaseKind, Model};
-use sot_runtime::run::{run, start_state, RunOptions, RunSummary};
-use sot_runtime::schedule::contact::ContactShape;
-use sot_runtime::schedule::sampled::Trajectories;
-use sot_runtime::schedule::Schedule;
-use sot_runtime::sim::{Foot, SimOptions, Simulator};
+use sot_backend::Backend;
+use sot_control::controller::ControllerOptions;
+use sot_control::run::{RunOptions, RunSummary};
+use sot_control::Session;
+use sot_model::dynamics::{forward_kinematics_positions, frame_placement, Data};
+use sot_model::model::{BaseKind, Model};
+use sot_schedule::sampled::Trajectories;
+use sot_schedule::Schedule;
 use sot_tests::{compile_file, rendered, workspace_root};
 
 /// A compiled piece with its model and trajectory files.
 pub struct Piece {
     /// The schedule.
     pub schedule: Schedule,
-    /// The robot model the schedule was compiled against.
+    /// The robot model the schedule was compiled against, with its derived frames.
     pub model: Model,
     /// The trajectory files the schedule names.
     pub trajectories: Trajectories,
+    /// The bytes of the robot's URDF.
+    pub urdf: String,
+}
+
+impl Piece {
+    /// The run session `sotc run` builds for this piece, with the controller `options`.
+    pub fn session(&self, options: ControllerOptions) -> Session {
+        let (model, _) =
+            Model::from_urdf_str(&self.urdf, BaseKind::FreeFlyer).expect("the piece's URDF loads");
+        Session::new(
+            self.schedule.clone(),
+            self.urdf.as_bytes(),
+            model,
+            self.trajectories.clone(),
+            options,
+        )
+        .expect("the session builds")
+    }
 }
 
 /// Compiles the piece at `relative` (from the workspace root), which must have no errors.
@@ -38,19 +55,19 @@ pub fn compile(relative: &str) -> Piece {
         )
     });
     let dir = path.parent().expect("a piece in a directory");
-    let urdf = dir.join(&schedule.robot.urdf);
-    let mut model = Model::from_urdf_file(&urdf, BaseKind::FreeFlyer)
-        .expect("the piece's URDF loads")
-        .0;
-    schedule
-        .add_derived_frames(&mut model)
-        .expect("the piece's derived frames fit the model");
+    let urdf =
+        std::fs::read_to_string(dir.join(&schedule.robot.urdf)).expect("the piece's URDF is read");
     let trajectories = Trajectories::load(&schedule, dir).expect("the trajectory files load");
-    Piece {
+    let mut piece = Piece {
         schedule,
-        model,
+        model: Model::from_urdf_str(&urdf, BaseKind::FreeFlyer)
+            .expect("the piece's URDF loads")
+            .0,
         trajectories,
-    }
+        urdf,
+    };
+    piece.model = piece.session(ControllerOptions::default()).model().clone();
+    piece
 }
 
 /// What the simulator measured in one cycle.
@@ -80,65 +97,33 @@ pub struct Run {
     pub cycles: Vec<Measured>,
 }
 
-/// The simulator `sotc run` builds for `schedule`: the schedule's period, its plane contacts as
-/// feet, the ankle force sensors.
-pub fn simulator(model: &Model, schedule: &Schedule) -> Simulator {
-    let mut feet: Vec<Foot> = Vec::new();
-    for contact in schedule.phases.iter().flat_map(|p| &p.contacts) {
-        if let ContactShape::Plane { size } = contact.shape {
-            if !feet.iter().any(|f| f.frame == contact.frame.name) {
-                feet.push(Foot {
-                    frame: contact.frame.name.clone(),
-                    length: size[0],
-                    width: size[1],
-                });
-            }
-        }
-    }
-    let options = SimOptions {
-        period: schedule.control_period,
-        dt: schedule.control_period / (schedule.control_period / 1e-3).ceil(),
-        feet,
-        force_sensors: vec!["l_ankle_ft".to_string(), "r_ankle_ft".to_string()],
-        ..SimOptions::default()
-    };
-    Simulator::new(model.clone(), options).expect("the simulator builds")
-}
-
-/// Runs `piece` in the simulator from its start state with the controller `options`, to the
-/// end of the schedule (or a fall).
+/// Runs `piece` in the simulator `sotc run` builds, from its start state, with the controller
+/// `options`, to the end of the schedule (or a fall).
 pub fn run_piece(piece: &Piece, options: ControllerOptions) -> Run {
-    let model = &piece.model;
-    let mut controller =
-        Controller::new(model.clone(), &piece.schedule, &piece.trajectories, options)
-            .expect("the controller builds");
-    let mut sim = simulator(model, &piece.schedule);
-    let (q, v) = start_state(model, &piece.schedule).expect("the start state is valid");
-    sim.set_state(&q, &v)
-        .expect("the simulator takes the start state");
+    let mut session = piece.session(options);
+    let mut sim = session.simulator().expect("the simulator builds");
     assert_eq!(sim.info().period, piece.schedule.control_period);
     let stop = AtomicBool::new(false);
     let mut cycles = Vec::new();
-    let summary = run(
-        &mut controller,
-        &mut sim,
-        &piece.schedule,
-        RunOptions::default(),
-        None::<&mut std::io::Sink>,
-        &stop,
-        |sample| {
-            cycles.push(Measured {
-                t: sample.t,
-                phase: sample.phase,
-                q: sample.state.q.clone(),
-                zmp: sample.zmp,
-                zmp_margin: sample.zmp_margin,
-                tau: sample.tau.clone(),
-                normal: sample.state.wrenches.iter().map(|w| w[2]).collect(),
-            })
-        },
-    )
-    .expect("the run completes");
+    let summary = session
+        .run(
+            &mut sim,
+            RunOptions::default(),
+            None::<&mut std::io::Sink>,
+            &stop,
+            |sample| {
+                cycles.push(Measured {
+                    t: sample.t,
+                    phase: sample.phase,
+                    q: sample.state.q.clone(),
+                    zmp: sample.zmp,
+                    zmp_margin: sample.zmp_margin,
+                    tau: sample.tau.clone(),
+                    normal: sample.state.wrenches.iter().map(|w| w[2]).collect(),
+                })
+            },
+        )
+        .expect("the run completes");
     println!("{summary}");
     Run { summary, cycles }
 }

@@ -1,0 +1,71 @@
+//! Command-line parsing and dispatch of `sotc`: one module per subcommand.
+//!
+//! Exit status: 0 when clean (warnings allowed), 1 when the input has errors, 2 on usage or IO
+//! errors.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+pub mod chart;
+mod check;
+mod compile;
+mod explain;
+mod fmt;
+mod hqp;
+mod load;
+mod model;
+mod progress;
+mod row_writer;
+mod run;
+mod schedule;
+mod sim;
+
+/// The sot compiler: check, format, compile and run whole-body motion pieces for humanoid robots.
+#[derive(Debug, Parser)]
+#[command(name = "sotc", version, about, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Type-check `.sot` pieces and report diagnostics.
+    Check(check::Args),
+    /// Check a piece against its robot and write its schedule.
+    Compile(compile::Args),
+    /// Rewrite `.sot` files in canonical style.
+    Fmt(fmt::Args),
+    /// Print the long explanation of a diagnostic code.
+    Explain(explain::Args),
+    /// Inspect, evaluate and benchmark a robot model loaded from URDF.
+    #[command(subcommand)]
+    Model(model::Command),
+    /// Solve hierarchical quadratic programs given as JSON.
+    #[command(subcommand)]
+    Hqp(hqp::Command),
+    /// Run a compiled schedule with the controller on a backend; write the log and summary.
+    Run(run::Args),
+    /// Run the built-in physics simulator open loop.
+    Sim(sim::Args),
+    /// Inspect compiled schedules.
+    #[command(subcommand)]
+    Schedule(schedule::Command),
+}
+
+/// Parses the command line and runs the chosen subcommand.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Check(args) => check::run(args),
+        Command::Compile(args) => compile::run(args),
+        Command::Fmt(args) => fmt::run(args),
+        Command::Explain(args) => explain::run(args),
+        Command::Model(command) => model::run(command),
+        Command::Hqp(command) => hqp::run(command),
+        Command::Run(args) => run::run(args),
+        Command::Sim(args) => sim::run(args),
+        Command::Schedule(command) => schedule::run(command),
+    }
+}

@@ -1,0 +1,400 @@
+//! `sotc run`: executes a compiled schedule with the OSID controller on a backend (the built-in
+//! simulator) and writes the log, the summary JSON and the human summary.
+//!
+//! Exit status: 0 when the run completed (a fall is a result, not an error), 1 when the schedule,
+//! the robot model or the trajectories have errors or the controller cannot execute the
+//! schedule, 2 on usage or IO errors, 130 when Ctrl-C (SIGINT) or SIGTERM stopped the run (the
+//! log so far and both summaries are written). A second Ctrl-C exits at once with 130.
+
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+use miette::{GraphicalReportHandler, GraphicalTheme, NamedSource, Report};
+use sot_backend::CommandMode;
+use sot_control::controller::ControllerOptions;
+use sot_control::run::{RunOptions, RunSummary};
+use sot_control::Session;
+use sot_model::model::{BaseKind, Model};
+use sot_schedule::sampled::Trajectories;
+use sot_schedule::{RobotBase, Schedule, DEFAULT_CONTROL_PERIOD};
+
+use super::progress::Progress;
+use super::row_writer::RowWriter;
+
+/// The exit status of a run stopped by a signal: 128 + SIGINT, as shells report it.
+pub const INTERRUPTED: u8 = 130;
+
+/// The backend that executes the schedule.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum BackendKind {
+    /// The built-in physics simulator.
+    Sim,
+}
+
+/// How the joints are commanded.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum Mode {
+    /// Joint torques.
+    Torque,
+    /// Joint position and velocity references, from integrating q̈ over one period.
+    Position,
+}
+
+/// Arguments of `sotc run`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The piece (`.sot`, compiled first) or its compiled schedule (`sotc compile` output).
+    #[arg(value_name = "PIECE_OR_SCHEDULE")]
+    schedule: PathBuf,
+    /// The backend.
+    #[arg(long, value_enum, default_value = "sim")]
+    backend: BackendKind,
+    /// The directory for `log.csv`, `summary.json` and `summary.txt`.
+    #[arg(long, value_name = "DIR", default_value = "run")]
+    out: PathBuf,
+    /// Simulated time in seconds (default: the schedule's horizon).
+    #[arg(long, value_name = "T")]
+    duration: Option<f64>,
+    /// Pace the loop to the wall clock and count deadline misses.
+    #[arg(long)]
+    realtime: bool,
+    /// How the joints are commanded.
+    #[arg(long, value_enum, default_value = "torque")]
+    mode: Mode,
+}
+
+/// A failure with its exit status and rendered report.
+#[derive(Debug)]
+pub struct Failure {
+    /// 1 for errors in the input, 2 for usage or IO errors.
+    pub status: u8,
+    /// The report, rendered without colour.
+    pub message: String,
+}
+
+/// Runs `sotc run`.
+pub fn run(args: Args) -> ExitCode {
+    let stop = Arc::new(AtomicBool::new(false));
+    if let Err(error) = stop_on_signals(&stop) {
+        eprintln!("warning: Ctrl-C will not stop the run cleanly: {error}");
+    }
+    match execute(&args, &stop) {
+        Ok(summary) => {
+            print!("{summary}");
+            println!("wrote {}", args.out.display());
+            if summary.interrupted {
+                eprintln!(
+                    "interrupted at {:.3} s; the log holds the {} cycles run so far",
+                    summary.duration, summary.cycles
+                );
+                ExitCode::from(INTERRUPTED)
+            } else {
+                ExitCode::SUCCESS
+            }
+        }
+        Err(failure) => {
+            eprint!("{}", failure.message);
+            ExitCode::from(failure.status)
+        }
+    }
+}
+
+/// Makes SIGINT (Ctrl-C) and SIGTERM set `stop`, which the run loop reads every cycle; a second
+/// signal, once `stop` is set, exits at once with [`INTERRUPTED`].
+fn stop_on_signals(stop: &Arc<AtomicBool>) -> std::io::Result<()> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    for signal in [SIGINT, SIGTERM] {
+        // Registered first, so it sees the flag as it was before this signal set it.
+        signal_hook::flag::register_conditional_shutdown(
+            signal,
+            i32::from(INTERRUPTED),
+            Arc::clone(stop),
+        )?;
+        signal_hook::flag::register(signal, Arc::clone(stop))?;
+    }
+    Ok(())
+}
+
+fn fail(status: u8, report: Report) -> Failure {
+    let mut message = String::new();
+    let handler =
+        GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor()).with_width(80);
+    if handler
+        .render_report(&mut message, report.as_ref())
+        .is_err()
+    {
+        message = format!("{report}\n");
+    }
+    Failure { status, message }
+}
+
+fn io_failure(what: &str, path: &Path, error: std::io::Error, help: &str) -> Failure {
+    fail(
+        2,
+        Report::msg(format!(
+            "cannot {what} `{}`: {error}\n  help: {help}",
+            path.display()
+        )),
+    )
+}
+
+/// Reads and validates a compiled schedule file.
+fn load_schedule(path: &Path) -> Result<Schedule, Failure> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        io_failure(
+            "read schedule",
+            path,
+            e,
+            "check the path, or compile the piece with `sotc compile`",
+        )
+    })?;
+    Schedule::from_json_str(&text).map_err(|e| {
+        fail(
+            1,
+            Report::new(e).with_source_code(NamedSource::new(name, text.clone())),
+        )
+    })
+}
+
+/// Loads the schedule (compiling it first when given a `.sot` piece) and its robot, runs it,
+/// and writes the three output files. The run stops early, writing all three, when `stop` is
+/// set.
+pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
+    if let Some(duration) = args.duration {
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(fail(
+                2,
+                Report::msg(format!(
+                    "`--duration` must be a positive number of seconds, not `{duration}`"
+                )),
+            ));
+        }
+    }
+    let path = &args.schedule;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let schedule = if path.extension().is_some_and(|ext| ext == "sot") {
+        // A piece is compiled first, with the schedule's relative paths starting at its folder.
+        super::compile::compile_file(path, DEFAULT_CONTROL_PERIOD, dir).map_err(|status| {
+            Failure {
+                status,
+                message: String::new(),
+            }
+        })?
+    } else {
+        load_schedule(path)?
+    };
+    let urdf_path = dir.join(&schedule.robot.urdf);
+    let urdf = std::fs::read(&urdf_path).map_err(|e| {
+        io_failure(
+            "read the robot",
+            &urdf_path,
+            e,
+            "the schedule's `robot.urdf` is relative to the schedule; recompile the piece",
+        )
+    })?;
+    let base = match schedule.robot.base {
+        RobotBase::Fixed => BaseKind::Fixed,
+        RobotBase::FreeFlyer => BaseKind::FreeFlyer,
+    };
+    let (model, _warnings) =
+        Model::from_urdf_file(&urdf_path, base).map_err(|e| fail(1, Report::new(e)))?;
+    let trajectories = Trajectories::load(&schedule, dir).map_err(|e| fail(1, Report::new(e)))?;
+    let BackendKind::Sim = args.backend;
+    let mut session = Session::new(
+        schedule,
+        &urdf,
+        model,
+        trajectories,
+        ControllerOptions::default(),
+    )
+    .map_err(|e| fail(1, Report::new(e)))?;
+    let mut sim = session.simulator().map_err(|e| fail(1, Report::new(e)))?;
+
+    std::fs::create_dir_all(&args.out).map_err(|e| {
+        io_failure(
+            "create the output directory",
+            &args.out,
+            e,
+            "choose a writable `--out` directory",
+        )
+    })?;
+    let log_path = args.out.join("log.csv");
+    let file = File::create(&log_path).map_err(|e| {
+        io_failure(
+            "create",
+            &log_path,
+            e,
+            "choose a writable `--out` directory",
+        )
+    })?;
+    let mut log = RowWriter::new(file);
+    let options = RunOptions {
+        duration: args.duration,
+        realtime: args.realtime,
+        mode: match args.mode {
+            Mode::Torque => CommandMode::Torque,
+            Mode::Position => CommandMode::PositionVelocity,
+        },
+        stop_on_fall: true,
+    };
+    let duration = args.duration.unwrap_or(session.schedule().horizon);
+    let mut progress = Progress::new((duration / session.schedule().control_period).round() as u64);
+    let mut completed = 0;
+    let summary = session.run(&mut sim, options, Some(&mut log), stop, |_| {
+        completed += 1;
+        progress.cycle(completed);
+    });
+    progress.finish();
+    let summary = summary.map_err(|e| fail(2, Report::new(e)))?;
+    drop(log);
+    let json_path = args.out.join("summary.json");
+    let json = serde_json::to_string_pretty(&summary).expect("the summary serialises");
+    std::fs::write(&json_path, json + "\n").map_err(|e| {
+        io_failure(
+            "write",
+            &json_path,
+            e,
+            "choose a writable `--out` directory",
+        )
+    })?;
+    let text_path = args.out.join("summary.txt");
+    let mut text = File::create(&text_path).map_err(|e| {
+        io_failure(
+            "create",
+            &text_path,
+            e,
+            "choose a writable `--out` directory",
+        )
+    })?;
+    write!(text, "{summary}").map_err(|e| {
+        io_failure(
+            "write",
+            &text_path,
+            e,
+            "choose a writable `--out` directory",
+        )
+    })?;
+    Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn execute_now(args: &Args) -> Result<RunSummary, Failure> {
+        execute(args, &AtomicBool::new(false))
+    }
+
+    fn args(schedule: &str) -> Args {
+        Args {
+            schedule: Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../..")
+                .join(schedule),
+            backend: BackendKind::Sim,
+            out: std::env::temp_dir().join("sotc_run_test"),
+            duration: Some(0.1),
+            realtime: false,
+            mode: Mode::Torque,
+        }
+    }
+
+    #[test]
+    fn a_missing_schedule_is_an_io_error_with_status_2() {
+        let failure = execute_now(&args("tests/schedule/no_such.schedule.json")).unwrap_err();
+        assert_eq!(failure.status, 2);
+        assert!(
+            failure.message.contains("cannot read schedule"),
+            "{}",
+            failure.message
+        );
+    }
+
+    #[test]
+    fn a_short_stand_run_writes_the_log_and_both_summaries() {
+        let mut run = args("runtime/control/tests/scenario_support/stand.schedule.json");
+        run.out = std::env::temp_dir().join("sotc_run_test_stand");
+        let summary = execute_now(&run).expect("the stand schedule runs");
+        assert!(!summary.fell);
+        assert_eq!(summary.cycles, 20);
+        let log = std::fs::read_to_string(run.out.join("log.csv")).unwrap();
+        assert!(log.starts_with("t,q:base_x,"), "{}", &log[..80]);
+        assert_eq!(log.lines().count(), 21, "a header and one row per cycle");
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(run.out.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(json["fell"], serde_json::Value::Bool(false));
+        let text = std::fs::read_to_string(run.out.join("summary.txt")).unwrap();
+        assert!(text.contains("no fall"), "{text}");
+    }
+
+    #[test]
+    fn a_non_positive_duration_is_a_usage_error_with_status_2() {
+        let mut run = args("runtime/control/tests/scenario_support/stand.schedule.json");
+        run.duration = Some(-1.0);
+        let failure = execute_now(&run).unwrap_err();
+        assert_eq!(failure.status, 2);
+        assert!(
+            failure.message.contains("--duration"),
+            "{}",
+            failure.message
+        );
+    }
+
+    #[test]
+    fn a_piece_is_compiled_then_run() {
+        let urdf = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../models/humanoid30/humanoid30.urdf")
+            .canonicalize()
+            .expect("the humanoid model exists");
+        let dir = std::env::temp_dir().join("sotc_run_test_piece");
+        std::fs::create_dir_all(&dir).unwrap();
+        let piece = dir.join("stand.sot");
+        let source = STAND_PIECE.replace("URDF", &urdf.display().to_string());
+        std::fs::write(&piece, source).unwrap();
+        let mut run = args("unused");
+        run.schedule = piece;
+        run.out = dir.join("out");
+        let summary = execute_now(&run).expect("the piece compiles and runs");
+        assert!(!summary.fell);
+        assert_eq!(summary.cycles, 20, "0.1 s at the default 5 ms period");
+        assert!(run.out.join("log.csv").is_file());
+    }
+
+    #[test]
+    fn a_piece_with_errors_fails_with_status_1() {
+        let dir = std::env::temp_dir().join("sotc_run_test_bad_piece");
+        std::fs::create_dir_all(&dir).unwrap();
+        let piece = dir.join("bad.sot");
+        std::fs::write(&piece, "task com = com(axes: xyz) { kp: -1 }\n").unwrap();
+        let mut run = args("unused");
+        run.schedule = piece;
+        run.out = dir.join("out");
+        assert_eq!(execute_now(&run).unwrap_err().status, 1);
+        assert!(!run.out.exists(), "nothing is run, so nothing is written");
+    }
+
+    /// Standing in double support, with `URDF` in place of the model's path.
+    const STAND_PIECE: &str = r#"robot rb = urdf "URDF" { base: free_flyer }
+frame lsole = rb.frame("l_sole")
+frame rsole = rb.frame("r_sole")
+contact left_foot = plane(lsole) { size: 23 cm x 13 cm, friction: 0.8, normal_force: 5 N .. 800 N }
+contact right_foot = plane(rsole) { size: 23 cm x 13 cm, friction: 0.8, normal_force: 5 N .. 800 N }
+task com = com(axes: xyz) { kp: 30, ref: initial }
+task posture = posture(rb.joints) { kp: 8, ref: initial }
+limit torque = torque within urdf
+stack main {
+    level torque
+    level com
+    level posture
+}
+timeline {
+    at 0 s: contact left_foot, right_foot; stack main
+    at 2 s: end
+}
+"#;
+}

@@ -1,0 +1,358 @@
+//! Limits as inequality rows: joint positions through the one-step Taylor inequality (seed
+//! paper, eq. 8), velocities over one period, torques through the actuated dynamics rows, and
+//! features (a task kernel's value) through the same Taylor inequality.
+
+use nalgebra::{DMatrix, DVector, Matrix6xX};
+
+use crate::tasks::{FeatureOrder, KernelError, KinematicsNeed, TaskKernel, TaskSpace};
+use sot_hqp::Level;
+use sot_model::dynamics::Data;
+use sot_model::model::{JointKind, Model};
+use sot_schedule::eval::ReferenceSample;
+use sot_schedule::limit::{JointBounds, Limit, LimitKind};
+use sot_schedule::task::Feature;
+
+use super::contacts::ContactBlock;
+use super::diagnostics::{RowLabel, RowOwner};
+use super::error::ControllerError;
+
+/// The quantity a limit bounds.
+#[derive(Debug, Clone)]
+pub enum LimitQuantity {
+    /// Joint position.
+    Position,
+    /// Joint velocity.
+    Velocity,
+    /// Joint torque.
+    Torque,
+    /// Components of a feature, evaluated by its task kernel.
+    Feature(Box<FeatureBound>),
+}
+
+/// A feature limit's kernel, evaluated each cycle with a zero reference, so that its error is
+/// the feature's value `x` and its error rate `ẋ`.
+#[derive(Debug, Clone)]
+pub struct FeatureBound {
+    /// The feature's kernel.
+    pub kernel: TaskKernel,
+    /// The linearised feature at the current state.
+    pub space: TaskSpace,
+    /// The zero reference.
+    pub zero: ReferenceSample,
+    /// The kernel row of each bounded component, (m).
+    pub rows: Vec<usize>,
+}
+
+/// One limit lowered to model indices; every row bounds one joint or feature component.
+#[derive(Debug, Clone)]
+pub struct LimitBlock {
+    /// The limit's name.
+    pub name: String,
+    /// What is bounded.
+    pub quantity: LimitQuantity,
+    /// Name of each bounded joint or feature component (`x`, `distance`, `fz`…), (m).
+    pub joints: Vec<String>,
+    /// Configuration index of each joint, (m).
+    pub q_index: Vec<usize>,
+    /// Velocity index of each joint, (m).
+    pub v_index: Vec<usize>,
+    /// Lower bounds, `-inf` when absent, (m).
+    pub lower: Vec<f64>,
+    /// Upper bounds, `inf` when absent, (m).
+    pub upper: Vec<f64>,
+}
+
+impl LimitBlock {
+    /// Lowers a schedule limit for `model`, in a phase with `contacts` (whose force variables
+    /// number `nf`).
+    pub fn new(
+        model: &Model,
+        limit: &Limit,
+        contacts: &[ContactBlock],
+        nf: usize,
+    ) -> Result<LimitBlock, ControllerError> {
+        let (quantity, joints, bounds) = match &limit.kind {
+            LimitKind::JointPosition { joints, bounds } => {
+                (LimitQuantity::Position, joints, bounds)
+            }
+            LimitKind::JointVelocity { joints, bounds } => {
+                (LimitQuantity::Velocity, joints, bounds)
+            }
+            LimitKind::JointTorque { joints, bounds } => (LimitQuantity::Torque, joints, bounds),
+            LimitKind::Feature {
+                feature,
+                lower,
+                upper,
+            } => return LimitBlock::feature(model, limit, feature, (lower, upper), contacts, nf),
+        };
+        let ids: Vec<usize> = if joints.is_empty() {
+            (1..model.njoints())
+                .filter(|&j| {
+                    model.joints[j].nv == 1 && model.joints[j].kind != JointKind::FreeFlyer
+                })
+                .collect()
+        } else {
+            let mut ids = Vec::with_capacity(joints.len());
+            for joint in joints {
+                let id = joint.index as usize;
+                if model.joints.get(id).map(|j| j.nv) != Some(1) {
+                    return Err(ControllerError::BadIndex {
+                        item: limit.name.clone(),
+                        name: joint.name.clone(),
+                    });
+                }
+                ids.push(id);
+            }
+            ids
+        };
+        let mut block = LimitBlock {
+            name: limit.name.clone(),
+            quantity,
+            joints: Vec::new(),
+            q_index: Vec::new(),
+            v_index: Vec::new(),
+            lower: Vec::new(),
+            upper: Vec::new(),
+        };
+        for (k, &id) in ids.iter().enumerate() {
+            let joint = &model.joints[id];
+            let (lower, upper) = match bounds {
+                JointBounds::Explicit { lower, upper } => (lower[k], upper[k]),
+                JointBounds::Urdf => match block.quantity {
+                    LimitQuantity::Position => (
+                        model.lower_position_limit[joint.idx_q],
+                        model.upper_position_limit[joint.idx_q],
+                    ),
+                    LimitQuantity::Velocity => {
+                        let v = model.velocity_limit[joint.idx_v];
+                        (-v, v)
+                    }
+                    LimitQuantity::Torque => {
+                        let e = model.effort_limit[joint.idx_v];
+                        (-e, e)
+                    }
+                    LimitQuantity::Feature(_) => (f64::NEG_INFINITY, f64::INFINITY),
+                },
+            };
+            if lower.is_finite() || upper.is_finite() {
+                block.joints.push(joint.name.clone());
+                block.q_index.push(joint.idx_q);
+                block.v_index.push(joint.idx_v);
+                block.lower.push(lower);
+                block.upper.push(upper);
+            }
+        }
+        Ok(block)
+    }
+
+    /// A limit on the components of `feature`; components without bounds get no row.
+    fn feature(
+        model: &Model,
+        limit: &Limit,
+        feature: &Feature,
+        (lower, upper): (&[Option<f64>], &[Option<f64>]),
+        contacts: &[ContactBlock],
+        nf: usize,
+    ) -> Result<LimitBlock, ControllerError> {
+        let unsupported = |kind: &'static str| ControllerError::UnsupportedLimit {
+            limit: limit.name.clone(),
+            kind,
+        };
+        // The orientation kernels' error is the rotation vector relative to the reference,
+        // whose rate is the angular velocity only at the reference, and the gaze's reference
+        // is a target point rather than bounds on the image plane.
+        let names: Vec<String> = match feature {
+            Feature::Orientation { .. } => return Err(unsupported("orientation feature")),
+            Feature::Placement { axes, .. } if axes.iter().any(|a| a.is_rotation()) => {
+                return Err(unsupported("orientation feature"))
+            }
+            Feature::Gaze { .. } => return Err(unsupported("gaze feature")),
+            Feature::Posture { joints } => joints.iter().map(|j| j.name.clone()).collect(),
+            Feature::Distance { .. } => vec!["distance".to_string()],
+            Feature::ContactForce { .. } => ["fx", "fy", "fz", "mx", "my", "mz"]
+                .iter()
+                .map(|name| name.to_string())
+                .collect(),
+            other => other
+                .axes()
+                .unwrap_or(&[])
+                .iter()
+                .map(|axis| axis.as_str().to_string())
+                .collect(),
+        };
+        let kernel = match feature {
+            Feature::ContactForce { contact } => {
+                let block = contacts
+                    .iter()
+                    .find(|c| &c.name == contact)
+                    .ok_or_else(|| ControllerError::BadIndex {
+                        item: limit.name.clone(),
+                        name: contact.clone(),
+                    })?;
+                TaskKernel::contact_force(&block.points, block.plane, block.offset - model.nv, nf)
+            }
+            _ => TaskKernel::new(model, feature).map_err(|error| match error {
+                KernelError::Unsupported(kind) => unsupported(kind),
+                KernelError::BadIndex(name) | KernelError::UnknownContact(name) => {
+                    ControllerError::BadIndex {
+                        item: limit.name.clone(),
+                        name,
+                    }
+                }
+            })?,
+        };
+        let dim = kernel.dim();
+        let mut bound = FeatureBound {
+            space: kernel.new_space(model.nv),
+            zero: ReferenceSample::new(kernel.reference_dim()),
+            kernel,
+            rows: Vec::new(),
+        };
+        let mut block = LimitBlock {
+            name: limit.name.clone(),
+            quantity: LimitQuantity::Position,
+            joints: Vec::new(),
+            q_index: Vec::new(),
+            v_index: Vec::new(),
+            lower: Vec::new(),
+            upper: Vec::new(),
+        };
+        for row in 0..dim.min(lower.len()).min(upper.len()) {
+            if lower[row].is_none() && upper[row].is_none() {
+                continue;
+            }
+            bound.rows.push(row);
+            block
+                .joints
+                .push(names.get(row).cloned().unwrap_or_else(|| row.to_string()));
+            block.lower.push(lower[row].unwrap_or(f64::NEG_INFINITY));
+            block.upper.push(upper[row].unwrap_or(f64::INFINITY));
+        }
+        block.quantity = LimitQuantity::Feature(Box::new(bound));
+        Ok(block)
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Evaluates a feature limit's kernel at `(q, v)` when its kinematics need is `pass` (see
+    /// [`TaskKernel::evaluate`]); joint limits need nothing. Returns 1 when the feature was
+    /// evaluated at a singular point, else 0. Allocates nothing.
+    pub fn evaluate(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        (q, v): (&DVector<f64>, &DVector<f64>),
+        pass: KinematicsNeed,
+        frame_jacobian: &mut Matrix6xX<f64>,
+    ) -> u64 {
+        let LimitQuantity::Feature(bound) = &mut self.quantity else {
+            return 0;
+        };
+        let before = bound.space.singular_evaluations;
+        if bound.kernel.need().runs_in(pass) {
+            bound.kernel.evaluate(
+                model,
+                data,
+                q,
+                v,
+                &bound.zero,
+                frame_jacobian,
+                &mut bound.space,
+            );
+        }
+        bound.space.singular_evaluations - before
+    }
+
+    /// Writes the rows from `row`, with `M` and `b` of the dynamics and the force map `G`
+    /// (`τ = M q̈ + b − G f`), at state `(q, v)` and period `dt`; returns the next free row.
+    #[allow(clippy::too_many_arguments)]
+    pub fn write_rows(
+        &self,
+        level: &mut Level,
+        labels: &mut [RowLabel],
+        owner: RowOwner,
+        (q, v, dt): (&DVector<f64>, &DVector<f64>, f64),
+        mass: &DMatrix<f64>,
+        bias: &DVector<f64>,
+        force_map: &DMatrix<f64>,
+        mut row: usize,
+    ) -> usize {
+        let nv = v.len();
+        let ineq = &mut level.inequalities;
+        for k in 0..self.rows() {
+            let c = ineq.c.row_mut(row);
+            c.fill(0.0);
+            let (iq, iv) = match &self.quantity {
+                LimitQuantity::Feature(_) => (0, 0),
+                _ => (self.q_index[k], self.v_index[k]),
+            };
+            let (lower, upper) = match &self.quantity {
+                LimitQuantity::Position => {
+                    // lower ≤ q + δt q̇ + ½ δt² q̈ ≤ upper (seed paper, eq. 8), scaled by 2/δt².
+                    c[iv] = 1.0;
+                    let s = 2.0 / (dt * dt);
+                    let predicted = q[iq] + dt * v[iv];
+                    (
+                        (self.lower[k] - predicted) * s,
+                        (self.upper[k] - predicted) * s,
+                    )
+                }
+                LimitQuantity::Velocity => {
+                    // lower ≤ q̇ + δt q̈ ≤ upper, scaled by 1/δt.
+                    c[iv] = 1.0;
+                    ((self.lower[k] - v[iv]) / dt, (self.upper[k] - v[iv]) / dt)
+                }
+                LimitQuantity::Torque => {
+                    // τ_i = M_i q̈ + b_i − G_i f (seed paper, eq. 1, actuated rows).
+                    for j in 0..nv {
+                        c[j] = mass[(iv, j)];
+                    }
+                    for j in 0..force_map.ncols() {
+                        c[nv + j] = -force_map[(iv, j)];
+                    }
+                    (self.lower[k] - bias[iv], self.upper[k] - bias[iv])
+                }
+                LimitQuantity::Feature(bound) => {
+                    let space = &bound.space;
+                    let r = bound.rows[k];
+                    for j in 0..nv {
+                        c[j] = space.jacobian[(r, j)];
+                    }
+                    for j in 0..space.force_jacobian.ncols() {
+                        c[nv + j] = space.force_jacobian[(r, j)];
+                    }
+                    let (x, x_dot, drift) = (space.error[r], space.error_rate[r], space.drift[r]);
+                    match space.order {
+                        FeatureOrder::Acceleration => {
+                            // lower ≤ x + δt ẋ + ½ δt² (J q̈ + J̇ q̇) ≤ upper (seed paper,
+                            // eq. 8, for a feature), scaled by 2/δt².
+                            let s = 2.0 / (dt * dt);
+                            let predicted = x + dt * x_dot;
+                            (
+                                (self.lower[k] - predicted) * s - drift,
+                                (self.upper[k] - predicted) * s - drift,
+                            )
+                        }
+                        FeatureOrder::Rate => {
+                            // lower ≤ x + δt (J q̈ + J̇ q̇) ≤ upper, scaled by 1/δt.
+                            (
+                                (self.lower[k] - x) / dt - drift,
+                                (self.upper[k] - x) / dt - drift,
+                            )
+                        }
+                        // lower ≤ W f ≤ upper.
+                        FeatureOrder::Value => (self.lower[k], self.upper[k]),
+                    }
+                }
+            };
+            ineq.lower[row] = lower;
+            ineq.upper[row] = upper;
+            labels[row] = RowLabel::new(owner, k);
+            row += 1;
+        }
+        row
+    }
+}

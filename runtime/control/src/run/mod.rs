@@ -1,0 +1,375 @@
+//! The run loop: a schedule executed by the controller on a backend, with its log and summary.
+
+pub mod log;
+pub mod start;
+mod summary;
+pub mod support;
+
+use std::io::Write;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use nalgebra::{DVector, Vector3};
+
+use crate::controller::Controller;
+use sot_backend::{Backend, BackendError, Command, CommandMode, FallWatch, RobotState};
+use sot_model::dynamics::{
+    center_of_pressure, com, forward_kinematics_positions, frame_placement, ContactWrench, Data,
+};
+use sot_model::model::FrameId;
+use sot_model::spatial::Force;
+use sot_schedule::Schedule;
+
+pub use start::{stance, start_state};
+pub use summary::{FallReport, RunSummary, TaskSummary};
+use support::SupportPolygon;
+
+/// Options of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions {
+    /// How long to run (s); the schedule's horizon when `None`.
+    pub duration: Option<f64>,
+    /// Pace the loop to the wall clock and count deadline misses.
+    pub realtime: bool,
+    /// The command mode sent to the backend.
+    pub mode: CommandMode,
+    /// Stop at the first fall event.
+    pub stop_on_fall: bool,
+}
+
+impl Default for RunOptions {
+    /// The whole schedule, as fast as possible, in torque mode, stopping at a fall.
+    fn default() -> Self {
+        RunOptions {
+            duration: None,
+            realtime: false,
+            mode: CommandMode::Torque,
+            stop_on_fall: true,
+        }
+    }
+}
+
+/// Per-cycle measurements handed to an observer (tests, progress bars).
+#[derive(Debug, Clone, Copy)]
+pub struct CycleSample<'a> {
+    /// Time (s).
+    pub t: f64,
+    /// The measured state.
+    pub state: &'a RobotState,
+    /// Measured CoM (m).
+    pub com: Vector3<f64>,
+    /// Measured ZMP from the force sensors, if there is a normal force.
+    pub zmp: Option<Vector3<f64>>,
+    /// Signed margin of the ZMP to the support polygon of the phase's contacts (m).
+    pub zmp_margin: f64,
+    /// The torques sent.
+    pub tau: &'a DVector<f64>,
+    /// The controller's phase.
+    pub phase: usize,
+}
+
+/// Runs `schedule` with `controller` on `backend`, writing the log to `log` when given, calling
+/// `observe` every cycle, until the end, a fall (if asked) or `stop` becomes true (Ctrl-C).
+pub fn run<B, W, O>(
+    controller: &mut Controller,
+    backend: &mut B,
+    schedule: &Schedule,
+    options: RunOptions,
+    mut log: Option<&mut W>,
+    stop: &AtomicBool,
+    mut observe: O,
+) -> Result<RunSummary, RunError>
+where
+    B: Backend + FallWatch,
+    W: Write,
+    O: FnMut(&CycleSample),
+{
+    let info = backend.info().clone();
+    if (info.period - controller.period()).abs() > 1e-9 * controller.period() {
+        return Err(RunError::PeriodMismatch {
+            backend: info.period,
+            schedule: controller.period(),
+        });
+    }
+    let model = controller.model().clone();
+    let mut data = Data::new(&model);
+    let mut state = RobotState::new(&info);
+    let mut command = Command::new(&info);
+    command.mode = options.mode;
+    let period = controller.period();
+    let duration = options.duration.unwrap_or(schedule.horizon);
+    let cycles = (duration / period).round() as usize;
+    let sensor_frames: Vec<Option<FrameId>> = info
+        .wrench_frames
+        .iter()
+        .map(|name| model.frame_id(name))
+        .collect();
+    // Backend actuated index k ↔ controller actuated index: both list joints by velocity index.
+    let controller_of_backend: Vec<Option<usize>> = info
+        .actuated_v_index
+        .iter()
+        .map(|iv| controller.actuated_v_index().iter().position(|c| c == iv))
+        .collect();
+    let task_names = controller.task_names().to_vec();
+    let max_levels = controller
+        .phases()
+        .iter()
+        .map(|p| p.problem.levels.len())
+        .max()
+        .unwrap_or(0);
+    let max_points = controller.output().forces.len();
+    let mut slacks = vec![f64::NAN; max_levels];
+    let mut corners: Vec<Vector3<f64>> = Vec::with_capacity(64);
+    let mut wrenches: Vec<ContactWrench> = Vec::with_capacity(sensor_frames.len());
+    let mut q_ref = DVector::zeros(model.nq);
+    let mut v_ref = DVector::zeros(model.nv);
+    let mut summary = summary::Accumulator::new(&task_names, cycles);
+    if let Some(out) = log.as_deref_mut() {
+        let columns = log::Columns {
+            q: q_names(&model),
+            v: v_names(&model),
+            tau: info.actuated_joints.clone(),
+            points: max_points,
+            tasks: task_names.clone(),
+            levels: max_levels,
+        };
+        log::write_header(out, &columns).map_err(io_error)?;
+    }
+    let wall_start = Instant::now();
+    let mut deadline_misses = 0u64;
+    let mut completed = 0usize;
+    for cycle in 0..cycles {
+        if stop.load(Ordering::Relaxed) {
+            summary.interrupted = true;
+            break;
+        }
+        backend.read_state(&mut state)?;
+        let t = state.t;
+        let cycle_start = Instant::now();
+        let output = controller.step(t, &state.q, &state.v);
+        let cycle_time = cycle_start.elapsed();
+        for (k, map) in controller_of_backend.iter().enumerate() {
+            command.tau[k] = map.map(|c| output.tau[c]).unwrap_or(0.0);
+        }
+        if options.mode == CommandMode::PositionVelocity {
+            // Integrate q̈ over one period from the measured state for the servo references.
+            v_ref.copy_from(&state.v);
+            v_ref.axpy(period, &output.ddq, 1.0);
+            sot_model::dynamics::integrate(&model, &state.q, &v_ref, period, &mut q_ref);
+            for (k, &iv) in info.actuated_v_index.iter().enumerate() {
+                let iq = model
+                    .joints
+                    .iter()
+                    .find(|j| j.idx_v == iv && j.nv == 1)
+                    .map(|j| j.idx_q)
+                    .unwrap_or(0);
+                command.q_ref[k] = q_ref[iq];
+                command.v_ref[k] = v_ref[iv];
+            }
+        }
+        command.tick = state.tick;
+        backend.send_command(&command)?;
+        let phase = output.phase;
+
+        // Measurements from the backend's state: CoM, ZMP from the force sensors, support.
+        let c = *com(&model, &mut data, &state.q);
+        forward_kinematics_positions(&model, &mut data, &state.q);
+        wrenches.clear();
+        for (frame, w) in sensor_frames.iter().zip(&state.wrenches) {
+            if let Some(frame) = frame {
+                let X_WS = frame_placement(&model, &data, *frame);
+                let f = X_WS.rotation * w.fixed_rows::<3>(0);
+                let n = X_WS.rotation * w.fixed_rows::<3>(3) + X_WS.translation.cross(&f);
+                wrenches.push(ContactWrench {
+                    wrench: Force::new(f, n),
+                });
+            }
+        }
+        let zmp = center_of_pressure(&wrenches, 0.0);
+        corners.clear();
+        for contact in &controller.phases()[phase].contacts {
+            let X_WF = frame_placement(&model, &data, contact.frame);
+            for p in &contact.points {
+                corners.push(X_WF.act_point(p));
+            }
+        }
+        let margin = match zmp {
+            Some(p) if corners.len() >= 3 => SupportPolygon::hull(&corners).margin(&p),
+            _ => f64::NAN,
+        };
+        for (slot, slack) in slacks.iter_mut().enumerate() {
+            *slack = controller.phases()[phase]
+                .stats
+                .get(slot)
+                .map(|s| s.last_slack)
+                .unwrap_or(f64::NAN);
+        }
+        let output = controller.output();
+        summary.cycle(
+            controller.task_errors(),
+            margin,
+            cycle_time,
+            controller.timing().solve,
+        );
+        if let Some(out) = log.as_deref_mut() {
+            log::write_row(
+                out,
+                &log::Row {
+                    t,
+                    q: state.q.as_slice(),
+                    v: state.v.as_slice(),
+                    tau: command.tau.as_slice(),
+                    forces: &output.forces,
+                    com: c,
+                    zmp: zmp.unwrap_or(Vector3::from_element(f64::NAN)),
+                    task_errors: controller.task_errors(),
+                    slacks: &slacks,
+                    cycle_time: cycle_time.as_secs_f64(),
+                    solve_time: controller.timing().solve.as_secs_f64(),
+                },
+            )
+            .map_err(io_error)?;
+        }
+        observe(&CycleSample {
+            t,
+            state: &state,
+            com: c,
+            zmp,
+            zmp_margin: margin,
+            tau: &command.tau,
+            phase,
+        });
+        backend.advance()?;
+        completed = cycle + 1;
+        if options.realtime {
+            let target = Duration::from_secs_f64(period * (cycle + 1) as f64);
+            let elapsed = wall_start.elapsed();
+            if elapsed > target {
+                deadline_misses += 1;
+            } else {
+                std::thread::sleep(target - elapsed);
+            }
+        }
+        if options.stop_on_fall && backend.first_fall().is_some() {
+            break;
+        }
+    }
+    if let Some(out) = log {
+        out.flush().map_err(io_error)?;
+    }
+    let wall = wall_start.elapsed().as_secs_f64();
+    Ok(summary.finish(
+        controller,
+        backend.first_fall(),
+        completed as f64 * period,
+        wall,
+        deadline_misses,
+        backend
+            .faults()
+            .nonzero()
+            .map(|(k, n)| (k.name().to_string(), n))
+            .collect(),
+    ))
+}
+
+fn io_error(error: std::io::Error) -> RunError {
+    RunError::Log(error)
+}
+
+/// Why a run stopped early.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum RunError {
+    /// The backend refused a command or state.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Backend(#[from] BackendError),
+    /// The backend's period differs from the schedule's control period.
+    #[error("the backend runs at a period of {backend} s but the schedule's control period is {schedule} s")]
+    #[diagnostic(
+        code(sot::run::period_mismatch),
+        help("configure the backend with the schedule's `control_period`")
+    )]
+    PeriodMismatch {
+        /// The backend's period (s).
+        backend: f64,
+        /// The schedule's control period (s).
+        schedule: f64,
+    },
+    /// The log could not be written.
+    #[error("cannot write the run log: {0}")]
+    #[diagnostic(
+        code(sot::run::log),
+        help("check that the output directory is writable")
+    )]
+    Log(std::io::Error),
+    /// The start posture names a joint that cannot take a start value.
+    #[error("the start posture cannot set joint `{joint}`: {reason}")]
+    #[diagnostic(
+        code(sot::run::start_joint),
+        help("list only revolute or prismatic joints, with finite values, in the start state")
+    )]
+    StartJoint {
+        /// The joint's name (or `#index`).
+        joint: String,
+        /// Why.
+        reason: String,
+    },
+    /// A contact of the first phase names a frame the model does not have.
+    #[error(
+        "the first phase's contact frame #{index} is not in the model, which has {frames} frames"
+    )]
+    #[diagnostic(
+        code(sot::run::start_frame),
+        help("add the schedule's derived frames to the model first (`Schedule::add_derived_frames`), or recompile the piece against this URDF")
+    )]
+    StartFrame {
+        /// The frame's index in the schedule.
+        index: usize,
+        /// The model's frame count.
+        frames: usize,
+    },
+    /// A plane contact's frame is not level at the start posture.
+    #[error("the sole `{frame}` is tilted by {tilt:.4} rad at the start posture")]
+    #[diagnostic(
+        code(sot::run::start_tilted),
+        help("choose a start state whose soles are flat: on a leg, hip, knee and ankle pitch sum to zero")
+    )]
+    StartTilted {
+        /// The contact frame.
+        frame: String,
+        /// Angle between the frame's z axis and the vertical (rad).
+        tilt: f64,
+    },
+}
+
+fn q_names(model: &sot_model::model::Model) -> Vec<String> {
+    let mut names = vec![String::new(); model.nq];
+    for joint in model.joints.iter().skip(1) {
+        if joint.nq == 7 {
+            for (k, suffix) in ["x", "y", "z", "qx", "qy", "qz", "qw"].iter().enumerate() {
+                names[joint.idx_q + k] = format!("base_{suffix}");
+            }
+        } else {
+            for k in 0..joint.nq {
+                names[joint.idx_q + k] = joint.name.clone();
+            }
+        }
+    }
+    names
+}
+
+fn v_names(model: &sot_model::model::Model) -> Vec<String> {
+    let mut names = vec![String::new(); model.nv];
+    for joint in model.joints.iter().skip(1) {
+        if joint.nv == 6 {
+            for (k, suffix) in ["vx", "vy", "vz", "wx", "wy", "wz"].iter().enumerate() {
+                names[joint.idx_v + k] = format!("base_{suffix}");
+            }
+        } else {
+            for k in 0..joint.nv {
+                names[joint.idx_v + k] = joint.name.clone();
+            }
+        }
+    }
+    names
+}

@@ -1,0 +1,181 @@
+//! The start state of a run: the schedule's start posture, standing on the soles of the first
+//! phase's contacts, at rest.
+//!
+//! The stance is the one the compiler evaluates compile-time values at (`initial` of a frame,
+//! `above(...)`): the base at the world origin in x and y with the identity orientation, lowered
+//! so that the lowest of the first contacts' frames is at height zero.
+
+use nalgebra::DVector;
+
+use sot_model::dynamics::{forward_kinematics_positions, frame_placement, Data};
+use sot_model::model::{FrameId, JointId, JointKind, Model};
+
+use super::RunError;
+use sot_schedule::contact::ContactShape;
+use sot_schedule::Schedule;
+
+/// The largest tilt (rad) of a plane contact's frame from the ground plane at the start
+/// posture; beyond it the sole would start on an edge.
+pub const MAX_SOLE_TILT: f64 = 1e-3;
+
+/// The robot at rest in the posture `joints` (joint, value), every other joint at zero, with a
+/// free-flyer base lowered so that the lowest of `soles` is at height zero. `soles` are the
+/// frames of the first phase's contacts; `flat` the subset that are plane contacts, whose z axis
+/// must be vertical. Returns `(q, v)`, (nq) and (nv).
+pub fn stance(
+    model: &Model,
+    joints: &[(JointId, f64)],
+    soles: &[FrameId],
+    flat: &[FrameId],
+) -> Result<(DVector<f64>, DVector<f64>), RunError> {
+    let mut q = model.neutral();
+    for &(joint, value) in joints {
+        let Some(j) = model.joints.get(joint.0) else {
+            return Err(RunError::StartJoint {
+                joint: format!("#{}", joint.0),
+                reason: "the model has no joint with this index".to_string(),
+            });
+        };
+        if j.nq != 1 || j.kind == JointKind::FreeFlyer {
+            return Err(RunError::StartJoint {
+                joint: j.name.clone(),
+                reason: "only one-degree-of-freedom joints take a start value".to_string(),
+            });
+        }
+        if !value.is_finite() {
+            return Err(RunError::StartJoint {
+                joint: j.name.clone(),
+                reason: format!("its start value `{value}` is not finite"),
+            });
+        }
+        q[j.idx_q] = value;
+    }
+    if let Some(frame) = soles.iter().chain(flat).find(|f| f.0 >= model.frames.len()) {
+        return Err(RunError::StartFrame {
+            index: frame.0,
+            frames: model.frames.len(),
+        });
+    }
+    let free_flyer = model.joints.get(1).map(|j| j.kind) == Some(JointKind::FreeFlyer);
+    if free_flyer && !soles.is_empty() {
+        let mut data = Data::new(model);
+        forward_kinematics_positions(model, &mut data, &q);
+        for &frame in flat {
+            let X_WF = frame_placement(model, &data, frame);
+            let z_F = X_WF.rotation.column(2);
+            let tilt = z_F.z.clamp(-1.0, 1.0).acos();
+            if tilt > MAX_SOLE_TILT {
+                return Err(RunError::StartTilted {
+                    frame: model.frame(frame).name.clone(),
+                    tilt,
+                });
+            }
+        }
+        // Lower the base along the vertical so that the lowest sole touches the ground.
+        let lowest = soles
+            .iter()
+            .map(|&frame| frame_placement(model, &data, frame).translation.z)
+            .fold(f64::INFINITY, f64::min);
+        q[model.joints[1].idx_q + 2] -= lowest;
+    }
+    Ok((q, DVector::zeros(model.nv)))
+}
+
+/// The state a run of `schedule` starts in: the schedule's start posture (`robot.start`; the
+/// neutral posture when empty), with the soles of the first phase's contacts flat on the ground
+/// at height zero, at rest. Returns `(q, v)`, (nq) and (nv).
+pub fn start_state(
+    model: &Model,
+    schedule: &Schedule,
+) -> Result<(DVector<f64>, DVector<f64>), RunError> {
+    let joints: Vec<(JointId, f64)> = schedule
+        .robot
+        .start
+        .iter()
+        .map(|value| (JointId(value.joint.index as usize), value.value))
+        .collect();
+    stance_for(model, schedule, &joints)
+}
+
+/// [`stance`] on the frames of the first phase's contacts of `schedule`.
+pub fn stance_for(
+    model: &Model,
+    schedule: &Schedule,
+    joints: &[(JointId, f64)],
+) -> Result<(DVector<f64>, DVector<f64>), RunError> {
+    let contacts = schedule
+        .phases
+        .first()
+        .map(|p| &p.contacts[..])
+        .unwrap_or(&[]);
+    let frame = |c: &sot_schedule::contact::Contact| FrameId(c.frame.index as usize);
+    let soles: Vec<FrameId> = contacts.iter().map(frame).collect();
+    let flat: Vec<FrameId> = contacts
+        .iter()
+        .filter(|c| matches!(c.shape, ContactShape::Plane { .. }))
+        .map(frame)
+        .collect();
+    stance(model, joints, &soles, &flat)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sot_model::model::BaseKind;
+
+    const URDF: &str = include_str!("../../../../models/humanoid30/humanoid30.urdf");
+
+    fn humanoid() -> Model {
+        Model::from_urdf_str(URDF, BaseKind::FreeFlyer).unwrap().0
+    }
+
+    #[test]
+    fn bent_knees_lower_the_base_and_keep_the_soles_on_the_ground() {
+        let model = humanoid();
+        let soles = [
+            model.frame_id("l_sole").unwrap(),
+            model.frame_id("r_sole").unwrap(),
+        ];
+        let joints: Vec<(JointId, f64)> = [
+            ("l_hip_pitch", -0.5),
+            ("l_knee", 0.9),
+            ("l_ankle_pitch", -0.4),
+            ("r_hip_pitch", -0.5),
+            ("r_knee", 0.9),
+            ("r_ankle_pitch", -0.4),
+        ]
+        .iter()
+        .map(|&(name, value)| (model.joint_id(name).unwrap(), value))
+        .collect();
+        let (straight, _) = stance(&model, &[], &soles, &soles).unwrap();
+        let (q, v) = stance(&model, &joints, &soles, &soles).unwrap();
+        assert!(v.iter().all(|&x| x == 0.0));
+        assert!(q[2] < straight[2] - 0.05, "{} vs {}", q[2], straight[2]);
+        assert_eq!((q[0], q[1], q[6]), (0.0, 0.0, 1.0));
+        let mut data = Data::new(&model);
+        forward_kinematics_positions(&model, &mut data, &q);
+        for sole in soles {
+            let z = frame_placement(&model, &data, sole).translation.z;
+            assert!(z.abs() < 1e-12, "sole at {z}");
+        }
+    }
+
+    #[test]
+    fn a_tilted_sole_is_refused() {
+        let model = humanoid();
+        let soles = [model.frame_id("l_sole").unwrap()];
+        let knee = model.joint_id("l_knee").unwrap();
+        let error = stance(&model, &[(knee, 0.5)], &soles, &soles).unwrap_err();
+        assert!(
+            matches!(&error, RunError::StartTilted { frame, .. } if frame == "l_sole"),
+            "{error:?}"
+        );
+    }
+
+    #[test]
+    fn a_base_joint_is_refused() {
+        let model = humanoid();
+        let error = stance(&model, &[(JointId(1), 0.0)], &[], &[]).unwrap_err();
+        assert!(matches!(error, RunError::StartJoint { .. }), "{error:?}");
+    }
+}

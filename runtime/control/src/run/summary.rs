@@ -1,0 +1,251 @@
+//! The end-of-run summary: fall, ZMP margin, task errors, saturations, timing, diagnostics.
+
+use std::fmt;
+use std::time::Duration;
+
+use serde::Serialize;
+
+use crate::controller::Controller;
+use sot_backend::FaultKind;
+
+/// How the robot fell.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FallReport {
+    /// When (s).
+    pub t: f64,
+    /// What happened.
+    pub how: String,
+}
+
+/// Error statistics of one task over the cycles it was active.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TaskSummary {
+    /// The task's name.
+    pub name: String,
+    /// Cycles active.
+    pub cycles: u64,
+    /// RMS of the error norm.
+    pub rms: f64,
+    /// Largest error norm.
+    pub max: f64,
+}
+
+/// The summary of a run, written as JSON and printed for people.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    /// Simulated time run (s).
+    pub duration: f64,
+    /// Control cycles run.
+    pub cycles: u64,
+    /// Whether the run was stopped by the user.
+    pub interrupted: bool,
+    /// Whether the robot fell.
+    pub fell: bool,
+    /// The first fall event.
+    pub fall: Option<FallReport>,
+    /// Smallest signed margin of the measured ZMP to the support polygon (m), over cycles with
+    /// a normal force.
+    pub min_zmp_margin: Option<f64>,
+    /// Per task.
+    pub tasks: Vec<TaskSummary>,
+    /// Actuated torques at their limit, summed over cycles.
+    pub torque_saturations: u64,
+    /// Control-cycle time median (µs).
+    pub cycle_median_us: f64,
+    /// Control-cycle time 99th percentile (µs).
+    pub cycle_p99_us: f64,
+    /// Control-cycle time maximum (µs).
+    pub cycle_max_us: f64,
+    /// HQP solve time median (µs).
+    pub solve_median_us: f64,
+    /// HQP solve time 99th percentile (µs).
+    pub solve_p99_us: f64,
+    /// HQP solve time maximum (µs).
+    pub solve_max_us: f64,
+    /// Simulated time over wall-clock time.
+    pub real_time_factor: f64,
+    /// Cycles past their wall-clock deadline with `--realtime`.
+    pub deadline_misses: u64,
+    /// Solves that hit the iteration cap.
+    pub solver_iteration_limit: u64,
+    /// Solves refused as ill-posed.
+    pub solver_invalid_input: u64,
+    /// Cycles with an infeasible level below the top.
+    pub infeasible_cycles: u64,
+    /// Cycles with the top level infeasible.
+    pub top_infeasible_cycles: u64,
+    /// One sentence per infeasible level.
+    pub diagnostics: Vec<String>,
+    /// Backend faults by kind.
+    pub faults: Vec<(String, u64)>,
+}
+
+pub(super) struct Accumulator {
+    names: Vec<String>,
+    sum_sq: Vec<f64>,
+    max: Vec<f64>,
+    count: Vec<u64>,
+    min_margin: Option<f64>,
+    times: Vec<f64>,
+    solves: Vec<f64>,
+    pub(super) interrupted: bool,
+}
+
+impl Accumulator {
+    pub(super) fn new(names: &[String], cycles: usize) -> Accumulator {
+        Accumulator {
+            names: names.to_vec(),
+            sum_sq: vec![0.0; names.len()],
+            max: vec![0.0; names.len()],
+            count: vec![0; names.len()],
+            min_margin: None,
+            times: Vec::with_capacity(cycles),
+            solves: Vec::with_capacity(cycles),
+            interrupted: false,
+        }
+    }
+
+    pub(super) fn cycle(&mut self, errors: &[f64], margin: f64, time: Duration, solve: Duration) {
+        for (k, &e) in errors.iter().enumerate() {
+            if e.is_finite() {
+                self.sum_sq[k] += e * e;
+                self.max[k] = self.max[k].max(e);
+                self.count[k] += 1;
+            }
+        }
+        if margin.is_finite() {
+            self.min_margin = Some(self.min_margin.map_or(margin, |m| m.min(margin)));
+        }
+        self.times.push(time.as_secs_f64() * 1e6);
+        self.solves.push(solve.as_secs_f64() * 1e6);
+    }
+
+    pub(super) fn finish(
+        mut self,
+        controller: &Controller,
+        fall: Option<(f64, String)>,
+        duration: f64,
+        wall: f64,
+        deadline_misses: u64,
+        faults: Vec<(String, u64)>,
+    ) -> RunSummary {
+        self.times.sort_by(f64::total_cmp);
+        self.solves.sort_by(f64::total_cmp);
+        let of = |values: &[f64], p: f64| {
+            if values.is_empty() {
+                0.0
+            } else {
+                values[((values.len() - 1) as f64 * p).round() as usize]
+            }
+        };
+        let quantile = |p: f64| of(&self.times, p);
+        let counters = controller.counters();
+        RunSummary {
+            duration,
+            cycles: self.times.len() as u64,
+            interrupted: self.interrupted,
+            fell: fall.is_some(),
+            fall: fall.map(|(t, how)| FallReport { t, how }),
+            min_zmp_margin: self.min_margin,
+            tasks: self
+                .names
+                .iter()
+                .enumerate()
+                .map(|(k, name)| TaskSummary {
+                    name: name.clone(),
+                    cycles: self.count[k],
+                    rms: if self.count[k] > 0 {
+                        (self.sum_sq[k] / self.count[k] as f64).sqrt()
+                    } else {
+                        0.0
+                    },
+                    max: self.max[k],
+                })
+                .collect(),
+            torque_saturations: counters.torque_saturations,
+            cycle_median_us: quantile(0.5),
+            cycle_p99_us: quantile(0.99),
+            cycle_max_us: quantile(1.0),
+            solve_median_us: of(&self.solves, 0.5),
+            solve_p99_us: of(&self.solves, 0.99),
+            solve_max_us: of(&self.solves, 1.0),
+            real_time_factor: if wall > 0.0 { duration / wall } else { 0.0 },
+            deadline_misses,
+            solver_iteration_limit: counters.iteration_limit,
+            solver_invalid_input: counters.invalid_input,
+            infeasible_cycles: counters.infeasible_cycles,
+            top_infeasible_cycles: counters.top_infeasible_cycles,
+            diagnostics: controller
+                .diagnostics()
+                .into_iter()
+                .map(|d| d.message)
+                .collect(),
+            faults,
+        }
+    }
+}
+
+impl fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "ran {:.3} s ({} cycles){}",
+            self.duration,
+            self.cycles,
+            if self.interrupted {
+                ", interrupted"
+            } else {
+                ""
+            }
+        )?;
+        match &self.fall {
+            Some(fall) => writeln!(f, "FELL at {:.3} s: {}", fall.t, fall.how)?,
+            None => writeln!(f, "no fall")?,
+        }
+        if let Some(m) = self.min_zmp_margin {
+            writeln!(
+                f,
+                "min ZMP margin to the support polygon: {:.1} mm",
+                m * 1e3
+            )?;
+        }
+        for task in &self.tasks {
+            writeln!(
+                f,
+                "task `{}`: RMS error {:.3e}, max {:.3e} ({} cycles)",
+                task.name, task.rms, task.max, task.cycles
+            )?;
+        }
+        writeln!(f, "torque saturations: {}", self.torque_saturations)?;
+        writeln!(
+            f,
+            "cycle time: median {:.0} µs, p99 {:.0} µs, max {:.0} µs; real-time factor {:.2}",
+            self.cycle_median_us, self.cycle_p99_us, self.cycle_max_us, self.real_time_factor
+        )?;
+        writeln!(
+            f,
+            "solve time: median {:.0} µs, p99 {:.0} µs, max {:.0} µs",
+            self.solve_median_us, self.solve_p99_us, self.solve_max_us
+        )?;
+        if self.deadline_misses > 0 {
+            writeln!(f, "deadline misses: {}", self.deadline_misses)?;
+        }
+        writeln!(
+            f,
+            "solver: {} iteration-limit, {} invalid; {} cycles with an infeasible level",
+            self.solver_iteration_limit, self.solver_invalid_input, self.infeasible_cycles
+        )?;
+        for line in &self.diagnostics {
+            writeln!(f, "  {line}")?;
+        }
+        for (kind, n) in &self.faults {
+            let meaning = FaultKind::ALL
+                .iter()
+                .find(|k| k.name() == kind)
+                .map(|k| k.meaning())
+                .unwrap_or("counted by the backend");
+            writeln!(f, "backend fault `{kind}`: {n} ({meaning})")?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,138 @@
+//! The gaze task: a camera frame's optical axis pointing at a point, as image-plane coordinates.
+
+use nalgebra::{DVector, Matrix3, Matrix6xX, Vector3};
+
+use sot_model::dynamics::{frame_placement, Data};
+use sot_model::model::{FrameId, Model};
+use sot_schedule::eval::ReferenceSample;
+
+use super::TaskSpace;
+
+/// Half-angle (rad) of the cone about the optical axis inside which the error is the exact
+/// image-plane projection; outside it (a target beside or behind the camera) the error is
+/// saturated at `tan` of this angle and the rows turn the camera towards the target.
+pub const GAZE_MAX_ANGLE: f64 = std::f64::consts::FRAC_PI_3;
+
+/// Below this distance (m) between the camera and its target the direction is undefined: the
+/// rows are zero and the evaluation is counted singular.
+pub const GAZE_TARGET_MIN: f64 = 1e-3;
+
+/// The target `p` expressed in the camera basis `C = [u₁ u₂ n]` of frame F (n the optical
+/// axis), `s = Cᵀ R_WFᵀ (p − p_WF)`, projected on the image plane: `e = (s₁/s₃, s₂/s₃)`
+/// (Chaumette and Hutchinson 2006, visual servo control, the point feature). The reference is
+/// the target point in W with its derivatives; the error's own reference is zero, so the
+/// target's motion enters the error rate and the drift.
+#[derive(Debug, Clone)]
+pub struct GazeTask {
+    /// The camera frame.
+    pub frame: FrameId,
+    /// The camera basis in F: the image axes `u₁`, `u₂` and the optical axis `n` as columns.
+    pub basis: Matrix3<f64>,
+}
+
+impl GazeTask {
+    /// A gaze task on `frame` with optical axis `axis` (in F, non-zero). The image axes are
+    /// F's x and y for `axis = z`, and in general x (or y, when x is near the axis) made
+    /// orthogonal to the axis, then `n × u₁`.
+    pub fn new(frame: FrameId, axis: Vector3<f64>) -> GazeTask {
+        let n = axis.normalize();
+        let seed = if n.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
+        let u1 = (seed - n * n.dot(&seed)).normalize();
+        let u2 = n.cross(&u1);
+        GazeTask {
+            frame,
+            basis: Matrix3::from_columns(&[u1, u2, n]),
+        }
+    }
+
+    pub(super) fn value(&self, model: &Model, data: &mut Data, q: &DVector<f64>, out: &mut [f64]) {
+        sot_model::dynamics::forward_kinematics_positions(model, data, q);
+        let X_WF = frame_placement(model, data, self.frame);
+        let p = X_WF.translation + X_WF.rotation * self.basis.column(2);
+        out[..3].copy_from_slice(p.as_slice());
+    }
+
+    pub(super) fn evaluate(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        sample: &ReferenceSample,
+        jacobian: &mut Matrix6xX<f64>,
+        space: &mut TaskSpace,
+    ) {
+        let (X_WF, V, A) = super::frame_motion(model, data, self.frame, jacobian);
+        // Camera axes in W, a_i = R_WF C e_i.
+        let axes = X_WF.rotation * self.basis;
+        let p = Vector3::new(sample.value[0], sample.value[1], sample.value[2]);
+        let p_dot = Vector3::new(sample.d1[0], sample.d1[1], sample.d1[2]);
+        let p_ddot = Vector3::new(sample.d2[0], sample.d2[1], sample.d2[2]);
+        let (omega, v_o) = (V.angular, V.linear);
+        let r = p - X_WF.translation;
+        let distance = r.norm();
+        if distance.is_nan() || distance < GAZE_TARGET_MIN {
+            space.singular_evaluations += 1;
+            space.jacobian.fill(0.0);
+            space.drift.fill(0.0);
+            space.error.fill(0.0);
+            space.error_rate.fill(0.0);
+            return;
+        }
+        // s_i = a_i·r, ṡ_i = a_i·w with w = r × ω + ṙ, ṙ = ṗ − v_o (ȧ_i = ω × a_i);
+        // s̈_i = J_s,i q̈ + a_i·(w × ω + ṙ × ω + r × α_ω − α_v + p̈), J_s,i = a_iᵀ([r]× J_ω − J_v).
+        let r_dot = p_dot - v_o;
+        let w = r.cross(&omega) + r_dot;
+        let curvature =
+            w.cross(&omega) + r_dot.cross(&omega) + r.cross(&A.angular) - A.linear + p_ddot;
+        let s = axes.transpose() * r;
+        let s_dot = axes.transpose() * w;
+        let s_drift = axes.transpose() * curvature;
+        let z = s.z;
+        if z >= distance * GAZE_MAX_ANGLE.cos() {
+            // e_k = s_k/z, ė_k = (ṡ_k − e_k ż)/z, ë_k = (s̈_k − e_k z̈ − 2 ė_k ż)/z.
+            for k in 0..2 {
+                let e = s[k] / z;
+                let e_dot = (s_dot[k] - e * s_dot.z) / z;
+                space.error[k] = e;
+                space.error_rate[k] = e_dot;
+                space.drift[k] = (s_drift[k] - e * s_drift.z - 2.0 * e_dot * s_dot.z) / z;
+            }
+            for col in 0..jacobian.ncols() {
+                let jv = Vector3::new(jacobian[(0, col)], jacobian[(1, col)], jacobian[(2, col)]);
+                let jw = Vector3::new(jacobian[(3, col)], jacobian[(4, col)], jacobian[(5, col)]);
+                let js = axes.transpose() * (r.cross(&jw) - jv);
+                for k in 0..2 {
+                    space.jacobian[(k, col)] = (js[k] - space.error[k] * js.z) / z;
+                }
+            }
+        } else {
+            // Outside the cone: the error keeps its direction on the image plane at the cone's
+            // magnitude, and the rows are the camera's turning rates (−a₂·ω, a₁·ω), which
+            // move the image point like ė near the axis; their drift is (−a₂·α_ω, a₁·α_ω).
+            space.singular_evaluations += 1;
+            let rho = s.x.hypot(s.y);
+            let direction = if rho > 1e-12 * distance {
+                (s.x / rho, s.y / rho)
+            } else {
+                (1.0, 0.0)
+            };
+            let magnitude = GAZE_MAX_ANGLE.tan();
+            space.error[0] = magnitude * direction.0;
+            space.error[1] = magnitude * direction.1;
+            let c = [-axes.column(1).into_owned(), axes.column(0).into_owned()];
+            for (k, c_k) in c.iter().enumerate() {
+                space.error_rate[k] = c_k.dot(&omega);
+                space.drift[k] = c_k.dot(&A.angular);
+            }
+            for col in 0..jacobian.ncols() {
+                let jw = Vector3::new(jacobian[(3, col)], jacobian[(4, col)], jacobian[(5, col)]);
+                for (k, c_k) in c.iter().enumerate() {
+                    space.jacobian[(k, col)] = c_k.dot(&jw);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,171 @@
+//! The crate graph of `ARCHITECTURE.md`, checked against every crate's `Cargo.toml`: each crate
+//! depends on the crates its layer allows and on nothing else of the workspace, and the front
+//! end and the solver keep their short lists of outside dependencies.
+
+use std::collections::BTreeSet;
+
+use sot_tests::workspace_root;
+
+/// The names in the `[dependencies]` tables of a manifest (normal and per-target, not dev).
+fn dependencies(manifest: &str) -> BTreeSet<String> {
+    let path = workspace_root().join(manifest).join("Cargo.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|error| panic!("cannot read `{}`: {error}", path.display()));
+    let mut names = BTreeSet::new();
+    let mut in_dependencies = false;
+    for line in text.lines() {
+        let line = line.trim();
+        if line.starts_with('[') {
+            in_dependencies = line == "[dependencies]"
+                || (line.starts_with("[target.") && line.ends_with(".dependencies]"));
+            continue;
+        }
+        if !in_dependencies || line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let name = line
+            .split(['=', '.', ' '])
+            .next()
+            .expect("split yields one piece at least");
+        names.insert(name.to_string());
+    }
+    names
+}
+
+/// The workspace crates among a crate's dependencies.
+fn workspace_dependencies(manifest: &str) -> BTreeSet<String> {
+    dependencies(manifest)
+        .into_iter()
+        .filter(|name| name.starts_with("sot-"))
+        .collect()
+}
+
+fn set(names: &[&str]) -> BTreeSet<String> {
+    names.iter().map(|name| name.to_string()).collect()
+}
+
+/// Each crate folder with the workspace crates it may use. A workspace member missing here fails
+/// `every_workspace_crate_is_placed_in_the_graph`, so a new crate states its place in the graph.
+const GRAPH: &[(&str, &[&str])] = &[
+    ("lang", &[]),
+    ("runtime/hqp", &[]),
+    ("runtime/model", &[]),
+    ("runtime/backend", &[]),
+    ("runtime/schedule", &["sot-model"]),
+    ("runtime/sim", &["sot-model", "sot-backend"]),
+    (
+        "runtime/control",
+        &[
+            "sot-model",
+            "sot-hqp",
+            "sot-schedule",
+            "sot-backend",
+            "sot-sim",
+        ],
+    ),
+    ("runtime/testkit", &["sot-model"]),
+    ("compiler/core", &["sot-lang", "sot-model", "sot-schedule"]),
+];
+
+/// The crates at the top of the graph, which may use any crate below them.
+const TOPS: &[&str] = &["compiler/cli", "tests"];
+
+#[test]
+fn each_crate_depends_only_on_the_crates_below_it() {
+    for (manifest, allowed) in GRAPH {
+        let found = workspace_dependencies(manifest);
+        let allowed = set(allowed);
+        let extra: Vec<_> = found.difference(&allowed).collect();
+        assert!(
+            extra.is_empty(),
+            "`{manifest}` depends on {extra:?}, which its layer does not allow (ARCHITECTURE.md)"
+        );
+    }
+}
+
+#[test]
+fn the_front_end_and_the_solver_keep_their_outside_dependencies() {
+    // `lang` knows nothing of URDFs, nalgebra or the runtime; the solver needs nothing at all.
+    assert_eq!(
+        dependencies("lang"),
+        set(&["miette", "pest", "pest_derive", "thiserror"])
+    );
+    assert_eq!(dependencies("runtime/hqp"), BTreeSet::new());
+    // The compiler core waits for no command-line crates.
+    let core = dependencies("compiler/core");
+    for cli_only in ["clap", "indicatif", "signal-hook"] {
+        assert!(
+            !core.contains(cli_only),
+            "the compiler core uses `{cli_only}`"
+        );
+    }
+}
+
+#[test]
+fn every_workspace_crate_is_placed_in_the_graph() {
+    let root = std::fs::read_to_string(workspace_root().join("Cargo.toml")).expect("root manifest");
+    let members: Vec<&str> = root
+        .split("members = [")
+        .nth(1)
+        .and_then(|rest| rest.split(']').next())
+        .expect("a members list")
+        .split(',')
+        .map(|member| member.trim().trim_matches('"'))
+        .filter(|member| !member.is_empty())
+        .collect();
+    for member in members {
+        assert!(
+            TOPS.contains(&member) || GRAPH.iter().any(|(folder, _)| *folder == member),
+            "workspace member `{member}` has no place in the crate graph of tests/tests/layering.rs"
+        );
+    }
+}
+
+/// Every Rust file of the workspace's crates (not `target/`), relative to the root.
+fn rust_files() -> Vec<std::path::PathBuf> {
+    let root = workspace_root();
+    let mut stack: Vec<std::path::PathBuf> = ["lang", "compiler", "runtime", "tests"]
+        .iter()
+        .map(|dir| root.join(dir))
+        .collect();
+    let mut files = Vec::new();
+    while let Some(dir) = stack.pop() {
+        let entries = std::fs::read_dir(&dir)
+            .unwrap_or_else(|error| panic!("cannot read `{}`: {error}", dir.display()));
+        for entry in entries {
+            let path = entry.expect("a directory entry").path();
+            if path.is_dir() {
+                if path.file_name().is_some_and(|name| name != "target") {
+                    stack.push(path);
+                }
+            } else if path.extension().is_some_and(|ext| ext == "rs") {
+                files.push(
+                    path.strip_prefix(&root)
+                        .expect("under the root")
+                        .to_path_buf(),
+                );
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+#[test]
+fn the_urdf_crate_is_used_by_its_one_adapter_only() {
+    let adapter = std::path::Path::new("runtime/model/src/model/urdf.rs");
+    // The needle is split so that this file does not match itself.
+    let needle = format!("{}_rs", "urdf");
+    let users: Vec<_> = rust_files()
+        .into_iter()
+        .filter(|path| {
+            std::fs::read_to_string(workspace_root().join(path))
+                .is_ok_and(|text| text.contains(&needle))
+        })
+        .collect();
+    assert_eq!(
+        users,
+        vec![adapter.to_path_buf()],
+        "urdf-rs used outside its adapter"
+    );
+}
