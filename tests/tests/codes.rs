@@ -65,10 +65,12 @@ fn every_code_has_a_ui_test_and_every_tested_code_is_registered() {
             tested.insert(name);
         }
     }
+    // The runtime's codes (`sot::*`) meet a compiled schedule, not a piece: they are raised by
+    // the runtime's tests instead (`every_runtime_code_has_a_test_that_raises_it`).
     let untested: Vec<&str> = CODES
         .iter()
         .map(|code| code.code)
-        .filter(|code| !tested.contains(*code))
+        .filter(|code| !code.starts_with("sot::") && !tested.contains(*code))
         .collect();
     assert!(untested.is_empty(), "codes without a ui test: {untested:?}");
 }
@@ -108,7 +110,14 @@ fn every_code_in_the_sources_is_registered_with_its_severity() {
     assert!(problems.is_empty(), "{}", problems.join("\n"));
     // Every phase's codes are found, wherever its crate lives.
     let written: BTreeSet<&str> = sites.iter().map(|site| site.code.as_str()).collect();
-    for prefix in ["E0", "W0", "urdf::", "sot::schedule::", "sot::run::", "sot::sim::"] {
+    for prefix in [
+        "E0",
+        "W0",
+        "urdf::",
+        "sot::schedule::",
+        "sot::run::",
+        "sot::sim::",
+    ] {
         assert!(
             written.iter().any(|code| code.starts_with(prefix)),
             "the scan of {} found no `{prefix}` code",

@@ -13,7 +13,9 @@ use std::sync::atomic::AtomicBool;
 
 use nalgebra::{DVector, Vector3};
 use scenario_support::{double_support, humanoid, phased, posture, simulator, task, with_frame};
-use sot_backend::{Backend, BackendError, BackendInfo, Command, FallWatch, FaultCounts, RobotState};
+use sot_backend::{
+    Backend, BackendError, BackendInfo, Command, FallWatch, FaultCounts, RobotState,
+};
 use sot_control::controller::{Controller, ControllerError, ControllerOptions};
 use sot_control::run::{run, start_state, CycleSample, RunError, RunSummary};
 use sot_model::dynamics::{com, forward_kinematics_positions, frame_placement, Data};
@@ -570,8 +572,10 @@ fn a_controller_refuses_another_base_a_missing_frame_and_unloaded_trajectories()
         other => panic!("expected a bad index, got {:?}", other.err()),
     }
     let yoga = Schedule::from_json_str(
-        &std::fs::read_to_string(scenario_support::repo_path("tests/schedule/yoga.schedule.json"))
-            .expect("the fixture is readable"),
+        &std::fs::read_to_string(scenario_support::repo_path(
+            "tests/schedule/yoga.schedule.json",
+        ))
+        .expect("the fixture is readable"),
     )
     .expect("the fixture loads");
     assert!(matches!(
@@ -633,7 +637,11 @@ fn a_run_stops_on_another_period_a_failing_log_and_a_stopped_backend() {
         &stop,
         |_| {},
     );
-    assert!(matches!(result, Err(RunError::Log(_))), "{:?}", result.err());
+    assert!(
+        matches!(result, Err(RunError::Log(_))),
+        "{:?}",
+        result.err()
+    );
 
     /// The simulator behind a link that drops after `cycles` periods.
     struct Dropping {

@@ -153,7 +153,9 @@ fn frame_and_joint_tables_must_be_sorted_by_index() {
     frames.swap(0, 1);
     assert_eq!(
         error_of(&value),
-        ScheduleError::UnsortedTable { at: "frames".into() }
+        ScheduleError::UnsortedTable {
+            at: "frames".into()
+        }
     );
     let mut value = yoga();
     let joints = value["joints"].as_array_mut().expect("a table");
@@ -162,7 +164,9 @@ fn frame_and_joint_tables_must_be_sorted_by_index() {
     joints[1]["index"] = index;
     assert_eq!(
         error_of(&value),
-        ScheduleError::UnsortedTable { at: "joints".into() }
+        ScheduleError::UnsortedTable {
+            at: "joints".into()
+        }
     );
 }
 

@@ -60,12 +60,16 @@ pub fn files_ending_with(root: &Path, suffix: &str) -> Vec<PathBuf> {
     found
 }
 
-/// Every `#[diagnostic(...)]` attribute with a `code(...)` in the Rust files under `root`.
+/// Every `#[diagnostic(...)]` attribute with a `code(...)` in the Rust files under `root`, but
+/// for this scanner's own folder, whose tests hold made-up attributes.
 pub fn code_sites(root: &Path) -> Vec<CodeSite> {
     let mut sites = Vec::new();
     for path in files_ending_with(root, ".rs") {
-        let text = std::fs::read_to_string(&path).expect("a readable source file");
         let file = path.strip_prefix(root).unwrap_or(&path).to_path_buf();
+        if file.starts_with("tests/tests/code_sources") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).expect("a readable source file");
         sites.extend(sites_in(&text, &file));
     }
     sites
@@ -73,11 +77,18 @@ pub fn code_sites(root: &Path) -> Vec<CodeSite> {
 
 /// The code sites of one file's text.
 pub fn sites_in(text: &str, file: &Path) -> Vec<CodeSite> {
-    const OPEN: &str = "#[diagnostic(";
+    // Written in two pieces so that this file does not match itself.
+    const OPEN: &str = concat!("#[diag", "nostic(");
     let mut sites = Vec::new();
     let mut from = 0;
     while let Some(found) = text[from..].find(OPEN) {
         let start = from + found;
+        let line_start = text[..start].rfind('\n').map_or(0, |at| at + 1);
+        if !text[line_start..start].trim().is_empty() {
+            // In a comment or a string, not an attribute.
+            from = start + OPEN.len();
+            continue;
+        }
         let inner_start = start + OPEN.len();
         let Some(inner_end) = closing_paren(text, inner_start) else {
             panic!("{}: unbalanced `#[diagnostic(`", file.display());
@@ -136,7 +147,8 @@ fn call_argument(inner: &str, name: &str) -> Option<String> {
     while let Some(found) = inner[from..].find(name) {
         let at = from + found;
         from = at + name.len();
-        let before_ok = at == 0 || !(bytes[at - 1].is_ascii_alphanumeric() || bytes[at - 1] == b'_');
+        let before_ok =
+            at == 0 || !(bytes[at - 1].is_ascii_alphanumeric() || bytes[at - 1] == b'_');
         let rest = inner[from..].trim_start();
         if before_ok && rest.starts_with('(') && !inside_string(inner, at) {
             let open = inner.len() - rest.len() + 1;
@@ -223,7 +235,16 @@ pub fn test_texts(root: &Path) -> Vec<(PathBuf, String)> {
     for path in files_ending_with(root, ".rs") {
         let text = std::fs::read_to_string(&path).expect("a readable source file");
         let relative = path.strip_prefix(root).unwrap_or(&path).to_path_buf();
-        if relative.components().any(|part| part.as_os_str() == "tests") {
+        // The registry's meta-tests name codes without raising them.
+        if relative.starts_with("tests/tests/codes.rs")
+            || relative.starts_with("tests/tests/code_sources")
+        {
+            continue;
+        }
+        if relative
+            .components()
+            .any(|part| part.as_os_str() == "tests")
+        {
             texts.push((relative, text));
         } else if let Some(at) = text.find("#[cfg(test)]") {
             texts.push((relative, text[at..].to_owned()));

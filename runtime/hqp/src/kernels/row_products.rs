@@ -92,8 +92,7 @@ pub(super) unsafe fn dot_rows_avx2(
     x: &[f64],
 ) {
     use std::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd,
-        _mm256_storeu_pd,
+        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd,
     };
     let width = x.len();
     let full = width - width % 8;
@@ -140,10 +139,16 @@ pub(super) unsafe fn dot_rows_avx2(
         while c < full {
             // SAFETY: c + 8 ≤ full ≤ width, the length of x and of the row slice.
             let rp = r.as_ptr();
-            lo = _mm256_add_pd(lo, _mm256_mul_pd(_mm256_loadu_pd(rp.add(c)), _mm256_loadu_pd(xp.add(c))));
+            lo = _mm256_add_pd(
+                lo,
+                _mm256_mul_pd(_mm256_loadu_pd(rp.add(c)), _mm256_loadu_pd(xp.add(c))),
+            );
             hi = _mm256_add_pd(
                 hi,
-                _mm256_mul_pd(_mm256_loadu_pd(rp.add(c + 4)), _mm256_loadu_pd(xp.add(c + 4))),
+                _mm256_mul_pd(
+                    _mm256_loadu_pd(rp.add(c + 4)),
+                    _mm256_loadu_pd(xp.add(c + 4)),
+                ),
             );
             c += 8;
         }
@@ -190,7 +195,10 @@ pub(super) unsafe fn dot_rows_avx512(
     // Σ over the columns of one row pointer against x, into `acc`.
     let accumulate = |acc: &mut __m512d, r: *const f64, xv: __m512d, c: usize| {
         // SAFETY: c + 8 ≤ full ≤ width, the length of x and of every row slice.
-        *acc = _mm512_add_pd(*acc, _mm512_mul_pd(unsafe { _mm512_loadu_pd(r.add(c)) }, xv));
+        *acc = _mm512_add_pd(
+            *acc,
+            _mm512_mul_pd(unsafe { _mm512_loadu_pd(r.add(c)) }, xv),
+        );
     };
     let accumulate_tail = |acc: &mut __m512d, r: *const f64, xv: __m512d| {
         // SAFETY: the mask reads only the width % 8 columns past `full`; masked-out lanes are

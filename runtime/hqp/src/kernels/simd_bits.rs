@@ -65,11 +65,17 @@ fn the_data_are_such_that_another_summation_order_changes_the_bits() {
         let in_order: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
         differs += usize::from(lane_rule[0].to_bits() != in_order.to_bits());
     }
-    assert!(differs > 50, "only {differs} of 200 sums depend on the order");
-    // The reduction tree is the lane rule's, not a left-to-right sum.
+    assert!(
+        differs > 50,
+        "only {differs} of 200 sums depend on the order"
+    );
+    // The reduction tree is the lane rule's, not a left-to-right sum: `1e16 + 1` rounds back to
+    // `1e16` (its spacing is 2), so the tree ((l0 + l4) + (l2 + l6)) + ((l1 + l5) + (l3 + l7))
+    // loses lanes 4 and 6 to the big numbers and keeps four ones, where the sum in order loses
+    // lane 1 only and keeps five.
     let lanes = [1e16, 1.0, -1e16, 1.0, 1.0, 1.0, 1.0, 1.0];
-    assert_eq!(reduce(&lanes), 2.0);
-    assert_ne!(lanes.iter().sum::<f64>(), 2.0);
+    assert_eq!(reduce(&lanes), 4.0);
+    assert_eq!(lanes.iter().sum::<f64>(), 5.0);
 }
 
 #[test]
@@ -84,7 +90,10 @@ fn every_build_of_the_row_products_gives_the_portable_bits() {
         dot_rows_portable(&mut portable, &data, stride, col, &x);
         let mut dispatched = vec![f64::NAN; rows];
         dot_rows(&mut dispatched, &data, stride, col, &x);
-        assert!(same_bits(&portable, &dispatched), "dispatched, {rows} × {width}");
+        assert!(
+            same_bits(&portable, &dispatched),
+            "dispatched, {rows} × {width}"
+        );
         #[cfg(target_arch = "x86_64")]
         {
             if has("avx2") {
@@ -109,7 +118,10 @@ fn every_build_of_the_row_products_gives_the_portable_bits() {
                 unsafe {
                     row_products::dot_rows2_avx512(&mut sa, &mut sb, &data[col..], stride, &x, &b)
                 };
-                assert!(same_bits(&pa, &sa) && same_bits(&pb, &sb), "AVX-512 pair, {rows} × {width}");
+                assert!(
+                    same_bits(&pa, &sa) && same_bits(&pb, &sb),
+                    "AVX-512 pair, {rows} × {width}"
+                );
             }
         }
     }
@@ -138,7 +150,10 @@ fn the_avx2_builds_of_the_batched_kernels_give_the_portable_bits() {
                 reflect_rows_body(&mut portable, stride, 0..rows, col, v, tau);
                 // SAFETY: the CPU supports AVX2, checked above.
                 unsafe { reflect_rows_avx2(&mut simd, stride, 0..rows, col, v, tau) };
-                assert!(same_bits(&portable, &simd), "reflect_rows, {rows} × {width}");
+                assert!(
+                    same_bits(&portable, &simd),
+                    "reflect_rows, {rows} × {width}"
+                );
             }
 
             let coefficients = rng.vector(rows);
@@ -147,14 +162,20 @@ fn the_avx2_builds_of_the_batched_kernels_give_the_portable_bits() {
             combine_rows_body(&mut portable, 0.7, &coefficients, &data, stride, col);
             // SAFETY: the CPU supports AVX2, checked above.
             unsafe { combine_rows_avx2(&mut simd, 0.7, &coefficients, &data, stride, col) };
-            assert!(same_bits(&portable, &simd), "combine_rows, {rows} × {width}");
+            assert!(
+                same_bits(&portable, &simd),
+                "combine_rows, {rows} × {width}"
+            );
 
             let (a, b) = (rng.vector(width), rng.vector(width));
             let (mut pa, mut pb, mut sa, mut sb) = (a.clone(), b.clone(), a, b);
             rotate_rows_body(&mut pa, &mut pb, 0.6, 0.8);
             // SAFETY: the CPU supports AVX2, checked above.
             unsafe { rotate_rows_avx2(&mut sa, &mut sb, 0.6, 0.8) };
-            assert!(same_bits(&pa, &sa) && same_bits(&pb, &sb), "rotate_rows, {width}");
+            assert!(
+                same_bits(&pa, &sa) && same_bits(&pb, &sb),
+                "rotate_rows, {width}"
+            );
 
             let s = rng.vector(stride);
             let vj = rng.vector(rows);
@@ -163,7 +184,10 @@ fn the_avx2_builds_of_the_batched_kernels_give_the_portable_bits() {
             subtract_outer_body(&mut portable, stride, &vj, &s);
             // SAFETY: the CPU supports AVX2, checked above.
             unsafe { subtract_outer_avx2(&mut simd, stride, &vj, &s) };
-            assert!(same_bits(&portable, &simd), "subtract_outer, {rows} × {stride}");
+            assert!(
+                same_bits(&portable, &simd),
+                "subtract_outer, {rows} × {stride}"
+            );
         }
         for n in [1, 4, 7, 8, 11, 16, 23] {
             let data = rng.vector(n * n);
