@@ -3,36 +3,14 @@
 
 use std::path::{Path, PathBuf};
 
+// The piece lists and the span stripper are the front end's test helpers, shared with `lang/tests`.
+#[path = "../../lang/tests/pieces/mod.rs"]
+mod pieces;
+pub use pieces::{all_pieces, sot_files, without_spans, workspace_root};
+
 use miette::Diagnostic;
 use sot_compiler::report::{place, render_human, HumanStyle};
 use sot_compiler::Problem;
-
-/// The root of the workspace.
-pub fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("the tests crate is in the workspace")
-        .to_path_buf()
-}
-
-/// The `.sot` files directly in `dir` (relative to the workspace root), sorted.
-pub fn sot_files(dir: &str) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(workspace_root().join(dir))
-        .unwrap_or_else(|error| panic!("cannot read `{dir}`: {error}"))
-        .map(|entry| entry.expect("a directory entry").path())
-        .filter(|path| path.extension().is_some_and(|ext| ext == "sot"))
-        .collect();
-    files.sort();
-    files
-}
-
-/// Every piece of the repository: the examples and the ui tests.
-pub fn all_pieces() -> Vec<PathBuf> {
-    let mut files = sot_files("examples");
-    files.extend(sot_files("tests/ui/ok"));
-    files.extend(sot_files("tests/ui/err"));
-    files
-}
 
 /// The diagnostics of a piece as people read them: miette without colour at width 80.
 pub fn rendered(problems: &[Problem], virtual_name: &str, source: &str) -> String {
@@ -127,25 +105,6 @@ pub fn found(problems: &[Problem], source: &str) -> Vec<Expectation> {
     found
 }
 
-/// A `Debug` dump of an AST with every span (`@start..end`) removed.
-pub fn without_spans(debug: &str) -> String {
-    let mut out = String::with_capacity(debug.len());
-    let mut chars = debug.chars().peekable();
-    while let Some(c) = chars.next() {
-        if c == '@' && chars.peek().is_some_and(char::is_ascii_digit) {
-            while chars
-                .peek()
-                .is_some_and(|c| c.is_ascii_digit() || *c == '.')
-            {
-                chars.next();
-            }
-        } else {
-            out.push(c);
-        }
-    }
-    out
-}
-
 pub use sot_compiler::paths::relative_path;
 
 /// Checks and compiles the piece at `path` (absolute) as `sotc compile` does, with the schedule
@@ -157,54 +116,23 @@ pub fn compile_file(path: &Path) -> (sot_compiler::Compiled, String) {
     (compile_source_at(&source, dir), source)
 }
 
-/// Checks and compiles `source` as if it were a piece in the directory `dir` (absolute).
+/// Checks and compiles `source` as if it were a piece in the directory `dir` (absolute), loading
+/// its files with the CLI's own loader and naming them from the workspace root. Panics when the
+/// URDF cannot be loaded (a broken test fixture).
 pub fn compile_source_at(source: &str, dir: &Path) -> sot_compiler::Compiled {
-    use sot_compiler::lower::{files_named, robot_request};
-    use sot_compiler::{FileInput, Inputs, RobotInput};
-    use sot_model::model::{BaseKind, Model};
     let checked = sot_compiler::check_source(source);
-    let Some(request) = robot_request(&checked.piece) else {
+    let piece_path = dir.join("piece.sot");
+    match sot_cli::load::load_shown_from(&piece_path, &checked.piece, dir, &workspace_root()) {
+        Ok(Some(loaded)) => sot_compiler::compile_checked(checked, loaded.inputs()),
         // Nothing to compile against: the checks' diagnostics are the outcome.
-        return sot_compiler::Compiled {
+        Ok(None) => sot_compiler::Compiled {
             piece: checked.piece,
             problems: checked.problems,
             schedule: None,
             generated: Default::default(),
-        };
-    };
-    let urdf_path = dir.join(&request.urdf);
-    let urdf_text = std::fs::read_to_string(&urdf_path)
-        .unwrap_or_else(|error| panic!("cannot read {}: {error}", urdf_path.display()));
-    let base = if request.free_flyer {
-        BaseKind::FreeFlyer
-    } else {
-        BaseKind::Fixed
-    };
-    let (model, _) = Model::from_urdf_str(&urdf_text, base).expect("a loadable URDF");
-    let mut files = std::collections::BTreeMap::new();
-    for name in files_named(&checked.piece) {
-        let file = dir.join(&name);
-        let bytes = std::fs::read(&file).map_err(|error| format!("cannot read `{name}`: {error}"));
-        files.insert(
-            name,
-            FileInput {
-                schedule_path: relative_path(dir, &file),
-                bytes,
-            },
-        );
-    }
-    let schedule_path = relative_path(dir, &urdf_path);
-    let display_path = relative_path(&workspace_root(), &urdf_path);
-    let inputs = Inputs::new(
-        RobotInput {
-            urdf_text: &urdf_text,
-            schedule_path: &schedule_path,
-            display_path: &display_path,
-            model: &model,
         },
-        &files,
-    );
-    sot_compiler::compile_checked(checked, inputs)
+        Err(failure) => panic!("{}", failure.message),
+    }
 }
 
 /// The `.urdf` files of the URDF loader's ui tests, `tests/ui/urdf/`, sorted.

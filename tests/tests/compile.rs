@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use sot_cli::chart::{render, DEFAULT_CHART_WIDTH};
-use sot_model::model::{BaseKind, Model};
+use sot_model::model::Model;
 use sot_schedule::Schedule;
 use sot_tests::{compile_file, rendered, workspace_root};
 
@@ -39,11 +39,8 @@ fn golden(path: &Path) {
         .expect("a piece in a directory")
         .join(&schedule.robot.urdf);
     let bytes = std::fs::read(&urdf).expect("the URDF the schedule names, relative to it");
-    let base = match schedule.robot.base {
-        sot_schedule::RobotBase::FreeFlyer => BaseKind::FreeFlyer,
-        sot_schedule::RobotBase::Fixed => BaseKind::Fixed,
-    };
-    let (model, _) = Model::from_urdf_str(&String::from_utf8_lossy(&bytes), base).expect("a URDF");
+    let (model, _) = Model::from_urdf_str(&String::from_utf8_lossy(&bytes), schedule.robot.base)
+        .expect("a URDF");
     schedule
         .check_model(
             &bytes,

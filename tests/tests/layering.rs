@@ -47,12 +47,13 @@ fn set(names: &[&str]) -> BTreeSet<String> {
 /// Each crate folder with the workspace crates it may use. A workspace member missing here fails
 /// `every_workspace_crate_is_placed_in_the_graph`, so a new crate states its place in the graph.
 const GRAPH: &[(&str, &[&str])] = &[
-    ("lang", &[]),
+    ("compiler/suggest", &[]),
+    ("lang", &["sot-suggest"]),
     ("runtime/hqp", &[]),
     ("runtime/model", &[]),
     ("runtime/backend", &[]),
     ("runtime/schedule", &["sot-model"]),
-    ("runtime/sim", &["sot-model", "sot-backend"]),
+    ("runtime/sim", &["sot-model", "sot-backend", "sot-suggest"]),
     (
         "runtime/control",
         &[
@@ -88,9 +89,10 @@ fn the_front_end_and_the_solver_keep_their_outside_dependencies() {
     // `lang` knows nothing of URDFs, nalgebra or the runtime; the solver needs nothing at all.
     assert_eq!(
         dependencies("lang"),
-        set(&["miette", "pest", "pest_derive", "thiserror"])
+        set(&["miette", "pest", "pest_derive", "sot-suggest", "thiserror"])
     );
     assert_eq!(dependencies("runtime/hqp"), BTreeSet::new());
+    assert_eq!(dependencies("compiler/suggest"), BTreeSet::new());
     // The compiler core waits for no command-line crates.
     let core = dependencies("compiler/core");
     for cli_only in ["clap", "indicatif", "signal-hook"] {

@@ -5,7 +5,7 @@ use std::fmt::Write;
 
 use sot_schedule::blend::Activation;
 use sot_schedule::timeline::Timeline;
-use sot_schedule::{Phase, RobotBase, Schedule};
+use sot_schedule::{BaseKind, Phase, Schedule};
 
 /// The default number of chart columns spanning the horizon.
 pub const DEFAULT_CHART_WIDTH: usize = 60;
@@ -63,8 +63,8 @@ pub fn render(schedule: &Schedule, width: usize) -> String {
     let timeline = Timeline::new(schedule);
     let mut out = String::new();
     let base = match schedule.robot.base {
-        RobotBase::Fixed => "fixed",
-        RobotBase::FreeFlyer => "free_flyer",
+        BaseKind::Fixed => "fixed",
+        BaseKind::FreeFlyer => "free_flyer",
     };
     let _ = writeln!(out, "schedule version {}", schedule.schema_version);
     let _ = writeln!(

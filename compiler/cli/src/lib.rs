@@ -13,7 +13,7 @@ mod compile;
 mod explain;
 mod fmt;
 mod hqp;
-mod load;
+pub mod load;
 mod model;
 mod progress;
 mod row_writer;

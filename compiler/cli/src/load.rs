@@ -8,7 +8,7 @@ use sot_compiler::lower::{files_named, robot_request};
 use sot_compiler::paths::relative_path;
 use sot_compiler::{FileInput, Inputs, RobotInput};
 use sot_lang::ast::Piece;
-use sot_model::model::{BaseKind, Model};
+use sot_model::model::Model;
 
 /// The robot and files of one piece, owned, to lend to the core as [`Inputs`].
 pub struct Loaded {
@@ -57,18 +57,30 @@ pub fn relative(base: &Path, target: &Path) -> String {
 }
 
 /// Loads the robot and files of `piece` (read from `piece_path`) for a schedule written into
-/// `schedule_dir`. `Ok(None)` when the piece declares no robot.
+/// `schedule_dir`, naming files in messages relative to the current directory. `Ok(None)` when
+/// the piece declares no robot.
 pub fn load(
     piece_path: &Path,
     piece: &Piece,
     schedule_dir: &Path,
+) -> Result<Option<Loaded>, LoadFailure> {
+    load_shown_from(piece_path, piece, schedule_dir, Path::new("."))
+}
+
+/// [`load`], naming files in messages relative to `shown_from` instead of the current
+/// directory (the tests name them from the workspace root, whatever directory they run in).
+pub fn load_shown_from(
+    piece_path: &Path,
+    piece: &Piece,
+    schedule_dir: &Path,
+    shown_from: &Path,
 ) -> Result<Option<Loaded>, LoadFailure> {
     let Some(request) = robot_request(piece) else {
         return Ok(None);
     };
     let piece_dir = piece_path.parent().unwrap_or(Path::new("."));
     let urdf_path = piece_dir.join(&request.urdf);
-    let urdf_display = relative(Path::new("."), &urdf_path);
+    let urdf_display = relative(shown_from, &urdf_path);
     let urdf_text = std::fs::read_to_string(&urdf_path).map_err(|error| LoadFailure {
         status: 2,
         message: format!(
@@ -77,12 +89,7 @@ pub fn load(
             request.urdf
         ),
     })?;
-    let base = if request.free_flyer {
-        BaseKind::FreeFlyer
-    } else {
-        BaseKind::Fixed
-    };
-    let (model, _warnings) = Model::from_urdf_str(&urdf_text, base).map_err(|error| {
+    let (model, _warnings) = Model::from_urdf_str(&urdf_text, request.base).map_err(|error| {
         let report = miette::Report::new(error.in_file(&urdf_display));
         LoadFailure {
             status: 1,
@@ -93,7 +100,7 @@ pub fn load(
     for name in files_named(piece) {
         let path = piece_dir.join(&name);
         let bytes = std::fs::read(&path)
-            .map_err(|error| format!("cannot read `{}`: {error}", relative(Path::new("."), &path)));
+            .map_err(|error| format!("cannot read `{}`: {error}", relative(shown_from, &path)));
         files.insert(
             name,
             FileInput {

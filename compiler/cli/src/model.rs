@@ -26,7 +26,8 @@ pub enum Command {
     Bench(BenchArgs),
 }
 
-/// How the root link is attached to the world.
+/// How the root link is attached to the world, as the command line writes it: the model's
+/// [`BaseKind`] for clap (`sotc model` and `sotc sim`).
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
 pub enum Base {
     /// Welded to the world (unless the URDF's root joint is `floating`).
@@ -472,44 +473,15 @@ fn eval(args: &EvalArgs) -> Result<(), Failure> {
 /// The frame of this name, or an error with a "did you mean" suggestion.
 fn frame_by_name(model: &Model, name: &str) -> Result<FrameId, Failure> {
     model.frame_id(name).ok_or_else(|| {
-        let help = match closest(name, model.frames.iter().map(|f| f.name.as_str())) {
+        let help = match sot_lang::suggest::did_you_mean(
+            name,
+            model.frames.iter().map(|f| f.name.as_str()),
+        ) {
             Some(c) => format!("did you mean `{c}`?"),
             None => "list the frames with `sotc model info`".to_string(),
         };
         input_error(format!("the model has no frame `{name}`"), &help)
     })
-}
-
-/// The name closest to `name` by edit distance (with transpositions), when it is close enough
-/// to be a typo.
-fn closest<'a>(name: &str, names: impl Iterator<Item = &'a str>) -> Option<&'a str> {
-    let distance = |a: &str, b: &str| {
-        let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
-        let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
-        for (i, row) in d.iter_mut().enumerate() {
-            row[0] = i;
-        }
-        for (j, cell) in d[0].iter_mut().enumerate() {
-            *cell = j;
-        }
-        for i in 1..=a.len() {
-            for j in 1..=b.len() {
-                let cost = usize::from(a[i - 1] != b[j - 1]);
-                d[i][j] = (d[i - 1][j] + 1)
-                    .min(d[i][j - 1] + 1)
-                    .min(d[i - 1][j - 1] + cost);
-                if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                    d[i][j] = d[i][j].min(d[i - 2][j - 2] + 1);
-                }
-            }
-        }
-        d[a.len()][b.len()]
-    };
-    names
-        .map(|n| (distance(name, n), n))
-        .filter(|(d, _)| *d <= name.chars().count().max(3) / 3)
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, n)| n)
 }
 
 /// Calls per timed batch, and number of distinct random states cycled through.

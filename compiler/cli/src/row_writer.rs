@@ -14,8 +14,10 @@ const FLUSH_BYTES: usize = 1 << 17;
 /// `std::io::BufWriter` writes whenever its buffer is full, so a crash can leave half a row on
 /// disk. This writer keeps every byte until a write that ends a line, and then passes all the
 /// complete rows to the file when [`FLUSH_INTERVAL`] has passed since the last flush or the
-/// buffer is large. The file therefore always ends with a complete row, and at most
-/// [`FLUSH_INTERVAL`] of rows are lost when the process dies. The buffer is allocated once, so
+/// buffer is large. The file therefore ends with a complete row, and at most
+/// [`FLUSH_INTERVAL`] of rows are lost when the process dies; the one exception is a SIGKILL in
+/// the middle of a flush, which Linux lets cut the write at a page boundary, leaving a partial
+/// last row that readers drop. The buffer is allocated once, so
 /// writing a row does not allocate.
 pub struct RowWriter<W: Write> {
     /// The file (or any sink) that receives whole rows.

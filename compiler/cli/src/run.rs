@@ -18,9 +18,9 @@ use sot_backend::CommandMode;
 use sot_control::controller::ControllerOptions;
 use sot_control::run::{RunOptions, RunSummary};
 use sot_control::Session;
-use sot_model::model::{BaseKind, Model};
+use sot_model::model::Model;
 use sot_schedule::sampled::Trajectories;
-use sot_schedule::{RobotBase, Schedule, DEFAULT_CONTROL_PERIOD};
+use sot_schedule::{Schedule, DEFAULT_CONTROL_PERIOD};
 
 use super::progress::Progress;
 use super::row_writer::RowWriter;
@@ -197,12 +197,8 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
             "the schedule's `robot.urdf` is relative to the schedule; recompile the piece",
         )
     })?;
-    let base = match schedule.robot.base {
-        RobotBase::Fixed => BaseKind::Fixed,
-        RobotBase::FreeFlyer => BaseKind::FreeFlyer,
-    };
-    let (model, _warnings) =
-        Model::from_urdf_file(&urdf_path, base).map_err(|e| fail(1, Report::new(e)))?;
+    let (model, _warnings) = Model::from_urdf_file(&urdf_path, schedule.robot.base)
+        .map_err(|e| fail(1, Report::new(e)))?;
     let trajectories = Trajectories::load(&schedule, dir).map_err(|e| fail(1, Report::new(e)))?;
     let BackendKind::Sim = args.backend;
     let mut session = Session::new(

@@ -14,17 +14,10 @@ use std::time::Instant;
 use nalgebra::DVector;
 use serde::Deserialize;
 use sot_backend::{Backend, Command, FaultKind};
-use sot_model::model::{BaseKind, Model, ModelError};
+use sot_model::model::{Model, ModelError};
 use sot_sim::{CsvLog, FallKind, Foot, Ground, SimError, SimOptions, Simulator, TorqueTable};
 
-/// How the root link is attached to the world.
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-pub enum Base {
-    /// Welded to the world (unless the URDF's root joint is `floating`).
-    Fixed,
-    /// Attached by a free-flyer joint, so the robot can fall.
-    FreeFlyer,
-}
+use crate::model::Base;
 
 /// Arguments of `sotc sim`.
 #[derive(Debug, clap::Args)]
@@ -98,14 +91,11 @@ fn simulate(args: &Args) -> Result<(), Failure> {
             args.duration
         )));
     }
-    let base = match args.base {
-        Base::Fixed => BaseKind::Fixed,
-        Base::FreeFlyer => BaseKind::FreeFlyer,
-    };
-    let (model, _warnings) = Model::from_urdf_file(&args.urdf, base).map_err(|e| match e {
-        ModelError::Io { .. } => Failure::Usage(e.to_string()),
-        other => Failure::Input(miette::Report::new(other)),
-    })?;
+    let (model, _warnings) =
+        Model::from_urdf_file(&args.urdf, args.base.into()).map_err(|e| match e {
+            ModelError::Io { .. } => Failure::Usage(e.to_string()),
+            other => Failure::Input(miette::Report::new(other)),
+        })?;
     let options = options_for(&model, args);
     let mut sim = Simulator::new(model, options).map_err(|e| match e {
         SimError::BadOption { option, .. } => Failure::Usage(match option {

@@ -31,6 +31,9 @@ timeline {
 }
 "#;
 
+/// The page size of the file system's writes, bytes.
+const PAGE: usize = 4096;
+
 fn scratch_dir() -> PathBuf {
     let dir = std::env::temp_dir().join(format!("sotc-run-interrupt-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a scratch directory");
@@ -114,7 +117,17 @@ fn a_killed_run_leaves_whole_rows_on_disk() {
     child.kill().expect("the child is killed");
     let status = child.wait().expect("sotc is reaped");
     assert!(!status.success());
-    let (rows, _) = whole_rows(&std::fs::read_to_string(&log).expect("the log"));
+    // The writer hands the file whole rows, but Linux ends a write early, at a page boundary,
+    // when a fatal signal arrives in the middle of it: a SIGKILL during a flush may cut the
+    // flush's last page. Every row before the cut is whole, and no row that was on disk before
+    // the kill is lost.
+    let text = std::fs::read_to_string(&log).expect("the log");
+    let whole = &text[..text.rfind('\n').map_or(0, |end| end + 1)];
+    assert!(
+        text.len() - whole.len() < PAGE,
+        "at most the last page of a flush is cut"
+    );
+    let (rows, _) = whole_rows(whole);
     assert!(rows >= ROWS_BEFORE_INTERRUPT);
     std::fs::remove_dir_all(&dir).expect("the scratch directory is removed");
 }

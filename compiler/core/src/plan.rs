@@ -3,7 +3,7 @@
 
 use sot_schedule::contact::Contact;
 use sot_schedule::limit::Limit;
-use sot_schedule::robot::RobotBase;
+use sot_schedule::robot::BaseKind;
 use sot_schedule::task::Task;
 use sot_schedule::{Level, Phase};
 
@@ -43,7 +43,7 @@ impl Plan {
     /// boundaries (0, the horizon, every lifetime's ends and every extra boundary inside the
     /// horizon), each holding the items alive over the whole interval. A free-flyer phase without
     /// contacts is marked as flight; the compiler warns about it before lowering.
-    pub fn phases(&self, horizon: f64, base: RobotBase) -> Vec<Phase> {
+    pub fn phases(&self, horizon: f64, base: BaseKind) -> Vec<Phase> {
         let mut times: Vec<f64> = vec![0.0, horizon];
         let ends = |from: f64, until: f64| [from, until];
         times.extend(self.contacts.iter().flat_map(|c| ends(c.from, c.until)));
@@ -91,7 +91,7 @@ impl Plan {
                 Phase {
                     start,
                     end,
-                    flight: contacts.is_empty() && base == RobotBase::FreeFlyer,
+                    flight: contacts.is_empty() && base == BaseKind::FreeFlyer,
                     contacts,
                     levels,
                 }

@@ -42,7 +42,7 @@ pub use reference::{
     Anchor, AnchoredKnot, Generator, Interpolation, Knot, KnotValue, Reference, RigidOffset,
     TimeExpr,
 };
-pub use robot::{DerivedFrame, FrameRef, JointRef, JointValue, Robot, RobotBase};
+pub use robot::{BaseKind, DerivedFrame, FrameRef, JointRef, JointValue, Robot};
 pub use task::{Axis, Feature, Gains, Task};
 pub use transition::{Change, Transition};
 

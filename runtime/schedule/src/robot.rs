@@ -18,7 +18,7 @@ pub struct Robot {
     /// SHA-256 of the URDF's bytes, 64 lowercase hexadecimal digits (see [`content_hash`]).
     pub sha256: String,
     /// How the base is attached to the world.
-    pub base: RobotBase,
+    pub base: BaseKind,
     /// The start posture: joint positions (rad or m), sorted by joint index, each joint in the
     /// schedule's joint table; joints not listed start at their neutral position. Empty means
     /// the URDF's neutral posture. The compiler takes it from the SRDF `group_state` that the
@@ -36,15 +36,9 @@ pub struct JointValue {
     pub value: f64,
 }
 
-/// How the robot's root link is attached to the world.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RobotBase {
-    /// The root link is welded to the world.
-    Fixed,
-    /// The root link moves freely (6 unactuated degrees of freedom).
-    FreeFlyer,
-}
+/// How the robot's root link is attached to the world: the model's own base kind, written
+/// `"fixed"` or `"free_flyer"`.
+pub use sot_model::model::BaseKind;
 
 /// A frame of the robot model: its name and its index in the model, resolved by the compiler.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]

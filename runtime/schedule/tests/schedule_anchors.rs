@@ -12,9 +12,9 @@ use sot_schedule::reference::InitialMarker;
 use sot_schedule::robot::content_hash;
 use sot_schedule::sampled::Trajectories;
 use sot_schedule::{
-    Anchor, AnchoredKnot, Axis, Contact, ContactShape, Feature, ForceBounds, FrameRef, Gains,
-    Generator, Interpolation, Knot, KnotValue, Level, Phase, Reference, RigidOffset, Robot,
-    RobotBase, Schedule, ScheduleError, Task, TimeExpr, SCHEMA_VERSION,
+    Anchor, AnchoredKnot, Axis, BaseKind, Contact, ContactShape, Feature, ForceBounds, FrameRef,
+    Gains, Generator, Interpolation, Knot, KnotValue, Level, Phase, Reference, RigidOffset, Robot,
+    Schedule, ScheduleError, Task, TimeExpr, SCHEMA_VERSION,
 };
 
 /// Agreement of resolved values with the independent computation.
@@ -195,7 +195,7 @@ fn schedule() -> Schedule {
         robot: Robot {
             urdf: "robot.urdf".into(),
             sha256: content_hash(b"robot"),
-            base: RobotBase::FreeFlyer,
+            base: BaseKind::FreeFlyer,
             start: Vec::new(),
         },
         control_period: 0.005,

@@ -82,32 +82,13 @@ fn suggestion_text(suggestion: &Option<String>) -> String {
     }
 }
 
-/// The name in `candidates` closest to `name` by edit distance, when it is close enough to be a
-/// plausible typo.
+/// The name in `candidates` closest to `name`, when it is close enough to be a plausible typo:
+/// the one "did you mean" of sot (`sot-suggest`), owned for the error's message.
 pub fn closest_name<'a>(
     name: &str,
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<String> {
-    let best = candidates
-        .into_iter()
-        .map(|c| (edit_distance(name, c), c))
-        .min_by_key(|&(d, _)| d)?;
-    (best.0 <= name.len().max(3) / 3 + 1).then(|| best.1.to_string())
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut previous = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let substitution = previous + usize::from(ca != cb);
-            previous = row[j + 1];
-            row[j + 1] = substitution.min(row[j] + 1).min(previous + 1);
-        }
-    }
-    row[b.len()]
+    sot_suggest::did_you_mean(name, candidates).map(str::to_string)
 }
 
 #[cfg(test)]
@@ -119,6 +100,5 @@ mod tests {
         let names = ["l_sole", "r_sole", "imu"];
         assert_eq!(closest_name("l_sol", names), Some("l_sole".into()));
         assert_eq!(closest_name("left_foot_frame", names), None);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
     }
 }

@@ -11,7 +11,7 @@ use nalgebra::{
 use crate::contact::Shape;
 use crate::simulator::BodyFrame;
 use sot_model::dynamics::{self, Data, ReferenceFrame};
-use sot_model::model::{JointId, JointKind, Model};
+use sot_model::model::{BaseKind, JointId, JointKind, Model};
 use sot_model::spatial::{Motion, Se3};
 
 /// An actuated joint: a moving joint with one degree of freedom.
@@ -53,10 +53,7 @@ impl Robot {
     pub fn new(mut model: Model, gravity: nalgebra::Vector3<f64>) -> Self {
         model.gravity = gravity;
         let data = Data::new(&model);
-        let free_flyer = model
-            .joints
-            .get(1)
-            .is_some_and(|j| j.kind == JointKind::FreeFlyer);
+        let free_flyer = model.base() == BaseKind::FreeFlyer;
         let paths = (0..model.nv)
             .map(|k| std::iter::successors(Some(k), |&j| model.v_parent[j]).collect())
             .collect::<Vec<Vec<usize>>>();

@@ -25,7 +25,7 @@ use sot_lang::ast::{Binding, Expr, ExprKind, ItemKind, LimitItem, Piece, StackIt
 use sot_lang::Span;
 use sot_model::model::{FrameId, JointId};
 use sot_schedule::{
-    Contact, FrameRef, JointRef, Limit, Robot as ScheduleRobot, RobotBase, Schedule,
+    BaseKind, Contact, FrameRef, JointRef, Limit, Robot as ScheduleRobot, Schedule,
     DEFAULT_CONTROL_PERIOD, SCHEMA_VERSION,
 };
 
@@ -69,8 +69,8 @@ impl<'a> Inputs<'a> {
 pub struct RobotRequest {
     /// The URDF path as written, relative to the piece.
     pub urdf: String,
-    /// Whether the base is a free flyer (`base: free_flyer`).
-    pub free_flyer: bool,
+    /// How the base is attached (`base: free_flyer` or `base: fixed`, the default).
+    pub base: BaseKind,
     /// The span of the path, for IO errors.
     pub span: Span,
 }
@@ -80,10 +80,14 @@ pub fn robot_request(piece: &Piece) -> Option<RobotRequest> {
     piece.items.iter().find_map(|item| match &item.kind {
         ItemKind::Robot(robot) => Some(RobotRequest {
             urdf: robot.urdf.value.clone(),
-            free_flyer: robot.properties.iter().any(|property| {
+            base: if robot.properties.iter().any(|property| {
                 property.key.name == "base"
                     && matches!(&property.value.kind, ExprKind::Path(p) if p[0].name == "free_flyer")
-            }),
+            }) {
+                BaseKind::FreeFlyer
+            } else {
+                BaseKind::Fixed
+            },
             span: robot.urdf.span,
         }),
         _ => None,
@@ -245,11 +249,7 @@ pub fn lower_with_generated(
     });
     let schedule = match plan {
         Some(plan) if !has_errors => {
-            let base = if inputs.robot.model.joints.get(1).is_some_and(|j| j.nq == 7) {
-                RobotBase::FreeFlyer
-            } else {
-                RobotBase::Fixed
-            };
+            let base = inputs.robot.model.base();
             Some(Schedule {
                 schema_version: SCHEMA_VERSION,
                 robot: ScheduleRobot {

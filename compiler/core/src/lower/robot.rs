@@ -8,7 +8,7 @@ use std::sync::Arc;
 use nalgebra::{DVector, Vector3};
 use sot_lang::suggest::did_you_mean;
 use sot_model::dynamics::{self, Data};
-use sot_model::model::{FrameId, JointId, Model};
+use sot_model::model::{BaseKind, FrameId, JointId, JointKind, Model};
 use sot_model::spatial::Se3;
 
 use super::urdf_site::{UrdfSite, UrdfSource};
@@ -162,13 +162,7 @@ impl<'a> Robot<'a> {
     /// Lowers a free-flyer base so that the lowest of `frames` is at height zero: the nominal
     /// stance, with the soles of the first contacts on the ground.
     pub fn stand_on(&mut self, frames: &[FrameId]) {
-        let free_flyer = self
-            .input
-            .model
-            .joints
-            .get(1)
-            .is_some_and(|joint| joint.nq == 7);
-        if !free_flyer || frames.is_empty() {
+        if self.input.model.base() != BaseKind::FreeFlyer || frames.is_empty() {
             return;
         }
         let lowest = frames
@@ -252,7 +246,11 @@ impl<'a> Robot<'a> {
     pub fn joint(&self, name: &str) -> Result<JointId, Unknown> {
         let model = self.input.model;
         match model.joint_id(name) {
-            Some(id) if id.0 > 0 && model.joint(id).nv > 0 && model.joint(id).nq != 7 => {
+            Some(id)
+                if id.0 > 0
+                    && model.joint(id).nv > 0
+                    && model.joint(id).kind != JointKind::FreeFlyer =>
+            {
                 return Ok(id)
             }
             Some(_) => {
@@ -289,7 +287,7 @@ impl<'a> Robot<'a> {
         let model = self.input.model;
         (1..model.njoints())
             .map(JointId)
-            .filter(|id| model.joint(*id).nv > 0 && model.joint(*id).nq != 7)
+            .filter(|id| model.joint(*id).nv > 0 && model.joint(*id).kind != JointKind::FreeFlyer)
             .collect()
     }
 
@@ -299,7 +297,7 @@ impl<'a> Robot<'a> {
             .joints
             .iter()
             .skip(1)
-            .filter(|joint| joint.nv > 0 && joint.nq != 7)
+            .filter(|joint| joint.nv > 0 && joint.kind != JointKind::FreeFlyer)
             .map(|joint| joint.name.as_str())
     }
 

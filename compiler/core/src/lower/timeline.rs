@@ -15,8 +15,8 @@ use sot_lang::Span;
 use sot_model::model::FrameId;
 use sot_schedule::reference::InitialMarker;
 use sot_schedule::{
-    AnchoredKnot, Change, Feature, Generator, Interpolation, Knot, KnotValue, Limit, Reference,
-    RobotBase, Task, Transition,
+    AnchoredKnot, BaseKind, Change, Feature, Generator, Interpolation, Knot, KnotValue, Limit,
+    Reference, Task, Transition,
 };
 
 use super::error::LowerError;
@@ -880,20 +880,9 @@ impl<'p> Lowerer<'p, '_> {
                 .collect(),
             boundaries: transitions.iter().flat_map(|t| [t.start, t.end]).collect(),
         };
-        let free_flyer = self
-            .robot
-            .input
-            .model
-            .joints
-            .get(1)
-            .is_some_and(|j| j.nq == 7);
-        let base = if free_flyer {
-            RobotBase::FreeFlyer
-        } else {
-            RobotBase::Fixed
-        };
+        let base = self.robot.input.model.base();
         let phases = plan.phases(horizon, base);
-        if !free_flyer {
+        if base == BaseKind::Fixed {
             for flight in &state.flights {
                 self.report(LowerError::FlightOnFixedBase { span: flight.span });
             }
@@ -907,7 +896,7 @@ impl<'p> Lowerer<'p, '_> {
             )
         });
         if !errors {
-            if free_flyer {
+            if base == BaseKind::FreeFlyer {
                 self.support(&phases, &state.releases, &state.flights, horizon);
             }
             let spans: Vec<Span> = levels.iter().map(|slot| state.slot_spans[*slot]).collect();

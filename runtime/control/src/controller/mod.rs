@@ -21,12 +21,12 @@ use nalgebra::{DVector, Matrix6xX, Vector3};
 use crate::tasks::{FeatureOrder, KinematicsNeed};
 use sot_hqp::{RowKind, Status};
 use sot_model::dynamics::{crba, forward_kinematics, nle, Data};
+use sot_model::model::BaseKind;
 use sot_model::model::{JointKind, Model};
 use sot_model::spatial::Se3;
 use sot_schedule::anchor::ActivationState;
 use sot_schedule::blend::Activation;
 use sot_schedule::eval::References;
-use sot_schedule::robot::RobotBase;
 use sot_schedule::sampled::Trajectories;
 use sot_schedule::timeline::Timeline;
 use sot_schedule::Schedule;
@@ -140,17 +140,19 @@ impl Controller {
     ) -> Result<Controller, ControllerError> {
         let mut model = model;
         schedule.add_derived_frames(&mut model)?;
-        let free_flyer = model.joints.get(1).map(|j| j.kind) == Some(JointKind::FreeFlyer);
-        let expected_free = schedule.robot.base == RobotBase::FreeFlyer;
-        if free_flyer != expected_free {
-            let name = |free: bool| if free { "free_flyer" } else { "fixed" };
+        if model.base() != schedule.robot.base {
+            let name = |base: BaseKind| match base {
+                BaseKind::FreeFlyer => "free_flyer",
+                BaseKind::Fixed => "fixed",
+            };
             return Err(ControllerError::BaseMismatch {
-                expected: name(expected_free),
-                found: name(free_flyer),
+                expected: name(schedule.robot.base),
+                found: name(model.base()),
             });
         }
         let references = References::new(schedule, trajectories)?;
         let timeline = Timeline::new(schedule);
+        let free_flyer = model.base() == BaseKind::FreeFlyer;
         let phases = schedule
             .phases
             .iter()

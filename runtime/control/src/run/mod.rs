@@ -345,7 +345,7 @@ pub enum RunError {
 fn q_names(model: &sot_model::model::Model) -> Vec<String> {
     let mut names = vec![String::new(); model.nq];
     for joint in model.joints.iter().skip(1) {
-        if joint.nq == 7 {
+        if joint.kind == sot_model::model::JointKind::FreeFlyer {
             for (k, suffix) in ["x", "y", "z", "qx", "qy", "qz", "qw"].iter().enumerate() {
                 names[joint.idx_q + k] = format!("base_{suffix}");
             }

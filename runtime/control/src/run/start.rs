@@ -8,7 +8,7 @@
 use nalgebra::DVector;
 
 use sot_model::dynamics::{forward_kinematics_positions, frame_placement, Data};
-use sot_model::model::{FrameId, JointId, JointKind, Model};
+use sot_model::model::{BaseKind, FrameId, JointId, JointKind, Model};
 
 use super::RunError;
 use sot_schedule::contact::ContactShape;
@@ -56,8 +56,7 @@ pub fn stance(
             frames: model.frames.len(),
         });
     }
-    let free_flyer = model.joints.get(1).map(|j| j.kind) == Some(JointKind::FreeFlyer);
-    if free_flyer && !soles.is_empty() {
+    if model.base() == BaseKind::FreeFlyer && !soles.is_empty() {
         let mut data = Data::new(model);
         forward_kinematics_positions(model, &mut data, &q);
         for &frame in flat {

@@ -3,7 +3,7 @@
 
 use nalgebra::{DVector, Vector3};
 
-use crate::model::{JointKind, Model};
+use crate::model::{BaseKind, Model};
 use crate::spatial::Force;
 
 use super::rnea::rnea;
@@ -50,7 +50,7 @@ pub fn zmp(
     a: &DVector<f64>,
     ground_height: f64,
 ) -> Option<Vector3<f64>> {
-    if model.joints.get(1).map(|j| j.kind) != Some(JointKind::FreeFlyer) {
+    if model.base() != BaseKind::FreeFlyer {
         return None;
     }
     rnea(model, data, q, v, a);

@@ -33,8 +33,11 @@ pub struct JointId(pub usize);
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct FrameId(pub usize);
 
-/// How the root of the URDF is attached to the world.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// How the root of the URDF is attached to the world: the one base kind of sot, for loading a
+/// model ([`Model::base`] tells a loaded model's), in the schedule format (`"fixed"`,
+/// `"free_flyer"`) and in the compiler.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum BaseKind {
     /// The root link is welded to the world (unless the URDF's root joint is `floating`).
     #[default]
@@ -156,6 +159,16 @@ impl Model {
             Self::from_urdf_str_with(&xml, options).map_err(|e| e.in_file(&shown))?;
         let warnings = warnings.into_iter().map(|w| w.in_file(&shown)).collect();
         Ok((model, warnings))
+    }
+
+    /// How the root link is attached to the world: a free flyer when the root's joint (joint 1)
+    /// is one (the `root_joint` added for [`BaseKind::FreeFlyer`], or the URDF's own `floating`
+    /// root joint), fixed otherwise.
+    pub fn base(&self) -> BaseKind {
+        match self.joints.get(1).map(|joint| joint.kind) {
+            Some(JointKind::FreeFlyer) => BaseKind::FreeFlyer,
+            _ => BaseKind::Fixed,
+        }
     }
 
     /// Number of joints, the universe included.

@@ -6,7 +6,7 @@ use super::super::contact::{Contact, ContactShape};
 use super::super::error::ScheduleError;
 use super::super::limit::{JointBounds, LimitKind};
 use super::super::reference::Generator;
-use super::super::robot::{JointRef, RobotBase};
+use super::super::robot::{BaseKind, JointRef};
 use super::super::task::Feature;
 use super::super::transition::Change;
 use super::super::{Phase, Schedule};
@@ -40,7 +40,7 @@ pub(super) fn check_phase(
             "remove the contacts, or set `flight` to false",
         ));
     }
-    if !phase.flight && phase.contacts.is_empty() && schedule.robot.base == RobotBase::FreeFlyer {
+    if !phase.flight && phase.contacts.is_empty() && schedule.robot.base == BaseKind::FreeFlyer {
         return Err(ScheduleError::UndeclaredFlight {
             index,
             start: phase.start,

@@ -8,9 +8,9 @@ use sot_schedule::jet::Jet;
 use sot_schedule::reference::{InitialMarker, RampLaw};
 use sot_schedule::robot::content_hash;
 use sot_schedule::{
-    Anchor, AnchoredKnot, Axis, Change, Contact, ContactShape, Feature, ForceBounds, FrameRef,
-    Gains, Generator, Interpolation, JointBounds, JointRef, JointValue, Knot, KnotValue, Level,
-    Limit, LimitKind, Phase, Reference, RigidOffset, Robot, RobotBase, Schedule, Task, TimeExpr,
+    Anchor, AnchoredKnot, Axis, BaseKind, Change, Contact, ContactShape, Feature, ForceBounds,
+    FrameRef, Gains, Generator, Interpolation, JointBounds, JointRef, JointValue, Knot, KnotValue,
+    Level, Limit, LimitKind, Phase, Reference, RigidOffset, Robot, Schedule, Task, TimeExpr,
     Transition, SCHEMA_VERSION,
 };
 
@@ -420,7 +420,7 @@ fn random_schedule_from(mut rng: Rng) -> Schedule {
         robot: Robot {
             urdf: "../models/humanoid30/humanoid30.urdf".into(),
             sha256: content_hash(b"urdf"),
-            base: RobotBase::FreeFlyer,
+            base: BaseKind::FreeFlyer,
             start: joints
                 .iter()
                 .map(|joint| JointValue {

@@ -1,6 +1,8 @@
 //! Every node of the AST carries a byte span: non-empty, inside its parent, and without
 //! surrounding whitespace or comments. Checked over every piece that parses.
 
+mod pieces;
+
 use sot_lang::ast::*;
 use sot_lang::{Ident, Span};
 
@@ -192,7 +194,7 @@ impl SpanChecker<'_> {
 #[test]
 fn every_node_has_a_tight_span_inside_its_parent() {
     let mut total = 0;
-    for path in sot_tests::all_pieces() {
+    for path in pieces::all_pieces() {
         let source = std::fs::read_to_string(&path).expect("a readable piece");
         let parsed = sot_lang::parse(&source);
         let mut checker = SpanChecker {

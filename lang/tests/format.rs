@@ -1,9 +1,11 @@
 //! The formatter over every example and ui piece: formatting keeps the AST (up to spans) and
 //! every comment, and formatting twice changes nothing. Examples are already formatted.
 
+mod pieces;
+
+use pieces::without_spans;
 use sot_lang::comments::scan_comments;
 use sot_lang::format::format_source;
-use sot_tests::without_spans;
 
 fn comment_texts(source: &str) -> Vec<String> {
     let mut texts: Vec<String> = scan_comments(source)
@@ -17,7 +19,7 @@ fn comment_texts(source: &str) -> Vec<String> {
 #[test]
 fn formatting_keeps_the_ast_and_the_comments_and_is_idempotent() {
     let mut formatted_count = 0;
-    for path in sot_tests::all_pieces() {
+    for path in pieces::all_pieces() {
         let source = std::fs::read_to_string(&path).expect("a readable piece");
         let name = path.display();
         let Ok(formatted) = format_source(&source) else {
@@ -52,8 +54,8 @@ fn formatting_keeps_the_ast_and_the_comments_and_is_idempotent() {
 
 #[test]
 fn examples_and_ok_pieces_are_formatted() {
-    let mut files = sot_tests::sot_files("examples");
-    files.extend(sot_tests::sot_files("tests/ui/ok"));
+    let mut files = pieces::sot_files("examples");
+    files.extend(pieces::sot_files("tests/ui/ok"));
     for path in files {
         let source = std::fs::read_to_string(&path).expect("a readable piece");
         let formatted = format_source(&source).expect("the piece parses");
