@@ -453,7 +453,13 @@ impl<'p> Lowerer<'p, '_> {
             }
         }
         // The nominal stance: the soles of the contacts made at time zero on the ground.
-        let first: Vec<FrameId> = self.contacts_at_start();
-        self.robot.stand_on(&first);
+        let first: Vec<(FrameId, bool)> = self.contacts_at_start();
+        let soles: Vec<FrameId> = first.iter().map(|(frame, _)| *frame).collect();
+        let flat: Vec<FrameId> = first
+            .iter()
+            .filter(|(_, plane)| *plane)
+            .map(|(frame, _)| *frame)
+            .collect();
+        self.robot.stand_on(&soles, &flat);
     }
 }

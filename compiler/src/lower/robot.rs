@@ -9,6 +9,7 @@ use nalgebra::{DVector, Vector3};
 use sot_lang::suggest::did_you_mean;
 use sot_runtime::dynamics::{self, Data};
 use sot_runtime::model::{FrameId, JointId, Model};
+use sot_runtime::run::start::level_base_with;
 use sot_runtime::spatial::Se3;
 
 use super::urdf_site::{UrdfSite, UrdfSource};
@@ -159,9 +160,11 @@ impl<'a> Robot<'a> {
         self.update();
     }
 
-    /// Lowers a free-flyer base so that the lowest of `frames` is at height zero: the nominal
-    /// stance, with the soles of the first contacts on the ground.
-    pub fn stand_on(&mut self, frames: &[FrameId]) {
+    /// Levels a free-flyer base on the plane contacts `flat` and lowers it so that the lowest
+    /// of `frames` is at height zero: the nominal stance, with the soles of the first contacts
+    /// on the ground, as the runtime's `stance` places it.
+    #[allow(non_snake_case)]
+    pub fn stand_on(&mut self, frames: &[FrameId], flat: &[FrameId]) {
         let free_flyer = self
             .input
             .model
@@ -171,6 +174,23 @@ impl<'a> Robot<'a> {
         if !free_flyer || frames.is_empty() {
             return;
         }
+        let model = self.input.model;
+        let derived = &self.derived;
+        let first = model.frames.len();
+        level_base_with(model, &mut self.data, &mut self.q_nominal, &|data| {
+            flat.iter()
+                .map(|&frame| {
+                    let X_WF = match frame.0.checked_sub(first).and_then(|k| derived.get(k)) {
+                        Some((_, parent, X_PF)) => {
+                            dynamics::frame_placement(model, data, *parent).compose(X_PF)
+                        }
+                        None => dynamics::frame_placement(model, data, frame),
+                    };
+                    X_WF.rotation.column(2).into_owned()
+                })
+                .collect()
+        });
+        self.update();
         let lowest = frames
             .iter()
             .map(|&frame| self.placement(frame).translation.z)

@@ -3,14 +3,20 @@
 //! errors can point into the file.
 //!
 //! Only the parts the compiler uses are read: every `<group_state name="..." group="...">` with
-//! its `<joint name="..." value="..."/>` children. Other elements (`<group>`,
-//! `<disable_collisions>`, `<virtual_joint>`, ...) are valid SRDF and ignored.
+//! its `<joint name="..." value="..."/>` children, the `<virtual_joint>`s (a `floating` one names
+//! the free-flyer base, whose 7 values a state may give) and the `<passive_joint>`s. Other
+//! elements (`<group>`, `<disable_collisions>`, `<end_effector>`, ...) are valid SRDF and
+//! ignored, as they say nothing about dynamics.
 
 /// The joint states of an SRDF, in file order.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Srdf {
     /// The `<group_state>` elements.
     pub states: Vec<GroupState>,
+    /// The names of the `<virtual_joint type="floating">` elements: the free-flyer base.
+    pub floating: Vec<String>,
+    /// The names of the `<passive_joint>` elements.
+    pub passive: Vec<String>,
 }
 
 /// One `<group_state>`: a named posture of some joints.
@@ -67,6 +73,15 @@ impl Srdf {
                     .to_string(),
             });
         }
+        let named = |tag: &str, kind: Option<&str>| -> Vec<String> {
+            root.children()
+                .filter(|n| n.has_tag_name(tag))
+                .filter(|n| kind.is_none_or(|kind| n.attribute("type") == Some(kind)))
+                .filter_map(|n| n.attribute("name").map(str::to_string))
+                .collect()
+        };
+        let floating = named("virtual_joint", Some("floating"));
+        let passive = named("passive_joint", None);
         let mut states: Vec<GroupState> = Vec::new();
         for node in root.children().filter(|n| n.has_tag_name("group_state")) {
             let line = line_of(node);
@@ -110,7 +125,11 @@ impl Srdf {
                 joints,
             });
         }
-        Ok(Srdf { states })
+        Ok(Srdf {
+            states,
+            floating,
+            passive,
+        })
     }
 
     /// The state named `name`.
@@ -176,6 +195,9 @@ mod tests {
     <joint name="elbow" value="-1.2"/>
   </group_state>
   <disable_collisions link1="a" link2="b" reason="Adjacent"/>
+  <virtual_joint name="root_joint" type="floating" parent_frame="world" child_link="base"/>
+  <virtual_joint name="rail" type="planar" parent_frame="world" child_link="base"/>
+  <passive_joint name="finger"/>
   <group_state name="zero" group="arm"/>
 </robot>
 "#;
@@ -190,6 +212,8 @@ mod tests {
         assert_eq!(ready.joints[1].line, 6);
         assert_eq!(ready.joints[1].values, vec![-1.2]);
         assert!(srdf.state("zero").expect("`zero`").joints.is_empty());
+        assert_eq!(srdf.floating, vec!["root_joint".to_string()]);
+        assert_eq!(srdf.passive, vec!["finger".to_string()]);
     }
 
     #[test]

@@ -82,7 +82,17 @@ impl Lowerer<'_, '_> {
             });
             return Vec::new();
         };
-        self.state_posture(path, state, span)
+        self.state_posture(path, &srdf, state, span)
+    }
+
+    /// Whether `name` in a state of `srdf` is the free-flyer base: a `floating` virtual joint
+    /// of the SRDF, or the model's own free-flyer joint (`root_joint`).
+    fn is_base(&self, srdf: &Srdf, name: &str) -> bool {
+        let model = self.robot.input.model;
+        srdf.floating.iter().any(|base| base == name)
+            || model
+                .joint_id(name)
+                .is_some_and(|id| id.0 > 0 && model.joint(id).nq == 7)
     }
 
     /// Reads and parses the SRDF, reporting why it cannot be used.
@@ -136,10 +146,38 @@ impl Lowerer<'_, '_> {
     }
 
     /// The joints of `state`, checked against the URDF, set as the nominal posture.
-    fn state_posture(&mut self, path: &str, state: &GroupState, span: Span) -> Vec<JointValue> {
+    fn state_posture(
+        &mut self,
+        path: &str,
+        srdf: &Srdf,
+        state: &GroupState,
+        span: Span,
+    ) -> Vec<JointValue> {
         let mut posture: BTreeMap<usize, (JointId, f64)> = BTreeMap::new();
         let mut failed = false;
         for joint in &state.joints {
+            if self.is_base(srdf, &joint.name) {
+                // The base pose a state gives (`x y z qx qy qz qw`, as Pinocchio reads it) is
+                // ignored: the start stance places the base on the first contacts' soles.
+                if joint.values.len() != 7 {
+                    self.report(LowerError::MalformedSrdf {
+                        file: path.to_string(),
+                        line: joint.line,
+                        reason: format!(
+                            "`{}` is the floating base, but the state gives it {} values",
+                            joint.name,
+                            joint.values.len()
+                        ),
+                        span,
+                        help: format!(
+                            "give the base pose as 7 values `x y z qx qy qz qw`, e.g. `<joint name=\"{}\" value=\"0 0 1 0 0 0 1\"/>`, or remove it",
+                            joint.name
+                        ),
+                    });
+                    failed = true;
+                }
+                continue;
+            }
             let id = match self.robot.joint(&joint.name) {
                 Ok(id) => id,
                 Err(unknown) => {

@@ -122,7 +122,7 @@ fn seconds(value: f64) -> String {
 
 impl<'p> Lowerer<'p, '_> {
     /// The frames of the contacts made at time zero.
-    pub(super) fn contacts_at_start(&self) -> Vec<FrameId> {
+    pub(super) fn contacts_at_start(&self) -> Vec<(FrameId, bool)> {
         let mut frames = Vec::new();
         for item in &self.piece.items {
             let ItemKind::Timeline(timeline) = &item.kind else {
@@ -139,7 +139,11 @@ impl<'p> Lowerer<'p, '_> {
                     if let ActionKind::MakeContact(names) = &action.kind {
                         for name in names {
                             if let Some((contact, _, _)) = self.contacts.get(&name.name) {
-                                frames.push(FrameId(contact.frame.index as usize));
+                                let plane = matches!(
+                                    contact.shape,
+                                    sot_runtime::schedule::contact::ContactShape::Plane { .. }
+                                );
+                                frames.push((FrameId(contact.frame.index as usize), plane));
                             }
                         }
                     }

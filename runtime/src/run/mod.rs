@@ -355,17 +355,19 @@ pub enum RunError {
         /// The model's frame count.
         frames: usize,
     },
-    /// A plane contact's frame is not level at the start posture.
-    #[error("the sole `{frame}` is tilted by {tilt:.4} rad at the start posture")]
+    /// A plane contact's frame is not level at the start posture, once the base is levelled.
+    #[error("the sole `{frame}` is tilted by {tilt:.4} rad at the start posture, once the base is levelled")]
     #[diagnostic(
         code(sot::run::start_tilted),
-        help("choose a start state whose soles are flat: on a leg, hip, knee and ankle pitch sum to zero")
+        help("the base can level the soles together but not against each other (tolerance 0.005 rad): change the start state so that `{frame}` is parallel to `{others}`, with the same roll and pitch at both ankles")
     )]
     StartTilted {
         /// The contact frame.
         frame: String,
-        /// Angle between the frame's z axis and the vertical (rad).
+        /// Angle between the frame's z axis and the vertical (rad), after levelling.
         tilt: f64,
+        /// The other plane contacts of the start, joined by "`, `".
+        others: String,
     },
 }
 

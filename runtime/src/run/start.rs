@@ -2,10 +2,12 @@
 //! phase's contacts, at rest.
 //!
 //! The stance is the one the compiler evaluates compile-time values at (`initial` of a frame,
-//! `above(...)`): the base at the world origin in x and y with the identity orientation, lowered
-//! so that the lowest of the first contacts' frames is at height zero.
+//! `above(...)`): the base at the world origin in x and y, levelled ([`level_base`]: the base
+//! orientation, with no yaw, that puts the plane contacts' soles flat, the least-squares best
+//! when they disagree), lowered so that the lowest of the first contacts' frames is at height
+//! zero. A residual tilt beyond [`MAX_SOLE_TILT`] is refused.
 
-use nalgebra::DVector;
+use nalgebra::{DVector, UnitQuaternion, Vector3};
 
 use crate::dynamics::{forward_kinematics_positions, frame_placement, Data};
 use crate::model::{FrameId, JointId, JointKind, Model};
@@ -14,9 +16,64 @@ use super::RunError;
 use crate::schedule::contact::ContactShape;
 use crate::schedule::Schedule;
 
-/// The largest tilt (rad) of a plane contact's frame from the ground plane at the start
-/// posture; beyond it the sole would start on an edge.
-pub const MAX_SOLE_TILT: f64 = 1e-3;
+/// The largest residual tilt (rad) of a plane contact's frame from the ground plane once the
+/// base is levelled; beyond it the sole would start on an edge (5 mrad is 0.5 mm over a 10 cm
+/// half-sole).
+pub const MAX_SOLE_TILT: f64 = 5e-3;
+
+/// Levels a free-flyer base: sets the base orientation of `q` (nq) to the rotation without yaw
+/// that takes the mean of the z axes of `flat` (computed at the identity base orientation) to
+/// the vertical. With one sole it is then exactly flat; with several, this maximises
+/// `Σ z_Wi · e_z`, the least-squares best (`Σ |z_Wi - e_z|²` is least). Returns the residual
+/// tilt (rad), the largest angle of a sole's z axis from the vertical after levelling; 0 when
+/// there is no free-flyer base or no flat sole. `data` holds the kinematics of the levelled `q`
+/// on return.
+pub fn level_base(model: &Model, data: &mut Data, q: &mut DVector<f64>, flat: &[FrameId]) -> f64 {
+    level_base_with(model, data, q, &|data: &Data| {
+        flat.iter()
+            .map(|&frame| {
+                frame_placement(model, data, frame)
+                    .rotation
+                    .column(2)
+                    .into_owned()
+            })
+            .collect()
+    })
+}
+
+/// [`level_base`] on the z axes in W of the soles that `axes` reads off the kinematics (for
+/// callers whose soles are not all frames of the model).
+pub fn level_base_with(
+    model: &Model,
+    data: &mut Data,
+    q: &mut DVector<f64>,
+    axes: &dyn Fn(&Data) -> Vec<Vector3<f64>>,
+) -> f64 {
+    let free_flyer = model.joints.get(1).map(|j| j.kind) == Some(JointKind::FreeFlyer);
+    if !free_flyer {
+        forward_kinematics_positions(model, data, q);
+        return 0.0;
+    }
+    let iq = model.joints[1].idx_q;
+    q.fixed_rows_mut::<4>(iq + 3)
+        .copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+    forward_kinematics_positions(model, data, q);
+    let axes = axes(data);
+    if axes.is_empty() {
+        return 0.0;
+    }
+    let sum: Vector3<f64> = axes.iter().sum();
+    let rotation = UnitQuaternion::rotation_between(&sum, &Vector3::z())
+        .unwrap_or_else(UnitQuaternion::identity);
+    let base = rotation.quaternion().coords;
+    // Pinocchio's order: (x, y, z, w).
+    q.fixed_rows_mut::<4>(iq + 3)
+        .copy_from_slice(&[base.x, base.y, base.z, base.w]);
+    forward_kinematics_positions(model, data, q);
+    axes.iter()
+        .map(|z| (rotation * z).z.clamp(-1.0, 1.0).acos())
+        .fold(0.0, f64::max)
+}
 
 /// The robot at rest in the posture `joints` (joint, value), every other joint at zero, with a
 /// free-flyer base lowered so that the lowest of `soles` is at height zero. `soles` are the
@@ -59,15 +116,20 @@ pub fn stance(
     let free_flyer = model.joints.get(1).map(|j| j.kind) == Some(JointKind::FreeFlyer);
     if free_flyer && !soles.is_empty() {
         let mut data = Data::new(model);
-        forward_kinematics_positions(model, &mut data, &q);
+        level_base(model, &mut data, &mut q, flat);
         for &frame in flat {
             let X_WF = frame_placement(model, &data, frame);
-            let z_F = X_WF.rotation.column(2);
-            let tilt = z_F.z.clamp(-1.0, 1.0).acos();
+            let tilt = X_WF.rotation.column(2).z.clamp(-1.0, 1.0).acos();
             if tilt > MAX_SOLE_TILT {
                 return Err(RunError::StartTilted {
                     frame: model.frame(frame).name.clone(),
                     tilt,
+                    others: flat
+                        .iter()
+                        .filter(|&&other| other != frame)
+                        .map(|&other| model.frame(other).name.clone())
+                        .collect::<Vec<_>>()
+                        .join("`, `"),
                 });
             }
         }
@@ -161,9 +223,73 @@ mod tests {
     }
 
     #[test]
-    fn a_tilted_sole_is_refused() {
+    fn one_tilted_sole_is_levelled_by_the_base() {
         let model = humanoid();
         let soles = [model.frame_id("l_sole").unwrap()];
+        let knee = model.joint_id("l_knee").unwrap();
+        let (q, _) = stance(&model, &[(knee, 0.5)], &soles, &soles).unwrap();
+        let mut data = Data::new(&model);
+        forward_kinematics_positions(&model, &mut data, &q);
+        let X_WS = frame_placement(&model, &data, soles[0]);
+        assert!((X_WS.rotation.column(2).z - 1.0).abs() < 1e-12);
+        assert!(X_WS.translation.z.abs() < 1e-12);
+    }
+
+    #[test]
+    fn two_soles_tilted_alike_are_levelled_and_apart_are_refused() {
+        let model = humanoid();
+        let soles = [
+            model.frame_id("l_sole").unwrap(),
+            model.frame_id("r_sole").unwrap(),
+        ];
+        let roll = |side: &str, value: f64| {
+            (
+                model.joint_id(&format!("{side}_ankle_roll")).unwrap(),
+                value,
+            )
+        };
+        // Both ankles rolled by 3 mrad: the base rolls back, both soles flat.
+        let (q, _) = stance(
+            &model,
+            &[roll("l", 0.003), roll("r", 0.003)],
+            &soles,
+            &soles,
+        )
+        .unwrap();
+        let mut data = Data::new(&model);
+        forward_kinematics_positions(&model, &mut data, &q);
+        for sole in soles {
+            let z = frame_placement(&model, &data, sole).rotation.column(2).z;
+            assert!((z - 1.0).abs() < 1e-12, "{z}");
+        }
+        // Opposite rolls of 3 mrad each: the least-squares base is level, each sole tilted by
+        // 3 mrad, within the tolerance.
+        let (q, _) = stance(
+            &model,
+            &[roll("l", 0.003), roll("r", -0.003)],
+            &soles,
+            &soles,
+        )
+        .unwrap();
+        let mut data = Data::new(&model);
+        let tilt = level_base(&model, &mut data, &mut q.clone(), &soles);
+        assert!((tilt - 0.003).abs() < 1e-9, "{tilt}");
+        // Opposite rolls of 20 mrad: refused.
+        let error =
+            stance(&model, &[roll("l", 0.02), roll("r", -0.02)], &soles, &soles).unwrap_err();
+        assert!(
+            matches!(&error, RunError::StartTilted { tilt, .. } if (tilt - 0.02).abs() < 1e-9),
+            "{error:?}"
+        );
+    }
+
+    #[test]
+    fn a_tilted_sole_is_refused() {
+        let model = humanoid();
+        let soles = [
+            model.frame_id("l_sole").unwrap(),
+            model.frame_id("r_sole").unwrap(),
+        ];
         let knee = model.joint_id("l_knee").unwrap();
         let error = stance(&model, &[(knee, 0.5)], &soles, &soles).unwrap_err();
         assert!(
