@@ -383,6 +383,18 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/E0606.md"),
     },
     Code {
+        code: "E0607",
+        severity: Severity::Error,
+        summary: "start posture outside the URDF limits",
+        explanation: include_str!("codes/E0607.md"),
+    },
+    Code {
+        code: "E0608",
+        severity: Severity::Error,
+        summary: "start posture gives a joint twice",
+        explanation: include_str!("codes/E0608.md"),
+    },
+    Code {
         code: "W0001",
         severity: Severity::Warning,
         summary: "unused declaration",
@@ -443,6 +455,12 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/urdf_invalid_inertia.md"),
     },
     Code {
+        code: "urdf::inverted_limit",
+        severity: Severity::Error,
+        summary: "lower limit above the upper limit",
+        explanation: include_str!("codes/urdf_inverted_limit.md"),
+    },
+    Code {
         code: "urdf::io",
         severity: Severity::Error,
         summary: "URDF file unreadable",
@@ -501,6 +519,12 @@ pub const CODES: &[Code] = &[
         severity: Severity::Error,
         summary: "several root links",
         explanation: include_str!("codes/urdf_several_roots.md"),
+    },
+    Code {
+        code: "urdf::too_deep",
+        severity: Severity::Error,
+        summary: "elements nested too deep",
+        explanation: include_str!("codes/urdf_too_deep.md"),
     },
     Code {
         code: "urdf::unsupported_joint",

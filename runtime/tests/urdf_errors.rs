@@ -388,3 +388,78 @@ fn mangled_urdfs_give_errors_or_models_never_panics() {
         "loaded {loaded}, rejected {rejected}"
     );
 }
+
+#[test]
+fn deeply_nested_xml_is_refused_without_overflowing_the_stack() {
+    let depth = 100_000;
+    let body = format!(
+        "{}<link name=\"b\">{}{}</link>",
+        link("a"),
+        "<x>".repeat(depth),
+        "</x>".repeat(depth)
+    );
+    let e = error_of(&robot(&body));
+    assert!(
+        matches!(e, ModelError::TooDeep { ref at, depth: 256 } if at.line == Some(4)),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_texture_without_a_filename_and_materials_never_stop_a_load() {
+    let body = format!(
+        "<material name=\"m\"><texture/></material>\n\
+         <link name=\"a\">{MASSIVE}<visual><geometry><sphere radius=\"0.1\"/></geometry>\
+         <material name=\"skin\"><color rgba=\"1 1 1 1\"/><texture/></material></visual></link>\n\
+         <gazebo><unknown/></gazebo>"
+    );
+    let (model, _) = Model::from_urdf_str(&robot(&body), BaseKind::Fixed).expect("it loads");
+    assert_eq!(model.visuals.len(), 1);
+}
+
+#[test]
+fn a_reader_error_names_the_element_and_its_line() {
+    // urdf-rs needs `<mass value>`: its error names the link and the line of `b`.
+    let body = format!(
+        "{}\n<link name=\"b\"><inertial><mass/></inertial></link>\n{}",
+        link("a"),
+        revolute("j", "a", "b")
+    );
+    let e = error_of(&robot(&body));
+    let text = e.to_string();
+    assert!(
+        matches!(e, ModelError::Invalid { ref at, .. } if at.line == Some(4)),
+        "{text}"
+    );
+    assert!(text.contains("`<link name=\"b\">`"), "{text}");
+}
+
+#[test]
+fn a_lower_limit_above_the_upper_is_refused_naming_the_joint() {
+    let body = format!(
+        "{}{}\n<joint name=\"knee\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\
+         <axis xyz=\"0 1 0\"/><limit lower=\"2\" upper=\"-1\" velocity=\"1\" effort=\"1\"/></joint>",
+        link("a"),
+        link("b")
+    );
+    let e = error_of(&robot(&body));
+    assert!(
+        matches!(e, ModelError::InvertedLimit { ref joint, ref at, .. } if joint == "knee" && at.line == Some(4)),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_zero_range_is_no_position_limit() {
+    let body = format!(
+        "{}{}\n<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\
+         <axis xyz=\"0 1 0\"/><limit lower=\"0\" upper=\"0\" velocity=\"2\" effort=\"3\"/></joint>",
+        link("a"),
+        link("b")
+    );
+    let (model, warnings) = Model::from_urdf_str(&robot(&body), BaseKind::Fixed).expect("loads");
+    assert!(matches!(warnings[..], [ModelWarning::ZeroRange { .. }]));
+    assert_eq!(model.lower_position_limit[0], f64::NEG_INFINITY);
+    assert_eq!(model.upper_position_limit[0], f64::INFINITY);
+    assert_eq!((model.velocity_limit[0], model.effort_limit[0]), (2.0, 3.0));
+}

@@ -3,7 +3,8 @@
 use std::collections::HashMap;
 
 use sot_lang::ast::{
-    Binding, Comparison, Constraint, ExprKind, Item, ItemKind, LimitItem, Property, StackItem,
+    Argument, Binding, Comparison, Constraint, Expr, ExprKind, Item, ItemKind, LimitItem, Property,
+    StackItem,
 };
 use sot_lang::suggest::did_you_mean;
 use sot_lang::units::Dimension;
@@ -13,6 +14,19 @@ use super::error::CheckError;
 use super::scope::DeclKind;
 use super::types::{si_text, TaskKind, Ty, Value};
 use super::Checker;
+
+/// The arguments of a `start: joints(...)` posture, if the value is one.
+pub(crate) fn start_joints(value: &Expr) -> Option<&[Argument]> {
+    match &value.kind {
+        ExprKind::Call(callee, arguments) => match &callee.kind {
+            ExprKind::Path(path) if path.len() == 1 && path[0].name == "joints" => {
+                Some(arguments)
+            }
+            _ => None,
+        },
+        _ => None,
+    }
+}
 
 /// The base types of a robot.
 const BASE_TYPES: &[&str] = &["free_flyer", "fixed"];
@@ -30,13 +44,23 @@ impl Checker<'_> {
                     &[],
                     robot.name.span,
                 );
-                for key in ["srdf", "start"] {
-                    if let Some(property) = properties.get(key) {
-                        self.expect(
-                            &property.value,
-                            |ty| *ty == Ty::Text,
-                            "a string like \"half_sitting\"",
-                        );
+                if let Some(property) = properties.get("srdf") {
+                    self.expect(
+                        &property.value,
+                        |ty| *ty == Ty::Text,
+                        "a string like \"robot.srdf\"",
+                    );
+                }
+                if let Some(property) = properties.get("start") {
+                    match start_joints(&property.value) {
+                        Some(arguments) => self.start_joints(arguments),
+                        None => {
+                            self.expect(
+                                &property.value,
+                                |ty| *ty == Ty::Text,
+                                "a string like \"half_sitting\" or `joints(l_knee: 40 deg, ...)`",
+                            );
+                        }
                     }
                 }
                 if let Some(base) = properties.get("base") {
@@ -72,6 +96,26 @@ impl Checker<'_> {
             ItemKind::Task(binding) => self.task(binding),
             ItemKind::Limit(limit) => self.limit(limit),
             ItemKind::Stack(stack) => self.stack(stack),
+        }
+    }
+
+    /// Checks the arguments of `start: joints(...)`: each named by a joint, with an angle (or
+    /// a length, for a prismatic joint) as value; the names are checked against the URDF later.
+    fn start_joints(&mut self, arguments: &[Argument]) {
+        for argument in arguments {
+            let value = self.expect(
+                &argument.value,
+                |ty| matches!(ty, Ty::Quantity(Dimension::ANGLE | Dimension::LENGTH)),
+                "an angle like `40 deg` (or a length, for a prismatic joint)",
+            );
+            if argument.name.is_none() && value.ty != Ty::Unknown {
+                self.wrong_type(
+                    "a joint's start position named by the joint, like `l_knee: 40 deg`",
+                    &value.ty,
+                    argument.value.span,
+                    Some("write the joint's name before its value: `joints(l_knee: 40 deg)`".to_string()),
+                );
+            }
         }
     }
 

@@ -4,7 +4,7 @@
 mod calls;
 pub mod error;
 mod infer;
-mod items;
+pub(crate) mod items;
 pub(crate) mod qualified;
 pub mod scope;
 mod timeline;

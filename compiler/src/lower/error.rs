@@ -418,6 +418,38 @@ pub enum LowerError {
         #[label("a state of which SRDF?")]
         span: Span,
     },
+    /// A `start: joints(...)` posture puts a joint outside its URDF range.
+    #[error("the start posture puts `{joint}` at {value}, outside its URDF range")]
+    #[diagnostic(code(E0607))]
+    StartOutsideLimits {
+        /// The joint.
+        joint: String,
+        /// The value with its unit, rad or m.
+        value: String,
+        /// The value in the piece.
+        #[label("`{joint}` is limited to [{lower}, {upper}]")]
+        span: Span,
+        /// The URDF's lower limit.
+        lower: String,
+        /// The URDF's upper limit.
+        upper: String,
+        /// Where the URDF limits it.
+        #[help]
+        help: String,
+    },
+    /// A `start: joints(...)` posture gives a joint twice.
+    #[error("the start posture gives `{joint}` twice")]
+    #[diagnostic(code(E0608), help("keep one value for `{joint}`"))]
+    StartJointTwice {
+        /// The joint.
+        joint: String,
+        /// The second name.
+        #[label("given again here")]
+        span: Span,
+        /// The first name.
+        #[label("first given here")]
+        first: Span,
+    },
 }
 
 impl LowerError {
@@ -450,6 +482,8 @@ impl LowerError {
             | UnknownStateJoint { span, .. }
             | StateOutsideLimits { span, .. }
             | StartWithoutSrdf { span }
+            | StartOutsideLimits { span, .. }
+            | StartJointTwice { span, .. }
             | ZeroLength { span } => *span,
         }
     }

@@ -1,16 +1,18 @@
-//! The robot's start posture: the SRDF `group_state` that `start:` names, checked against the
-//! URDF (every joint moves, every value within its limits) and written to the schedule's
-//! `robot.start`. It is also the posture at which the compiler evaluates frames.
+//! The robot's start posture: the SRDF `group_state` that `start:` names, or the joints and
+//! angles that `start: joints(l_knee: 40 deg, ...)` gives (for a robot that ships no SRDF),
+//! checked against the URDF (every joint moves, every value within its limits) and written to
+//! the schedule's `robot.start`. It is also the posture at which the compiler evaluates frames.
 
 use std::collections::BTreeMap;
 
-use sot_lang::ast::{ExprKind, ItemKind, Property, RobotItem};
+use sot_lang::ast::{Argument, ExprKind, ItemKind, Property, RobotItem};
 use sot_lang::suggest::did_you_mean;
 use sot_lang::Span;
 use sot_runtime::model::JointId;
 use sot_runtime::schedule::JointValue;
 
 use super::error::LowerError;
+use crate::check::items::start_joints;
 use super::srdf::{GroupState, Srdf};
 use super::Lowerer;
 
@@ -42,6 +44,14 @@ impl Lowerer<'_, '_> {
         }) else {
             return Vec::new();
         };
+        if let Some(arguments) = robot
+            .properties
+            .iter()
+            .find(|property| property.key.name == "start")
+            .and_then(|property| start_joints(&property.value))
+        {
+            return self.language_posture(arguments);
+        }
         let start = string_property(robot, "start");
         let Some((path, path_span)) = string_property(robot, "srdf") else {
             if let Some((_, span)) = start {
@@ -83,6 +93,77 @@ impl Lowerer<'_, '_> {
             return Vec::new();
         };
         self.state_posture(path, &srdf, state, span)
+    }
+
+    /// The posture of `start: joints(...)`, checked against the URDF, set as the nominal
+    /// posture.
+    fn language_posture(&mut self, arguments: &[Argument]) -> Vec<JointValue> {
+        let mut posture: BTreeMap<usize, (JointId, f64)> = BTreeMap::new();
+        let mut seen: Vec<(JointId, Span)> = Vec::new();
+        let mut failed = false;
+        for argument in arguments {
+            let Some(name) = &argument.name else {
+                failed = true;
+                continue;
+            };
+            let Some(id) = self.resolve_joint(&name.name, name.span) else {
+                failed = true;
+                continue;
+            };
+            if let Some((_, first)) = seen.iter().find(|(other, _)| *other == id) {
+                self.report(LowerError::StartJointTwice {
+                    joint: name.name.clone(),
+                    span: name.span,
+                    first: *first,
+                });
+                failed = true;
+                continue;
+            }
+            seen.push((id, name.span));
+            let Some(value) = self.eval_constant(&argument.value) else {
+                failed = true;
+                continue;
+            };
+            let (lower, upper) = self.robot.position_limits(id);
+            if value < lower || value > upper {
+                let prismatic = matches!(
+                    self.robot.input.model.joint(id).kind,
+                    sot_runtime::model::JointKind::Prismatic { .. }
+                );
+                let unit = if prismatic { "m" } else { "rad" };
+                self.report(LowerError::StartOutsideLimits {
+                    joint: name.name.clone(),
+                    value: format!("{value:.4} {unit}"),
+                    span: argument.value.span,
+                    lower: format!("{lower}"),
+                    upper: format!("{upper}"),
+                    help: format!(
+                        "choose a value within the limit at {}",
+                        self.robot.place_of(&name.name)
+                    ),
+                });
+                failed = true;
+                continue;
+            }
+            posture.insert(id.0, (id, value));
+        }
+        if failed {
+            return Vec::new();
+        }
+        self.set_posture(posture)
+    }
+
+    /// Sets `posture` as the nominal posture and returns it for the schedule.
+    fn set_posture(&mut self, posture: BTreeMap<usize, (JointId, f64)>) -> Vec<JointValue> {
+        let joints: Vec<(JointId, f64)> = posture.into_values().collect();
+        self.robot.set_start(&joints);
+        joints
+            .into_iter()
+            .map(|(id, value)| JointValue {
+                joint: self.joint_ref(id),
+                value,
+            })
+            .collect()
     }
 
     /// Whether `name` in a state of `srdf` is the free-flyer base: a `floating` virtual joint
@@ -233,14 +314,6 @@ impl Lowerer<'_, '_> {
         if failed {
             return Vec::new();
         }
-        let joints: Vec<(JointId, f64)> = posture.into_values().collect();
-        self.robot.set_start(&joints);
-        joints
-            .into_iter()
-            .map(|(id, value)| JointValue {
-                joint: self.joint_ref(id),
-                value,
-            })
-            .collect()
+        self.set_posture(posture)
     }
 }

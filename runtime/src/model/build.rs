@@ -346,6 +346,8 @@ impl<'a> Builder<'a> {
                         upper: l.upper,
                         at: joint.at.clone(),
                     });
+                    // No position limit, as the exporter meant (`ModelWarning::ZeroRange`).
+                    return Some((-inf, inf, l.velocity, l.effort));
                 }
                 Some((l.lower, l.upper, l.velocity, l.effort))
             }

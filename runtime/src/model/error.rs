@@ -195,6 +195,34 @@ pub enum ModelError {
         /// The joint element.
         at: Place,
     },
+    /// A joint's `<limit lower>` is above its `upper`.
+    #[error("joint `{joint}` has its lower limit {lower} above its upper limit {upper}{at}")]
+    #[diagnostic(
+        code(urdf::inverted_limit),
+        help("swap `lower` and `upper` in the joint's `<limit>`")
+    )]
+    InvertedLimit {
+        /// The joint.
+        joint: String,
+        /// The lower limit.
+        lower: f64,
+        /// The upper limit.
+        upper: f64,
+        /// The joint element.
+        at: Place,
+    },
+    /// The XML nests elements deeper than any robot description.
+    #[error("the URDF nests elements more than {depth} levels deep{at}")]
+    #[diagnostic(
+        code(urdf::too_deep),
+        help("a URDF is `<robot>` holding `<link>`s and `<joint>`s a few levels deep; check that the file is a robot description")
+    )]
+    TooDeep {
+        /// The deepest nesting accepted.
+        depth: usize,
+        /// The first element beyond it.
+        at: Place,
+    },
     /// A revolute or prismatic joint has a zero axis.
     #[error("joint `{joint}` has a zero axis{at}")]
     #[diagnostic(code(urdf::zero_axis), help("write a non-zero `<axis xyz>`"))]
@@ -238,6 +266,8 @@ impl ModelError {
             | ModelError::InvalidInertia { at, .. }
             | ModelError::MasslessSubtree { at, .. }
             | ModelError::ZeroAxis { at, .. }
+            | ModelError::InvertedLimit { at, .. }
+            | ModelError::TooDeep { at, .. }
             | ModelError::UnsupportedJoint { at, .. } => at.file = Some(file.to_string()),
         }
         self
@@ -271,12 +301,14 @@ pub enum ModelWarning {
         /// The joint element.
         at: Place,
     },
-    /// A joint's lower and upper limits are equal.
-    #[error("joint `{joint}` has a zero range ({lower} to {upper}){at}")]
+    /// A joint's lower and upper limits are equal (CAD exporters write `lower="0" upper="0"`):
+    /// the joint is taken to have no position limit, in the checks, the controller and the
+    /// simulator alike, as the exporter meant.
+    #[error("joint `{joint}` has a zero range ({lower} to {upper}), taken as no position limit{at}")]
     #[diagnostic(
         code(urdf::zero_range),
         severity(Warning),
-        help("set `lower` below `upper`, or make the joint fixed")
+        help("set `lower` below `upper` to limit the joint, or make the joint fixed")
     )]
     ZeroRange {
         /// The joint.

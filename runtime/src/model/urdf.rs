@@ -1,6 +1,9 @@
-//! The urdf-rs adapter: the only module that sees `urdf_rs` types. It reads the raw XML with
-//! roxmltree for line numbers and for what urdf-rs cannot tell apart (an absent `<inertial>` or
-//! `<limit>` is filled with zeros), and converts each element with `TryFrom`.
+//! The urdf-rs adapter: the only module that sees `urdf_rs` types. It reads the raw XML once with
+//! roxmltree, for line numbers and for what urdf-rs cannot tell apart (an absent `<inertial>` or
+//! `<limit>` is filled with zeros), and hands urdf-rs only what the dynamics reads: the `<link>`s
+//! and `<joint>`s, without `<material>`s. `<gazebo>`, `<transmission>`, materials (a `<texture/>`
+//! without a filename) and unknown elements never stop a load, as in Pinocchio. Each element is
+//! converted with `TryFrom`.
 
 use std::collections::HashMap;
 
@@ -18,6 +21,10 @@ use super::joint::Mimic;
 /// Relative tolerance of the inertia checks (principal moments and triangle inequality).
 const INERTIA_TOLERANCE: f64 = 1e-9;
 
+/// The deepest element nesting accepted; a URDF needs six levels
+/// (`robot/link/visual/geometry/mesh`), so deeper text is not a robot description.
+pub(crate) const MAX_DEPTH: usize = 256;
+
 /// What the raw XML says about one element.
 #[derive(Clone, Copy, Debug, Default)]
 struct RawElement {
@@ -28,11 +35,10 @@ struct RawElement {
 
 /// Parses URDF text into a validated description.
 pub(crate) fn parse(xml: &str) -> Result<Description, ModelError> {
-    let raw = raw_elements(xml)?;
-    let robot = urdf_rs::read_from_string(xml).map_err(|e| ModelError::Invalid {
-        at: Place::default(),
-        message: e.to_string(),
-    })?;
+    let doc = document(xml)?;
+    let raw = raw_elements(&doc)?;
+    let kept = dynamics_text(&doc);
+    let robot = urdf_rs::read_from_string(&kept).map_err(|e| locate(&doc, e))?;
     let links = robot
         .links
         .iter()
@@ -63,17 +69,114 @@ pub(crate) fn parse(xml: &str) -> Result<Description, ModelError> {
     })
 }
 
+/// The XML document, refused when it is not well-formed or nested deeper than [`MAX_DEPTH`]
+/// (checked without recursion, so no nesting overflows the stack).
+fn document(xml: &str) -> Result<roxmltree::Document<'_>, ModelError> {
+    let doc = roxmltree::Document::parse(xml).map_err(|e| ModelError::Xml {
+        at: Place::line(Some(e.pos().row)),
+        message: e.to_string(),
+    })?;
+    let mut depth = vec![0usize; doc.descendants().count() + 1];
+    for node in doc.descendants() {
+        let d = node.parent().map_or(0, |p| depth[p.id().get()] + 1);
+        depth[node.id().get()] = d;
+        if d > MAX_DEPTH {
+            return Err(ModelError::TooDeep {
+                depth: MAX_DEPTH,
+                at: Place::line(Some(doc.text_pos_at(node.range().start).row)),
+            });
+        }
+    }
+    Ok(doc)
+}
+
+/// The text urdf-rs reads: `<robot>` with its `<link>` and `<joint>` children only, every
+/// `<material>` left out, attributes as written.
+fn dynamics_text(doc: &roxmltree::Document) -> String {
+    let mut out = String::from("<robot");
+    attributes(&mut out, doc.root_element());
+    out.push('>');
+    for node in doc.root_element().children() {
+        if node.has_tag_name("link") || node.has_tag_name("joint") {
+            element(&mut out, node);
+        }
+    }
+    out.push_str("</robot>");
+    out
+}
+
+/// Writes `node` and its element children, without `<material>`s; the depth is bounded by
+/// [`MAX_DEPTH`].
+fn element(out: &mut String, node: roxmltree::Node) {
+    if node.has_tag_name("material") {
+        return;
+    }
+    let tag = node.tag_name().name();
+    out.push('<');
+    out.push_str(tag);
+    attributes(out, node);
+    out.push('>');
+    for child in node.children().filter(|c| c.is_element()) {
+        element(out, child);
+    }
+    out.push_str("</");
+    out.push_str(tag);
+    out.push('>');
+}
+
+fn attributes(out: &mut String, node: roxmltree::Node) {
+    for attribute in node.attributes() {
+        out.push(' ');
+        out.push_str(attribute.name());
+        out.push_str("=\"");
+        for c in attribute.value().chars() {
+            match c {
+                '&' => out.push_str("&amp;"),
+                '<' => out.push_str("&lt;"),
+                '"' => out.push_str("&quot;"),
+                c => out.push(c),
+            }
+        }
+        out.push('"');
+    }
+}
+
+/// Turns a urdf-rs error into one that names the element and its line: each `<link>` and
+/// `<joint>` is read alone until the one urdf-rs refuses is found.
+fn locate(doc: &roxmltree::Document, error: urdf_rs::UrdfError) -> ModelError {
+    for node in doc.root_element().children() {
+        if !(node.has_tag_name("link") || node.has_tag_name("joint")) {
+            continue;
+        }
+        let mut alone = String::from("<robot name=\"r\">");
+        element(&mut alone, node);
+        alone.push_str("</robot>");
+        if let Err(e) = urdf_rs::read_from_string(&alone) {
+            return ModelError::Invalid {
+                at: Place::line(Some(doc.text_pos_at(node.range().start).row)),
+                message: format!(
+                    "`<{} name=\"{}\">`: {e}",
+                    node.tag_name().name(),
+                    node.attribute("name").unwrap_or_default()
+                ),
+            };
+        }
+    }
+    ModelError::Invalid {
+        at: Place::default(),
+        message: error.to_string(),
+    }
+}
+
 fn sorted_by_line<T>(mut items: Vec<T>, line: impl Fn(&T) -> Option<u32>) -> Vec<T> {
     items.sort_by_key(|item| line(item).unwrap_or(u32::MAX));
     items
 }
 
 /// Reads line numbers and presence flags of the `<link>` and `<joint>` children of `<robot>`.
-fn raw_elements(xml: &str) -> Result<HashMap<(&'static str, String), RawElement>, ModelError> {
-    let doc = roxmltree::Document::parse(xml).map_err(|e| ModelError::Xml {
-        at: Place::line(Some(e.pos().row)),
-        message: e.to_string(),
-    })?;
+fn raw_elements(
+    doc: &roxmltree::Document,
+) -> Result<HashMap<(&'static str, String), RawElement>, ModelError> {
     let mut map = HashMap::new();
     let robot = doc.root_element();
     for node in robot.children().filter(|n| n.is_element()) {
@@ -279,6 +382,14 @@ impl TryFrom<(&urdf_rs::Joint, RawElement)> for JointDescription {
                 .any(|x| x.is_nan())
             {
                 return Err(not_finite("limit"));
+            }
+            if l.lower > l.upper {
+                return Err(ModelError::InvertedLimit {
+                    joint: joint.name.clone(),
+                    lower: l.lower,
+                    upper: l.upper,
+                    at,
+                });
             }
             Some(LimitDescription {
                 lower: l.lower,
