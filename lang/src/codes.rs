@@ -425,6 +425,12 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/urdf_accepted.md"),
     },
     Code {
+        code: "urdf::bad_dynamics",
+        severity: Severity::Error,
+        summary: "negative or non-finite joint damping or friction",
+        explanation: include_str!("codes/urdf_bad_dynamics.md"),
+    },
+    Code {
         code: "urdf::cycle",
         severity: Severity::Error,
         summary: "joints form a cycle",

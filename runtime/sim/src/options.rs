@@ -186,7 +186,12 @@ pub struct SimOptions {
     pub feet: Vec<Foot>,
     /// Passive properties of every actuated joint.
     pub joints: JointProperties,
-    /// Per-joint overrides of `joints`, by joint name.
+    /// Whether the URDF's `<dynamics damping friction>` of each joint is added to `joints`
+    /// (viscous damping to `damping`, dry friction to `coulomb`), as Gazebo and MuJoCo's URDF
+    /// import do; `false` leaves the joints with `joints` alone.
+    pub urdf_dynamics: bool,
+    /// Per-joint overrides of `joints`, by joint name; an override replaces the joint's
+    /// properties, the URDF's `<dynamics>` included.
     pub joint_overrides: Vec<(String, JointProperties)>,
     /// Whether the URDF position limits of the joints are enforced (as unilateral constraints
     /// solved with the contacts).
@@ -217,8 +222,8 @@ pub struct SimOptions {
 }
 
 impl Default for SimOptions {
-    /// 1 ms step and control period, gravity −9.81 z, the default [`Ground`], no feet, no joint
-    /// friction, joint limits enforced, the default servo, no latency, loss or noise, no push,
+    /// 1 ms step and control period, gravity −9.81 z, the default [`Ground`], no feet, the
+    /// URDF's joint damping and friction and no other, joint limits enforced, the default servo, no latency, loss or noise, no push,
     /// seed 0.
     fn default() -> Self {
         Self {
@@ -229,6 +234,7 @@ impl Default for SimOptions {
             contact: ContactOptions::default(),
             feet: Vec::new(),
             joints: JointProperties::default(),
+            urdf_dynamics: true,
             joint_overrides: Vec::new(),
             joint_limits: true,
             servo: ServoGains::default(),

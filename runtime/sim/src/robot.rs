@@ -27,6 +27,10 @@ pub(crate) struct ActuatedJoint {
     pub lower: f64,
     /// Upper position limit, `inf` when unbounded.
     pub upper: f64,
+    /// The URDF's `<dynamics damping>` (N·m·s/rad or N·s/m).
+    pub damping: f64,
+    /// The URDF's `<dynamics friction>` (N·m or N).
+    pub friction: f64,
 }
 
 /// The simulator's own model and dynamics workspace.
@@ -122,6 +126,8 @@ impl Robot {
                 idx_v: j.idx_v,
                 lower: self.model.lower_position_limit[j.idx_q],
                 upper: self.model.upper_position_limit[j.idx_q],
+                damping: self.model.damping[j.idx_v],
+                friction: self.model.friction[j.idx_v],
             })
             .collect()
     }

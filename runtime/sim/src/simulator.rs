@@ -183,7 +183,17 @@ impl Simulator {
                     suggestion: closest_name(name, names.iter().map(String::as_str)),
                 })
         };
-        let mut props = vec![options.joints; names.len()];
+        let mut props: Vec<JointProperties> = joints
+            .iter()
+            .map(|j| {
+                let mut p = options.joints;
+                if options.urdf_dynamics {
+                    p.damping += j.damping;
+                    p.coulomb += j.friction;
+                }
+                p
+            })
+            .collect();
         for (name, p) in &options.joint_overrides {
             props[find_joint(name)?] = *p;
         }

@@ -19,9 +19,7 @@ use super::Checker;
 pub(crate) fn start_joints(value: &Expr) -> Option<&[Argument]> {
     match &value.kind {
         ExprKind::Call(callee, arguments) => match &callee.kind {
-            ExprKind::Path(path) if path.len() == 1 && path[0].name == "joints" => {
-                Some(arguments)
-            }
+            ExprKind::Path(path) if path.len() == 1 && path[0].name == "joints" => Some(arguments),
             _ => None,
         },
         _ => None,
@@ -113,7 +111,10 @@ impl Checker<'_> {
                     "a joint's start position named by the joint, like `l_knee: 40 deg`",
                     &value.ty,
                     argument.value.span,
-                    Some("write the joint's name before its value: `joints(l_knee: 40 deg)`".to_string()),
+                    Some(
+                        "write the joint's name before its value: `joints(l_knee: 40 deg)`"
+                            .to_string(),
+                    ),
                 );
             }
         }

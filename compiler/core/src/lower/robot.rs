@@ -7,12 +7,9 @@ use std::sync::Arc;
 
 use nalgebra::{DVector, Vector3};
 use sot_lang::suggest::did_you_mean;
-use sot_model::dynamics::{self, Data};
+use sot_model::dynamics::{self, level_base_with, Data};
 use sot_model::model::{FrameId, JointId, Model};
 use sot_model::spatial::Se3;
-// FIXME(merge): `level_base_with` lived in the runtime's run/start.rs; the compiler core may not
-// depend on sot-control: move it to sot-model and import it from there.
-use sot_runtime::run::start::level_base_with;
 
 use super::urdf_site::{UrdfSite, UrdfSource};
 

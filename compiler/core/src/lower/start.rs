@@ -12,9 +12,9 @@ use sot_model::model::JointId;
 use sot_schedule::JointValue;
 
 use super::error::LowerError;
-use crate::check::items::start_joints;
 use super::srdf::{GroupState, Srdf};
 use super::Lowerer;
+use crate::check::items::start_joints;
 
 /// A string property of the robot: its text and the span of the value.
 fn string_property<'p>(robot: &'p RobotItem, key: &str) -> Option<(&'p str, Span)> {
@@ -128,7 +128,7 @@ impl Lowerer<'_, '_> {
             if value < lower || value > upper {
                 let prismatic = matches!(
                     self.robot.input.model.joint(id).kind,
-                    sot_runtime::model::JointKind::Prismatic { .. }
+                    sot_model::model::JointKind::Prismatic { .. }
                 );
                 let unit = if prismatic { "m" } else { "rad" };
                 self.report(LowerError::StartOutsideLimits {
@@ -257,6 +257,13 @@ impl Lowerer<'_, '_> {
                     });
                     failed = true;
                 }
+                continue;
+            }
+            if self.robot.input.model.joint_id(&joint.name).is_none()
+                && self.robot.index.joints.contains_key(&joint.name)
+            {
+                // A joint the URDF has as `fixed` (Talos's reduced model fixes the wrists the
+                // SRDF's `half_sitting` lists): skipped, as Pinocchio skips it.
                 continue;
             }
             let id = match self.robot.joint(&joint.name) {

@@ -141,7 +141,7 @@ impl<'p> Lowerer<'p, '_> {
                             if let Some((contact, _, _)) = self.contacts.get(&name.name) {
                                 let plane = matches!(
                                     contact.shape,
-                                    sot_runtime::schedule::contact::ContactShape::Plane { .. }
+                                    sot_schedule::contact::ContactShape::Plane { .. }
                                 );
                                 frames.push((FrameId(contact.frame.index as usize), plane));
                             }

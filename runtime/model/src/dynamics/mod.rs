@@ -21,6 +21,7 @@ mod kinematics;
 mod mass_factor;
 mod rnea;
 mod sample;
+mod stance;
 
 pub use aba::{aba, aba_with_forces};
 pub use centroidal::{
@@ -39,6 +40,7 @@ pub use kinematics::{
 pub use mass_factor::{mass_factor, mass_solve};
 pub use rnea::{gravity, nle, rnea, rnea_with_forces};
 pub use sample::StateSampler;
+pub use stance::{level_base, level_base_with};
 
 /// The frame in which a frame velocity, acceleration or Jacobian is expressed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]

@@ -30,6 +30,8 @@ struct Builder<'a> {
     collisions: Vec<Geometry>,
     visuals: Vec<Geometry>,
     limits: Vec<Option<(f64, f64, f64, f64)>>,
+    /// `(damping, friction)` of each joint, (njoints).
+    dynamics: Vec<(f64, f64)>,
     warnings: Vec<ModelWarning>,
 }
 
@@ -142,6 +144,7 @@ pub(crate) fn build(
         collisions: Vec::new(),
         visuals: Vec::new(),
         limits: vec![None],
+        dynamics: vec![(0.0, 0.0)],
         warnings: accepted,
     };
 
@@ -218,6 +221,7 @@ impl<'a> Builder<'a> {
         self.joint_places.push(at);
         self.inertias.push(SpatialInertia::zero());
         self.limits.push(limit);
+        self.dynamics.push((0.0, 0.0));
         self.frames.push(Frame {
             name: name.to_string(),
             kind: FrameKind::Joint,
@@ -313,6 +317,7 @@ impl<'a> Builder<'a> {
                 limit,
                 child.mimic.clone(),
             );
+            self.dynamics[id.0] = child.dynamics;
             self.visit(&child.child, id, Se3::identity(), depth)?;
         }
         *depth -= 1;
@@ -388,6 +393,14 @@ impl<'a> Builder<'a> {
         let mut upper = DVector::from_element(nq, inf);
         let mut velocity = DVector::from_element(nv, inf);
         let mut effort = DVector::from_element(nv, inf);
+        let mut damping = DVector::zeros(nv);
+        let mut friction = DVector::zeros(nv);
+        for (joint, &(d, f)) in self.joints.iter().zip(&self.dynamics) {
+            if joint.nv == 1 {
+                damping[joint.idx_v] = d;
+                friction[joint.idx_v] = f;
+            }
+        }
         for (joint, limit) in self.joints.iter().zip(&self.limits) {
             if let (Some((lo, up, vel, eff)), 1) = (limit, joint.nv) {
                 lower[joint.idx_q] = *lo;
@@ -432,6 +445,8 @@ impl<'a> Builder<'a> {
             upper_position_limit: upper,
             velocity_limit: velocity,
             effort_limit: effort,
+            damping,
+            friction,
             gravity: Vector3::new(0.0, 0.0, -9.81),
             subtree_end,
             nv_subtree,

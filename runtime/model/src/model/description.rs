@@ -77,4 +77,7 @@ pub(crate) struct JointDescription {
     pub limit: Option<LimitDescription>,
     /// The mimic coupling.
     pub mimic: Option<Mimic>,
+    /// `<dynamics damping friction>`: viscous damping (N·m·s/rad or N·s/m) and dry friction
+    /// (N·m or N), zero when absent.
+    pub dynamics: (f64, f64),
 }

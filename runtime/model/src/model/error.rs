@@ -211,6 +211,22 @@ pub enum ModelError {
         /// The joint element.
         at: Place,
     },
+    /// A joint's `<dynamics>` gives a negative or non-finite damping or friction.
+    #[error("joint `{joint}` has `<dynamics damping=\"{damping}\" friction=\"{friction}\">`, which is not a passive joint{at}")]
+    #[diagnostic(
+        code(urdf::bad_dynamics),
+        help("write a finite, non-negative `damping` and `friction`, or leave `<dynamics>` out")
+    )]
+    BadDynamics {
+        /// The joint.
+        joint: String,
+        /// The damping written.
+        damping: f64,
+        /// The friction written.
+        friction: f64,
+        /// The joint element.
+        at: Place,
+    },
     /// The XML nests elements deeper than any robot description.
     #[error("the URDF nests elements more than {depth} levels deep{at}")]
     #[diagnostic(
@@ -268,6 +284,7 @@ impl ModelError {
             | ModelError::ZeroAxis { at, .. }
             | ModelError::InvertedLimit { at, .. }
             | ModelError::TooDeep { at, .. }
+            | ModelError::BadDynamics { at, .. }
             | ModelError::UnsupportedJoint { at, .. } => at.file = Some(file.to_string()),
         }
         self
@@ -304,7 +321,9 @@ pub enum ModelWarning {
     /// A joint's lower and upper limits are equal (CAD exporters write `lower="0" upper="0"`):
     /// the joint is taken to have no position limit, in the checks, the controller and the
     /// simulator alike, as the exporter meant.
-    #[error("joint `{joint}` has a zero range ({lower} to {upper}), taken as no position limit{at}")]
+    #[error(
+        "joint `{joint}` has a zero range ({lower} to {upper}), taken as no position limit{at}"
+    )]
     #[diagnostic(
         code(urdf::zero_range),
         severity(Warning),

@@ -90,6 +90,12 @@ pub struct Model {
     pub velocity_limit: DVector<f64>,
     /// Effort limit (absolute value) of each velocity entry, `inf` when unbounded, (nv).
     pub effort_limit: DVector<f64>,
+    /// Viscous damping of each velocity entry from the URDF's `<dynamics damping>`
+    /// (N·m·s/rad or N·s/m), 0 when absent, (nv). Pinocchio's `model.damping`.
+    pub damping: DVector<f64>,
+    /// Dry (Coulomb) friction of each velocity entry from the URDF's `<dynamics friction>`
+    /// (N·m or N), 0 when absent, (nv). Pinocchio's `model.friction`.
+    pub friction: DVector<f64>,
     /// Gravity `g_W` in the world frame, m/s^2.
     pub gravity: Vector3<f64>,
     /// End (exclusive) of the subtree of each joint: the subtree of i is `i..subtree_end[i]`,

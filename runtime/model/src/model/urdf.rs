@@ -78,8 +78,10 @@ fn document(xml: &str) -> Result<roxmltree::Document<'_>, ModelError> {
     })?;
     let mut depth = vec![0usize; doc.descendants().count() + 1];
     for node in doc.descendants() {
-        let d = node.parent().map_or(0, |p| depth[p.id().get()] + 1);
-        depth[node.id().get()] = d;
+        let d = node
+            .parent()
+            .map_or(0, |p| depth[p.id().get() as usize] + 1);
+        depth[node.id().get() as usize] = d;
         if d > MAX_DEPTH {
             return Err(ModelError::TooDeep {
                 depth: MAX_DEPTH,
@@ -400,6 +402,22 @@ impl TryFrom<(&urdf_rs::Joint, RawElement)> for JointDescription {
         } else {
             None
         };
+        let dynamics = joint
+            .dynamics
+            .as_ref()
+            .map_or((0.0, 0.0), |d| (d.damping, d.friction));
+        if !(dynamics.0 >= 0.0
+            && dynamics.1 >= 0.0
+            && dynamics.0.is_finite()
+            && dynamics.1.is_finite())
+        {
+            return Err(ModelError::BadDynamics {
+                joint: joint.name.clone(),
+                damping: dynamics.0,
+                friction: dynamics.1,
+                at,
+            });
+        }
         let mimic = joint.mimic.as_ref().map(|m| Mimic {
             mimicked: m.joint.clone(),
             multiplier: m.multiplier.unwrap_or(1.0),
@@ -415,6 +433,7 @@ impl TryFrom<(&urdf_rs::Joint, RawElement)> for JointDescription {
             axis: if moving_axis { axis.normalize() } else { axis },
             limit,
             mimic,
+            dynamics,
         })
     }
 }
