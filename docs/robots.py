@@ -103,8 +103,20 @@ def find_robots():
 
 
 def first_line(text):
+    """The code and the message of the first diagnostic in `text`, without the file's path."""
     lines = [line.strip() for line in text.splitlines() if line.strip()]
-    return lines[0] if lines else ""
+    code = lines[0] if lines else ""
+    message = ""
+    for i, line in enumerate(lines):
+        if line.startswith("×"):
+            message = line[1:].strip()
+            for more in lines[i + 1:]:
+                if not more.startswith("│"):
+                    break
+                message += " " + more[1:].strip()
+            break
+    message = message.split(" at /")[0].split(" at robots/")[0]
+    return f"`{code}` {message}".strip()
 
 
 def load(sotc, urdf):

@@ -265,7 +265,7 @@ impl TryFrom<(&urdf_rs::Link, RawElement)> for LinkDescription {
             if I.iter().any(|x| !x.is_finite()) {
                 return Err(not_finite("inertia"));
             }
-            inertia_error = check_inertia(&link.name, &I, &at).err();
+            inertia_error = check_inertia(&link.name, mass, &I, &at).err();
             let R = X_LI.rotation;
             Some(Inertia::new(mass, X_LI.translation, R * I * R.transpose()))
         } else {
@@ -305,11 +305,21 @@ impl TryFrom<(&urdf_rs::Link, RawElement)> for LinkDescription {
     }
 }
 
+/// The smallest inertia scale of the checks, per kilogram of the link (m²): a link whose
+/// moments are all below `mass · INERTIA_FLOOR` is a point mass, and rounding noise in it
+/// (iCub's head writes `ixz="2.40741e-35"` and zeros) is not an impossible inertia.
+const INERTIA_FLOOR: f64 = 1e-6;
+
 /// Checks that a rotational inertia is positive semi-definite and meets the triangle
-/// inequality of its principal moments.
-fn check_inertia(link: &str, I: &Matrix3<f64>, at: &Place) -> Result<(), ModelError> {
+/// inequality of its principal moments, to [`INERTIA_TOLERANCE`] of its largest moment (or of
+/// `mass · INERTIA_FLOOR` for a point mass).
+fn check_inertia(link: &str, mass: f64, I: &Matrix3<f64>, at: &Place) -> Result<(), ModelError> {
     let eig = SymmetricEigen::new(*I).eigenvalues;
-    let scale = eig.abs().max().max(f64::MIN_POSITIVE);
+    let scale = eig
+        .abs()
+        .max()
+        .max(mass * INERTIA_FLOOR)
+        .max(f64::MIN_POSITIVE);
     let tol = INERTIA_TOLERANCE * scale;
     let moments = format!(
         "principal moments {:.6e}, {:.6e}, {:.6e}",

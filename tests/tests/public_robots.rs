@@ -1,0 +1,139 @@
+//! The public humanoids as their makers publish them (`models/public/`: Talos and Unitree G1
+//! from example-robot-data): the examples are compiled as `sotc run` compiles them and run in the
+//! simulator from their start state, and judged on what the simulator measured (its
+//! configuration, the ZMP from its contact forces), never on the controller's belief: no fall,
+//! feet that stay put, the ZMP inside the support polygon, and the motions each piece asks for.
+
+mod scenario_support;
+
+use nalgebra::Vector3;
+use scenario_support::{compile, cycle_at, frame_positions, largest_slip, run_piece, Piece, Run};
+use sot_control::controller::ControllerOptions;
+use sot_model::dynamics::{com, Data};
+
+/// Largest horizontal displacement of a sole on the ground (m).
+const SLIP_MAX: f64 = 2e-3;
+/// Fraction of an asked motion (sway, squat, reach) the simulated robot must at least make.
+const MOTION_SHARE_MIN: f64 = 0.8;
+
+/// The frames of the first phase's contacts: the soles.
+fn soles(piece: &Piece) -> Vec<String> {
+    piece.schedule.phases[0]
+        .contacts
+        .iter()
+        .map(|c| c.frame.name.clone())
+        .collect()
+}
+
+/// The simulator's centre of mass in every cycle.
+fn com_track(piece: &Piece, run: &Run) -> Vec<Vector3<f64>> {
+    let mut data = Data::new(&piece.model);
+    run.cycles
+        .iter()
+        .map(|c| *com(&piece.model, &mut data, &c.q))
+        .collect()
+}
+
+/// Runs `piece` and checks what every piece must: it completes without a fall, the soles do
+/// not slide, and the ZMP stays inside the support polygon. Returns the run.
+fn stands(piece: &Piece, name: &str) -> Run {
+    let run = run_piece(piece, ControllerOptions::default());
+    assert!(!run.summary.fell, "{name} fell: {:?}", run.summary.fall);
+    let horizon = piece.schedule.horizon;
+    let last = run.cycles.last().expect("cycles").t;
+    assert!(
+        last + 2.0 * piece.schedule.control_period >= horizon,
+        "{name} ran to {last} s of {horizon} s"
+    );
+    let names = soles(piece);
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let feet = frame_positions(&piece.model, &run, &names);
+    let n = run.cycles.len();
+    let slip = (0..names.len())
+        .map(|foot| largest_slip(&feet, 0, n, foot))
+        .fold(0.0, f64::max);
+    let margin = run
+        .cycles
+        .iter()
+        .map(|c| c.zmp_margin)
+        .fold(f64::INFINITY, f64::min);
+    println!(
+        "{name}: {n} cycles, foot slip {slip:.2e} m, smallest ZMP margin {:.1} mm",
+        margin * 1e3
+    );
+    assert!(slip < SLIP_MAX, "{name}: a sole slid by {slip} m");
+    assert!(
+        margin > 0.0,
+        "{name}: the ZMP left the support polygon by {} m",
+        -margin
+    );
+    run
+}
+
+#[test]
+fn talos_as_published_stands_10_s() {
+    let piece = compile("examples/talos_stand.sot");
+    assert_eq!(piece.model.nv, 38, "Talos reduced");
+    stands(&piece, "talos stand");
+}
+
+#[test]
+fn g1_as_published_stands_10_s_in_a_posture_given_in_the_piece() {
+    let piece = compile("examples/g1_stand.sot");
+    assert_eq!(piece.model.nv, 35, "G1, 29 joints");
+    assert_eq!(
+        piece.schedule.robot.start.len(),
+        10,
+        "the piece's start joints"
+    );
+    stands(&piece, "g1 stand");
+}
+
+/// The sway, the squat and the reach of `examples/{robot}_moves.sot`, in the simulator's state.
+fn moves(robot: &str, hand: &str) {
+    let piece = compile(&format!("examples/{robot}_moves.sot"));
+    let run = stands(&piece, &format!("{robot} moves"));
+    let c = com_track(&piece, &run);
+    let at = |t: f64| cycle_at(&run, t);
+    // The sway: ±5 cm in y over the first 8 s.
+    let (lo, hi) = c[at(1.0)..at(8.0)]
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.y), hi.max(p.y))
+        });
+    let y0 = c[0].y;
+    println!(
+        "{robot}: CoM sway {:.1} to {:.1} cm",
+        (lo - y0) * 1e2,
+        (hi - y0) * 1e2
+    );
+    assert!(
+        hi - y0 > MOTION_SHARE_MIN * 0.05 && y0 - lo > MOTION_SHARE_MIN * 0.05,
+        "{robot}: the CoM swayed from {lo} to {hi} m around {y0} m"
+    );
+    // The squat: 8 cm down from 9 s to 11 s, held to 12 s.
+    let squat = c[at(9.0)].z - c[at(11.9)].z;
+    println!("{robot}: squat {:.1} cm", squat * 1e2);
+    assert!(
+        squat > MOTION_SHARE_MIN * 0.08,
+        "{robot}: squatted {squat} m"
+    );
+    // The reach: the hand 30 cm forward from 15 s to 17 s, held to 18 s.
+    let hands = frame_positions(&piece.model, &run, &[hand]);
+    let reach = hands[at(17.9)][0].x - hands[at(15.0)][0].x;
+    println!("{robot}: hand reach {:.1} cm", reach * 1e2);
+    assert!(
+        reach > MOTION_SHARE_MIN * 0.30,
+        "{robot}: the hand reached {reach} m"
+    );
+}
+
+#[test]
+fn talos_sways_squats_and_reaches_without_a_fall() {
+    moves("talos", "arm_right_7_link");
+}
+
+#[test]
+fn g1_sways_squats_and_reaches_without_a_fall() {
+    moves("g1", "right_rubber_hand");
+}
