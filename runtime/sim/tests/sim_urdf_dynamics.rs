@@ -39,9 +39,10 @@ fn swing(model: Model, options: SimOptions) -> Vec<f64> {
     .expect("the simulator builds");
     sim.set_state(&DVector::from_vec(vec![0.5, 0.0]), &DVector::zeros(2))
         .expect("a valid state");
-    let command = Command::new(sim.info());
-    (0..3000)
-        .map(|_| {
+    let mut command = Command::new(sim.info());
+    (0..3000u64)
+        .map(|tick| {
+            command.tick = tick;
             sim.send_command(&command).expect("a command");
             sim.advance().expect("a step");
             sim.q()[0]

@@ -9,7 +9,7 @@
 
 use nalgebra::DVector;
 
-use sot_model::dynamics::{forward_kinematics_positions, frame_placement, level_base, Data};
+use sot_model::dynamics::{frame_placement, level_base, Data};
 use sot_model::model::{FrameId, JointId, JointKind, Model};
 
 use super::RunError;
@@ -129,6 +129,7 @@ pub fn stance_for(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use sot_model::dynamics::forward_kinematics_positions;
     use sot_model::model::BaseKind;
 
     const URDF: &str = include_str!("../../../../models/humanoid30/humanoid30.urdf");
