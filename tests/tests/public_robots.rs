@@ -52,6 +52,17 @@ fn stands(piece: &Piece, name: &str) -> Run {
     let slip = (0..names.len())
         .map(|foot| largest_slip(&feet, 0, n, foot))
         .fold(0.0, f64::max);
+    // The ZMP is measured in every cycle (from the simulator's contact forces on the soles)
+    // but the first, before any contact force.
+    let measured = run
+        .cycles
+        .iter()
+        .filter(|c| c.zmp_margin.is_finite())
+        .count();
+    assert!(
+        measured + 1 >= n,
+        "{name}: the ZMP was measured in {measured} of {n} cycles"
+    );
     let margin = run
         .cycles
         .iter()
