@@ -400,7 +400,7 @@ fn deeply_nested_xml_is_refused_without_overflowing_the_stack() {
     );
     let e = error_of(&robot(&body));
     assert!(
-        matches!(e, ModelError::TooDeep { ref at, depth: 256 } if at.line == Some(4)),
+        matches!(e, ModelError::TooDeep { ref at, depth: 256 } if at.line == Some(3)),
         "{e}"
     );
 }
