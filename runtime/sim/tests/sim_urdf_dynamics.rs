@@ -16,12 +16,16 @@ const SAME: f64 = 1e-12;
 
 /// The pendulum with `extra` written inside its `shoulder` joint and its type set to `kind`.
 fn pendulum_with(kind: &str, extra: &str) -> Model {
+    let shoulder = "<joint name=\"shoulder\" type=\"continuous\">";
+    assert!(
+        PENDULUM.contains(shoulder),
+        "the fixture has a continuous shoulder"
+    );
     let text = PENDULUM.replacen(
-        "<joint name=\"shoulder\" type=\"continuous\">",
+        shoulder,
         &format!("<joint name=\"shoulder\" type=\"{kind}\">{extra}"),
         1,
     );
-    assert_ne!(text, PENDULUM, "the fixture has a continuous shoulder");
     Model::from_urdf_str(&text, BaseKind::Fixed)
         .expect("the pendulum loads")
         .0
