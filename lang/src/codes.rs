@@ -385,6 +385,18 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/E0606.md"),
     },
     Code {
+        code: "E0607",
+        severity: Severity::Error,
+        summary: "start posture outside the URDF limits",
+        explanation: include_str!("codes/E0607.md"),
+    },
+    Code {
+        code: "E0608",
+        severity: Severity::Error,
+        summary: "start posture gives a joint twice",
+        explanation: include_str!("codes/E0608.md"),
+    },
+    Code {
         code: "W0001",
         severity: Severity::Warning,
         summary: "unused declaration",
@@ -739,6 +751,12 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/urdf_accepted.md"),
     },
     Code {
+        code: "urdf::bad_dynamics",
+        severity: Severity::Error,
+        summary: "negative or non-finite joint damping or friction",
+        explanation: include_str!("codes/urdf_bad_dynamics.md"),
+    },
+    Code {
         code: "urdf::cycle",
         severity: Severity::Error,
         summary: "joints form a cycle",
@@ -767,6 +785,12 @@ pub const CODES: &[Code] = &[
         severity: Severity::Error,
         summary: "physically impossible inertia",
         explanation: include_str!("codes/urdf_invalid_inertia.md"),
+    },
+    Code {
+        code: "urdf::inverted_limit",
+        severity: Severity::Error,
+        summary: "lower limit above the upper limit",
+        explanation: include_str!("codes/urdf_inverted_limit.md"),
     },
     Code {
         code: "urdf::io",
@@ -827,6 +851,12 @@ pub const CODES: &[Code] = &[
         severity: Severity::Error,
         summary: "several root links",
         explanation: include_str!("codes/urdf_several_roots.md"),
+    },
+    Code {
+        code: "urdf::too_deep",
+        severity: Severity::Error,
+        summary: "elements nested too deep",
+        explanation: include_str!("codes/urdf_too_deep.md"),
     },
     Code {
         code: "urdf::unsupported_joint",

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use nalgebra::{DVector, Vector3};
 use sot_lang::suggest::did_you_mean;
-use sot_model::dynamics::{self, Data};
+use sot_model::dynamics::{self, level_base_with, Data};
 use sot_model::model::{BaseKind, FrameId, JointId, JointKind, Model};
 use sot_model::spatial::Se3;
 
@@ -159,12 +159,31 @@ impl<'a> Robot<'a> {
         self.update();
     }
 
-    /// Lowers a free-flyer base so that the lowest of `frames` is at height zero: the nominal
-    /// stance, with the soles of the first contacts on the ground.
-    pub fn stand_on(&mut self, frames: &[FrameId]) {
+    /// Levels a free-flyer base on the plane contacts `flat` and lowers it so that the lowest
+    /// of `frames` is at height zero: the nominal stance, with the soles of the first contacts
+    /// on the ground, as the runtime's `stance` places it.
+    #[allow(non_snake_case)]
+    pub fn stand_on(&mut self, frames: &[FrameId], flat: &[FrameId]) {
         if self.input.model.base() != BaseKind::FreeFlyer || frames.is_empty() {
             return;
         }
+        let model = self.input.model;
+        let derived = &self.derived;
+        let first = model.frames.len();
+        level_base_with(model, &mut self.data, &mut self.q_nominal, &|data| {
+            flat.iter()
+                .map(|&frame| {
+                    let X_WF = match frame.0.checked_sub(first).and_then(|k| derived.get(k)) {
+                        Some((_, parent, X_PF)) => {
+                            dynamics::frame_placement(model, data, *parent).compose(X_PF)
+                        }
+                        None => dynamics::frame_placement(model, data, frame),
+                    };
+                    X_WF.rotation.column(2).into_owned()
+                })
+                .collect()
+        });
+        self.update();
         let lowest = frames
             .iter()
             .map(|&frame| self.placement(frame).translation.z)

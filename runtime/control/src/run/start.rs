@@ -2,21 +2,24 @@
 //! phase's contacts, at rest.
 //!
 //! The stance is the one the compiler evaluates compile-time values at (`initial` of a frame,
-//! `above(...)`): the base at the world origin in x and y with the identity orientation, lowered
-//! so that the lowest of the first contacts' frames is at height zero.
+//! `above(...)`): the base at the world origin in x and y, levelled ([`level_base`](sot_model::dynamics::level_base): the base
+//! orientation, with no yaw, that puts the plane contacts' soles flat, the least-squares best
+//! when they disagree), lowered so that the lowest of the first contacts' frames is at height
+//! zero. A residual tilt beyond [`MAX_SOLE_TILT`] is refused.
 
 use nalgebra::DVector;
 
-use sot_model::dynamics::{forward_kinematics_positions, frame_placement, Data};
+use sot_model::dynamics::{frame_placement, level_base, Data};
 use sot_model::model::{BaseKind, FrameId, JointId, JointKind, Model};
 
 use super::RunError;
 use sot_schedule::contact::ContactShape;
 use sot_schedule::Schedule;
 
-/// The largest tilt (rad) of a plane contact's frame from the ground plane at the start
-/// posture; beyond it the sole would start on an edge.
-pub const MAX_SOLE_TILT: f64 = 1e-3;
+/// The largest residual tilt (rad) of a plane contact's frame from the ground plane once the
+/// base is levelled; beyond it the sole would start on an edge (5 mrad is 0.5 mm over a 10 cm
+/// half-sole).
+pub const MAX_SOLE_TILT: f64 = 5e-3;
 
 /// The robot at rest in the posture `joints` (joint, value), every other joint at zero, with a
 /// free-flyer base lowered so that the lowest of `soles` is at height zero. `soles` are the
@@ -58,15 +61,20 @@ pub fn stance(
     }
     if model.base() == BaseKind::FreeFlyer && !soles.is_empty() {
         let mut data = Data::new(model);
-        forward_kinematics_positions(model, &mut data, &q);
+        level_base(model, &mut data, &mut q, flat);
         for &frame in flat {
             let X_WF = frame_placement(model, &data, frame);
-            let z_F = X_WF.rotation.column(2);
-            let tilt = z_F.z.clamp(-1.0, 1.0).acos();
+            let tilt = X_WF.rotation.column(2).z.clamp(-1.0, 1.0).acos();
             if tilt > MAX_SOLE_TILT {
                 return Err(RunError::StartTilted {
                     frame: model.frame(frame).name.clone(),
                     tilt,
+                    others: flat
+                        .iter()
+                        .filter(|&&other| other != frame)
+                        .map(|&other| model.frame(other).name.clone())
+                        .collect::<Vec<_>>()
+                        .join("`, `"),
                 });
             }
         }
@@ -120,6 +128,7 @@ pub fn stance_for(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use sot_model::dynamics::forward_kinematics_positions;
     use sot_model::model::BaseKind;
 
     const URDF: &str = include_str!("../../../../models/humanoid30/humanoid30.urdf");
@@ -160,9 +169,73 @@ mod tests {
     }
 
     #[test]
-    fn a_tilted_sole_is_refused() {
+    fn one_tilted_sole_is_levelled_by_the_base() {
         let model = humanoid();
         let soles = [model.frame_id("l_sole").unwrap()];
+        let knee = model.joint_id("l_knee").unwrap();
+        let (q, _) = stance(&model, &[(knee, 0.5)], &soles, &soles).unwrap();
+        let mut data = Data::new(&model);
+        forward_kinematics_positions(&model, &mut data, &q);
+        let X_WS = frame_placement(&model, &data, soles[0]);
+        assert!((X_WS.rotation.column(2).z - 1.0).abs() < 1e-12);
+        assert!(X_WS.translation.z.abs() < 1e-12);
+    }
+
+    #[test]
+    fn two_soles_tilted_alike_are_levelled_and_apart_are_refused() {
+        let model = humanoid();
+        let soles = [
+            model.frame_id("l_sole").unwrap(),
+            model.frame_id("r_sole").unwrap(),
+        ];
+        let roll = |side: &str, value: f64| {
+            (
+                model.joint_id(&format!("{side}_ankle_roll")).unwrap(),
+                value,
+            )
+        };
+        // Both ankles rolled by 3 mrad: the base rolls back, both soles flat.
+        let (q, _) = stance(
+            &model,
+            &[roll("l", 0.003), roll("r", 0.003)],
+            &soles,
+            &soles,
+        )
+        .unwrap();
+        let mut data = Data::new(&model);
+        forward_kinematics_positions(&model, &mut data, &q);
+        for sole in soles {
+            let z = frame_placement(&model, &data, sole).rotation.column(2).z;
+            assert!((z - 1.0).abs() < 1e-12, "{z}");
+        }
+        // Opposite rolls of 3 mrad each: the least-squares base is level, each sole tilted by
+        // 3 mrad, within the tolerance.
+        let (q, _) = stance(
+            &model,
+            &[roll("l", 0.003), roll("r", -0.003)],
+            &soles,
+            &soles,
+        )
+        .unwrap();
+        let mut data = Data::new(&model);
+        let tilt = level_base(&model, &mut data, &mut q.clone(), &soles);
+        assert!((tilt - 0.003).abs() < 1e-9, "{tilt}");
+        // Opposite rolls of 20 mrad: refused.
+        let error =
+            stance(&model, &[roll("l", 0.02), roll("r", -0.02)], &soles, &soles).unwrap_err();
+        assert!(
+            matches!(&error, RunError::StartTilted { tilt, .. } if (tilt - 0.02).abs() < 1e-9),
+            "{error:?}"
+        );
+    }
+
+    #[test]
+    fn a_tilted_sole_is_refused() {
+        let model = humanoid();
+        let soles = [
+            model.frame_id("l_sole").unwrap(),
+            model.frame_id("r_sole").unwrap(),
+        ];
         let knee = model.joint_id("l_knee").unwrap();
         let error = stance(&model, &[(knee, 0.5)], &soles, &soles).unwrap_err();
         assert!(
