@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use sot_lang::ast::{Argument, ExprKind, ItemKind, Property, RobotItem};
 use sot_lang::suggest::did_you_mean;
 use sot_lang::Span;
-use sot_model::model::JointId;
+use sot_model::model::{JointId, JointKind};
 use sot_schedule::JointValue;
 
 use super::error::LowerError;
@@ -173,7 +173,7 @@ impl Lowerer<'_, '_> {
         srdf.floating.iter().any(|base| base == name)
             || model
                 .joint_id(name)
-                .is_some_and(|id| id.0 > 0 && model.joint(id).nq == 7)
+                .is_some_and(|id| id.0 > 0 && model.joint(id).kind == JointKind::FreeFlyer)
     }
 
     /// Reads and parses the SRDF, reporting why it cannot be used.

@@ -5,7 +5,7 @@
 use nalgebra::{DVector, UnitQuaternion, Vector3};
 
 use super::{forward_kinematics_positions, frame_placement, Data};
-use crate::model::{FrameId, JointKind, Model};
+use crate::model::{BaseKind, FrameId, JointKind, Model};
 
 /// Levels a free-flyer base: sets the base orientation of `q` (nq) to the rotation without yaw
 /// that takes the mean of the z axes of `flat` (computed at the identity base orientation) to
@@ -35,8 +35,7 @@ pub fn level_base_with(
     q: &mut DVector<f64>,
     axes: &dyn Fn(&Data) -> Vec<Vector3<f64>>,
 ) -> f64 {
-    let free_flyer = model.joints.get(1).map(|j| j.kind) == Some(JointKind::FreeFlyer);
-    if !free_flyer {
+    if model.base() != BaseKind::FreeFlyer {
         forward_kinematics_positions(model, data, q);
         return 0.0;
     }
