@@ -249,6 +249,10 @@ pub struct State {
     pub rung: u8,
     /// Flag bits ([`STATE_TAU_MEASURED`], [`STATE_IMU`]).
     pub flags: u8,
+    /// Periods of the session so far without a fresh command (the robot's count).
+    pub commands_missed: u32,
+    /// Commands of the session so far that arrived after their period (the robot's count).
+    pub commands_late: u32,
     /// Nanoseconds between the arrival of the command echoed in the header and this state's
     /// departure, so that the controller's round trip excludes the robot's wait.
     pub echo_delay_ns: u64,
@@ -273,6 +277,8 @@ impl State {
             t_ns: 0,
             rung: 0,
             flags: 0,
+            commands_missed: 0,
+            commands_late: 0,
             echo_delay_ns: 0,
             q: vec![0.0; announce.nq as usize],
             v: vec![0.0; announce.nv as usize],
@@ -289,7 +295,10 @@ impl State {
         w.u64(self.echo_delay_ns);
         w.u8(self.rung);
         w.u8(self.flags);
-        w.put(&[0; 6]);
+        w.u16(0);
+        w.u32(self.commands_missed);
+        w.u32(self.commands_late);
+        w.u32(0);
         w.f64s(&self.q);
         w.f64s(&self.v);
         w.f64s(&self.tau_measured);
@@ -309,7 +318,10 @@ impl State {
         self.echo_delay_ns = r.u64().ok_or(bad)?;
         self.rung = r.u8().ok_or(bad)?;
         self.flags = r.u8().ok_or(bad)?;
-        r.take(6).ok_or(bad)?;
+        r.u16().ok_or(bad)?;
+        self.commands_missed = r.u32().ok_or(bad)?;
+        self.commands_late = r.u32().ok_or(bad)?;
+        r.u32().ok_or(bad)?;
         r.f64s(&mut self.q).ok_or(bad)?;
         r.f64s(&mut self.v).ok_or(bad)?;
         r.f64s(&mut self.tau_measured).ok_or(bad)?;

@@ -224,6 +224,8 @@ impl RobotSide {
     /// Writes the `State` datagram of [`RobotSide::state`] (tick, rung and echo filled here).
     pub fn seal_state(&mut self, now_ns: u64, out: &mut [u8]) -> Option<usize> {
         self.state.rung = self.safety.rung() as u8;
+        self.state.commands_missed = self.safety.missed_total.min(u32::MAX as u64) as u32;
+        self.state.commands_late = self.safety.late.min(u32::MAX as u64) as u32;
         self.state.echo_delay_ns = now_ns.saturating_sub(self.command_arrival_ns);
         let state = &self.state;
         let has_imu = self.announce.has_imu;

@@ -221,7 +221,7 @@ fn unauthenticated_sessions_carry_no_tag() {
     let (mut robot, _) = running(Key::none());
     let mut out = [0u8; 4096];
     let n = robot.seal_state(1, &mut out).unwrap();
-    let payload = 8 * 3 + 8 + 8 * (9 + 8 + 2 + 12 + 10);
+    let payload = 8 * 3 + 16 + 8 * (9 + 8 + 2 + 12 + 10);
     assert_eq!(n, HEADER_LEN + payload);
     let (mut robot, _) = running(Key::new(SECRET));
     assert_eq!(
