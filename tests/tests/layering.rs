@@ -64,6 +64,11 @@ const GRAPH: &[(&str, &[&str])] = &[
         ],
     ),
     ("runtime/testkit", &["sot-model"]),
+    ("runtime/bridge", &[]),
+    (
+        "runtime/udp",
+        &["sot-bridge", "sot-model", "sot-backend", "sot-sim"],
+    ),
     ("compiler/core", &["sot-lang", "sot-model", "sot-schedule"]),
 ];
 

@@ -1,5 +1,6 @@
 //! `sotc run`: executes a compiled schedule with the OSID controller on a backend (the built-in
-//! simulator) and writes the log, the summary JSON and the human summary.
+//! simulator, or a robot bridge over UDP: `--backend udp://HOST:PORT`, `docs/bridge.md`) and
+//! writes the log, the summary JSON and the human summary.
 //!
 //! Exit status: 0 when the run completed (a fall is a result, not an error), 1 when the schedule,
 //! the robot model or the trajectories have errors or the controller cannot execute the
@@ -8,6 +9,7 @@
 
 use std::fs::File;
 use std::io::Write;
+use std::net::{SocketAddr, ToSocketAddrs};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
@@ -29,10 +31,29 @@ use super::row_writer::RowWriter;
 pub const INTERRUPTED: u8 = 130;
 
 /// The backend that executes the schedule.
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum BackendKind {
-    /// The built-in physics simulator.
+    /// The built-in physics simulator (`sim`).
     Sim,
+    /// A robot bridge speaking the protocol of `docs/bridge.md` (`udp://HOST:PORT`).
+    Udp(SocketAddr),
+}
+
+/// Parses `--backend`: `sim` or `udp://HOST:PORT`.
+fn parse_backend(text: &str) -> Result<BackendKind, String> {
+    if text == "sim" {
+        return Ok(BackendKind::Sim);
+    }
+    let Some(addr) = text.strip_prefix("udp://") else {
+        return Err(format!(
+            "unknown backend `{text}`; use `sim` or `udp://HOST:PORT` (a robot bridge)"
+        ));
+    };
+    addr.to_socket_addrs()
+        .ok()
+        .and_then(|mut addrs| addrs.next())
+        .ok_or_else(|| format!("`{addr}` is not a HOST:PORT address, e.g. `udp://127.0.0.1:9000`"))
+        .map(BackendKind::Udp)
 }
 
 /// How the joints are commanded.
@@ -50,9 +71,12 @@ pub struct Args {
     /// The piece (`.sot`, compiled first) or its compiled schedule (`sotc compile` output).
     #[arg(value_name = "PIECE_OR_SCHEDULE")]
     schedule: PathBuf,
-    /// The backend.
-    #[arg(long, value_enum, default_value = "sim")]
+    /// The backend: `sim` (the built-in simulator) or `udp://HOST:PORT` (a robot bridge).
+    #[arg(long, value_parser = parse_backend, default_value = "sim")]
     backend: BackendKind,
+    /// With `udp://`: a file holding the bridge's pre-shared key in hex (required off loopback).
+    #[arg(long, value_name = "FILE")]
+    key_file: Option<PathBuf>,
     /// The directory for `log.csv`, `summary.json` and `summary.txt`.
     #[arg(long, value_name = "DIR", default_value = "run")]
     out: PathBuf,
@@ -204,7 +228,6 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
     let (model, _warnings) =
         Model::from_urdf_file(&urdf_path, base).map_err(|e| fail(1, Report::new(e)))?;
     let trajectories = Trajectories::load(&schedule, dir).map_err(|e| fail(1, Report::new(e)))?;
-    let BackendKind::Sim = args.backend;
     let mut session = Session::new(
         schedule,
         &urdf,
@@ -213,7 +236,19 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
         ControllerOptions::default(),
     )
     .map_err(|e| fail(1, Report::new(e)))?;
-    let mut sim = session.simulator().map_err(|e| fail(1, Report::new(e)))?;
+    let duration = args.duration.unwrap_or(session.schedule().horizon);
+    let cycles = (duration / session.schedule().control_period).round() as u64;
+    let mut backend = match args.backend {
+        BackendKind::Sim => Backend::Sim(Box::new(
+            session.simulator().map_err(|e| fail(1, Report::new(e)))?,
+        )),
+        BackendKind::Udp(addr) => Backend::Udp(Box::new(connect(
+            &session,
+            addr,
+            args.key_file.as_deref(),
+            cycles,
+        )?)),
+    };
 
     std::fs::create_dir_all(&args.out).map_err(|e| {
         io_failure(
@@ -242,18 +277,41 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
         },
         stop_on_fall: true,
     };
-    let duration = args.duration.unwrap_or(session.schedule().horizon);
-    let mut progress = Progress::new((duration / session.schedule().control_period).round() as u64);
+    let mut progress = Progress::new(cycles);
     let mut completed = 0;
-    let summary = session.run(&mut sim, options, Some(&mut log), stop, |_| {
+    let observe = |_: &_| {
         completed += 1;
         progress.cycle(completed);
-    });
+    };
+    let (summary, link) = match &mut backend {
+        Backend::Sim(sim) => (
+            session.run(sim.as_mut(), options, Some(&mut log), stop, observe),
+            None,
+        ),
+        Backend::Udp(udp) => {
+            let summary = session.run(udp.as_mut(), options, Some(&mut log), stop, observe);
+            // The end of the piece, Ctrl-C or an error: the robot is asked for a clean stop.
+            let link = udp.stop(std::time::Duration::from_secs(5));
+            (summary, Some(link))
+        }
+    };
     progress.finish();
+    if let Some(link) = &link {
+        for line in link.lines() {
+            eprintln!("{line}");
+        }
+    }
     let summary = summary.map_err(|e| fail(2, Report::new(e)))?;
     drop(log);
     let json_path = args.out.join("summary.json");
-    let json = serde_json::to_string_pretty(&summary).expect("the summary serialises");
+    let mut value = serde_json::to_value(&summary).expect("the summary serialises");
+    if let (Some(link), Some(map)) = (&link, value.as_object_mut()) {
+        map.insert(
+            "link".into(),
+            serde_json::to_value(link).expect("the link report serialises"),
+        );
+    }
+    let json = serde_json::to_string_pretty(&value).expect("the summary serialises");
     std::fs::write(&json_path, json + "\n").map_err(|e| {
         io_failure(
             "write",
@@ -271,7 +329,9 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
             "choose a writable `--out` directory",
         )
     })?;
-    write!(text, "{summary}").map_err(|e| {
+    let link_lines = link.map(|l| l.lines()).unwrap_or_default();
+    let link_text: String = link_lines.iter().map(|l| format!("{l}\n")).collect();
+    write!(text, "{summary}{link_text}").map_err(|e| {
         io_failure(
             "write",
             &text_path,
@@ -280,6 +340,65 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
         )
     })?;
     Ok(summary)
+}
+
+/// The backend of a run, owned by `execute`.
+enum Backend {
+    Sim(Box<sot_sim::Simulator>),
+    Udp(Box<sot_udp::UdpBackend>),
+}
+
+/// Opens the session with the robot bridge at `addr`: the handshake against the schedule's
+/// robot, its URDF hash and control period, from the schedule's start posture.
+fn connect(
+    session: &Session,
+    addr: SocketAddr,
+    key_file: Option<&Path>,
+    cycles: u64,
+) -> Result<sot_udp::UdpBackend, Failure> {
+    let mut options = sot_udp::UdpOptions::new(addr, cycles as usize);
+    match key_file {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                io_failure(
+                    "read the key file",
+                    path,
+                    e,
+                    "give the file that holds the bridge's key in hex",
+                )
+            })?;
+            options.key = sot_bridge::Key::from_hex(&text).ok_or_else(|| {
+                fail(
+                    2,
+                    Report::msg(format!(
+                        "the key file `{}` does not hold at least 16 bytes in hex\n  help: write 32 random bytes as 64 hex digits",
+                        path.display()
+                    )),
+                )
+            })?;
+        }
+        None if !addr.ip().is_loopback() => {
+            return Err(fail(
+                2,
+                Report::msg(format!(
+                    "`udp://{addr}` is not a loopback address and no key is given\n  help: pass `--key-file FILE` with the bridge's pre-shared key"
+                )),
+            ));
+        }
+        None => {}
+    }
+    let (q_start, _) = session
+        .start_state()
+        .map_err(|e| fail(1, Report::new(e)))?;
+    let schedule = session.schedule();
+    sot_udp::UdpBackend::connect(
+        session.model(),
+        &schedule.robot.sha256,
+        schedule.control_period,
+        &q_start,
+        &options,
+    )
+    .map_err(|e| fail(1, Report::new(e)))
 }
 
 #[cfg(test)]
@@ -296,6 +415,7 @@ mod tests {
                 .join("../..")
                 .join(schedule),
             backend: BackendKind::Sim,
+            key_file: None,
             out: std::env::temp_dir().join("sotc_run_test"),
             duration: Some(0.1),
             realtime: false,

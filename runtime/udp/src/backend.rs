@@ -8,11 +8,11 @@ use nalgebra::DVector;
 use sot_bridge::envelope::MAX_DATAGRAM;
 use sot_bridge::message::{Mode, Start, MODE_TORQUE};
 use sot_bridge::{ControllerSide, Incoming, Key, Reason, Rung};
-use sot_runtime::backend::{
+use sot_backend::{
     Backend, BackendError, BackendInfo, Command, CommandMode, FaultCounts, FaultKind, RobotState,
 };
-use sot_runtime::model::Model;
-use sot_runtime::run::FallWatch;
+use sot_model::model::Model;
+use sot_backend::FallWatch;
 
 use crate::error::UdpError;
 use crate::link::{rung_name, FallbackEvent, LinkReport};

@@ -12,9 +12,9 @@ use nalgebra::DVector;
 use sot_bridge::envelope::MAX_DATAGRAM;
 use sot_bridge::message::{Announce, JointLimits, Watchdog, MODE_TORQUE};
 use sot_bridge::{Cause, FallbackGains, Key, Phase, Reason, Received, RobotSide, Transition};
-use sot_runtime::backend::{Backend, Command, CommandMode, RobotState};
-use sot_runtime::run::FallWatch;
-use sot_runtime::sim::Simulator;
+use sot_backend::{Backend, Command, CommandMode, RobotState};
+use sot_backend::FallWatch;
+use sot_sim::Simulator;
 
 /// How the simulator robot paces its periods.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

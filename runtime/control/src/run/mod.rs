@@ -143,7 +143,16 @@ where
             summary.interrupted = true;
             break;
         }
-        backend.read_state(&mut state)?;
+        match backend.read_state(&mut state) {
+            Ok(()) => {}
+            // The robot ended the session (it fell back, stopped itself, or went silent): the
+            // run ends with its log and summary, which say why.
+            Err(BackendError::Stopped { reason }) => {
+                summary.stopped_by_backend = Some(reason);
+                break;
+            }
+            Err(error) => return Err(error.into()),
+        }
         let t = state.t;
         let cycle_start = Instant::now();
         let output = controller.step(t, &state.q, &state.v);

@@ -39,6 +39,9 @@ pub struct RunSummary {
     pub cycles: u64,
     /// Whether the run was stopped by the user.
     pub interrupted: bool,
+    /// Why the backend ended the run early (a robot that stopped obeying or went silent), if it
+    /// did; the log and the summary cover the cycles run until then.
+    pub stopped_by_backend: Option<String>,
     /// Whether the robot fell.
     pub fell: bool,
     /// The first fall event.
@@ -89,6 +92,7 @@ pub(super) struct Accumulator {
     times: Vec<f64>,
     solves: Vec<f64>,
     pub(super) interrupted: bool,
+    pub(super) stopped_by_backend: Option<String>,
 }
 
 impl Accumulator {
@@ -102,6 +106,7 @@ impl Accumulator {
             times: Vec::with_capacity(cycles),
             solves: Vec::with_capacity(cycles),
             interrupted: false,
+            stopped_by_backend: None,
         }
     }
 
@@ -144,6 +149,7 @@ impl Accumulator {
             duration,
             cycles: self.times.len() as u64,
             interrupted: self.interrupted,
+            stopped_by_backend: self.stopped_by_backend.take(),
             fell: fall.is_some(),
             fall: fall.map(|(t, how)| FallReport { t, how }),
             min_zmp_margin: self.min_margin,
@@ -198,6 +204,9 @@ impl fmt::Display for RunSummary {
                 ""
             }
         )?;
+        if let Some(reason) = &self.stopped_by_backend {
+            writeln!(f, "stopped by the backend: {reason}")?;
+        }
         match &self.fall {
             Some(fall) => writeln!(f, "FELL at {:.3} s: {}", fall.t, fall.how)?,
             None => writeln!(f, "no fall")?,

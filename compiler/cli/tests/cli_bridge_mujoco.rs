@@ -1,0 +1,284 @@
+//! End to end through the robot bridge: `sotc run --backend udp://…` drives MuJoCo behind
+//! `bridges/mujoco/bridge.py`, and the run is judged from the plant's own log and summary, not
+//! from the controller's belief. Faults: a killed controller (the robot must damp within its
+//! watchdog time), datagram loss with extra latency.
+//!
+//! These tests need Python 3 with the `mujoco` package (`bridges/mujoco/requirements.txt`, which
+//! `.ci/run` installs); without it they fail and say how to install it.
+#![cfg(unix)]
+
+use std::io::{BufRead, BufReader};
+use std::net::UdpSocket;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use sot_testkit::repo_path;
+
+/// How long a bridge may take to import MuJoCo and compile the model on a loaded machine.
+const BRIDGE_START_TIMEOUT: Duration = Duration::from_secs(60);
+
+/// How long a whole run may take on a loaded machine.
+const RUN_TIMEOUT: Duration = Duration::from_secs(240);
+
+/// The bridge's watchdog in these tests: repeat periods, hold and damp seconds.
+const WATCHDOG: (u32, f64, f64) = (5, 0.25, 0.25);
+
+/// The control period of the examples (the compiler's default), s.
+const PERIOD: f64 = 0.005;
+
+/// Lockstep wait for a command (s): also the longest a dead controller goes unnoticed.
+const COMMAND_TIMEOUT: f64 = 0.2;
+
+fn python() -> String {
+    std::env::var("SOT_PYTHON").unwrap_or_else(|_| "python3".into())
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sot-bridge-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a scratch directory");
+    dir
+}
+
+fn free_port() -> u16 {
+    UdpSocket::bind("127.0.0.1:0")
+        .and_then(|s| s.local_addr())
+        .expect("a free UDP port")
+        .port()
+}
+
+/// A running bridge and the lines of its standard output.
+struct Bridge {
+    child: Child,
+    lines: mpsc::Receiver<String>,
+    port: u16,
+    dir: PathBuf,
+}
+
+impl Bridge {
+    fn start(dir: &Path, extra: &[&str]) -> Bridge {
+        let port = free_port();
+        let watchdog = format!("{},{},{}", WATCHDOG.0, WATCHDOG.1, WATCHDOG.2);
+        let mut child = Command::new(python())
+            .arg(repo_path("bridges/mujoco/bridge.py"))
+            .arg(repo_path("models/humanoid30/humanoid30.urdf"))
+            .args(["--port", &port.to_string()])
+            .args(["--period", &PERIOD.to_string()])
+            .args(["--watchdog", &watchdog])
+            .args(["--command-timeout", &COMMAND_TIMEOUT.to_string()])
+            .arg("--log")
+            .arg(dir.join("plant.csv"))
+            .arg("--summary")
+            .arg(dir.join("plant.json"))
+            .args(extra)
+            .stdout(Stdio::piped())
+            .stderr(std::fs::File::create(dir.join("bridge.err")).expect("a stderr file"))
+            .spawn()
+            .unwrap_or_else(|e| {
+                panic!("cannot start `{}`: {e}; install Python 3 and `pip install -r bridges/mujoco/requirements.txt`", python())
+            });
+        let (tx, lines) = mpsc::channel();
+        let stdout = child.stdout.take().expect("piped stdout");
+        std::thread::spawn(move || {
+            for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+                let _ = tx.send(line);
+            }
+        });
+        let bridge = Bridge {
+            child,
+            lines,
+            port,
+            dir: dir.to_path_buf(),
+        };
+        bridge.wait_for("bridge: listening", BRIDGE_START_TIMEOUT);
+        bridge
+    }
+
+    /// Waits for a line starting with `prefix`; fails with the bridge's stderr if it exits.
+    fn wait_for(&self, prefix: &str, timeout: Duration) -> String {
+        let deadline = Instant::now() + timeout;
+        loop {
+            let left = deadline.saturating_duration_since(Instant::now());
+            match self.lines.recv_timeout(left) {
+                Ok(line) if line.starts_with(prefix) => return line,
+                Ok(_) => {}
+                Err(_) => panic!(
+                    "the bridge did not print `{prefix}`; is MuJoCo installed \
+                     (`pip install -r bridges/mujoco/requirements.txt`)? stderr: {}",
+                    self.stderr_so_far()
+                ),
+            }
+        }
+    }
+
+    fn stderr_so_far(&self) -> String {
+        std::fs::read_to_string(self.dir.join("bridge.err")).unwrap_or_default()
+    }
+
+    /// Waits for the bridge to exit and returns its summary and its remaining output.
+    fn finish(mut self) -> (serde_json::Value, String) {
+        let deadline = Instant::now() + RUN_TIMEOUT;
+        while self.child.try_wait().expect("the bridge's status").is_none() {
+            assert!(Instant::now() < deadline, "the bridge did not end");
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        let mut out = String::new();
+        while let Ok(line) = self.lines.recv_timeout(Duration::from_millis(200)) {
+            out.push_str(&line);
+            out.push('\n');
+        }
+        let text = std::fs::read_to_string(self.dir.join("plant.json"))
+            .unwrap_or_else(|e| panic!("no plant summary ({e}); bridge output:\n{out}"));
+        (serde_json::from_str(&text).expect("the plant summary is JSON"), out)
+    }
+}
+
+impl Drop for Bridge {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn sotc(piece: &str, port: u16, out: &Path, extra: &[&str]) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_sotc"));
+    command
+        .arg("run")
+        .arg(repo_path(piece))
+        .args(["--backend", &format!("udp://127.0.0.1:{port}")])
+        .arg("--out")
+        .arg(out)
+        .args(extra);
+    command
+}
+
+/// The rows of the plant's log: (base height, ZMP margin).
+fn plant_rows(dir: &Path) -> Vec<(f64, f64)> {
+    let text = std::fs::read_to_string(dir.join("plant.csv")).expect("the plant log");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    let (z, margin) = (col("base_z"), col("zmp_margin"));
+    lines
+        .map(|line| {
+            let f: Vec<&str> = line.split(',').collect();
+            (
+                f[z].parse().expect("a number"),
+                f[margin].parse().unwrap_or(f64::NAN),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn the_sway_piece_is_performed_in_mujoco_without_a_fall() {
+    let dir = scratch("sway");
+    let bridge = Bridge::start(&dir, &[]);
+    let out = dir.join("run");
+    let status = sotc("examples/sway.sot", bridge.port, &out, &["--duration", "3"])
+        .stdout(Stdio::null())
+        .status()
+        .expect("sotc runs");
+    let (plant, output) = bridge.finish();
+    assert!(status.success(), "sotc failed; bridge:\n{output}");
+    assert_eq!(plant["reason"], "clean_stop", "{plant:#}");
+    assert_eq!(plant["fell"], false, "{plant:#}");
+    let rows = plant_rows(&dir);
+    assert!(rows.len() >= 600, "3 s at 5 ms, then the clean stop: {} rows", rows.len());
+    let start = rows[0].0;
+    let lowest = rows.iter().map(|r| r.0).fold(f64::INFINITY, f64::min);
+    assert!(
+        start - lowest < 0.05,
+        "the base stays within 5 cm of its start height in MuJoCo: {start} → {lowest}"
+    );
+    let worst = rows
+        .iter()
+        .map(|r| r.1)
+        .filter(|m| m.is_finite())
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        worst > 0.0,
+        "MuJoCo's ZMP stays inside the support polygon: {worst}"
+    );
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("summary.json")).expect("the run's summary"),
+    )
+    .expect("JSON");
+    let link = &summary["link"];
+    assert_eq!(link["states_lost"], 0, "{link:#}");
+    assert!(link["round_trips"].as_u64().unwrap() > 500, "{link:#}");
+    assert!(link["ended"].as_str().unwrap().contains("clean stop"), "{link:#}");
+}
+
+#[test]
+fn a_killed_controller_leaves_the_robot_damped_within_its_watchdog_time() {
+    let dir = scratch("kill");
+    let bridge = Bridge::start(&dir, &[]);
+    let mut controller = sotc("examples/sway.sot", bridge.port, &dir.join("run"), &[])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("sotc starts");
+    bridge.wait_for("bridge: session started", RUN_TIMEOUT);
+    // Let it run a few hundred periods, then kill it without a chance to say goodbye.
+    let deadline = Instant::now() + RUN_TIMEOUT;
+    while std::fs::read_to_string(dir.join("plant.csv"))
+        .map(|t| t.lines().count())
+        .unwrap_or(0)
+        < 200
+    {
+        assert!(Instant::now() < deadline, "the run did not progress");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    controller.kill().expect("SIGKILL");
+    let _ = controller.wait();
+    let (plant, output) = bridge.finish();
+    assert_eq!(plant["reason"], "watchdog", "{plant:#}\n{output}");
+    assert_eq!(plant["fell"], false, "{plant:#}");
+    let transitions = plant["transitions"].as_array().expect("transitions");
+    let tick_of = |rung: &str| {
+        transitions
+            .iter()
+            .find(|t| t["to"] == rung)
+            .unwrap_or_else(|| panic!("no move to `{rung}`: {plant:#}"))
+    };
+    let (repeat, hold, damp) = (tick_of("repeat"), tick_of("hold"), tick_of("damp"));
+    let hold_periods = (WATCHDOG.1 / PERIOD).round() as u64;
+    let ticks = |t: &serde_json::Value| t["tick"].as_u64().expect("a tick");
+    assert_eq!(ticks(hold) - ticks(repeat), u64::from(WATCHDOG.0), "{plant:#}");
+    assert_eq!(ticks(damp) - ticks(hold), hold_periods, "{plant:#}");
+    // Wall time: one command timeout, the repeats at one period each, the hold at once.
+    let wall = damp["wall_since_last_command"].as_f64().expect("seconds");
+    let bound = COMMAND_TIMEOUT + f64::from(WATCHDOG.0 + 1) * PERIOD + 0.5;
+    assert!(wall < bound, "damping began {wall} s after the last command (bound {bound} s)");
+    assert!(output.contains("-> damp"), "the bridge says so: {output}");
+}
+
+#[test]
+fn ten_percent_loss_and_5_ms_latency_are_counted_and_survived() {
+    let dir = scratch("loss");
+    let bridge = Bridge::start(&dir, &["--loss", "0.1", "--delay", "0.005", "--seed", "7"]);
+    let out = dir.join("run");
+    let status = sotc("examples/sway.sot", bridge.port, &out, &["--duration", "1.5"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .expect("sotc runs");
+    let (plant, output) = bridge.finish();
+    assert!(status.success(), "sotc failed; bridge:\n{output}");
+    assert_eq!(plant["fell"], false, "{plant:#}");
+    let dropped = plant["dropped_by_fault_injection"].as_u64().unwrap();
+    assert!(dropped > 10, "{plant:#}");
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("summary.json")).expect("the run's summary"),
+    )
+    .expect("JSON");
+    let link = &summary["link"];
+    assert!(link["commands_missed"].as_u64().unwrap() > 0, "{link:#}");
+    assert!(
+        link["round_trip_median_us"].as_f64().unwrap() > 5000.0,
+        "the 5 ms latency shows in the round trip: {link:#}"
+    );
+}
