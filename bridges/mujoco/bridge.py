@@ -86,6 +86,8 @@ class Plant:
         floor.name = "floor"
         floor.type = mujoco.mjtGeom.mjGEOM_PLANE
         floor.size = [0, 0, 1]
+        floor.contype = 0
+        floor.conaffinity = 1
         floor.friction = [friction, 0.005, 0.0001]
         self.feet = []
         for frame, (length, width) in feet:
@@ -98,8 +100,8 @@ class Plant:
             box.size = [length / 2, width / 2, 0.005]
             box.pos = [0, 0, 0.005]  # the bottom face on the sole plane
             box.friction = [friction, 0.005, 0.0001]
-            box.contype = 1
-            box.conaffinity = 1
+            box.contype = 1  # touches the floor, not the other sole
+            box.conaffinity = 0
             self.feet.append((frame, length, width))
         self.model = spec.compile()
         self.data = mujoco.MjData(self.model)

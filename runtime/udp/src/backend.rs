@@ -235,7 +235,9 @@ impl UdpBackend {
                             Incoming::Stopped(reason) => {
                                 self.report.ended = Some(reason.describe().to_string());
                             }
-                            Incoming::State { .. } => self.note_rung(),
+                            Incoming::State { .. } => {
+                                self.note_rung();
+                            }
                             Incoming::Nothing => {}
                         }
                     }
