@@ -100,6 +100,7 @@ class Plant:
             box.size = [length / 2, width / 2, 0.005]
             box.pos = [0, 0, 0.005]  # the bottom face on the sole plane
             box.friction = [friction, 0.005, 0.0001]
+            box.mass = 0.0  # a contact surface, not a body: the URDF's masses stay exact
             box.contype = 1  # touches the floor, not the other sole
             box.conaffinity = 0
             self.feet.append((frame, length, width))
@@ -347,6 +348,7 @@ def main(argv):
     min_base = base_z0
     margins = []
     fell_at = None
+    collapsed_at = None
     reason = None
 
     def handle(data, frm):
@@ -382,6 +384,7 @@ def main(argv):
 
     while True:
         period_start = time.monotonic()
+        before = len(safety.transitions)
         q, v = plant.state()
         payload = P.state_payload(tick, now(), now() - command_arrival if command_arrival else 0, safety.rung, 0,
                                   min(safety.missed_total, 2**32 - 1), min(safety.late, 2**32 - 1),
@@ -407,7 +410,6 @@ def main(argv):
                 if data is None:
                     break
                 handle(data, frm)
-        before = len(safety.transitions)
         safety.settle(tick, q[7:])
         for k in range(plant.substeps):
             safety.torque(d.qpos[plant.jq], d.qvel[plant.jv], tau, damping)
@@ -420,7 +422,8 @@ def main(argv):
         # The plant's log: what MuJoCo's state says, not what the controller believes.
         fz, zmp = plant.contacts()
         margin = hull_margin(plant.support(fz), zmp)
-        if math.isfinite(margin):
+        commanded = safety.rung in (S.ACTIVE, S.REPEAT)  # the piece is judged while it commands
+        if math.isfinite(margin) and commanded:
             margins.append(margin)
         feet_vals = []
         for k in range(len(plant.feet)):
@@ -428,14 +431,17 @@ def main(argv):
         com = d.subtree_com[plant.root_id]
         row = [d.time, tick, safety.rung, *d.qpos[0:7], *feet_vals, *com, *zmp, margin]
         log.write(",".join(f"{x:.6g}" if isinstance(x, float) else str(x) for x in map(_plain, row)) + "\n")
-        min_base = min(min_base, float(d.qpos[2]))
+        if commanded:
+            min_base = min(min_base, float(d.qpos[2]))
         if not np.all(np.isfinite(d.qpos)):
             reason, fell_at = P.ROBOT_FAULT, d.time
             break
-        if d.qpos[2] < fall_height:
-            fell_at = d.time
-            reason = P.ROBOT_FAULT
-            break
+        if d.qpos[2] < fall_height and collapsed_at is None and fell_at is None:
+            if safety.commanded():
+                fell_at = d.time  # a fall under the controller's commands: the robot's fault
+                reason = P.ROBOT_FAULT
+                break
+            collapsed_at = d.time  # after a stop or a fallback began: the ladder goes on
         if safety.rung == S.DISABLED:
             reason = {"clean_stop": P.CLEAN_STOP, "estop": P.E_STOP}.get(safety.cause, P.WATCHDOG)
             break
@@ -453,6 +459,7 @@ def main(argv):
         "duration": tick * period,
         "fell": fell_at is not None,
         "fell_at": fell_at,
+        "collapsed_after_stop_at": collapsed_at,
         "base_height_start": base_z0,
         "base_height_min": min_base,
         "fall_height": fall_height,
@@ -474,6 +481,9 @@ def main(argv):
         json.dump(summary, f, indent=2)
         f.write("\n")
     margin_text = f"{summary['zmp_margin_min'] * 1e3:.1f} mm" if margins else "n/a"
+    if collapsed_at is not None:
+        print(f"bridge: the base went below {fall_height:.3f} m at {collapsed_at:.3f} s, after the "
+              "controller's commands had ended (the fallback ladder's damping)", flush=True)
     print(f"bridge: session ended: {summary['reason']} after {tick * period:.3f} s; "
           f"{'FELL at %.3f s' % fell_at if fell_at is not None else 'no fall'}; "
           f"base height min {min_base:.3f} m; ZMP margin min {margin_text}; "

@@ -279,17 +279,17 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
     };
     let mut progress = Progress::new(cycles);
     let mut completed = 0;
-    let observe = |_: &_| {
+    let mut observe = || {
         completed += 1;
         progress.cycle(completed);
     };
     let (summary, link) = match &mut backend {
         Backend::Sim(sim) => (
-            session.run(sim.as_mut(), options, Some(&mut log), stop, observe),
+            session.run(sim.as_mut(), options, Some(&mut log), stop, |_| observe()),
             None,
         ),
         Backend::Udp(udp) => {
-            let summary = session.run(udp.as_mut(), options, Some(&mut log), stop, observe);
+            let summary = session.run(udp.as_mut(), options, Some(&mut log), stop, |_| observe());
             // The end of the piece, Ctrl-C or an error: the robot is asked for a clean stop.
             let link = udp.stop(std::time::Duration::from_secs(5));
             (summary, Some(link))
@@ -387,9 +387,7 @@ fn connect(
         }
         None => {}
     }
-    let (q_start, _) = session
-        .start_state()
-        .map_err(|e| fail(1, Report::new(e)))?;
+    let (q_start, _) = session.start_state().map_err(|e| fail(1, Report::new(e)))?;
     let schedule = session.schedule();
     sot_udp::UdpBackend::connect(
         session.model(),

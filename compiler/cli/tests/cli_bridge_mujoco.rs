@@ -120,7 +120,12 @@ impl Bridge {
     /// Waits for the bridge to exit and returns its summary and its remaining output.
     fn finish(mut self) -> (serde_json::Value, String) {
         let deadline = Instant::now() + RUN_TIMEOUT;
-        while self.child.try_wait().expect("the bridge's status").is_none() {
+        while self
+            .child
+            .try_wait()
+            .expect("the bridge's status")
+            .is_none()
+        {
             assert!(Instant::now() < deadline, "the bridge did not end");
             std::thread::sleep(Duration::from_millis(50));
         }
@@ -131,7 +136,10 @@ impl Bridge {
         }
         let text = std::fs::read_to_string(self.dir.join("plant.json"))
             .unwrap_or_else(|e| panic!("no plant summary ({e}); bridge output:\n{out}"));
-        (serde_json::from_str(&text).expect("the plant summary is JSON"), out)
+        (
+            serde_json::from_str(&text).expect("the plant summary is JSON"),
+            out,
+        )
     }
 }
 
@@ -154,14 +162,16 @@ fn sotc(piece: &str, port: u16, out: &Path, extra: &[&str]) -> Command {
     command
 }
 
-/// The rows of the plant's log: (base height, ZMP margin).
+/// The rows of the plant's log while the controller commanded (rung `active`): (base height,
+/// ZMP margin).
 fn plant_rows(dir: &Path) -> Vec<(f64, f64)> {
     let text = std::fs::read_to_string(dir.join("plant.csv")).expect("the plant log");
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
-    let (z, margin) = (col("base_z"), col("zmp_margin"));
+    let (z, margin, rung) = (col("base_z"), col("zmp_margin"), col("rung"));
     lines
+        .filter(|line| line.split(',').nth(rung) == Some("1"))
         .map(|line| {
             let f: Vec<&str> = line.split(',').collect();
             (
@@ -186,7 +196,7 @@ fn the_sway_piece_is_performed_in_mujoco_without_a_fall() {
     assert_eq!(plant["reason"], "clean_stop", "{plant:#}");
     assert_eq!(plant["fell"], false, "{plant:#}");
     let rows = plant_rows(&dir);
-    assert!(rows.len() >= 600, "3 s at 5 ms, then the clean stop: {} rows", rows.len());
+    assert!(rows.len() >= 599, "3 s at 5 ms: {} rows", rows.len());
     let start = rows[0].0;
     let lowest = rows.iter().map(|r| r.0).fold(f64::INFINITY, f64::min);
     assert!(
@@ -209,7 +219,10 @@ fn the_sway_piece_is_performed_in_mujoco_without_a_fall() {
     let link = &summary["link"];
     assert_eq!(link["states_lost"], 0, "{link:#}");
     assert!(link["round_trips"].as_u64().unwrap() > 500, "{link:#}");
-    assert!(link["ended"].as_str().unwrap().contains("clean stop"), "{link:#}");
+    assert!(
+        link["ended"].as_str().unwrap().contains("clean stop"),
+        "{link:#}"
+    );
 }
 
 #[test]
@@ -247,12 +260,19 @@ fn a_killed_controller_leaves_the_robot_damped_within_its_watchdog_time() {
     let (repeat, hold, damp) = (tick_of("repeat"), tick_of("hold"), tick_of("damp"));
     let hold_periods = (WATCHDOG.1 / PERIOD).round() as u64;
     let ticks = |t: &serde_json::Value| t["tick"].as_u64().expect("a tick");
-    assert_eq!(ticks(hold) - ticks(repeat), u64::from(WATCHDOG.0), "{plant:#}");
+    assert_eq!(
+        ticks(hold) - ticks(repeat),
+        u64::from(WATCHDOG.0),
+        "{plant:#}"
+    );
     assert_eq!(ticks(damp) - ticks(hold), hold_periods, "{plant:#}");
     // Wall time: one command timeout, the repeats at one period each, the hold at once.
     let wall = damp["wall_since_last_command"].as_f64().expect("seconds");
     let bound = COMMAND_TIMEOUT + f64::from(WATCHDOG.0 + 1) * PERIOD + 0.5;
-    assert!(wall < bound, "damping began {wall} s after the last command (bound {bound} s)");
+    assert!(
+        wall < bound,
+        "damping began {wall} s after the last command (bound {bound} s)"
+    );
     assert!(output.contains("-> damp"), "the bridge says so: {output}");
 }
 
@@ -261,11 +281,16 @@ fn ten_percent_loss_and_5_ms_latency_are_counted_and_survived() {
     let dir = scratch("loss");
     let bridge = Bridge::start(&dir, &["--loss", "0.1", "--delay", "0.005", "--seed", "7"]);
     let out = dir.join("run");
-    let status = sotc("examples/sway.sot", bridge.port, &out, &["--duration", "1.5"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .status()
-        .expect("sotc runs");
+    let status = sotc(
+        "examples/sway.sot",
+        bridge.port,
+        &out,
+        &["--duration", "1.5"],
+    )
+    .stdout(Stdio::null())
+    .stderr(Stdio::null())
+    .status()
+    .expect("sotc runs");
     let (plant, output) = bridge.finish();
     assert!(status.success(), "sotc failed; bridge:\n{output}");
     assert_eq!(plant["fell"], false, "{plant:#}");

@@ -5,14 +5,14 @@ use std::net::{SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};
 
 use nalgebra::DVector;
-use sot_bridge::envelope::MAX_DATAGRAM;
-use sot_bridge::message::{Mode, Start, MODE_TORQUE};
-use sot_bridge::{ControllerSide, Incoming, Key, Reason, Rung};
+use sot_backend::FallWatch;
 use sot_backend::{
     Backend, BackendError, BackendInfo, Command, CommandMode, FaultCounts, FaultKind, RobotState,
 };
+use sot_bridge::envelope::MAX_DATAGRAM;
+use sot_bridge::message::{Mode, Start, MODE_TORQUE};
+use sot_bridge::{ControllerSide, Incoming, Key, Reason, Rung};
 use sot_model::model::Model;
-use sot_backend::FallWatch;
 
 use crate::error::UdpError;
 use crate::link::{rung_name, FallbackEvent, LinkReport};
@@ -119,7 +119,9 @@ impl UdpBackend {
             let _ = socket.send(&tx[..n]);
             let retry = Instant::now() + Duration::from_millis(200);
             loop {
-                let left = retry.min(deadline).saturating_duration_since(Instant::now());
+                let left = retry
+                    .min(deadline)
+                    .saturating_duration_since(Instant::now());
                 if left.is_zero() {
                     if Instant::now() >= deadline {
                         return Err(no_robot());
@@ -157,7 +159,9 @@ impl UdpBackend {
         let mut joint_q = Vec::with_capacity(announce.joints.len());
         let mut joint_v = Vec::with_capacity(announce.joints.len());
         for limits in &announce.joints {
-            let id = model.joint_id(&limits.name).expect("checked by check_announce");
+            let id = model
+                .joint_id(&limits.name)
+                .expect("checked by check_announce");
             joint_q.push(model.joint(id).idx_q);
             joint_v.push(model.joint(id).idx_v);
         }
@@ -381,7 +385,12 @@ impl Backend for UdpBackend {
                 state.v[iv + k] = s.v[k];
             }
         }
-        for (k, (&iq, &iv)) in self.joint_q.iter().zip(&self.info.actuated_v_index).enumerate() {
+        for (k, (&iq, &iv)) in self
+            .joint_q
+            .iter()
+            .zip(&self.info.actuated_v_index)
+            .enumerate()
+        {
             state.q[iq] = s.q[base_len + k];
             state.v[iv] = s.v[s.v.len() - nj + k];
         }
@@ -390,9 +399,9 @@ impl Backend for UdpBackend {
         }
         if let Some(imu) = state.imu.as_mut() {
             let m = &s.imu;
-            imu.orientation = nalgebra::UnitQuaternion::from_quaternion(
-                nalgebra::Quaternion::new(m[3], m[0], m[1], m[2]),
-            );
+            imu.orientation = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                m[3], m[0], m[1], m[2],
+            ));
             imu.angular_velocity = nalgebra::Vector3::new(m[4], m[5], m[6]);
             imu.linear_acceleration = nalgebra::Vector3::new(m[7], m[8], m[9]);
         }

@@ -28,7 +28,10 @@ pub enum UdpError {
         seconds: f64,
     },
     /// The robot's joints are not the schedule's.
-    #[error("the robot's joints differ from the schedule's robot: {}", describe_joints(missing, extra))]
+    #[error(
+        "the robot's joints differ from the schedule's robot: {}",
+        describe_joints(missing, extra)
+    )]
     #[diagnostic(
         code(sot::udp::joint_mismatch),
         help("connect the robot the piece was compiled for, or recompile the piece against the robot's URDF")
@@ -40,7 +43,9 @@ pub enum UdpError {
         extra: Vec<String>,
     },
     /// The robot runs at another period.
-    #[error("the robot runs at a period of {robot} s but the schedule's control period is {schedule} s")]
+    #[error(
+        "the robot runs at a period of {robot} s but the schedule's control period is {schedule} s"
+    )]
     #[diagnostic(
         code(sot::udp::period_mismatch),
         help("start the bridge with the schedule's period (`--period`), or compile the piece for the robot's")
@@ -64,7 +69,9 @@ pub enum UdpError {
         schedule: String,
     },
     /// The robot's base or sizes differ.
-    #[error("the robot has nq = {robot_nq}, nv = {robot_nv}, the schedule's robot nq = {nq}, nv = {nv}")]
+    #[error(
+        "the robot has nq = {robot_nq}, nv = {robot_nv}, the schedule's robot nq = {nq}, nv = {nv}"
+    )]
     #[diagnostic(
         code(sot::udp::size_mismatch),
         help("a free-flyer robot announces 7 + n configuration and 6 + n velocity entries; compile the piece with the robot's base")

@@ -9,11 +9,11 @@ use std::net::{SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};
 
 use nalgebra::DVector;
+use sot_backend::FallWatch;
+use sot_backend::{Backend, Command, CommandMode, RobotState};
 use sot_bridge::envelope::MAX_DATAGRAM;
 use sot_bridge::message::{Announce, JointLimits, Watchdog, MODE_TORQUE};
 use sot_bridge::{Cause, FallbackGains, Key, Phase, Reason, Received, RobotSide, Transition};
-use sot_backend::{Backend, Command, CommandMode, RobotState};
-use sot_backend::FallWatch;
 use sot_sim::Simulator;
 
 /// How the simulator robot paces its periods.
@@ -195,10 +195,22 @@ pub fn serve(
         let period_start = Instant::now();
         sim.read_state(&mut state)
             .map_err(|e| std::io::Error::other(e.to_string()))?;
-        to_robot(&state, base, &joint_q, &info.actuated_v_index, &mut q_robot, &mut v_robot);
+        to_robot(
+            &state,
+            base,
+            &joint_q,
+            &info.actuated_v_index,
+            &mut q_robot,
+            &mut v_robot,
+        );
         robot.state.q.copy_from_slice(&q_robot);
         robot.state.v.copy_from_slice(&v_robot);
-        for (chunk, w) in robot.state.wrenches.chunks_exact_mut(6).zip(&state.wrenches) {
+        for (chunk, w) in robot
+            .state
+            .wrenches
+            .chunks_exact_mut(6)
+            .zip(&state.wrenches)
+        {
             chunk.copy_from_slice(w.as_slice());
         }
         if let Some(m) = robot.seal_state(now(), &mut tx) {
@@ -209,8 +221,10 @@ pub fn serve(
             Pace::Lockstep => period_start + options.command_timeout,
             Pace::Wall => period_start + period,
         };
-        let commanded = matches!(robot.safety.rung(), sot_bridge::Rung::Active | sot_bridge::Rung::Repeat)
-            && robot.safety.cause().is_none();
+        let commanded = matches!(
+            robot.safety.rung(),
+            sot_bridge::Rung::Active | sot_bridge::Rung::Repeat
+        ) && robot.safety.cause().is_none();
         let mut got = false;
         while commanded && !got {
             let left = wait_end.saturating_duration_since(Instant::now());

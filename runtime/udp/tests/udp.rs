@@ -91,7 +91,9 @@ fn the_cycle_does_not_allocate_and_the_clean_stop_ends_both_sides() {
     assert_eq!(report.commands, 170);
     assert_eq!(report.commands_missed, 0, "{report:?}");
     assert!(report.round_trips >= 160, "{report:?}");
-    assert!(report.round_trip_median_us > 0.0 && report.round_trip_max_us >= report.round_trip_p99_us);
+    assert!(
+        report.round_trip_median_us > 0.0 && report.round_trip_max_us >= report.round_trip_p99_us
+    );
     assert!(report.rejected.is_empty(), "{report:?}");
     assert!(
         report.ended.as_deref().unwrap_or("").contains("clean stop"),
@@ -107,20 +109,14 @@ fn the_cycle_does_not_allocate_and_the_clean_stop_ends_both_sides() {
 fn a_robot_with_another_period_is_refused() {
     let (addr, robot) = robot();
     let sim = arm_sim();
-    let error = UdpBackend::connect(
-        sim.model(),
-        "",
-        0.002,
-        sim.q(),
-        &UdpOptions::new(addr, 10),
-    )
-    .expect_err("the periods differ");
-    assert!(
-        matches!(error, UdpError::PeriodMismatch { .. }),
-        "{error}"
-    );
+    let error = UdpBackend::connect(sim.model(), "", 0.002, sim.q(), &UdpOptions::new(addr, 10))
+        .expect_err("the periods differ");
+    assert!(matches!(error, UdpError::PeriodMismatch { .. }), "{error}");
     assert!(error.to_string().contains("0.005"), "{error}");
-    assert_eq!(robot.join().expect("the robot thread").reason, Reason::Mismatch);
+    assert_eq!(
+        robot.join().expect("the robot thread").reason,
+        Reason::Mismatch
+    );
 }
 
 #[test]
@@ -132,6 +128,12 @@ fn a_robot_with_other_joints_is_refused_by_name() {
         .expect_err("the joints differ");
     let text = error.to_string();
     assert!(matches!(error, UdpError::JointMismatch { .. }), "{text}");
-    assert!(text.contains("l_knee"), "names a joint the robot lacks: {text}");
-    assert_eq!(robot.join().expect("the robot thread").reason, Reason::Mismatch);
+    assert!(
+        text.contains("l_knee"),
+        "names a joint the robot lacks: {text}"
+    );
+    assert_eq!(
+        robot.join().expect("the robot thread").reason,
+        Reason::Mismatch
+    );
 }
