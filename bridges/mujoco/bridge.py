@@ -49,7 +49,8 @@ def parse_args(argv):
     p.add_argument("--fall-height", type=float, default=None,
                    help="base height under which the robot has fallen (default: half the start height)")
     p.add_argument("--handshake-timeout", type=float, default=60.0)
-    p.add_argument("--loss", type=float, default=0.0, help="fault injection: drop this share of received datagrams")
+    p.add_argument("--loss", type=float, default=0.0,
+                   help="fault injection: drop this share of the datagrams received and of the states sent")
     p.add_argument("--delay", type=float, default=0.0, help="fault injection: extra latency before each state (s)")
     p.add_argument("--seed", type=int, default=1, help="seed of the fault injection")
     return p.parse_args(argv)
@@ -227,8 +228,13 @@ class Link:
         return data, peer
 
     def send(self, data, peer, delayed=False):
+        """Sends a datagram; a state (`delayed`) after the injected latency, or not at all with
+        the injected loss."""
         if delayed and self.delay:
             time.sleep(self.delay)
+        if delayed and self.loss and self.rng.random() < self.loss:
+            self.dropped += 1
+            return
         try:
             self.sock.sendto(data, peer)
         except OSError:
@@ -391,10 +397,10 @@ def main(argv):
                                   q, v, [math.nan] * n, [])
         link.send(sealer.seal(P.STATE, now(), peer_t, payload), peer, delayed=True)
         if safety.commanded():
-            if args.pace == "wall" or safety.rung == S.REPEAT:
+            if args.pace == "wall":
                 wait_end = period_start + period
             else:
-                wait_end = period_start + args.command_timeout
+                wait_end = time.monotonic() + args.command_timeout
             while True:
                 left = wait_end - time.monotonic()
                 if left <= 0:

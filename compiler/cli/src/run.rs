@@ -242,6 +242,14 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
         BackendKind::Sim => Backend::Sim(Box::new(
             session.simulator().map_err(|e| fail(1, Report::new(e)))?,
         )),
+        BackendKind::Udp(_) if matches!(args.mode, Mode::Position) => {
+            return Err(fail(
+                2,
+                Report::msg(
+                    "`--mode position` is not available with `--backend udp://`: the UDP backend sends joint torques\n  help: drop `--mode position`",
+                ),
+            ));
+        }
         BackendKind::Udp(addr) => Backend::Udp(Box::new(connect(
             &session,
             addr,

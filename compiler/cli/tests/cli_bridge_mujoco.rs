@@ -1,7 +1,8 @@
 //! End to end through the robot bridge: `sotc run --backend udp://…` drives MuJoCo behind
 //! `bridges/mujoco/bridge.py`, and the run is judged from the plant's own log and summary, not
 //! from the controller's belief. Faults: a killed controller (the robot must damp within its
-//! watchdog time), datagram loss with extra latency.
+//! watchdog time), datagram loss with extra latency. The bridge runs in lockstep, so a loaded
+//! machine slows the test down but does not make the controller miss its periods.
 //!
 //! These tests need Python 3 with the `mujoco` package (`bridges/mujoco/requirements.txt`, which
 //! `.ci/run` installs); without it they fail and say how to install it.
@@ -266,9 +267,9 @@ fn a_killed_controller_leaves_the_robot_damped_within_its_watchdog_time() {
         "{plant:#}"
     );
     assert_eq!(ticks(damp) - ticks(hold), hold_periods, "{plant:#}");
-    // Wall time: one command timeout, the repeats at one period each, the hold at once.
+    // Wall time: in lockstep, one command timeout per missed period, then the hold at once.
     let wall = damp["wall_since_last_command"].as_f64().expect("seconds");
-    let bound = COMMAND_TIMEOUT + f64::from(WATCHDOG.0 + 1) * PERIOD + 0.5;
+    let bound = COMMAND_TIMEOUT * f64::from(WATCHDOG.0 + 1) + 0.5;
     assert!(
         wall < bound,
         "damping began {wall} s after the last command (bound {bound} s)"
@@ -279,7 +280,20 @@ fn a_killed_controller_leaves_the_robot_damped_within_its_watchdog_time() {
 #[test]
 fn ten_percent_loss_and_5_ms_latency_are_counted_and_survived() {
     let dir = scratch("loss");
-    let bridge = Bridge::start(&dir, &["--loss", "0.1", "--delay", "0.005", "--seed", "7"]);
+    // A lost command costs one command timeout in lockstep: a short one keeps the test short.
+    let bridge = Bridge::start(
+        &dir,
+        &[
+            "--loss",
+            "0.1",
+            "--delay",
+            "0.005",
+            "--seed",
+            "7",
+            "--command-timeout",
+            "0.05",
+        ],
+    );
     let out = dir.join("run");
     let status = sotc(
         "examples/sway.sot",
@@ -302,6 +316,11 @@ fn ten_percent_loss_and_5_ms_latency_are_counted_and_survived() {
     .expect("JSON");
     let link = &summary["link"];
     assert!(link["commands_missed"].as_u64().unwrap() > 0, "{link:#}");
+    assert!(link["states_lost"].as_u64().unwrap() > 0, "{link:#}");
+    assert!(
+        link["ended"].as_str().unwrap().contains("clean stop"),
+        "the run survived the loss to its end: {link:#}"
+    );
     assert!(
         link["round_trip_median_us"].as_f64().unwrap() > 5000.0,
         "the 5 ms latency shows in the round trip: {link:#}"
