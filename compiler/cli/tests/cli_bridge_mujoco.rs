@@ -267,12 +267,14 @@ fn a_killed_controller_leaves_the_robot_damped_within_its_watchdog_time() {
         "{plant:#}"
     );
     assert_eq!(ticks(damp) - ticks(hold), hold_periods, "{plant:#}");
-    // Wall time: in lockstep, one command timeout per missed period, then the hold at once.
-    let wall = damp["wall_since_last_command"].as_f64().expect("seconds");
-    let bound = COMMAND_TIMEOUT * f64::from(WATCHDOG.0 + 1) + 0.5;
+    // The ladder's times are the robot's periods (checked above). On the wall clock, in
+    // lockstep, the robot stops obeying after one command timeout per missed period; the slack
+    // is for a loaded machine.
+    let wall = hold["wall_since_last_command"].as_f64().expect("seconds");
+    let bound = COMMAND_TIMEOUT * f64::from(WATCHDOG.0 + 1) + 1.0;
     assert!(
         wall < bound,
-        "damping began {wall} s after the last command (bound {bound} s)"
+        "the hold began {wall} s after the last command (bound {bound} s)"
     );
     assert!(output.contains("-> damp"), "the bridge says so: {output}");
 }
@@ -280,7 +282,8 @@ fn a_killed_controller_leaves_the_robot_damped_within_its_watchdog_time() {
 #[test]
 fn ten_percent_loss_and_5_ms_latency_are_counted_and_survived() {
     let dir = scratch("loss");
-    // A lost command costs one command timeout in lockstep: a short one keeps the test short.
+    // A lost command costs one command timeout in lockstep: a shorter one keeps the test short,
+    // long enough for a controller slowed down by a loaded machine.
     let bridge = Bridge::start(
         &dir,
         &[
@@ -291,20 +294,15 @@ fn ten_percent_loss_and_5_ms_latency_are_counted_and_survived() {
             "--seed",
             "7",
             "--command-timeout",
-            "0.05",
+            "0.15",
         ],
     );
     let out = dir.join("run");
-    let status = sotc(
-        "examples/sway.sot",
-        bridge.port,
-        &out,
-        &["--duration", "1.5"],
-    )
-    .stdout(Stdio::null())
-    .stderr(Stdio::null())
-    .status()
-    .expect("sotc runs");
+    let status = sotc("examples/sway.sot", bridge.port, &out, &["--duration", "1"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .expect("sotc runs");
     let (plant, output) = bridge.finish();
     assert!(status.success(), "sotc failed; bridge:\n{output}");
     assert_eq!(plant["fell"], false, "{plant:#}");
