@@ -327,9 +327,7 @@ fn model_state(
     let mut q = DVector::zeros(nq);
     let offset = nq - joint_q.len();
     if let Some((iq, _)) = base {
-        for k in 0..7 {
-            q[iq + k] = q_robot[k];
-        }
+        q.as_mut_slice()[iq..iq + 7].copy_from_slice(&q_robot[..7]);
     }
     for (k, &iq) in joint_q.iter().enumerate() {
         q[iq] = q_robot[offset + k];
@@ -348,12 +346,8 @@ fn to_robot(
 ) {
     let (oq, ov) = (q.len() - joint_q.len(), v.len() - joint_v.len());
     if let Some((iq, iv)) = base {
-        for k in 0..7 {
-            q[k] = state.q[iq + k];
-        }
-        for k in 0..6 {
-            v[k] = state.v[iv + k];
-        }
+        q[..7].copy_from_slice(&state.q.as_slice()[iq..iq + 7]);
+        v[..6].copy_from_slice(&state.v.as_slice()[iv..iv + 6]);
     }
     for (k, (&iq, &iv)) in joint_q.iter().zip(joint_v).enumerate() {
         q[oq + k] = state.q[iq];
