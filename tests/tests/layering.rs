@@ -65,6 +65,7 @@ const GRAPH: &[(&str, &[&str])] = &[
     ),
     ("runtime/testkit", &["sot-model"]),
     ("compiler/core", &["sot-lang", "sot-model", "sot-schedule"]),
+    ("compiler/lsp", &["sot-lang", "sot-compiler", "sot-model"]),
 ];
 
 /// The crates at the top of the graph, which may use any crate below them.

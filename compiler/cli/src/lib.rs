@@ -14,6 +14,7 @@ mod explain;
 mod fmt;
 mod hqp;
 mod load;
+mod lsp;
 mod model;
 mod progress;
 mod row_writer;
@@ -39,6 +40,8 @@ enum Command {
     Fmt(fmt::Args),
     /// Print the long explanation of a diagnostic code.
     Explain(explain::Args),
+    /// Serve the Language Server Protocol on stdin and stdout, for editors.
+    Lsp(lsp::Args),
     /// Inspect, evaluate and benchmark a robot model loaded from URDF.
     #[command(subcommand)]
     Model(model::Command),
@@ -62,6 +65,7 @@ pub fn main() -> ExitCode {
         Command::Compile(args) => compile::run(args),
         Command::Fmt(args) => fmt::run(args),
         Command::Explain(args) => explain::run(args),
+        Command::Lsp(args) => lsp::run(args),
         Command::Model(command) => model::run(command),
         Command::Hqp(command) => hqp::run(command),
         Command::Run(args) => run::run(args),

@@ -16,8 +16,6 @@ use crate::robot::{LoadProblem, LoadedRobot};
 pub struct Analysis {
     /// The items that parsed (with the standard library's items when the piece parsed).
     pub piece: Piece,
-    /// Whether the piece parsed without a syntax error.
-    pub parsed: bool,
     /// Every problem, sorted by place.
     pub problems: Vec<Problem>,
     /// Why the robot could not be loaded, at the span of the URDF path.
@@ -40,14 +38,11 @@ pub fn analyze(
     cached: Option<LoadedRobot>,
 ) -> Analysis {
     let checked = sot_compiler::check_source(source);
-    let parsed = !checked
-        .problems
-        .iter()
-        .any(|problem| matches!(problem, Problem::Syntax(_)));
     let index = Index::new(&checked.piece, source);
-    let piece_dir = path
-        .and_then(Path::parent)
-        .map_or_else(|| std::env::current_dir().unwrap_or_default(), Path::to_path_buf);
+    let piece_dir = path.and_then(Path::parent).map_or_else(
+        || std::env::current_dir().unwrap_or_default(),
+        Path::to_path_buf,
+    );
     let mut files = Vec::new();
     let mut load_problem = None;
     let robot = robot_request(&checked.piece).and_then(|request| {
@@ -65,7 +60,6 @@ pub fn analyze(
             items: Vec::new(),
             span: checked.piece.span,
         },
-        parsed,
         problems: Vec::new(),
         load_problem,
         robot: None,
@@ -77,8 +71,8 @@ pub fn analyze(
             let mut named = BTreeMap::new();
             for name in files_named(&checked.piece) {
                 let file = piece_dir.join(&name);
-                let bytes = std::fs::read(&file)
-                    .map_err(|error| format!("cannot read `{name}`: {error}"));
+                let bytes =
+                    std::fs::read(&file).map_err(|error| format!("cannot read `{name}`: {error}"));
                 analysis.files.push(file);
                 named.insert(
                     name.clone(),

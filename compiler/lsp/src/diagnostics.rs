@@ -81,7 +81,9 @@ fn diagnostic(
         } else {
             DiagnosticSeverity::WARNING
         }),
-        code: problem.code().map(|code| NumberOrString::String(code.to_string())),
+        code: problem
+            .code()
+            .map(|code| NumberOrString::String(code.to_string())),
         source: Some("sotc".to_string()),
         message,
         related_information: (!related.is_empty()).then_some(related),

@@ -253,7 +253,9 @@ impl Index {
 
     fn visit_position(&mut self, position: &StackPosition) {
         match position {
-            StackPosition::Before(name) | StackPosition::After(name) | StackPosition::With(name) => {
+            StackPosition::Before(name)
+            | StackPosition::After(name)
+            | StackPosition::With(name) => {
                 self.uses.push(name.clone());
             }
             StackPosition::AtLevel(expr) => self.visit_expr(expr),

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use sot_compiler::lower::robot::UrdfIndex;
 use sot_compiler::lower::RobotRequest;
-use sot_runtime::model::{BaseKind, Model};
+use sot_model::model::{BaseKind, Model};
 
 /// A URDF loaded as a model, with its text and index.
 pub struct LoadedRobot {
@@ -68,7 +68,10 @@ impl LoadedRobot {
                 return Err(LoadProblem {
                     path,
                     message: format!("the URDF `{}` does not load: {error}", request.urdf),
-                    help: format!("`sotc model info {}` shows the problem in full", request.urdf),
+                    help: format!(
+                        "`sotc model info {}` shows the problem in full",
+                        request.urdf
+                    ),
                 })
             }
         };
@@ -106,7 +109,7 @@ impl LoadedRobot {
         self.model
             .frames
             .iter()
-            .filter(|frame| frame.kind == sot_runtime::model::FrameKind::Body)
+            .filter(|frame| frame.kind == sot_model::model::FrameKind::Body)
             .map(|frame| frame.name.as_str())
             .collect()
     }

@@ -13,14 +13,15 @@ use lsp_types::notification::{
     DidSaveTextDocument, LogMessage, Notification as _, PublishDiagnostics,
 };
 use lsp_types::request::{
-    Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest, PrepareRenameRequest,
-    References, RegisterCapability, Rename, Request as _, SemanticTokensFullRequest,
+    Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest,
+    PrepareRenameRequest, References, RegisterCapability, Rename, Request as _,
+    SemanticTokensFullRequest,
 };
 use lsp_types::{
-    DidChangeTextDocumentParams, DidChangeWatchedFilesParams, DidChangeWatchedFilesRegistrationOptions,
-    DidCloseTextDocumentParams, DidOpenTextDocumentParams, FileSystemWatcher, GlobPattern,
-    InitializeParams, LogMessageParams, MessageType, Position, PublishDiagnosticsParams,
-    Registration, RegistrationParams, Uri,
+    DidChangeTextDocumentParams, DidChangeWatchedFilesParams,
+    DidChangeWatchedFilesRegistrationOptions, DidCloseTextDocumentParams,
+    DidOpenTextDocumentParams, FileSystemWatcher, GlobPattern, InitializeParams, LogMessageParams,
+    MessageType, Position, PublishDiagnosticsParams, Registration, RegistrationParams, Uri,
 };
 use serde::de::DeserializeOwned;
 use serde_json::Value;
@@ -233,7 +234,11 @@ impl Server {
                 let params: lsp_types::RenameParams = params(request)?;
                 let position = params.text_document_position;
                 let document = self.fresh(&position.text_document.uri)?;
-                to_value(features::rename(document, position.position, &params.new_name))
+                to_value(features::rename(
+                    document,
+                    position.position,
+                    &params.new_name,
+                ))
             }
             SemanticTokensFullRequest::METHOD => {
                 let params: lsp_types::SemanticTokensParams = params(request)?;
@@ -249,9 +254,9 @@ impl Server {
 
     /// The open document `uri`.
     fn document(&self, uri: &Uri) -> Result<&Document, RequestError> {
-        self.documents.get(uri.as_str()).ok_or_else(|| {
-            RequestError::invalid(format!("`{}` is not open", uri.as_str()))
-        })
+        self.documents
+            .get(uri.as_str())
+            .ok_or_else(|| RequestError::invalid(format!("`{}` is not open", uri.as_str())))
     }
 
     /// The open document `uri`, analysed if it changed since its last analysis.
@@ -283,8 +288,9 @@ impl Server {
         };
         match notification.method.as_str() {
             DidOpenTextDocument::METHOD => {
-                let params: DidOpenTextDocumentParams =
-                    notification.extract(DidOpenTextDocument::METHOD).map_err(bad)?;
+                let params: DidOpenTextDocumentParams = notification
+                    .extract(DidOpenTextDocument::METHOD)
+                    .map_err(bad)?;
                 let document = params.text_document;
                 let key = document.uri.as_str().to_string();
                 self.documents.insert(
@@ -296,8 +302,9 @@ impl Server {
                 self.publish(&key);
             }
             DidChangeTextDocument::METHOD => {
-                let params: DidChangeTextDocumentParams =
-                    notification.extract(DidChangeTextDocument::METHOD).map_err(bad)?;
+                let params: DidChangeTextDocumentParams = notification
+                    .extract(DidChangeTextDocument::METHOD)
+                    .map_err(bad)?;
                 let key = params.text_document.uri.as_str().to_string();
                 let Some(document) = self.documents.get_mut(&key) else {
                     return Err(format!("ignored a change of `{key}`, which is not open"));
@@ -309,8 +316,9 @@ impl Server {
                 self.deadline = Some(Instant::now() + DEBOUNCE);
             }
             DidCloseTextDocument::METHOD => {
-                let params: DidCloseTextDocumentParams =
-                    notification.extract(DidCloseTextDocument::METHOD).map_err(bad)?;
+                let params: DidCloseTextDocumentParams = notification
+                    .extract(DidCloseTextDocument::METHOD)
+                    .map_err(bad)?;
                 let key = params.text_document.uri.as_str().to_string();
                 if let Some(document) = self.documents.remove(&key) {
                     if document.is_piece() {
@@ -321,8 +329,9 @@ impl Server {
             }
             DidSaveTextDocument::METHOD => {}
             DidChangeWatchedFiles::METHOD => {
-                let params: DidChangeWatchedFilesParams =
-                    notification.extract(DidChangeWatchedFiles::METHOD).map_err(bad)?;
+                let params: DidChangeWatchedFilesParams = notification
+                    .extract(DidChangeWatchedFiles::METHOD)
+                    .map_err(bad)?;
                 for change in params.changes {
                     self.dependents_changed(change.uri.as_str());
                 }
@@ -363,13 +372,17 @@ impl Server {
             document.dirty = false;
             return;
         }
-        let cached = document.analysis.as_mut().and_then(|analysis| analysis.robot.take());
+        let cached = document
+            .analysis
+            .as_mut()
+            .and_then(|analysis| analysis.robot.take());
         let path = document.path();
         let text = std::mem::take(&mut document.text);
         let documents = &self.documents;
         let read = |file: &Path| -> std::io::Result<String> {
             let open = documents.values().find(|open| {
-                open.path().is_some_and(|open_path| same_file(&open_path, file))
+                open.path()
+                    .is_some_and(|open_path| same_file(&open_path, file))
             });
             match open {
                 Some(open) => Ok(open.text.clone()),
@@ -446,7 +459,10 @@ fn to_value<T: serde::Serialize>(value: Result<T, RequestError>) -> Result<Value
 /// The parameters of a request, or an invalid-params error.
 fn params<P: DeserializeOwned>(request: &Request) -> Result<P, RequestError> {
     serde_json::from_value(request.params.clone()).map_err(|error| {
-        RequestError::invalid(format!("malformed `{}` parameters: {error}", request.method))
+        RequestError::invalid(format!(
+            "malformed `{}` parameters: {error}",
+            request.method
+        ))
     })
 }
 
@@ -462,10 +478,13 @@ pub fn run(connection: Connection) -> Result<(), Box<dyn std::error::Error + Sen
 
 /// Offsets of a position in a document, or an invalid-params error when it is past the end.
 pub fn offset_of(document: &Document, position: Position) -> Result<usize, RequestError> {
-    document.lines.offset(&document.text, position).ok_or_else(|| {
-        RequestError::invalid(format!(
-            "the position {}:{} is past the end of the document",
-            position.line, position.character
-        ))
-    })
+    document
+        .lines
+        .offset(&document.text, position)
+        .ok_or_else(|| {
+            RequestError::invalid(format!(
+                "the position {}:{} is past the end of the document",
+                position.line, position.character
+            ))
+        })
 }

@@ -63,10 +63,8 @@ impl StdModule {
     /// the system's temporary directory named by the compiler's version; `None` when it cannot
     /// be written.
     pub fn file(&self) -> Option<PathBuf> {
-        let directory = std::env::temp_dir().join(format!(
-            "sot-stdlib-{}",
-            env!("CARGO_PKG_VERSION")
-        ));
+        let directory =
+            std::env::temp_dir().join(format!("sot-stdlib-{}", env!("CARGO_PKG_VERSION")));
         let path = directory.join(format!("{}.sot", self.name));
         if std::fs::read_to_string(&path).ok().as_deref() == Some(self.source) {
             return Some(path);

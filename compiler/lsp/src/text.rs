@@ -48,7 +48,9 @@ impl LineIndex {
             .starts
             .get(line + 1)
             .map_or(text.len(), |&next| next - 1);
-        let line_text = text[start..end].strip_suffix('\r').unwrap_or(&text[start..end]);
+        let line_text = text[start..end]
+            .strip_suffix('\r')
+            .unwrap_or(&text[start..end]);
         let mut units = 0usize;
         for (index, character) in line_text.char_indices() {
             let width = character.len_utf16();

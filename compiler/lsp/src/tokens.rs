@@ -89,7 +89,10 @@ pub fn tokenize(source: &str) -> Vec<Token> {
             (TokenKind::Ident, length)
         } else if byte.is_ascii_digit() {
             (TokenKind::Number, number_length(rest))
-        } else if ["..", "::", "<=", ">="].iter().any(|op| rest.starts_with(op)) {
+        } else if ["..", "::", "<=", ">="]
+            .iter()
+            .any(|op| rest.starts_with(op))
+        {
             (TokenKind::Punct, 2)
         } else {
             let length = rest.chars().next().map_or(1, char::len_utf8);

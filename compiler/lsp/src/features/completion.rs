@@ -36,7 +36,10 @@ const PROPERTIES: &[(&str, &[(&str, &str)])] = &[
         &[
             ("size", "the sole's size, `23 cm x 13 cm`"),
             ("friction", "the friction coefficient"),
-            ("normal_force", "the range of the normal force, `5 N .. 800 N`"),
+            (
+                "normal_force",
+                "the range of the normal force, `5 N .. 800 N`",
+            ),
             ("points", "the contact points, for a polygon"),
         ],
     ),
@@ -109,9 +112,17 @@ pub fn complete(document: &Document, offset: usize) -> Vec<CompletionItem> {
             .map(|at| significant[at].text(source));
         return match base.and_then(|name| kind_of(document, name)) {
             Some(NameKind::Robot) => functions(&[
-                ("frame", "rb.frame(\"name\")", "a link or a fixed joint's frame"),
+                (
+                    "frame",
+                    "rb.frame(\"name\")",
+                    "a link or a fixed joint's frame",
+                ),
                 ("link", "rb.link(\"name\")", "a link"),
-                ("joints", "rb.joints(\"a\", \"b\")", "all joints, or the named ones"),
+                (
+                    "joints",
+                    "rb.joints(\"a\", \"b\")",
+                    "all joints, or the named ones",
+                ),
             ]),
             _ => keywords(&["x", "y", "z"]),
         };
@@ -233,7 +244,8 @@ fn urdf_names(document: &Document, source: &str, before: &[Token]) -> Vec<Comple
     {
         at -= 2;
     }
-    if at < 3 || significant[at - 1].text(source) != "(" || significant[at - 3].text(source) != "." {
+    if at < 3 || significant[at - 1].text(source) != "(" || significant[at - 3].text(source) != "."
+    {
         return Vec::new();
     }
     let method = significant[at - 2].text(source);
@@ -355,7 +367,10 @@ fn feature_functions() -> Vec<(&'static str, &'static str, &'static str)> {
         .iter()
         .copied()
         .filter(|(name, _, _)| {
-            matches!(*name, "joint_position" | "joint_velocity" | "torque" | "distance")
+            matches!(
+                *name,
+                "joint_position" | "joint_velocity" | "torque" | "distance"
+            )
         })
         .collect()
 }

@@ -65,7 +65,10 @@ pub fn semantic_tokens(document: &Document) -> Option<SemanticTokensResult> {
     let index = document.analysis.as_ref().map(|analysis| &analysis.index);
     let mut data = Vec::new();
     let (mut last_line, mut last_start) = (0u32, 0u32);
-    let significant: Vec<_> = tokens.iter().filter(|t| !t.is_trivia() || t.kind != TokenKind::Whitespace).collect();
+    let significant: Vec<_> = tokens
+        .iter()
+        .filter(|t| !t.is_trivia() || t.kind != TokenKind::Whitespace)
+        .collect();
     for (at, token) in significant.iter().enumerate() {
         let text = token.text(source);
         let previous = significant[..at].iter().rev().find(|t| !t.is_trivia());
@@ -77,14 +80,21 @@ pub fn semantic_tokens(document: &Document) -> Option<SemanticTokensResult> {
             TokenKind::String => (SemanticTokenType::STRING, 0),
             TokenKind::Number => (SemanticTokenType::NUMBER, 0),
             TokenKind::Punct => match text {
-                "+" | "-" | "*" | "/" | "<=" | ">=" | ".." | "=" => (SemanticTokenType::OPERATOR, 0),
+                "+" | "-" | "*" | "/" | "<=" | ">=" | ".." | "=" => {
+                    (SemanticTokenType::OPERATOR, 0)
+                }
                 _ => continue,
             },
             TokenKind::Ident => {
                 let unit = previous.is_some_and(|p| {
                     p.kind == TokenKind::Number
                         || (p.text(source) == "/"
-                            && significant[..at].iter().rev().filter(|t| !t.is_trivia()).nth(1).is_some_and(|u| u.kind == TokenKind::Ident))
+                            && significant[..at]
+                                .iter()
+                                .rev()
+                                .filter(|t| !t.is_trivia())
+                                .nth(1)
+                                .is_some_and(|u| u.kind == TokenKind::Ident))
                 });
                 let declared = index.and_then(|index| index.declaration(text));
                 let declaration = index.is_some_and(|index| {
@@ -94,7 +104,13 @@ pub fn semantic_tokens(document: &Document) -> Option<SemanticTokensResult> {
                         .any(|decl| !decl.imported && decl.name.span == token.span)
                 });
                 let mark = if declaration { DECLARATION } else { 0 };
-                if previous.is_some_and(|p| p.kind == TokenKind::Number) || (unit && declared.is_none() && sot_lang::units::UNIT_SYMBOLS.iter().any(|(symbol, _, _)| *symbol == text)) {
+                if previous.is_some_and(|p| p.kind == TokenKind::Number)
+                    || (unit
+                        && declared.is_none()
+                        && sot_lang::units::UNIT_SYMBOLS
+                            .iter()
+                            .any(|(symbol, _, _)| *symbol == text))
+                {
                     (SemanticTokenType::ENUM_MEMBER, 0)
                 } else if KEYWORDS.contains(&text) {
                     (SemanticTokenType::KEYWORD, 0)

@@ -19,7 +19,11 @@ pub const TASK_KINDS: &[(&str, &str, &str)] = &[
     ("placement", "the position and orientation of a frame", "6"),
     ("position", "the position of a frame", "3"),
     ("orientation", "the orientation of a frame", "3"),
-    ("posture", "joint positions, of all joints or a subset", "one per joint"),
+    (
+        "posture",
+        "joint positions, of all joints or a subset",
+        "one per joint",
+    ),
     ("gaze", "the frame's z axis pointing at a point", "2"),
     ("angular_momentum", "the centroidal angular momentum", "3"),
     ("force", "regularisation of a contact's force", "3 or 6"),
@@ -57,7 +61,10 @@ fn name_hover(document: &Document, offset: usize) -> Option<(Span, String)> {
         let (module, item) = crate::stdlib::declaration(&ident.name)?;
         (item, module.source)
     } else {
-        (analysis.piece.items.get(declaration.item)?, document.text.as_str())
+        (
+            analysis.piece.items.get(declaration.item)?,
+            document.text.as_str(),
+        )
     };
     let mut text = format!("```sot\n{}\n```", headline(item, source));
     if declaration.imported {
@@ -159,7 +166,10 @@ fn robot_name(kind: &ExprKind) -> Option<String> {
 fn frame_fact(robot: &LoadedRobot, name: &str) -> String {
     match robot.parent_link(name) {
         Some(link) if link == name => format!("`{name}` is a link of `{}`", robot.display),
-        Some(link) => format!("`{name}` moves with the link `{link}` of `{}`", robot.display),
+        Some(link) => format!(
+            "`{name}` moves with the link `{link}` of `{}`",
+            robot.display
+        ),
         None => format!("`{name}` is not a frame of `{}`", robot.display),
     }
 }
@@ -226,9 +236,9 @@ pub fn urdf_element(robot: &LoadedRobot, method: &str, name: &str) -> String {
 fn token_hover(document: &Document, offset: usize) -> Option<(Span, String)> {
     let source = document.text.as_str();
     let tokens = tokenize(source);
-    let at = tokens
-        .iter()
-        .position(|token| token.span.start <= offset && offset <= token.span.end && !token.is_trivia())?;
+    let at = tokens.iter().position(|token| {
+        token.span.start <= offset && offset <= token.span.end && !token.is_trivia()
+    })?;
     let token = tokens[at];
     let text = token.text(source);
     let previous = tokens[..at].iter().rev().find(|token| !token.is_trivia());
@@ -266,7 +276,9 @@ fn token_hover(document: &Document, offset: usize) -> Option<(Span, String)> {
                             parse_unit(&unit, Span::new(start, start + unit.len())).ok()?;
                         let symbols: Vec<String> = UNIT_SYMBOLS
                             .iter()
-                            .filter(|(symbol, _, _)| unit.split(['/', '^']).any(|part| part == *symbol))
+                            .filter(|(symbol, _, _)| {
+                                unit.split(['/', '^']).any(|part| part == *symbol)
+                            })
                             .map(|(symbol, scale, _)| format!("`{symbol}` = {scale}"))
                             .collect();
                         return Some((
@@ -290,7 +302,10 @@ fn token_hover(document: &Document, offset: usize) -> Option<(Span, String)> {
                     .is_some_and(|t| t.text(source) == "std");
             if after_std {
                 let module = crate::stdlib::module(text)?;
-                return Some((token.span, format!("module `std::{}`\n\n{}", module.name, module.docs)));
+                return Some((
+                    token.span,
+                    format!("module `std::{}`\n\n{}", module.name, module.docs),
+                ));
             }
             let called = next.is_some_and(|n| n.text(source) == "(");
             if called {
@@ -306,7 +321,10 @@ fn token_hover(document: &Document, offset: usize) -> Option<(Span, String)> {
                     .iter()
                     .find(|(name, _, _)| *name == text)
                 {
-                    return Some((token.span, format!("```sot\n{signature}\n```\n\ntakes {takes}")));
+                    return Some((
+                        token.span,
+                        format!("```sot\n{signature}\n```\n\ntakes {takes}"),
+                    ));
                 }
             }
             None

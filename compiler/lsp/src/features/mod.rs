@@ -7,7 +7,7 @@ mod hover;
 mod outline;
 mod rename;
 
-pub use completion::{complete, completion};
+pub use completion::completion;
 pub use definition::definition;
 pub use highlight::{legend, semantic_tokens};
 pub use hover::hover;

@@ -39,10 +39,21 @@ pub fn symbols(document: &Document) -> Result<Option<DocumentSymbolResponse>, Re
                                 text(source, to.span)
                             ),
                         };
-                        symbol(when, SymbolKind::EVENT, range(entry.span), range(entry.span), None)
+                        symbol(
+                            when,
+                            SymbolKind::EVENT,
+                            range(entry.span),
+                            range(entry.span),
+                            None,
+                        )
                     })
                     .collect();
-                ("timeline".to_string(), SymbolKind::EVENT, item.span, Some(children))
+                (
+                    "timeline".to_string(),
+                    SymbolKind::EVENT,
+                    item.span,
+                    Some(children),
+                )
             }
             ItemKind::Stack(stack) => {
                 let children = stack
@@ -61,14 +72,49 @@ pub fn symbols(document: &Document) -> Result<Option<DocumentSymbolResponse>, Re
                         )
                     })
                     .collect();
-                (stack.name.name.clone(), SymbolKind::STRUCT, stack.name.span, Some(children))
+                (
+                    stack.name.name.clone(),
+                    SymbolKind::STRUCT,
+                    stack.name.span,
+                    Some(children),
+                )
             }
-            ItemKind::Robot(robot) => (robot.name.name.clone(), SymbolKind::MODULE, robot.name.span, None),
-            ItemKind::Let(binding) => (binding.name.name.clone(), SymbolKind::CONSTANT, binding.name.span, None),
-            ItemKind::Frame(binding) => (binding.name.name.clone(), SymbolKind::OBJECT, binding.name.span, None),
-            ItemKind::Contact(binding) => (binding.name.name.clone(), SymbolKind::INTERFACE, binding.name.span, None),
-            ItemKind::Task(binding) => (binding.name.name.clone(), SymbolKind::FUNCTION, binding.name.span, None),
-            ItemKind::Limit(limit) => (limit.name.name.clone(), SymbolKind::OPERATOR, limit.name.span, None),
+            ItemKind::Robot(robot) => (
+                robot.name.name.clone(),
+                SymbolKind::MODULE,
+                robot.name.span,
+                None,
+            ),
+            ItemKind::Let(binding) => (
+                binding.name.name.clone(),
+                SymbolKind::CONSTANT,
+                binding.name.span,
+                None,
+            ),
+            ItemKind::Frame(binding) => (
+                binding.name.name.clone(),
+                SymbolKind::OBJECT,
+                binding.name.span,
+                None,
+            ),
+            ItemKind::Contact(binding) => (
+                binding.name.name.clone(),
+                SymbolKind::INTERFACE,
+                binding.name.span,
+                None,
+            ),
+            ItemKind::Task(binding) => (
+                binding.name.name.clone(),
+                SymbolKind::FUNCTION,
+                binding.name.span,
+                None,
+            ),
+            ItemKind::Limit(limit) => (
+                limit.name.name.clone(),
+                SymbolKind::OPERATOR,
+                limit.name.span,
+                None,
+            ),
         };
         let mut entry = symbol(name, kind, range(item.span), range(selection), children);
         entry.detail = Some(item.keyword().to_string());

@@ -60,9 +60,11 @@ pub fn prepare_rename(
         )));
     }
     let span = ident.span;
-    Ok(Some(PrepareRenameResponse::Range(
-        document.lines.range(&document.text, span.start, span.end),
-    )))
+    Ok(Some(PrepareRenameResponse::Range(document.lines.range(
+        &document.text,
+        span.start,
+        span.end,
+    ))))
 }
 
 /// The edits that rename the name at `position` to `new_name`.
@@ -72,7 +74,9 @@ pub fn rename(
     new_name: &str,
 ) -> Result<Option<WorkspaceEdit>, RequestError> {
     let valid = new_name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
-        && new_name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+        && new_name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_');
     if !valid {
         return Err(RequestError::invalid(format!(
             "`{new_name}` is not a name: use letters, digits and `_`, starting with a letter"
