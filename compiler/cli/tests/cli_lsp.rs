@@ -18,7 +18,7 @@ fn root() -> PathBuf {
 fn misspelt_piece() -> String {
     let urdf = root().join("models/humanoid30/humanoid30.urdf");
     format!(
-        "## A piece with one misspelt frame.\nrobot rb = urdf \"{}\" {{ base: free_flyer }}\n\nframe lsole = rb.frame(\"l_sol\")\ntask com = com(axes: xy) {{ kp: 30 }}\nstack main {{\n    level com\n}}\ntimeline {{\n    at 0 s: stack main\n    at 2 s: end\n}}\n",
+        "## A piece with one misspelt frame.\nrobot rb = urdf \"{}\" {{ base: free_flyer }}\n\nframe lsole = rb.frame(\"l_sol\")\ncontact left_foot = plane(lsole) {{ size: 23 cm x 13 cm, friction: 0.8 }}\ntask com = com(axes: xy) {{ kp: 30 }}\nstack main {{\n    level com\n}}\ntimeline {{\n    at 0 s: contact left_foot; stack main\n    at 2 s: end\n}}\n",
         urdf.display()
     )
 }

@@ -252,7 +252,7 @@ fn token_hover(document: &Document, offset: usize) -> Option<(Span, String)> {
             .chars()
             .take_while(|c| c.is_ascii_alphanumeric() || matches!(c, '/' | '^' | '-'))
             .collect();
-        (unit.starts_with(|c: char| c.is_ascii_alphabetic())).then(|| (end, unit))
+        (unit.starts_with(|c: char| c.is_ascii_alphabetic())).then_some((end, unit))
     };
     match token.kind {
         TokenKind::Number => {
