@@ -104,11 +104,14 @@ fn main() {
     );
     let mut client = Client::start();
     let uri = piece_uri("lsp_bench.sot");
-    let diagnostics = client.open(&uri, &piece);
-    assert!(
-        diagnostics.is_empty(),
-        "the piece checks clean: {diagnostics:?}"
-    );
+    // The generated piece has no error; it has budget warnings (levels below the 24 degrees of
+    // freedom the ones above take), which are published after each edit like any diagnostic.
+    let first = client.open(&uri, &piece);
+    let errors = first
+        .iter()
+        .filter(|diagnostic| diagnostic["severity"] == 1)
+        .count();
+    assert_eq!(errors, 0, "the piece has no error: {first:?}");
 
     // One-character edits: the gain of the first task, 50 -> 51 -> 50 ..., each followed by
     // its diagnostics.
@@ -128,7 +131,7 @@ fn main() {
         );
         let diagnostics = client.diagnostics(&uri);
         let elapsed = start.elapsed();
-        assert!(diagnostics.is_empty(), "{diagnostics:?}");
+        assert_eq!(diagnostics.len(), first.len(), "{diagnostics:?}");
         edits.push(elapsed.saturating_sub(sot_lsp::DEBOUNCE));
     }
     summary(
