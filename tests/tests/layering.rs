@@ -71,6 +71,7 @@ const GRAPH: &[(&str, &[&str])] = &[
         &["sot-bridge", "sot-model", "sot-backend", "sot-sim"],
     ),
     ("compiler/core", &["sot-lang", "sot-model", "sot-schedule"]),
+    ("compiler/lsp", &["sot-lang", "sot-compiler", "sot-model"]),
 ];
 
 /// The crates at the top of the graph, which may use any crate below them.
