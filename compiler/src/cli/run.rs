@@ -53,7 +53,7 @@ pub struct Args {
     /// The backend.
     #[arg(long, value_enum, default_value = "sim")]
     backend: BackendKind,
-    /// The directory for `log.csv`, `summary.json` and `summary.txt`.
+    /// The directory for `log.csv`, `summary.json`, `summary.txt` and `schedule.json`.
     #[arg(long, value_name = "DIR", default_value = "run")]
     out: PathBuf,
     /// Simulated time in seconds (default: the schedule's horizon).
@@ -161,6 +161,46 @@ fn load_schedule(path: &Path) -> Result<Schedule, Failure> {
     })
 }
 
+/// Writes the schedule as run to `out/schedule.json`, with `robot.urdf` relative to `out` (or
+/// absolute when no relative path exists), so `sotc report` finds the robot and the phases.
+fn write_run_schedule(schedule: &Schedule, urdf_path: &Path, out: &Path) -> Result<(), Failure> {
+    let mut copy = schedule.clone();
+    let urdf = urdf_path
+        .canonicalize()
+        .unwrap_or_else(|_| urdf_path.to_path_buf());
+    let relative = out
+        .canonicalize()
+        .ok()
+        .and_then(|out| relative_path(&out, &urdf));
+    copy.robot.urdf = relative
+        .unwrap_or(urdf)
+        .to_string_lossy()
+        .replace(std::path::MAIN_SEPARATOR, "/");
+    let path = out.join("schedule.json");
+    std::fs::write(&path, copy.to_json_string()).map_err(|e| {
+        io_failure("write", &path, e, "choose a writable `--out` directory")
+    })
+}
+
+/// The path of `target` relative to the directory `from`, both absolute; `None` across roots.
+fn relative_path(from: &Path, target: &Path) -> Option<PathBuf> {
+    use std::path::Component;
+    let from: Vec<Component> = from.components().collect();
+    let to: Vec<Component> = target.components().collect();
+    if from.first() != to.first() {
+        return None;
+    }
+    let common = from.iter().zip(&to).take_while(|(a, b)| a == b).count();
+    let mut path = PathBuf::new();
+    for _ in common..from.len() {
+        path.push("..");
+    }
+    for part in &to[common..] {
+        path.push(part.as_os_str());
+    }
+    Some(path)
+}
+
 /// Loads the schedule (compiling it first when given a `.sot` piece) and its robot, runs it,
 /// and writes the three output files. The run stops early, writing all three, when `stop` is
 /// set.
@@ -261,6 +301,7 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
             "choose a writable `--out` directory",
         )
     })?;
+    write_run_schedule(&schedule, &urdf_path, &args.out)?;
     let log_path = args.out.join("log.csv");
     let file = File::create(&log_path).map_err(|e| {
         io_failure(
@@ -376,6 +417,10 @@ mod tests {
         assert_eq!(json["fell"], serde_json::Value::Bool(false));
         let text = std::fs::read_to_string(run.out.join("summary.txt")).unwrap();
         assert!(text.contains("no fall"), "{text}");
+        let copy = std::fs::read_to_string(run.out.join("schedule.json")).unwrap();
+        let copy = Schedule::from_json_str(&copy).expect("the run's schedule loads");
+        let urdf = run.out.join(&copy.robot.urdf);
+        assert!(urdf.is_file(), "`robot.urdf` resolves from the run directory: {urdf:?}");
     }
 
     #[test]

@@ -22,6 +22,9 @@ pub struct Row<'a> {
     pub zmp: Vector3<f64>,
     /// Error norm of each task (NaN when inactive).
     pub task_errors: &'a [f64],
+    /// Reference value of each task, its components in order, tasks in the order of
+    /// [`Columns::references`] (NaN when the task is not in the phase).
+    pub references: &'a [f64],
     /// Slack norm of each level (NaN past the phase's levels).
     pub slacks: &'a [f64],
     /// Wall-clock time of the control cycle (s).
@@ -42,6 +45,8 @@ pub struct Columns {
     pub points: usize,
     /// Task names.
     pub tasks: Vec<String>,
+    /// Reference dimension of each task of `tasks`.
+    pub references: Vec<usize>,
     /// Number of level slack columns.
     pub levels: usize,
 }
@@ -66,6 +71,11 @@ pub fn write_header(out: &mut dyn Write, columns: &Columns) -> io::Result<()> {
     write!(out, ",com:x,com:y,com:z,zmp:x,zmp:y")?;
     for name in &columns.tasks {
         write!(out, ",error:{name}")?;
+    }
+    for (name, &dim) in columns.tasks.iter().zip(&columns.references) {
+        for k in 0..dim {
+            write!(out, ",ref:{name}:{k}")?;
+        }
     }
     for level in 0..columns.levels {
         write!(out, ",slack:{level}")?;
@@ -95,7 +105,7 @@ pub fn write_row(out: &mut dyn Write, row: &Row) -> io::Result<()> {
     for &x in row.com.iter().chain(row.zmp.iter().take(2)) {
         number(out, x)?;
     }
-    for &x in row.task_errors.iter().chain(row.slacks) {
+    for &x in row.task_errors.iter().chain(row.references).chain(row.slacks) {
         number(out, x)?;
     }
     number(out, row.cycle_time * 1e6)?;

@@ -151,6 +151,47 @@ where
     let mut q_ref = DVector::zeros(model.nq);
     let mut v_ref = DVector::zeros(model.nv);
     let mut summary = summary::Accumulator::new(&task_names, cycles);
+    // Each task's reference columns: its dimension (the first phase holding it decides), and for
+    // each phase the (level, slot, first column) of its tasks.
+    let mut reference_dims = vec![0usize; task_names.len()];
+    for slot in controller
+        .phases()
+        .iter()
+        .flat_map(|p| &p.levels)
+        .flat_map(|l| &l.tasks)
+    {
+        if let Some(k) = task_names.iter().position(|n| *n == slot.name) {
+            if reference_dims[k] == 0 {
+                reference_dims[k] = slot.sample.value.len();
+            }
+        }
+    }
+    let reference_offsets: Vec<usize> = reference_dims
+        .iter()
+        .scan(0, |offset, &dim| {
+            let start = *offset;
+            *offset += dim;
+            Some(start)
+        })
+        .collect();
+    let reference_slots: Vec<Vec<(usize, usize, usize)>> = controller
+        .phases()
+        .iter()
+        .map(|p| {
+            let mut slots = Vec::new();
+            for (l, level) in p.levels.iter().enumerate() {
+                for (s, slot) in level.tasks.iter().enumerate() {
+                    if let Some(k) = task_names.iter().position(|n| *n == slot.name) {
+                        if slot.sample.value.len() == reference_dims[k] {
+                            slots.push((l, s, reference_offsets[k]));
+                        }
+                    }
+                }
+            }
+            slots
+        })
+        .collect();
+    let mut references = vec![f64::NAN; reference_dims.iter().sum()];
     if let Some(out) = log.as_deref_mut() {
         let columns = log::Columns {
             q: q_names(&model),
@@ -158,6 +199,7 @@ where
             tau: info.actuated_joints.clone(),
             points: max_points,
             tasks: task_names.clone(),
+            references: reference_dims.clone(),
             levels: max_levels,
         };
         log::write_header(out, &columns).map_err(io_error)?;
@@ -231,6 +273,11 @@ where
                 .map(|s| s.last_slack)
                 .unwrap_or(f64::NAN);
         }
+        references.fill(f64::NAN);
+        for &(l, s, offset) in &reference_slots[phase] {
+            let value = &controller.phases()[phase].levels[l].tasks[s].sample.value;
+            references[offset..offset + value.len()].copy_from_slice(value);
+        }
         let output = controller.output();
         summary.cycle(
             controller.task_errors(),
@@ -250,6 +297,7 @@ where
                     com: c,
                     zmp: zmp.unwrap_or(Vector3::from_element(f64::NAN)),
                     task_errors: controller.task_errors(),
+                    references: &references,
                     slacks: &slacks,
                     cycle_time: cycle_time.as_secs_f64(),
                     solve_time: controller.timing().solve.as_secs_f64(),
