@@ -64,6 +64,7 @@ const GRAPH: &[(&str, &[&str])] = &[
         ],
     ),
     ("runtime/testkit", &["sot-model"]),
+    ("runtime/report", &["sot-model", "sot-schedule"]),
     ("compiler/core", &["sot-lang", "sot-model", "sot-schedule"]),
 ];
 

@@ -16,6 +16,7 @@ mod hqp;
 mod load;
 mod model;
 mod progress;
+mod report;
 mod row_writer;
 mod run;
 mod schedule;
@@ -47,6 +48,8 @@ enum Command {
     Hqp(hqp::Command),
     /// Run a compiled schedule with the controller on a backend; write the log and summary.
     Run(run::Args),
+    /// Write the self-contained HTML report (3D replay, plots, verdict) of a run directory.
+    Report(report::Args),
     /// Run the built-in physics simulator open loop.
     Sim(sim::Args),
     /// Inspect compiled schedules.
@@ -65,6 +68,7 @@ pub fn main() -> ExitCode {
         Command::Model(command) => model::run(command),
         Command::Hqp(command) => hqp::run(command),
         Command::Run(args) => run::run(args),
+        Command::Report(args) => report::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Schedule(command) => schedule::run(command),
     }

@@ -44,6 +44,15 @@ pub enum Mode {
     Position,
 }
 
+/// The log files written besides `log.csv`.
+#[derive(Debug, Clone, Copy, PartialEq, clap::ValueEnum)]
+pub enum LogFormat {
+    /// `log.csv` only.
+    Csv,
+    /// `log.csv` and `log.mcap`, for Foxglove and Rerun (topics in docs/logs.md).
+    Mcap,
+}
+
 /// Arguments of `sotc run`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -65,6 +74,12 @@ pub struct Args {
     /// How the joints are commanded.
     #[arg(long, value_enum, default_value = "torque")]
     mode: Mode,
+    /// Also write `report.html`, the self-contained HTML report (as `sotc report OUT`).
+    #[arg(long)]
+    report: bool,
+    /// The log's formats: `mcap` writes `log.mcap` besides `log.csv`.
+    #[arg(long, value_enum, default_value = "csv")]
+    log: LogFormat,
 }
 
 /// A failure with its exit status and rendered report.
@@ -120,6 +135,14 @@ fn stop_on_signals(stop: &Arc<AtomicBool>) -> std::io::Result<()> {
 }
 
 fn fail(status: u8, report: Report) -> Failure {
+    Failure {
+        status,
+        message: render(report),
+    }
+}
+
+/// Renders a report without colour, 80 columns wide.
+pub(crate) fn render(report: Report) -> String {
     let mut message = String::new();
     let handler =
         GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor()).with_width(80);
@@ -129,7 +152,7 @@ fn fail(status: u8, report: Report) -> Failure {
     {
         message = format!("{report}\n");
     }
-    Failure { status, message }
+    message
 }
 
 fn io_failure(what: &str, path: &Path, error: std::io::Error, help: &str) -> Failure {
@@ -263,7 +286,7 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
             "choose a writable `--out` directory",
         )
     })?;
-    write_run_schedule(&schedule, &urdf_path, &args.out)?;
+    write_run_schedule(session.schedule(), &urdf_path, &args.out)?;
     let log_path = args.out.join("log.csv");
     let file = File::create(&log_path).map_err(|e| {
         io_failure(
@@ -320,6 +343,20 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
             "choose a writable `--out` directory",
         )
     })?;
+    if args.log == LogFormat::Mcap {
+        let path = args.out.join("log.mcap");
+        let run_dir = sot_report::load(&args.out).map_err(|e| fail(1, Report::new(e)))?;
+        let file = File::create(&path).map_err(|e| {
+            io_failure("create", &path, e, "choose a writable `--out` directory")
+        })?;
+        sot_report::mcap_log::write(&run_dir, std::io::BufWriter::new(file))
+            .map_err(|e| fail(2, Report::new(e)))?;
+    }
+    if args.report {
+        let output = args.out.join("report.html");
+        super::report::write(&args.out, &output)
+            .map_err(|(status, message)| Failure { status, message })?;
+    }
     Ok(summary)
 }
 
@@ -341,6 +378,8 @@ mod tests {
             duration: Some(0.1),
             realtime: false,
             mode: Mode::Torque,
+            report: false,
+            log: LogFormat::Csv,
         }
     }
 

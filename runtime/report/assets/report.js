@@ -14,6 +14,13 @@ const FORCE_SCALE = 1 / 800;
 
 const state = { frame: 0, time: 0, playing: false, speed: 1, last: null };
 
+// Script errors are written into the page, so a headless browser's DOM dump shows them.
+const errors = [];
+window.addEventListener("error", (e) => {
+  errors.push(String(e.message));
+  document.body.dataset.errors = errors.join(" | ");
+});
+
 function el(tag, attrs, text) {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(attrs || {})) e.setAttribute(k, v);
@@ -407,10 +414,41 @@ document.getElementById("speed").addEventListener("change", (e) => {
 });
 window.addEventListener("resize", resize);
 
-verdict();
-buildPlots();
-placeCamera();
-resize();
-const start = /#t=([0-9.eE+-]+)/.exec(window.location.hash);
-seek(start ? Number(start[1]) : 0);
-document.body.dataset.ready = "true";
+/** Pixels of `canvas` that differ from its corner pixel (the background), counted on a copy. */
+function drawnPixels(canvas) {
+  const copy = document.createElement("canvas");
+  copy.width = canvas.width;
+  copy.height = canvas.height;
+  const ctx = copy.getContext("2d");
+  ctx.drawImage(canvas, 0, 0);
+  const px = ctx.getImageData(0, 0, copy.width, copy.height).data;
+  let n = 0;
+  for (let i = 0; i < px.length; i += 4) {
+    if (Math.abs(px[i] - px[0]) + Math.abs(px[i + 1] - px[1]) + Math.abs(px[i + 2] - px[2]) > 24) n++;
+  }
+  return n;
+}
+
+/** Writes what was drawn into the page: the pixels that are not background in the 3D view
+ * and in each plot, for the headless-browser test and for anyone checking a report. */
+function selfCheck() {
+  const body = document.body.dataset;
+  body.viewPixels = String(drawnPixels(renderer.domElement));
+  body.plotPixels = plots.map(({ u }) => drawnPixels(u.ctx.canvas)).join(",");
+  body.frames = String(NF);
+  body.plots = String(plots.length);
+}
+
+try {
+  verdict();
+  buildPlots();
+  placeCamera();
+  resize();
+  const start = /#t=([0-9.eE+-]+)/.exec(window.location.hash);
+  seek(start ? Number(start[1]) : 0);
+  selfCheck();
+  document.body.dataset.ready = "true";
+} catch (e) {
+  errors.push(String(e && e.stack ? e.stack : e));
+  document.body.dataset.errors = errors.join(" | ");
+}

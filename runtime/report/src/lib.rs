@@ -5,10 +5,10 @@
 //! three.js and uPlot are vendored in `vendor/` with their licences and inlined with
 //! `include_str!`, so the file opens without network access.
 
-#![warn(missing_docs)]
 #![allow(non_snake_case)]
 
 pub mod log;
+pub mod mcap_log;
 pub mod plots;
 pub mod scene;
 pub mod series;
@@ -16,8 +16,8 @@ pub mod series;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
-use sot_runtime::model::{BaseKind, Model};
-use sot_runtime::schedule::{RobotBase, Schedule};
+use sot_model::model::{BaseKind, Model};
+use sot_schedule::{RobotBase, Schedule};
 
 use crate::log::Log;
 use crate::series::Run;
@@ -108,10 +108,20 @@ pub enum ReportError {
         /// What is wrong.
         problem: String,
     },
+    /// The MCAP file cannot be written.
+    #[error("cannot write the MCAP log: {problem}")]
+    #[diagnostic(
+        code(sot::report::mcap),
+        help("check that the `--out` directory is writable and the disk has room")
+    )]
+    Mcap {
+        /// What failed.
+        problem: String,
+    },
     /// The robot cannot be loaded.
     #[error(transparent)]
     #[diagnostic(transparent)]
-    Model(#[from] sot_runtime::model::ModelError),
+    Model(#[from] sot_model::model::ModelError),
 }
 
 /// A moment of the run the verdict links to.
@@ -166,8 +176,20 @@ fn time_in(text: &str) -> Option<f64> {
     rest.split(' ').next()?.parse().ok()
 }
 
-/// Reads the run directory `dir` and builds the report's data.
-pub fn build(dir: &Path, options: &ReportOptions) -> Result<ReportData, ReportError> {
+/// A run directory read back: what `sotc run --out DIR` wrote, and the robot it ran.
+pub struct RunDir {
+    /// `schedule.json`, the schedule as run, its derived frames added to `model`.
+    pub schedule: Schedule,
+    /// `summary.json`.
+    pub summary: serde_json::Value,
+    /// `log.csv`.
+    pub log: Log,
+    /// The robot of the schedule, loaded from its URDF.
+    pub model: Model,
+}
+
+/// Reads the run directory `dir`: its schedule, summary, log and robot.
+pub fn load(dir: &Path) -> Result<RunDir, ReportError> {
     let schedule_path = dir.join("schedule.json");
     let schedule_text = read(&schedule_path)?;
     let schedule = Schedule::from_json_str(&schedule_text).map_err(|e| ReportError::Json {
@@ -193,6 +215,27 @@ pub fn build(dir: &Path, options: &ReportOptions) -> Result<ReportData, ReportEr
             path: schedule_path.clone(),
             problem: e.to_string(),
         })?;
+    Ok(RunDir {
+        schedule,
+        summary,
+        log,
+        model,
+    })
+}
+
+/// Reads the run directory `dir` and builds the report's data.
+pub fn build(dir: &Path, options: &ReportOptions) -> Result<ReportData, ReportError> {
+    build_from(load(dir)?, options)
+}
+
+/// Builds the report's data of a run directory read with [`load`].
+pub fn build_from(run_dir: RunDir, options: &ReportOptions) -> Result<ReportData, ReportError> {
+    let RunDir {
+        schedule,
+        summary,
+        log,
+        model,
+    } = run_dir;
     let run = Run::new(&log, &model, &schedule)?;
     let rows = log.rows();
     let duration = if rows > 0 { run.t[rows - 1] } else { 0.0 };

@@ -4,9 +4,9 @@
 
 use nalgebra::DVector;
 use serde::Serialize;
-use sot_runtime::dynamics::{forward_kinematics_positions, frame_placement, Data};
-use sot_runtime::model::{FrameId, Model};
-use sot_runtime::schedule::{Axis, Feature, Schedule};
+use sot_model::dynamics::{forward_kinematics_positions, frame_placement, Data};
+use sot_model::model::{FrameId, Model};
+use sot_schedule::{Axis, Feature, Schedule};
 
 use crate::log::Log;
 use crate::scene::contact_corners;

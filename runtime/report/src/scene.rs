@@ -4,9 +4,9 @@
 
 use nalgebra::{DVector, UnitQuaternion, Vector3};
 use serde::Serialize;
-use sot_runtime::dynamics::{com, forward_kinematics_positions, frame_placement, Data};
-use sot_runtime::model::{FrameId, Model, Shape};
-use sot_runtime::schedule::{ContactShape, Schedule};
+use sot_model::dynamics::{com, forward_kinematics_positions, frame_placement, Data};
+use sot_model::model::{FrameId, Model, Shape};
+use sot_schedule::{ContactShape, Schedule};
 
 use crate::series::{Run, FIXED};
 

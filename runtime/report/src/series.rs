@@ -2,8 +2,8 @@
 //! and contacts, and the model's configuration layout.
 
 use nalgebra::DVector;
-use sot_runtime::model::Model;
-use sot_runtime::schedule::{Axis, Feature, Schedule, Task};
+use sot_model::model::Model;
+use sot_schedule::{Axis, Feature, Schedule, Task};
 
 use crate::log::Log;
 use crate::ReportError;

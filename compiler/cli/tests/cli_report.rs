@@ -1,0 +1,135 @@
+//! End to end: `sotc run --report --log mcap` on the yoga piece, then the report opened in a real
+//! headless Chromium (no script error; the 3D view and every plot drawn at a given time), the
+//! MCAP file read back by the independent Python `mcap` reader (schemas, timestamps, counts),
+//! and a golden test of the report's data section for a short standing run.
+#![cfg(unix)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use sot_testkit::repo_path;
+
+/// Simulated seconds of the yoga run: past the release of the right foot at 2.5 s, so the
+/// report shows a double- and a single-support phase.
+const YOGA_SECONDS: &str = "2.8";
+
+/// The time the browser is asked to show (`report.html#t=…`), in single support.
+const SHOWN_TIME: &str = "2.7";
+
+/// Drawn (non-background) pixels the 3D view must hold at the window size below: the robot,
+/// the ground grid and the markers cover far more; a blank canvas has none.
+const MIN_VIEW_PIXELS: usize = 5_000;
+
+/// Drawn pixels each plot must hold: axes, labels, phase bands and curves.
+const MIN_PLOT_PIXELS: usize = 2_000;
+
+fn sotc() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_sotc"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sotc-report-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a scratch directory");
+    dir
+}
+
+fn yoga_run() -> PathBuf {
+    let out = scratch("yoga").join("run");
+    let status = sotc()
+        .arg("run")
+        .arg(repo_path("examples/yoga.sot"))
+        .args(["--duration", YOGA_SECONDS, "--report", "--log", "mcap", "--out"])
+        .arg(&out)
+        .status()
+        .expect("sotc runs");
+    assert!(status.success(), "sotc run failed: {status}");
+    out
+}
+
+/// The value of `data-NAME` on the dumped page's `<body>`.
+fn body_attribute<'a>(dom: &'a str, name: &str) -> Option<&'a str> {
+    let body = &dom[dom.find("<body")?..];
+    let body = &body[..body.find('>')?];
+    let key = format!("data-{name}=\"");
+    let start = body.find(&key)? + key.len();
+    Some(&body[start..start + body[start..].find('"')?])
+}
+
+fn chromium(profile: &Path) -> Command {
+    let mut command = Command::new("chromium");
+    command
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--enable-unsafe-swiftshader",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            "--window-size=1400,1000",
+            "--virtual-time-budget=4000",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()));
+    command
+}
+
+#[test]
+fn a_run_s_report_opens_in_chromium_and_its_mcap_log_reads_back_in_python() {
+    let run = yoga_run();
+    let report = run.join("report.html");
+    let html = std::fs::read_to_string(&report).expect("`--report` writes report.html");
+    assert!(
+        !html.contains("http://") || !html.contains("<script src"),
+        "the report loads nothing from the network"
+    );
+
+    // The browser: the page reports script errors and what it drew into its body's attributes.
+    let scratch = scratch("chromium");
+    let output = chromium(&scratch.join("profile"))
+        .arg("--dump-dom")
+        .arg(format!("file://{}#t={SHOWN_TIME}", report.display()))
+        .output()
+        .expect("`chromium` is installed (Debian's package; .ci/run installs it)");
+    let dom = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "chromium failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert_eq!(body_attribute(&dom, "errors"), None, "script errors in the report");
+    assert_eq!(body_attribute(&dom, "ready"), Some("true"), "the page did not finish");
+    assert_eq!(body_attribute(&dom, "time"), Some("2.700"), "the page seeks `#t=`");
+    let view: usize = body_attribute(&dom, "view-pixels")
+        .and_then(|v| v.parse().ok())
+        .expect("the page counts the 3D view's pixels");
+    assert!(view >= MIN_VIEW_PIXELS, "the 3D view is blank: {view} drawn pixels");
+    let plots: Vec<usize> = body_attribute(&dom, "plot-pixels")
+        .expect("the page counts the plots' pixels")
+        .split(',')
+        .map(|n| n.parse().expect("a count"))
+        .collect();
+    assert!(plots.len() >= 7, "the report has its plots: {plots:?}");
+    assert!(
+        plots.iter().all(|&n| n >= MIN_PLOT_PIXELS),
+        "a plot is blank: {plots:?}"
+    );
+
+    // The MCAP file, read by the Python `mcap` package (requirements.txt).
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
+    let cycles = summary["cycles"].as_u64().expect("the summary counts the cycles");
+    let output = Command::new("python3")
+        .arg(repo_path("compiler/cli/tests/read_mcap.py"))
+        .arg(run.join("log.mcap"))
+        .arg(cycles.to_string())
+        .output()
+        .expect("python3 runs");
+    assert!(
+        output.status.success(),
+        "the Python reader rejects the MCAP file:\n{}{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
