@@ -28,11 +28,7 @@ pub fn run(args: Args) -> ExitCode {
         .unwrap_or_else(|| args.run.join("report.html"));
     match write(&args.run, &output) {
         Ok(bytes) => {
-            println!(
-                "wrote {} ({:.1} MB)",
-                output.display(),
-                bytes as f64 / 1e6
-            );
+            println!("wrote {} ({:.1} MB)", output.display(), bytes as f64 / 1e6);
             ExitCode::SUCCESS
         }
         Err((status, message)) => {

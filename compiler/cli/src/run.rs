@@ -200,9 +200,8 @@ fn write_run_schedule(schedule: &Schedule, urdf_path: &Path, out: &Path) -> Resu
         .to_string_lossy()
         .replace(std::path::MAIN_SEPARATOR, "/");
     let path = out.join("schedule.json");
-    std::fs::write(&path, copy.to_json_string()).map_err(|e| {
-        io_failure("write", &path, e, "choose a writable `--out` directory")
-    })
+    std::fs::write(&path, copy.to_json_string())
+        .map_err(|e| io_failure("write", &path, e, "choose a writable `--out` directory"))
 }
 
 /// The path of `target` relative to the directory `from`, both absolute; `None` across roots.
@@ -222,6 +221,29 @@ fn relative_path(from: &Path, target: &Path) -> Option<PathBuf> {
         path.push(part.as_os_str());
     }
     Some(path)
+}
+
+/// Writes `out/log.mcap` from the run directory `out`.
+#[cfg(feature = "mcap")]
+fn write_mcap(out: &Path) -> Result<(), Failure> {
+    let path = out.join("log.mcap");
+    let run_dir = sot_report::load(out).map_err(|e| fail(1, Report::new(e)))?;
+    let file = File::create(&path)
+        .map_err(|e| io_failure("create", &path, e, "choose a writable `--out` directory"))?;
+    sot_report::mcap_log::write(&run_dir, std::io::BufWriter::new(file))
+        .map_err(|e| fail(2, Report::new(e)))?;
+    Ok(())
+}
+
+/// Without the `mcap` feature, `--log mcap` is a usage error that says how to get it.
+#[cfg(not(feature = "mcap"))]
+fn write_mcap(_out: &Path) -> Result<(), Failure> {
+    Err(fail(
+        2,
+        Report::msg(
+            "this `sotc` was built without MCAP support; `log.csv` is written\n  help: rebuild with `cargo build -p sot-cli --features mcap` (docs/logs.md)",
+        ),
+    ))
 }
 
 /// Loads the schedule (compiling it first when given a `.sot` piece) and its robot, runs it,
@@ -344,13 +366,7 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
         )
     })?;
     if args.log == LogFormat::Mcap {
-        let path = args.out.join("log.mcap");
-        let run_dir = sot_report::load(&args.out).map_err(|e| fail(1, Report::new(e)))?;
-        let file = File::create(&path).map_err(|e| {
-            io_failure("create", &path, e, "choose a writable `--out` directory")
-        })?;
-        sot_report::mcap_log::write(&run_dir, std::io::BufWriter::new(file))
-            .map_err(|e| fail(2, Report::new(e)))?;
+        write_mcap(&args.out)?;
     }
     if args.report {
         let output = args.out.join("report.html");
@@ -413,7 +429,10 @@ mod tests {
         let copy = std::fs::read_to_string(run.out.join("schedule.json")).unwrap();
         let copy = Schedule::from_json_str(&copy).expect("the run's schedule loads");
         let urdf = run.out.join(&copy.robot.urdf);
-        assert!(urdf.is_file(), "`robot.urdf` resolves from the run directory: {urdf:?}");
+        assert!(
+            urdf.is_file(),
+            "`robot.urdf` resolves from the run directory: {urdf:?}"
+        );
     }
 
     #[test]

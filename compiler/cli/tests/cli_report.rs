@@ -39,7 +39,13 @@ fn yoga_run() -> PathBuf {
     let status = sotc()
         .arg("run")
         .arg(repo_path("examples/yoga.sot"))
-        .args(["--duration", YOGA_SECONDS, "--report", "--log", "mcap", "--out"])
+        .args(["--duration", YOGA_SECONDS, "--report"])
+        .args(if cfg!(feature = "mcap") {
+            &["--log", "mcap"][..]
+        } else {
+            &[][..]
+        })
+        .arg("--out")
         .arg(&out)
         .status()
         .expect("sotc runs");
@@ -80,10 +86,12 @@ fn a_run_s_report_opens_in_chromium_and_its_mcap_log_reads_back_in_python() {
     let run = yoga_run();
     let report = run.join("report.html");
     let html = std::fs::read_to_string(&report).expect("`--report` writes report.html");
-    assert!(
-        !html.contains("http://") || !html.contains("<script src"),
-        "the report loads nothing from the network"
-    );
+    for external in ["<script src", "<link ", "<img ", "@import"] {
+        assert!(
+            !html.contains(external),
+            "the report loads nothing from outside: found `{external}`"
+        );
+    }
 
     // The browser: the page reports script errors and what it drew into its body's attributes.
     let scratch = scratch("chromium");
@@ -98,13 +106,28 @@ fn a_run_s_report_opens_in_chromium_and_its_mcap_log_reads_back_in_python() {
         "chromium failed: {}",
         String::from_utf8_lossy(&output.stderr)
     );
-    assert_eq!(body_attribute(&dom, "errors"), None, "script errors in the report");
-    assert_eq!(body_attribute(&dom, "ready"), Some("true"), "the page did not finish");
-    assert_eq!(body_attribute(&dom, "time"), Some("2.700"), "the page seeks `#t=`");
+    assert_eq!(
+        body_attribute(&dom, "errors"),
+        None,
+        "script errors in the report"
+    );
+    assert_eq!(
+        body_attribute(&dom, "ready"),
+        Some("true"),
+        "the page did not finish"
+    );
+    assert_eq!(
+        body_attribute(&dom, "time"),
+        Some("2.700"),
+        "the page seeks `#t=`"
+    );
     let view: usize = body_attribute(&dom, "view-pixels")
         .and_then(|v| v.parse().ok())
         .expect("the page counts the 3D view's pixels");
-    assert!(view >= MIN_VIEW_PIXELS, "the 3D view is blank: {view} drawn pixels");
+    assert!(
+        view >= MIN_VIEW_PIXELS,
+        "the 3D view is blank: {view} drawn pixels"
+    );
     let plots: Vec<usize> = body_attribute(&dom, "plot-pixels")
         .expect("the page counts the plots' pixels")
         .split(',')
@@ -117,9 +140,14 @@ fn a_run_s_report_opens_in_chromium_and_its_mcap_log_reads_back_in_python() {
     );
 
     // The MCAP file, read by the Python `mcap` package (requirements.txt).
+    if !cfg!(feature = "mcap") {
+        return;
+    }
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
-    let cycles = summary["cycles"].as_u64().expect("the summary counts the cycles");
+    let cycles = summary["cycles"]
+        .as_u64()
+        .expect("the summary counts the cycles");
     let output = Command::new("python3")
         .arg(repo_path("compiler/cli/tests/read_mcap.py"))
         .arg(run.join("log.mcap"))
@@ -132,4 +160,54 @@ fn a_run_s_report_opens_in_chromium_and_its_mcap_log_reads_back_in_python() {
         String::from_utf8_lossy(&output.stdout),
         String::from_utf8_lossy(&output.stderr)
     );
+}
+
+/// Replaces the wall-clock numbers (solve and cycle times, the real-time factor) that differ
+/// from run to run.
+fn without_timing(value: &mut serde_json::Value) {
+    match value {
+        serde_json::Value::Object(map) => {
+            for (key, item) in map.iter_mut() {
+                if key.contains("_us") || key.contains("real_time") || key.contains("wall") {
+                    *item = serde_json::Value::String("[timing]".into());
+                } else {
+                    without_timing(item);
+                }
+            }
+        }
+        serde_json::Value::Array(items) => items.iter_mut().for_each(without_timing),
+        _ => {}
+    }
+}
+
+#[test]
+fn the_report_s_data_section_of_a_short_stand_is_golden() {
+    let out = scratch("golden").join("run");
+    let status = sotc()
+        .arg("run")
+        .arg(repo_path(
+            "runtime/control/tests/scenario_support/stand.schedule.json",
+        ))
+        .args(["--duration", "0.05", "--out"])
+        .arg(&out)
+        .status()
+        .expect("sotc runs");
+    assert!(status.success(), "sotc run failed: {status}");
+    let options = sot_report::ReportOptions {
+        frame_rate: 50.0,
+        max_frames: 3,
+        max_points: 6,
+    };
+    let data = sot_report::build(&out, &options).expect("the run directory reads back");
+    let mut value: serde_json::Value =
+        serde_json::from_str(&sot_report::data_json(&data)).expect("the data section is JSON");
+    without_timing(&mut value);
+    for plot in value["plots"].as_array_mut().expect("plots") {
+        if plot["title"].as_str().is_some_and(|t| t.contains("time")) {
+            for curve in plot["curves"].as_array_mut().expect("curves") {
+                curve["values"] = serde_json::Value::String("[timing]".into());
+            }
+        }
+    }
+    insta::assert_snapshot!(serde_json::to_string_pretty(&value).unwrap());
 }

@@ -8,6 +8,7 @@
 #![allow(non_snake_case)]
 
 pub mod log;
+#[cfg(feature = "mcap")]
 pub mod mcap_log;
 pub mod plots;
 pub mod scene;

@@ -49,7 +49,11 @@ impl Log {
                     field.parse::<f64>().map_err(|_| ReportError::Log {
                         path: path.to_path_buf(),
                         line: n + 2,
-                        problem: format!("field {} (`{}`) is not a number: `{field}`", k + 1, names[k]),
+                        problem: format!(
+                            "field {} (`{}`) is not a number: `{field}`",
+                            k + 1,
+                            names[k]
+                        ),
                     })?
                 };
                 column.push(value);
@@ -88,7 +92,10 @@ impl Log {
     }
 
     /// The columns whose names start with `prefix`, in file order, with the rest of the name.
-    pub fn with_prefix<'a>(&'a self, prefix: &'a str) -> impl Iterator<Item = (&'a str, &'a [f64])> {
+    pub fn with_prefix<'a>(
+        &'a self,
+        prefix: &'a str,
+    ) -> impl Iterator<Item = (&'a str, &'a [f64])> {
         self.names
             .iter()
             .zip(&self.columns)

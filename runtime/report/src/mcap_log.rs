@@ -182,7 +182,13 @@ fn mcap_error(e: impl std::fmt::Display) -> ReportError {
 }
 
 impl<W: Write + Seek> Channels<W> {
-    fn write(&mut self, topic: &str, schema: &'static str, t: f64, message: &Value) -> Result<(), ReportError> {
+    fn write(
+        &mut self,
+        topic: &str,
+        schema: &'static str,
+        t: f64,
+        message: &Value,
+    ) -> Result<(), ReportError> {
         let channel = match self.channels.get(topic) {
             Some(&id) => id,
             None => {
@@ -268,7 +274,8 @@ pub fn write<W: Write + Seek>(run_dir: &RunDir, out: W) -> Result<McapCounts, Re
     let mut q = DVector::zeros(model.nq);
     for row in 0..log.rows() {
         let t = run.t[row];
-        let stamp = json!({ "sec": t.floor() as i64, "nsec": ((t - t.floor()) * 1e9).round() as i64 });
+        let stamp =
+            json!({ "sec": t.floor() as i64, "nsec": ((t - t.floor()) * 1e9).round() as i64 });
         channels.write(
             "/joint_states",
             "sot.JointState",
@@ -350,7 +357,12 @@ pub fn write<W: Write + Seek>(run_dir: &RunDir, out: W) -> Result<McapCounts, Re
         }
         let (zx, zy) = (run.zmp[0][row], run.zmp[1][row]);
         if zx.is_finite() && zy.is_finite() {
-            channels.write("/zmp", "foxglove.Point3", t, &json!({ "x": zx, "y": zy, "z": 0.0 }))?;
+            channels.write(
+                "/zmp",
+                "foxglove.Point3",
+                t,
+                &json!({ "x": zx, "y": zy, "z": 0.0 }),
+            )?;
         }
         let mut task_errors = Map::new();
         task_errors.insert("timestamp".into(), stamp.clone());
@@ -359,7 +371,12 @@ pub fn write<W: Write + Seek>(run_dir: &RunDir, out: W) -> Result<McapCounts, Re
                 task_errors.insert(name.to_string(), json!(column[row]));
             }
         }
-        channels.write("/task_errors", "sot.TaskErrors", t, &Value::Object(task_errors))?;
+        channels.write(
+            "/task_errors",
+            "sot.TaskErrors",
+            t,
+            &Value::Object(task_errors),
+        )?;
         channels.write(
             "/solver",
             "sot.Timing",

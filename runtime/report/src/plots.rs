@@ -139,7 +139,12 @@ fn support_bounds(model: &Model, schedule: &Schedule, run: &Run) -> [Vec<f64>; 4
     for row in 0..run.t.len() {
         run.configuration(row, &mut q);
         forward_kinematics_positions(model, &mut data, &q);
-        let mut b = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+        let mut b = [
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
         for contact in &schedule.phases[run.phase[row]].contacts {
             let X_WF = frame_placement(model, &data, FrameId(contact.frame.index as usize));
             for corner in contact_corners(&contact.shape) {
@@ -183,7 +188,9 @@ fn spread(values: &[f64]) -> f64 {
     let (lo, hi) = values
         .iter()
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
     if hi >= lo {
         hi - lo
     } else {
@@ -327,4 +334,38 @@ pub fn build(
     }
     b.plot("Solve time per cycle", "µs", timing);
     b.plots
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_envelope_keeps_every_peak_in_time_order() {
+        // 1000 rows into 100 samples: each bucket of 20 rows gives its minimum and maximum.
+        let t: Vec<f64> = (0..1000).map(|k| k as f64 * 0.005).collect();
+        let mut y = vec![0.0; 1000];
+        y[333] = 7.0;
+        y[334] = -3.0;
+        y[900] = f64::NAN;
+        let decimation = Decimation::new(t.len(), 100);
+        let x = decimation.x(&t);
+        let values = decimation.values(&y);
+        assert_eq!(x.len(), 100);
+        assert_eq!(values.len(), 100);
+        let peak = values
+            .iter()
+            .position(|v| *v == Some(7.0))
+            .expect("the peak is kept");
+        assert_eq!(
+            values[peak + 1],
+            Some(-3.0),
+            "the maximum comes first, as in time"
+        );
+        assert!(values.contains(&Some(-3.0)));
+        assert!(x.windows(2).all(|w| w[0] <= w[1]), "time is non-decreasing");
+        // Short runs are shown exactly.
+        let exact = Decimation::new(10, 100);
+        assert_eq!(exact.values(&y[..10]).len(), 10);
+    }
 }

@@ -108,7 +108,10 @@ pub fn build(model: &Model, schedule: &Schedule, run: &Run, rows: &[usize]) -> S
             body,
             kind,
             size,
-            pose: pose(&geometry.placement.translation, &geometry.placement.rotation),
+            pose: pose(
+                &geometry.placement.translation,
+                &geometry.placement.rotation,
+            ),
             mesh,
         });
     }
@@ -185,11 +188,7 @@ pub fn build(model: &Model, schedule: &Schedule, run: &Run, rows: &[usize]) -> S
             run.targets
                 .iter()
                 .filter_map(|target| {
-                    let p = [
-                        target[0][row],
-                        target[1][row],
-                        target[2][row],
-                    ];
+                    let p = [target[0][row], target[1][row], target[2][row]];
                     p.iter()
                         .all(|x| x.is_finite())
                         .then(|| [round(p[0]), round(p[1]), round(p[2])])

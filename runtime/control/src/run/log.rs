@@ -105,7 +105,12 @@ pub fn write_row(out: &mut dyn Write, row: &Row) -> io::Result<()> {
     for &x in row.com.iter().chain(row.zmp.iter().take(2)) {
         number(out, x)?;
     }
-    for &x in row.task_errors.iter().chain(row.references).chain(row.slacks) {
+    for &x in row
+        .task_errors
+        .iter()
+        .chain(row.references)
+        .chain(row.slacks)
+    {
         number(out, x)?;
     }
     number(out, row.cycle_time * 1e6)?;
