@@ -70,6 +70,7 @@ const GRAPH: &[(&str, &[&str])] = &[
         "runtime/udp",
         &["sot-bridge", "sot-model", "sot-backend", "sot-sim"],
     ),
+    ("runtime/report", &["sot-model", "sot-schedule"]),
     ("compiler/core", &["sot-lang", "sot-model", "sot-schedule"]),
     ("compiler/lsp", &["sot-lang", "sot-compiler", "sot-model"]),
 ];

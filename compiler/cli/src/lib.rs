@@ -17,6 +17,7 @@ pub mod load;
 mod lsp;
 mod model;
 mod progress;
+mod report;
 mod row_writer;
 mod run;
 mod schedule;
@@ -50,6 +51,8 @@ enum Command {
     Hqp(hqp::Command),
     /// Run a compiled schedule with the controller on a backend; write the log and summary.
     Run(run::Args),
+    /// Write the self-contained HTML report (3D replay, plots, verdict) of a run directory.
+    Report(report::Args),
     /// Run the built-in physics simulator open loop.
     Sim(sim::Args),
     /// Inspect compiled schedules.
@@ -69,6 +72,7 @@ pub fn main() -> ExitCode {
         Command::Model(command) => model::run(command),
         Command::Hqp(command) => hqp::run(command),
         Command::Run(args) => run::run(args),
+        Command::Report(args) => report::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Schedule(command) => schedule::run(command),
     }

@@ -65,6 +65,15 @@ pub enum Mode {
     Position,
 }
 
+/// The log files written besides `log.csv`.
+#[derive(Debug, Clone, Copy, PartialEq, clap::ValueEnum)]
+pub enum LogFormat {
+    /// `log.csv` only.
+    Csv,
+    /// `log.csv` and `log.mcap`, for Foxglove and Rerun (topics in docs/logs.md).
+    Mcap,
+}
+
 /// Arguments of `sotc run`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -77,7 +86,7 @@ pub struct Args {
     /// With `udp://`: a file holding the bridge's pre-shared key in hex (required off loopback).
     #[arg(long, value_name = "FILE")]
     key_file: Option<PathBuf>,
-    /// The directory for `log.csv`, `summary.json` and `summary.txt`.
+    /// The directory for `log.csv`, `summary.json`, `summary.txt` and `schedule.json`.
     #[arg(long, value_name = "DIR", default_value = "run")]
     out: PathBuf,
     /// Simulated time in seconds (default: the schedule's horizon).
@@ -89,6 +98,12 @@ pub struct Args {
     /// How the joints are commanded.
     #[arg(long, value_enum, default_value = "torque")]
     mode: Mode,
+    /// Also write `report.html`, the self-contained HTML report (as `sotc report OUT`).
+    #[arg(long)]
+    report: bool,
+    /// The log's formats: `mcap` writes `log.mcap` besides `log.csv`.
+    #[arg(long, value_enum, default_value = "csv")]
+    log: LogFormat,
 }
 
 /// A failure with its exit status and rendered report.
@@ -144,6 +159,14 @@ fn stop_on_signals(stop: &Arc<AtomicBool>) -> std::io::Result<()> {
 }
 
 fn fail(status: u8, report: Report) -> Failure {
+    Failure {
+        status,
+        message: render(report),
+    }
+}
+
+/// Renders a report without colour, 80 columns wide.
+pub(crate) fn render(report: Report) -> String {
     let mut message = String::new();
     let handler =
         GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor()).with_width(80);
@@ -153,7 +176,7 @@ fn fail(status: u8, report: Report) -> Failure {
     {
         message = format!("{report}\n");
     }
-    Failure { status, message }
+    message
 }
 
 fn io_failure(what: &str, path: &Path, error: std::io::Error, help: &str) -> Failure {
@@ -183,6 +206,68 @@ fn load_schedule(path: &Path) -> Result<Schedule, Failure> {
             Report::new(e).with_source_code(NamedSource::new(name, text.clone())),
         )
     })
+}
+
+/// Writes the schedule as run to `out/schedule.json`, with `robot.urdf` relative to `out` (or
+/// absolute when no relative path exists), so `sotc report` finds the robot and the phases.
+fn write_run_schedule(schedule: &Schedule, urdf_path: &Path, out: &Path) -> Result<(), Failure> {
+    let mut copy = schedule.clone();
+    let urdf = urdf_path
+        .canonicalize()
+        .unwrap_or_else(|_| urdf_path.to_path_buf());
+    let relative = out
+        .canonicalize()
+        .ok()
+        .and_then(|out| relative_path(&out, &urdf));
+    copy.robot.urdf = relative
+        .unwrap_or(urdf)
+        .to_string_lossy()
+        .replace(std::path::MAIN_SEPARATOR, "/");
+    let path = out.join("schedule.json");
+    std::fs::write(&path, copy.to_json_string())
+        .map_err(|e| io_failure("write", &path, e, "choose a writable `--out` directory"))
+}
+
+/// The path of `target` relative to the directory `from`, both absolute; `None` across roots.
+fn relative_path(from: &Path, target: &Path) -> Option<PathBuf> {
+    use std::path::Component;
+    let from: Vec<Component> = from.components().collect();
+    let to: Vec<Component> = target.components().collect();
+    if from.first() != to.first() {
+        return None;
+    }
+    let common = from.iter().zip(&to).take_while(|(a, b)| a == b).count();
+    let mut path = PathBuf::new();
+    for _ in common..from.len() {
+        path.push("..");
+    }
+    for part in &to[common..] {
+        path.push(part.as_os_str());
+    }
+    Some(path)
+}
+
+/// Writes `out/log.mcap` from the run directory `out`.
+#[cfg(feature = "mcap")]
+fn write_mcap(out: &Path) -> Result<(), Failure> {
+    let path = out.join("log.mcap");
+    let run_dir = sot_report::load(out).map_err(|e| fail(1, Report::new(e)))?;
+    let file = File::create(&path)
+        .map_err(|e| io_failure("create", &path, e, "choose a writable `--out` directory"))?;
+    sot_report::mcap_log::write(&run_dir, std::io::BufWriter::new(file))
+        .map_err(|e| fail(2, Report::new(e)))?;
+    Ok(())
+}
+
+/// Without the `mcap` feature, `--log mcap` is a usage error that says how to get it.
+#[cfg(not(feature = "mcap"))]
+fn write_mcap(_out: &Path) -> Result<(), Failure> {
+    Err(fail(
+        2,
+        Report::msg(
+            "this `sotc` was built without MCAP support; `log.csv` is written\n  help: rebuild with `cargo build -p sot-cli --features mcap` (docs/logs.md)",
+        ),
+    ))
 }
 
 /// Loads the schedule (compiling it first when given a `.sot` piece) and its robot, runs it,
@@ -262,6 +347,7 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
             "choose a writable `--out` directory",
         )
     })?;
+    write_run_schedule(session.schedule(), &urdf_path, &args.out)?;
     let log_path = args.out.join("log.csv");
     let file = File::create(&log_path).map_err(|e| {
         io_failure(
@@ -343,6 +429,14 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
             "choose a writable `--out` directory",
         )
     })?;
+    if args.log == LogFormat::Mcap {
+        write_mcap(&args.out)?;
+    }
+    if args.report {
+        let output = args.out.join("report.html");
+        super::report::write(&args.out, &output)
+            .map_err(|(status, message)| Failure { status, message })?;
+    }
     Ok(summary)
 }
 
@@ -422,6 +516,8 @@ mod tests {
             duration: Some(0.1),
             realtime: false,
             mode: Mode::Torque,
+            report: false,
+            log: LogFormat::Csv,
         }
     }
 
@@ -452,6 +548,13 @@ mod tests {
         assert_eq!(json["fell"], serde_json::Value::Bool(false));
         let text = std::fs::read_to_string(run.out.join("summary.txt")).unwrap();
         assert!(text.contains("no fall"), "{text}");
+        let copy = std::fs::read_to_string(run.out.join("schedule.json")).unwrap();
+        let copy = Schedule::from_json_str(&copy).expect("the run's schedule loads");
+        let urdf = run.out.join(&copy.robot.urdf);
+        assert!(
+            urdf.is_file(),
+            "`robot.urdf` resolves from the run directory: {urdf:?}"
+        );
     }
 
     #[test]
