@@ -2,7 +2,7 @@
 """Produces the table of docs/robots.md: which of example-robot-data's humanoid and legged
 descriptions sot loads, and which stand 10 s in the simulator without a fall.
 
-Usage (from the repository root, after `cargo build --profile ci`):
+Usage (from the repository root, after `cargo build`):
 
     pip install --no-deps example-robot-data
     python3 docs/robots.py [--robots DIR] [--sotc PATH] [--stand SECONDS]
@@ -156,7 +156,7 @@ def stand(sotc, robots, entry, seconds, work):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robots", type=pathlib.Path, help="example-robot-data's robots/")
-    parser.add_argument("--sotc", default="target/ci/sotc", help="the sotc binary")
+    parser.add_argument("--sotc", default="target/debug/sotc", help="the sotc binary")
     parser.add_argument("--stand", type=float, default=10.0, help="standing time (s)")
     args = parser.parse_args()
     robots = args.robots or find_robots()

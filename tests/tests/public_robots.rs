@@ -73,10 +73,13 @@ fn stands(piece: &Piece, name: &str) -> Run {
         margin * 1e3
     );
     assert!(slip < SLIP_MAX, "{name}: a sole slid by {slip} m");
+    // The run loop's margin is to the controller's contact points, which sit the controller's
+    // sole inset inside each sole; the support polygon is the soles themselves.
+    let inset = ControllerOptions::default().sole_inset;
     assert!(
-        margin > 0.0,
-        "{name}: the ZMP left the support polygon by {} m",
-        -margin
+        margin + inset > 0.0,
+        "{name}: the ZMP left the soles' support polygon by {} m",
+        -(margin + inset)
     );
     run
 }

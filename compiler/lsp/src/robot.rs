@@ -18,8 +18,8 @@ pub struct LoadedRobot {
     pub text: String,
     /// The model with the base the piece asks for.
     pub model: Model,
-    /// Whether the base is a free flyer.
-    pub free_flyer: bool,
+    /// How the base is attached.
+    pub base: BaseKind,
     /// Where the URDF writes each link and joint.
     pub index: UrdfIndex,
 }
@@ -52,17 +52,11 @@ impl LoadedRobot {
             help: "the path in `robot ... = urdf \"...\"` is relative to the piece".to_string(),
         })?;
         if let Some(cached) = cached {
-            if cached.path == path && cached.free_flyer == request.free_flyer && cached.text == text
-            {
+            if cached.path == path && cached.base == request.base && cached.text == text {
                 return Ok(cached);
             }
         }
-        let base = if request.free_flyer {
-            BaseKind::FreeFlyer
-        } else {
-            BaseKind::Fixed
-        };
-        let model = match Model::from_urdf_str(&text, base) {
+        let model = match Model::from_urdf_str(&text, request.base) {
             Ok((model, _warnings)) => model,
             Err(error) => {
                 return Err(LoadProblem {
@@ -81,7 +75,7 @@ impl LoadedRobot {
             path,
             text,
             model,
-            free_flyer: request.free_flyer,
+            base: request.base,
         })
     }
 

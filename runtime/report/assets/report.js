@@ -446,8 +446,17 @@ try {
   resize();
   const start = /#t=([0-9.eE+-]+)/.exec(window.location.hash);
   seek(start ? Number(start[1]) : 0);
-  selfCheck();
-  document.body.dataset.ready = "true";
+  // uPlot draws in a microtask after each change: count the pixels in a later task, when every
+  // plot has drawn.
+  setTimeout(() => {
+    try {
+      selfCheck();
+      document.body.dataset.ready = "true";
+    } catch (e) {
+      errors.push(String(e && e.stack ? e.stack : e));
+      document.body.dataset.errors = errors.join(" | ");
+    }
+  }, 50);
 } catch (e) {
   errors.push(String(e && e.stack ? e.stack : e));
   document.body.dataset.errors = errors.join(" | ");

@@ -17,8 +17,8 @@ pub mod series;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
-use sot_model::model::{BaseKind, Model};
-use sot_schedule::{RobotBase, Schedule};
+use sot_model::model::Model;
+use sot_schedule::Schedule;
 
 use crate::log::Log;
 use crate::series::Run;
@@ -205,11 +205,8 @@ pub fn load(dir: &Path) -> Result<RunDir, ReportError> {
         })?;
     let log_path = dir.join("log.csv");
     let log = Log::parse(&read(&log_path)?, &log_path)?;
-    let base = match schedule.robot.base {
-        RobotBase::Fixed => BaseKind::Fixed,
-        RobotBase::FreeFlyer => BaseKind::FreeFlyer,
-    };
-    let (mut model, _warnings) = Model::from_urdf_file(dir.join(&schedule.robot.urdf), base)?;
+    let (mut model, _warnings) =
+        Model::from_urdf_file(dir.join(&schedule.robot.urdf), schedule.robot.base)?;
     schedule
         .add_derived_frames(&mut model)
         .map_err(|e| ReportError::Json {
@@ -347,5 +344,31 @@ mod tests {
         let text = "`com` (level 1) cannot reach its target: residual 1e-2; its own rows conflict (phase 2, 3 of 40 cycles, max slack 1.0e-2 at t = 4.125 s)";
         assert_eq!(time_in(text), Some(4.125));
         assert_eq!(time_in("no time here"), None);
+    }
+
+    /// A scratch folder of this test process.
+    fn scratch(name: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("sot-report-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("a scratch folder");
+        dir
+    }
+
+    #[test]
+    fn a_folder_that_is_not_a_run_is_refused_with_the_file_it_lacks() {
+        let dir = scratch("empty");
+        let error = load(&dir).err().expect("no run files");
+        assert!(matches!(error, ReportError::Read { .. }), "{error}");
+        assert!(error.to_string().contains("schedule.json"), "{error}");
+        std::fs::remove_dir_all(&dir).expect("the scratch folder is removed");
+    }
+
+    #[test]
+    fn a_cut_schedule_is_refused_as_invalid_json() {
+        let dir = scratch("cut");
+        std::fs::write(dir.join("schedule.json"), "{\"schema_version\": ").expect("written");
+        let error = load(&dir).err().expect("a cut schedule");
+        assert!(matches!(error, ReportError::Json { .. }), "{error}");
+        std::fs::remove_dir_all(&dir).expect("the scratch folder is removed");
     }
 }

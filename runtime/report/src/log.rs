@@ -117,5 +117,6 @@ mod tests {
         assert!(error.to_string().contains("log.csv:2"), "{error}");
         let error = Log::parse("t,a\n0,x\n", Path::new("log.csv")).unwrap_err();
         assert!(error.to_string().contains("`x`"), "{error}");
+        assert!(matches!(error, ReportError::Log { .. }), "{error}");
     }
 }

@@ -137,3 +137,15 @@ fn a_robot_with_other_joints_is_refused_by_name() {
         Reason::Mismatch
     );
 }
+
+#[test]
+fn a_silent_address_is_refused_after_the_handshake_timeout() {
+    // A socket that receives the hello and never answers: no bridge runs there.
+    let silent = UdpSocket::bind("127.0.0.1:0").expect("a loopback port");
+    let sim = arm_sim();
+    let mut options = UdpOptions::new(silent.local_addr().expect("its address"), 10);
+    options.handshake_timeout = std::time::Duration::from_millis(200);
+    let error = UdpBackend::connect(sim.model(), "", PERIOD, sim.q(), &options)
+        .expect_err("nobody answers");
+    assert!(matches!(error, UdpError::NoRobot { .. }), "{error}");
+}

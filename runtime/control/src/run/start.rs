@@ -2,7 +2,7 @@
 //! phase's contacts, at rest.
 //!
 //! The stance is the one the compiler evaluates compile-time values at (`initial` of a frame,
-//! `above(...)`): the base at the world origin in x and y, levelled ([`level_base`](sot_model::dynamics::level_base): the base
+//! `above(...)`): the base at the world origin in x and y, levelled (`sot_model::dynamics::level_base`: the base
 //! orientation, with no yaw, that puts the plane contacts' soles flat, the least-squares best
 //! when they disagree), lowered so that the lowest of the first contacts' frames is at height
 //! zero. A residual tilt beyond [`MAX_SOLE_TILT`] is refused.

@@ -5,7 +5,7 @@
 use nalgebra::{DVector, UnitQuaternion, Vector3};
 
 use super::{forward_kinematics_positions, frame_placement, Data};
-use crate::model::{BaseKind, FrameId, JointKind, Model};
+use crate::model::{BaseKind, FrameId, Model};
 
 /// Levels a free-flyer base: sets the base orientation of `q` (nq) to the rotation without yaw
 /// that takes the mean of the z axes of `flat` (computed at the identity base orientation) to
