@@ -105,6 +105,30 @@ pub fn found(problems: &[Problem], source: &str) -> Vec<Expectation> {
     found
 }
 
+/// Every file under `root` whose name ends with `suffix`, skipping `target` and hidden
+/// directories, sorted.
+pub fn files_ending_with(root: &Path, suffix: &str) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    let mut pending = vec![root.to_path_buf()];
+    while let Some(dir) = pending.pop() {
+        let entries = std::fs::read_dir(&dir)
+            .unwrap_or_else(|error| panic!("cannot read `{}`: {error}", dir.display()));
+        for entry in entries {
+            let path = entry.expect("a directory entry").path();
+            let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            if path.is_dir() {
+                if name != "target" && !name.starts_with('.') {
+                    pending.push(path);
+                }
+            } else if name.ends_with(suffix) {
+                found.push(path);
+            }
+        }
+    }
+    found.sort();
+    found
+}
+
 pub use sot_compiler::paths::relative_path;
 
 /// Checks and compiles the piece at `path` (absolute) as `sotc compile` does, with the schedule

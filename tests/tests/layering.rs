@@ -4,7 +4,7 @@
 
 use std::collections::BTreeSet;
 
-use sot_tests::workspace_root;
+use sot_tests::{files_ending_with, workspace_root};
 
 /// The names in the `[dependencies]` tables of a manifest (normal and per-target, not dev).
 fn dependencies(manifest: &str) -> BTreeSet<String> {
@@ -130,46 +130,19 @@ fn every_workspace_crate_is_placed_in_the_graph() {
     }
 }
 
-/// Every Rust file of the workspace's crates (not `target/`), relative to the root.
-fn rust_files() -> Vec<std::path::PathBuf> {
-    let root = workspace_root();
-    let mut stack: Vec<std::path::PathBuf> = ["lang", "compiler", "runtime", "tests"]
-        .iter()
-        .map(|dir| root.join(dir))
-        .collect();
-    let mut files = Vec::new();
-    while let Some(dir) = stack.pop() {
-        let entries = std::fs::read_dir(&dir)
-            .unwrap_or_else(|error| panic!("cannot read `{}`: {error}", dir.display()));
-        for entry in entries {
-            let path = entry.expect("a directory entry").path();
-            if path.is_dir() {
-                if path.file_name().is_some_and(|name| name != "target") {
-                    stack.push(path);
-                }
-            } else if path.extension().is_some_and(|ext| ext == "rs") {
-                files.push(
-                    path.strip_prefix(&root)
-                        .expect("under the root")
-                        .to_path_buf(),
-                );
-            }
-        }
-    }
-    files.sort();
-    files
-}
-
 #[test]
 fn the_urdf_crate_is_used_by_its_one_adapter_only() {
     let adapter = std::path::Path::new("runtime/model/src/model/urdf.rs");
     // The needle is split so that this file does not match itself.
     let needle = format!("{}_rs", "urdf");
-    let users: Vec<_> = rust_files()
+    let root = workspace_root();
+    let users: Vec<_> = files_ending_with(&root, ".rs")
         .into_iter()
-        .filter(|path| {
-            std::fs::read_to_string(workspace_root().join(path))
-                .is_ok_and(|text| text.contains(&needle))
+        .filter(|path| std::fs::read_to_string(path).is_ok_and(|text| text.contains(&needle)))
+        .map(|path| {
+            path.strip_prefix(&root)
+                .expect("under the root")
+                .to_path_buf()
         })
         .collect();
     assert_eq!(

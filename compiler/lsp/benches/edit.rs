@@ -8,80 +8,19 @@
 #[path = "../tests/support/mod.rs"]
 mod support;
 
-use std::fmt::Write;
 use std::time::{Duration, Instant};
 
 use serde_json::json;
 use support::{piece_uri, position_of, Client};
 
-/// The frames the generated tasks control, in turn.
-const FRAMES: &[&str] = &[
-    "l_hand",
-    "r_hand",
-    "gaze",
-    "l_wrist_ft",
-    "r_wrist_ft",
-    "imu",
-];
-/// The number of position tasks of the generated piece.
-const TASKS: usize = 24;
-/// The number of timeline entries: one every half second for ten minutes.
-const ENTRIES: usize = 1200;
+#[path = "../../core/benches/ten_minute/mod.rs"]
+mod ten_minute;
+use ten_minute::ten_minute_piece;
+
 /// The number of timed edits and completions.
 const SAMPLES: usize = 30;
 
-/// The ten-minute piece of `compiler/core/benches/compile.rs`, generated the same way: each
-/// position task follows a short spline in turn.
-fn ten_minute_piece() -> String {
-    let mut piece = String::new();
-    piece.push_str("## A generated ten-minute piece for the benchmark of `sotc lsp`.\n");
-    piece.push_str(
-        "robot rb = urdf \"../models/humanoid30/humanoid30.urdf\" { base: free_flyer }\n\n",
-    );
-    for index in 0..TASKS {
-        let _ = writeln!(piece, "let amplitude_{index} = {} cm", 1 + index % 7);
-    }
-    piece.push_str("frame lsole = rb.frame(\"l_sole\")\nframe rsole = rb.frame(\"r_sole\")\n");
-    for (index, frame) in FRAMES.iter().enumerate() {
-        let _ = writeln!(piece, "frame f_{index} = rb.frame(\"{frame}\")");
-    }
-    piece.push_str("contact left_foot = plane(lsole) { size: 23 cm x 13 cm, friction: 0.8, normal_force: 5 N .. 800 N }\n");
-    piece.push_str("contact right_foot = plane(rsole) { size: 23 cm x 13 cm, friction: 0.8, normal_force: 5 N .. 800 N }\n");
-    piece.push_str("task com = com(axes: xy) { kp: 30, ref: above(left_foot, right_foot) }\n");
-    piece.push_str("task posture = posture(rb.joints) { kp: 10, ref: initial }\n");
-    for index in 0..TASKS {
-        let _ = writeln!(
-            piece,
-            "task point_task_{index} = position(f_{}) {{\n    kp: {},\n    kv: {},\n    ref: initial,\n}}",
-            index % FRAMES.len(),
-            50 + index,
-            10 + index % 5
-        );
-    }
-    piece
-        .push_str("limit joints = joint_position within urdf\nlimit torque = torque within urdf\n");
-    piece.push_str("stack main {\n    level joints, torque\n    level com\n");
-    for chunk in (0..TASKS).collect::<Vec<_>>().chunks(4) {
-        let names: Vec<String> = chunk
-            .iter()
-            .map(|index| format!("point_task_{index} weight 0.{}", 1 + index % 9))
-            .collect();
-        let _ = writeln!(piece, "    level {}", names.join(", "));
-    }
-    piece.push_str("    level posture\n}\n\ntimeline {\n    at 0 s: contact left_foot, right_foot; stack main\n");
-    for entry in 0..ENTRIES {
-        let start = 1.0 + entry as f64 * 0.5;
-        let task = entry % TASKS;
-        let _ = writeln!(
-            piece,
-            "    from {start} s to {} s: point_task_{task} follows spline cubic {{\n        0 s: initial,\n        0.2 s: initial + (0 m, amplitude_{task}, 0 m),\n        0.4 s: initial,\n    }}",
-            start + 0.4
-        );
-    }
-    let _ = writeln!(piece, "    at {} s: end\n}}", 2.0 + ENTRIES as f64 * 0.5);
-    piece
-}
-
+/// Prints the median and maximum of `samples` against `target`.
 fn summary(name: &str, target: Duration, mut samples: Vec<Duration>) {
     samples.sort();
     let median = samples[samples.len() / 2];
