@@ -811,12 +811,6 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/sot_udp_period_mismatch.md"),
     },
     Code {
-        code: "sot::udp::refused",
-        severity: Severity::Error,
-        summary: "robot refused to start",
-        explanation: include_str!("codes/sot_udp_refused.md"),
-    },
-    Code {
         code: "sot::udp::size_mismatch",
         severity: Severity::Error,
         summary: "robot's state sizes differ",

@@ -20,40 +20,11 @@ const RUNTIME_CODES_WITHOUT_A_RAISING_TEST: &[(&str, &str)] = &[
         "every feature kind of the schedule format has a task kernel: `TaskKernel::new` never \
          returns `KernelError::Unsupported`, so no schedule the loader accepts raises it",
     ),
-    // Not yet raised by a test (a gap, listed so that it shows): each needs a run directory
-    // edited after the run, or a robot bridge that announces other modes, another hash, or
-    // refuses; the MCAP writer's error needs the `mcap` feature and a full disk.
-    (
-        "sot::report::column",
-        "no test yet: a log.csv without a column the report needs",
-    ),
+    // Not yet raised by a test (a gap, listed so that it shows): the MCAP writer's error needs
+    // the `mcap` feature and a full disk.
     (
         "sot::report::mcap",
         "no test yet: the MCAP writer failing (feature `mcap`)",
-    ),
-    (
-        "sot::report::model_mismatch",
-        "no test yet: a log of another robot's nq",
-    ),
-    (
-        "sot::udp::mode",
-        "no test yet: a bridge announcing no torque mode",
-    ),
-    (
-        "sot::udp::model_mismatch",
-        "no test yet: a bridge announcing another URDF hash",
-    ),
-    (
-        "sot::udp::refused",
-        "no test yet: a bridge refusing the start",
-    ),
-    (
-        "sot::udp::size_mismatch",
-        "no test yet: a bridge announcing other nq, nv",
-    ),
-    (
-        "sot::udp::socket",
-        "no test yet: a local port that cannot be bound",
     ),
 ];
 

@@ -211,3 +211,64 @@ fn the_report_s_data_section_of_a_short_stand_is_golden() {
     }
     insta::assert_snapshot!(serde_json::to_string_pretty(&value).unwrap());
 }
+
+/// `log.csv` of a short standing run with the columns `drop` removes taken out.
+fn stand_run_without(name: &str, drop: impl Fn(&str) -> bool) -> PathBuf {
+    let out = scratch(name).join("run");
+    let status = sotc()
+        .arg("run")
+        .arg(repo_path(
+            "runtime/control/tests/scenario_support/stand.schedule.json",
+        ))
+        .args(["--duration", "0.02", "--out"])
+        .arg(&out)
+        .status()
+        .expect("sotc runs");
+    assert!(status.success(), "sotc run failed: {status}");
+    let log = out.join("log.csv");
+    let text = std::fs::read_to_string(&log).expect("the log");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let keep: Vec<usize> = (0..header.len()).filter(|&i| !drop(header[i])).collect();
+    assert!(keep.len() < header.len(), "a column was taken out");
+    let mut edited = String::new();
+    for line in std::iter::once(header.join(",")).chain(lines.map(str::to_string)) {
+        let cells: Vec<&str> = line.split(',').collect();
+        let kept: Vec<&str> = keep.iter().map(|&i| cells[i]).collect();
+        edited.push_str(&kept.join(","));
+        edited.push('\n');
+    }
+    std::fs::write(&log, edited).expect("the edited log");
+    out
+}
+
+#[test]
+fn a_log_edited_after_the_run_is_refused_by_what_it_lacks() {
+    let options = sot_report::ReportOptions::default();
+    let no_zmp = stand_run_without("no-zmp", |c| c == "zmp:y");
+    match sot_report::build(&no_zmp, &options) {
+        Err(e @ sot_report::ReportError::MissingColumn { .. }) => {
+            assert!(e.to_string().contains("`zmp:y`"), "{e}");
+        }
+        other => panic!("expected a missing column, got {:?}", other.err()),
+    }
+    // The first configuration column taken out: the log no longer fits the robot's nq.
+    let first_q = std::cell::Cell::new(true);
+    let short_q = stand_run_without("short-q", |c| c.starts_with("q:") && first_q.replace(false));
+    match sot_report::build(&short_q, &options) {
+        Err(e @ sot_report::ReportError::ModelMismatch { .. }) => {
+            assert!(e.to_string().contains("nq = "), "{e}");
+        }
+        other => panic!("expected a model mismatch, got {:?}", other.err()),
+    }
+    // The CLI prints the code and exits with an error, without a panic.
+    let output = sotc()
+        .arg("report")
+        .arg(&short_q)
+        .output()
+        .expect("sotc runs");
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("sot::report::model_mismatch"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}

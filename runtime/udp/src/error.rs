@@ -96,16 +96,6 @@ pub enum UdpError {
         /// The announced mode bits.
         modes: u8,
     },
-    /// The robot refused to start.
-    #[error("the robot refused to start: {reason}")]
-    #[diagnostic(
-        code(sot::udp::refused),
-        help("bring the robot to the piece's start posture, then run again")
-    )]
-    Refused {
-        /// What the robot said.
-        reason: String,
-    },
 }
 
 fn describe_joints(missing: &[String], extra: &[String]) -> String {
