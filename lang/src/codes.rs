@@ -199,6 +199,12 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/E0305.md"),
     },
     Code {
+        code: "E0306",
+        severity: Severity::Error,
+        summary: "tolerance that does not fit the task",
+        explanation: include_str!("codes/E0306.md"),
+    },
+    Code {
         code: "E0401",
         severity: Severity::Error,
         summary: "timeline out of order",

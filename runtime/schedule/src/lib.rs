@@ -43,13 +43,13 @@ pub use reference::{
     TimeExpr,
 };
 pub use robot::{BaseKind, DerivedFrame, FrameRef, JointRef, JointValue, Robot};
-pub use task::{Axis, Feature, Gains, Task};
+pub use task::{Axis, Feature, Gains, Task, Tolerance};
 pub use transition::{Change, Transition};
 
 /// The schema version this runtime reads and writes. A schedule of any other version is refused
 /// with [`ScheduleError::UnknownVersion`]: the version changes whenever a field is added,
 /// removed or changes meaning.
-pub const SCHEMA_VERSION: u32 = 2;
+pub const SCHEMA_VERSION: u32 = 3;
 
 /// The default control period, in seconds (5 ms).
 pub const DEFAULT_CONTROL_PERIOD: f64 = 0.005;

@@ -20,6 +20,25 @@ pub struct Task {
     pub weight: f64,
     /// The desired value of the feature over time.
     pub reference: Reference,
+    /// What the piece promises of the task's error, if it states it: a run is judged against
+    /// it (`sotc run --check`). Absent for a task without `tolerance:`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<Tolerance>,
+}
+
+/// The largest error a task may show, in the task's own measures: a distance for the position
+/// part of a feature, an angle for its orientation part. At least one is given, each greater
+/// than zero. How each feature's error is measured is in `docs/language.md` ("Tolerances").
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tolerance {
+    /// The largest distance error (m): the norm of the position rows of the error.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distance: Option<f64>,
+    /// The largest angle error (rad): the rotation's angle, the gaze's angle off the target,
+    /// or the largest joint error of a posture.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle: Option<f64>,
 }
 
 /// Proportional and derivative gains, both at least zero. The compiler writes `kv = 2 √kp`

@@ -52,6 +52,7 @@ fn task(name: &str, feature: Feature, generator: Generator) -> Task {
             since: 0.0,
             generator,
         },
+        tolerance: None,
     }
 }
 

@@ -454,3 +454,36 @@ fn a_level_damping_is_null_or_at_least_zero() {
         .remove("damping");
     assert!(matches!(error_of(&value), ScheduleError::Json { .. }));
 }
+
+#[test]
+fn a_tolerance_states_a_positive_distance_or_angle() {
+    let mut value = yoga();
+    let task = &mut value["phases"][0]["levels"][1]["tasks"][0];
+    task["tolerance"] = json!({"distance": 0.01});
+    let schedule = load(&value).expect("a positive distance is valid");
+    assert_eq!(
+        schedule.phases[0].levels[1].tasks[0].tolerance,
+        Some(sot_schedule::Tolerance {
+            distance: Some(0.01),
+            angle: None
+        })
+    );
+    value["phases"][0]["levels"][1]["tasks"][0]["tolerance"] =
+        json!({"distance": 0.01, "angle": -0.1});
+    match error_of(&value) {
+        ScheduleError::OutOfRange { at, value, .. } => {
+            assert_eq!(
+                (at.as_str(), value),
+                ("phases[0].levels[1].tasks[0].tolerance.angle", -0.1)
+            );
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    value["phases"][0]["levels"][1]["tasks"][0]["tolerance"] = json!({});
+    match error_of(&value) {
+        ScheduleError::Invalid { at, .. } => {
+            assert_eq!(at, "phases[0].levels[1].tasks[0].tolerance");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}

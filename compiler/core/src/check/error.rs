@@ -285,6 +285,37 @@ pub enum CheckError {
         #[help]
         help: String,
     },
+    /// A task's `tolerance:` is not a measure its feature has: a distance for a position, an
+    /// angle for an orientation, a gaze or a posture, either or both for a placement.
+    #[error("a `{kind}(...)` task's tolerance is {expected}, found {found}")]
+    #[diagnostic(code(E0306))]
+    ToleranceMismatch {
+        /// The task kind, e.g. "com".
+        kind: String,
+        /// What the task's tolerance is, e.g. "a distance like `1 cm`".
+        expected: String,
+        /// What the piece wrote.
+        found: String,
+        /// The tolerance's value.
+        #[label("expected {expected}")]
+        span: Span,
+        /// What to write instead.
+        #[help]
+        help: String,
+    },
+    /// A task that regularises the motion (`angular_momentum`, `force`) states a tolerance.
+    #[error("a `{kind}(...)` task takes no tolerance")]
+    #[diagnostic(
+        code(E0306),
+        help("remove the tolerance: such a task promises no error a person measures; state tolerances on the tasks it serves")
+    )]
+    ToleranceWithoutMeasure {
+        /// The task kind, e.g. "angular_momentum".
+        kind: String,
+        /// The tolerance's value.
+        #[label("this task regularises the motion")]
+        span: Span,
+    },
     /// A chain of comparisons goes up and then down.
     #[error("the comparisons of a limit must go in one direction")]
     #[diagnostic(
@@ -509,6 +540,8 @@ impl CheckError {
             | NotConstant { span, .. }
             | NonPositiveGain { span, .. }
             | NonPositiveParameter { span, .. }
+            | ToleranceMismatch { span, .. }
+            | ToleranceWithoutMeasure { span, .. }
             | MixedComparisons { span }
             | OutOfOrder { span, .. }
             | OverlappingTransitions { span, .. }

@@ -179,7 +179,7 @@ impl Checker<'_> {
     }
 
     /// Reports a constant that is not positive.
-    fn positive(&mut self, value: &Value, span: Span, what: &str, example: &str, gain: bool) {
+    pub(super) fn positive(&mut self, value: &Value, span: Span, what: &str, example: &str, gain: bool) {
         let Some(constant) = value.constant else {
             return;
         };
@@ -317,7 +317,7 @@ impl Checker<'_> {
         let properties = self.properties(
             &binding.properties,
             "a task",
-            &["kp", "kv", "ref"],
+            &["kp", "kv", "ref", "tolerance"],
             &["kp"],
             binding.name.span,
         );
@@ -338,6 +338,16 @@ impl Checker<'_> {
                 Some(kind) => self.reference(kind, &reference.value),
                 None => {
                     self.infer(&reference.value);
+                }
+            }
+        }
+        if let Some(tolerance) = properties.get("tolerance") {
+            match kind {
+                Some(kind) => {
+                    self.tolerance(kind, &tolerance.value);
+                }
+                None => {
+                    self.infer(&tolerance.value);
                 }
             }
         }

@@ -284,6 +284,7 @@ impl<'p> Lowerer<'p, '_> {
                 binding,
                 feature,
                 gains,
+                tolerance: self.tolerances.get(&binding.name.name).copied(),
                 order,
             },
         );

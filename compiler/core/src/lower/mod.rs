@@ -167,6 +167,8 @@ pub(crate) struct TaskDecl<'p> {
     pub feature: Option<sot_schedule::Feature>,
     /// The gains.
     pub gains: sot_schedule::Gains,
+    /// What the piece promises of the task's error, if it says.
+    pub tolerance: Option<sot_schedule::Tolerance>,
     /// The order of declaration.
     pub order: usize,
 }
@@ -187,6 +189,8 @@ pub(crate) struct Lowerer<'p, 'r> {
     pub contacts: BTreeMap<String, (Contact, Span, usize)>,
     /// The tasks, by name.
     pub tasks: HashMap<String, TaskDecl<'p>>,
+    /// The tolerances of the tasks that state one, by name, as the checks evaluated them.
+    pub tolerances: HashMap<String, sot_schedule::Tolerance>,
     /// The lowered limits with their spans and order, by name.
     pub limits: HashMap<String, (Limit, usize)>,
     /// The stacks, by name.
@@ -227,6 +231,7 @@ pub fn lower_with_generated(
         frames: HashMap::new(),
         contacts: BTreeMap::new(),
         tasks: HashMap::new(),
+        tolerances: crate::check::tolerance::task_tolerances(piece),
         limits: HashMap::new(),
         stacks: HashMap::new(),
         frame_table: BTreeMap::new(),

@@ -699,6 +699,7 @@ impl<'p> Lowerer<'p, '_> {
             return;
         };
         let gains = task.gains;
+        let tolerance = task.tolerance;
         let span = until - segment.since;
         let generator = match segment.source {
             Source::Declared => match binding.properties.iter().find(|p| p.key.name == "ref") {
@@ -729,6 +730,7 @@ impl<'p> Lowerer<'p, '_> {
                             since: segment.since,
                             generator,
                         },
+                        tolerance,
                     },
                 ),
                 from: segment.from,

@@ -29,6 +29,10 @@ const PROPERTIES: &[(&str, &[(&str, &str)])] = &[
             ("kp", "the proportional gain, a positive plain number"),
             ("kv", "the derivative gain; default `2 * sqrt(kp)`"),
             ("ref", "the reference; default `initial`"),
+            (
+                "tolerance",
+                "the largest error the piece promises: `1 cm`, `2 deg` or `(1 cm, 2 deg)`",
+            ),
         ],
     ),
     (

@@ -7,7 +7,7 @@ use super::super::error::ScheduleError;
 use super::super::limit::{JointBounds, LimitKind};
 use super::super::reference::Generator;
 use super::super::robot::{BaseKind, JointRef};
-use super::super::task::Feature;
+use super::super::task::{Feature, Tolerance};
 use super::super::transition::Change;
 use super::super::{Phase, Schedule};
 use super::anchor::check_anchors;
@@ -68,6 +68,9 @@ pub(super) fn check_phase(
             non_negative(&at, "gains.kp", task.gains.kp)?;
             non_negative(&at, "gains.kv", task.gains.kv)?;
             positive(&at, "weight", task.weight)?;
+            if let Some(tolerance) = &task.tolerance {
+                check_tolerance(&at, tolerance)?;
+            }
             let since = task.reference.since;
             finite(&at, "reference.since", since)?;
             if since > phase.start {
@@ -115,6 +118,24 @@ pub(super) fn check_phase(
 }
 
 /// Whether a move transition of `task` covers `phase`.
+/// A tolerance states a distance, an angle or both, each finite and greater than zero.
+fn check_tolerance(at: &str, tolerance: &Tolerance) -> Result<(), ScheduleError> {
+    if tolerance.distance.is_none() && tolerance.angle.is_none() {
+        return Err(invalid(
+            &format!("{at}.tolerance"),
+            "the tolerance states neither a distance nor an angle",
+            "give `distance` (m), `angle` (rad) or both, or leave `tolerance` out",
+        ));
+    }
+    if let Some(distance) = tolerance.distance {
+        positive(at, "tolerance.distance", distance)?;
+    }
+    if let Some(angle) = tolerance.angle {
+        positive(at, "tolerance.angle", angle)?;
+    }
+    Ok(())
+}
+
 fn moving(schedule: &Schedule, phase: &Phase, task: &str) -> bool {
     schedule.transitions.iter().any(|transition| {
         matches!(&transition.change, Change::MoveTask { task: moved, .. } if moved == task)

@@ -10,7 +10,7 @@ use sot_schedule::robot::content_hash;
 use sot_schedule::{
     Anchor, AnchoredKnot, Axis, BaseKind, Change, Contact, ContactShape, Feature, ForceBounds,
     FrameRef, Gains, Generator, Interpolation, JointBounds, JointRef, JointValue, Knot, KnotValue,
-    Level, Limit, LimitKind, Phase, Reference, RigidOffset, Robot, Schedule, Task, TimeExpr,
+    Level, Limit, LimitKind, Phase, Reference, RigidOffset, Robot, Schedule, Task, TimeExpr, Tolerance,
     Transition, SCHEMA_VERSION,
 };
 
@@ -284,6 +284,22 @@ fn random_schedule_from(mut rng: Rng) -> Schedule {
                     since: 0.0,
                     generator: random_generator(&mut rng, dim, false),
                 },
+                // Every combination of the two measures, and none.
+                tolerance: match index % 4 {
+                    0 => None,
+                    1 => Some(Tolerance {
+                        distance: Some(rng.range(1e-4, 0.1)),
+                        angle: None,
+                    }),
+                    2 => Some(Tolerance {
+                        distance: None,
+                        angle: Some(rng.range(1e-3, 0.5)),
+                    }),
+                    _ => Some(Tolerance {
+                        distance: Some(rng.range(1e-4, 0.1)),
+                        angle: Some(rng.range(1e-3, 0.5)),
+                    }),
+                },
             }
         })
         .collect();
@@ -343,6 +359,7 @@ fn random_schedule_from(mut rng: Rng) -> Schedule {
                 offset: Box::new(random_generator(&mut rng, offset_dim, true)),
             },
         },
+        tolerance: None,
     });
     let limits = vec![
         Limit {
@@ -376,6 +393,7 @@ fn random_schedule_from(mut rng: Rng) -> Schedule {
             since: times[inserted_at.min(phase_count - 1)],
             generator: Generator::Initial,
         },
+        tolerance: None,
     };
     let phases = (0..phase_count)
         .map(|index| {
