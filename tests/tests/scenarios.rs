@@ -91,7 +91,7 @@ fn an_unreachable_hand_target_yields_and_is_reported_while_the_robot_balances() 
         .summary
         .diagnostics
         .iter()
-        .find(|d| d.contains("`reach`") && d.contains("cannot reach its target"));
+        .find(|d| d.contains("`reach`") && d.contains("gives way to a higher level"));
     assert!(
         named.is_some(),
         "no diagnostic names `reach`: {:?}",

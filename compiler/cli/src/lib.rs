@@ -50,6 +50,10 @@ enum Command {
     #[command(subcommand)]
     Hqp(hqp::Command),
     /// Run a compiled schedule with the controller on a backend; write the log and summary.
+    ///
+    /// Exit status: 0 when the run completed, 1 on errors in the piece or schedule, 2 on usage
+    /// or IO errors, 3 when `--check` finds a failed check (a fall, a task beyond its
+    /// tolerance, a ZMP margin below `--min-zmp-margin`), 130 when Ctrl-C stopped the run.
     Run(run::Args),
     /// Write the self-contained HTML report (3D replay, plots, verdict) of a run directory.
     Report(report::Args),

@@ -2,10 +2,13 @@
 //! simulator, or a robot bridge over UDP: `--backend udp://HOST:PORT`, `docs/bridge.md`) and
 //! writes the log, the summary JSON and the human summary.
 //!
-//! Exit status: 0 when the run completed (a fall is a result, not an error), 1 when the schedule,
-//! the robot model or the trajectories have errors or the controller cannot execute the
-//! schedule, 2 on usage or IO errors, 130 when Ctrl-C (SIGINT) or SIGTERM stopped the run (the
-//! log so far and both summaries are written). A second Ctrl-C exits at once with 130.
+//! Exit status: 0 when the run completed (a fall is a result, not an error, unless `--check`
+//! asks), 1 when the schedule, the robot model or the trajectories have errors or the
+//! controller cannot execute the schedule, 2 on usage or IO errors, 3 when `--check` finds a
+//! failed check ([`CHECK_FAILED`]: the robot fell, a task exceeded its tolerance, or the ZMP
+//! margin fell below `--min-zmp-margin`), 130 when Ctrl-C (SIGINT) or SIGTERM stopped the run
+//! (the log so far and both summaries are written). A second Ctrl-C exits at once with 130.
+//! The log and the summaries are written whatever the verdict.
 
 use std::fs::File;
 use std::io::Write;
@@ -18,7 +21,7 @@ use std::sync::Arc;
 use miette::{GraphicalReportHandler, GraphicalTheme, NamedSource, Report};
 use sot_backend::CommandMode;
 use sot_control::controller::ControllerOptions;
-use sot_control::run::{RunOptions, RunSummary};
+use sot_control::run::{CheckOptions, RunOptions, RunSummary};
 use sot_control::Session;
 use sot_model::model::Model;
 use sot_schedule::sampled::Trajectories;
@@ -29,6 +32,36 @@ use super::row_writer::RowWriter;
 
 /// The exit status of a run stopped by a signal: 128 + SIGINT, as shells report it.
 pub const INTERRUPTED: u8 = 130;
+
+/// The exit status of `sotc run --check` when a check failed: distinct from the input errors
+/// (1) and usage errors (2), so a script tells "the piece regressed" from "it did not run".
+pub const CHECK_FAILED: u8 = 3;
+
+/// Parses a length such as `1cm`, `1 cm`, `10mm` or `0.01m` into metres.
+fn parse_length(text: &str) -> Result<f64, String> {
+    let text = text.trim();
+    let split = text
+        .find(|c: char| c.is_ascii_alphabetic())
+        .unwrap_or(text.len());
+    let (number, unit) = text.split_at(split);
+    let scale = match unit.trim() {
+        "m" => 1.0,
+        "cm" => 1e-2,
+        "mm" => 1e-3,
+        "" => return Err(format!("`{text}` has no unit; write a length such as `1cm` or `10mm`")),
+        other => {
+            return Err(format!(
+                "unknown length unit `{other}`; use `m`, `cm` or `mm`, e.g. `1cm`"
+            ))
+        }
+    };
+    match number.trim().parse::<f64>() {
+        Ok(value) if value.is_finite() => Ok(value * scale),
+        _ => Err(format!(
+            "`{text}` is not a length; write a number and a unit such as `1cm` or `10mm`"
+        )),
+    }
+}
 
 /// The backend that executes the schedule.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,6 +137,16 @@ pub struct Args {
     /// The log's formats: `mcap` writes `log.mcap` besides `log.csv`.
     #[arg(long, value_enum, default_value = "csv")]
     log: LogFormat,
+    /// Judge the run and exit with status 3 if a check fails: the robot fell, a task exceeded
+    /// the `tolerance:` its piece states, or the ZMP margin fell below `--min-zmp-margin`. The
+    /// verdict lists each check by name and is written to `verdict.json`; the log and the
+    /// summaries are written whatever the verdict.
+    #[arg(long)]
+    check: bool,
+    /// With `--check`: the smallest ZMP margin to the support polygon allowed, a length such as
+    /// `1cm` or `10mm`.
+    #[arg(long, value_name = "LENGTH", value_parser = parse_length, requires = "check")]
+    min_zmp_margin: Option<f64>,
 }
 
 /// A failure with its exit status and rendered report.
@@ -124,6 +167,29 @@ pub fn run(args: Args) -> ExitCode {
     match execute(&args, &stop) {
         Ok(summary) => {
             print!("{summary}");
+            let verdict = args.check.then(|| {
+                sot_control::run::verdict(
+                    &summary,
+                    &CheckOptions {
+                        min_zmp_margin: args.min_zmp_margin,
+                    },
+                )
+            });
+            if let Some(verdict) = &verdict {
+                print!("{verdict}");
+                let path = args.out.join("verdict.json");
+                let json = serde_json::to_string_pretty(verdict).expect("the verdict serialises");
+                if let Err(error) = std::fs::write(&path, json + "\n") {
+                    let failure = io_failure(
+                        "write",
+                        &path,
+                        error,
+                        "choose a writable `--out` directory",
+                    );
+                    eprint!("{}", failure.message);
+                    return ExitCode::from(failure.status);
+                }
+            }
             println!("wrote {}", args.out.display());
             if summary.interrupted {
                 eprintln!(
@@ -131,6 +197,8 @@ pub fn run(args: Args) -> ExitCode {
                     summary.duration, summary.cycles
                 );
                 ExitCode::from(INTERRUPTED)
+            } else if verdict.is_some_and(|v| !v.passed) {
+                ExitCode::from(CHECK_FAILED)
             } else {
                 ExitCode::SUCCESS
             }

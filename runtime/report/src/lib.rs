@@ -341,7 +341,7 @@ mod tests {
 
     #[test]
     fn a_diagnostic_names_its_time() {
-        let text = "`com` (level 1) cannot reach its target: residual 1e-2; its own rows conflict (phase 2, 3 of 40 cycles, max slack 1.0e-2 at t = 4.125 s)";
+        let text = "`com` (level 1) gives way to a higher level: error norm 1e-2 (SI units); its own rows conflict (phase 2, 3 of 40 cycles, max slack 1.0e-2 at t = 4.125 s)";
         assert_eq!(time_in(text), Some(4.125));
         assert_eq!(time_in("no time here"), None);
     }

@@ -18,7 +18,7 @@ use std::time::{Duration, Instant};
 
 use nalgebra::{DVector, Matrix6xX, Vector3};
 
-use crate::tasks::{FeatureOrder, KinematicsNeed};
+use crate::tasks::{FeatureOrder, KinematicsNeed, Measures};
 use sot_hqp::{RowKind, Status};
 use sot_model::dynamics::{crba, forward_kinematics, nle, Data};
 use sot_model::model::BaseKind;
@@ -29,7 +29,7 @@ use sot_schedule::blend::Activation;
 use sot_schedule::eval::References;
 use sot_schedule::sampled::Trajectories;
 use sot_schedule::timeline::Timeline;
-use sot_schedule::Schedule;
+use sot_schedule::{Schedule, Tolerance};
 
 pub use diagnostics::{Blocker, Counters, LevelDiagnostic, LevelStats, RowLabel, RowOwner};
 pub use error::ControllerError;
@@ -127,6 +127,9 @@ pub struct Controller {
     timing: CycleTiming,
     task_names: Vec<String>,
     task_errors: Vec<f64>,
+    task_measures: Vec<Measures>,
+    task_tolerances: Vec<Option<Tolerance>>,
+    task_gave_way: Vec<bool>,
 }
 
 impl Controller {
@@ -180,10 +183,12 @@ impl Controller {
             .max()
             .unwrap_or(0);
         let mut task_names: Vec<String> = Vec::new();
+        let mut task_tolerances: Vec<Option<Tolerance>> = Vec::new();
         for phase in &schedule.phases {
             for task in phase.levels.iter().flat_map(|l| &l.tasks) {
                 if !task_names.contains(&task.name) {
                     task_names.push(task.name.clone());
+                    task_tolerances.push(task.tolerance);
                 }
             }
         }
@@ -215,6 +220,9 @@ impl Controller {
             counters: Counters::default(),
             timing: CycleTiming::default(),
             task_errors: vec![f64::NAN; task_names.len()],
+            task_measures: vec![Measures::NONE; task_names.len()],
+            task_gave_way: vec![false; task_names.len()],
+            task_tolerances,
             task_names,
             model,
         })
@@ -264,6 +272,24 @@ impl Controller {
     /// when the task was not active.
     pub fn task_errors(&self) -> &[f64] {
         &self.task_errors
+    }
+
+    /// The error of each task of [`Controller::task_names`] in the last cycle as a distance and
+    /// an angle ([`Measures::NONE`] when the task was not active).
+    pub fn task_measures(&self) -> &[Measures] {
+        &self.task_measures
+    }
+
+    /// The tolerance each task of [`Controller::task_names`] states in the schedule, if any.
+    pub fn task_tolerances(&self) -> &[Option<Tolerance>] {
+        &self.task_tolerances
+    }
+
+    /// Whether each task of [`Controller::task_names`] gave way to a higher level in the last
+    /// cycle: it was active, its level was infeasible, and its level was not the lowest level
+    /// with active tasks of the phase (the lowest level is expected to give way).
+    pub fn task_gave_way(&self) -> &[bool] {
+        &self.task_gave_way
     }
 
     /// The slack norm of each HQP level of the current phase in the last cycle.

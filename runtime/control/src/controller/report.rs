@@ -4,14 +4,15 @@ use sot_hqp::{Bound, RowKind};
 
 use super::diagnostics::{Blocker, LevelDiagnostic, RowLabel, RowOwner};
 use super::Controller;
+use crate::tasks::Measures;
 
 /// Updates the level counters of `phase` from the last solution, and the task errors.
 /// Allocates nothing.
 pub(super) fn record(controller: &mut Controller, phase: usize, t: f64) {
     let tolerance = controller.options.slack_tolerance;
-    for error in controller.task_errors.iter_mut() {
-        *error = f64::NAN;
-    }
+    controller.task_errors.fill(f64::NAN);
+    controller.task_measures.fill(Measures::NONE);
+    controller.task_gave_way.fill(false);
     {
         let stack = &controller.phases[phase];
         for level in &stack.levels {
@@ -20,11 +21,26 @@ pub(super) fn record(controller: &mut Controller, phase: usize, t: f64) {
                     if let Some(index) = controller.task_names.iter().position(|n| *n == slot.name)
                     {
                         controller.task_errors[index] = slot.space.error.norm();
+                        controller.task_measures[index] = slot.kernel.measures(&slot.space.error);
                     }
                 }
             }
         }
     }
+    // The lowest HQP level with an active task: it is expected to give way.
+    let lowest_with_tasks = {
+        let stack = &controller.phases[phase];
+        (0..stack.problem.levels.len())
+            .filter(|&level| {
+                stack.schedule_level_of[level].is_some_and(|schedule_level| {
+                    stack.levels[schedule_level]
+                        .tasks
+                        .iter()
+                        .any(|s| s.activation > 0.0)
+                })
+            })
+            .max()
+    };
     let mut any_infeasible = false;
     let levels = controller.phases[phase].problem.levels.len();
     for level in 0..levels {
@@ -77,6 +93,19 @@ pub(super) fn record(controller: &mut Controller, phase: usize, t: f64) {
         } else {
             None
         };
+        if infeasible && level > 0 && Some(level) != lowest_with_tasks {
+            if let Some(schedule_level) = stack.schedule_level_of[level] {
+                for slot in &stack.levels[schedule_level].tasks {
+                    if slot.activation > 0.0 {
+                        if let Some(index) =
+                            controller.task_names.iter().position(|n| *n == slot.name)
+                        {
+                            controller.task_gave_way[index] = true;
+                        }
+                    }
+                }
+            }
+        }
         let stats = &mut controller.phases[phase].stats[level];
         stats.cycles += 1;
         stats.last_slack = slack;
@@ -155,10 +184,19 @@ pub(super) fn summarise(controller: &Controller) -> Vec<LevelDiagnostic> {
                 continue;
             }
             let subject = match (stats.worst_task, stack.schedule_level_of[level]) {
-                (Some((slot, residual)), Some(schedule_level)) => {
+                // The worst task's error norm when the slack was largest; a zero error (a task
+                // on its target whose acceleration gives way) is not worth a number.
+                (Some((slot, error)), Some(schedule_level)) if error > 0.0 => {
                     let task = &stack.levels[schedule_level].tasks[slot];
                     format!(
-                        "`{}` (level {level}) cannot reach its target: residual {residual:.3e}",
+                        "`{}` (level {level}) gives way to a higher level: error norm {error:.3e} (SI units)",
+                        task.name
+                    )
+                }
+                (Some((slot, _)), Some(schedule_level)) => {
+                    let task = &stack.levels[schedule_level].tasks[slot];
+                    format!(
+                        "`{}` (level {level}) gives way to a higher level, on its target",
                         task.name
                     )
                 }

@@ -1,9 +1,11 @@
 //! The run loop: a schedule executed by the controller on a backend, with its log and summary.
 
+pub mod judge;
 pub mod log;
 pub mod start;
 mod summary;
 pub mod support;
+pub mod verdict;
 
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -22,6 +24,7 @@ use sot_schedule::Schedule;
 
 pub use start::{stance, start_state};
 pub use summary::{FallReport, RunSummary, TaskSummary};
+pub use verdict::{verdict, Check, CheckOptions, Verdict};
 use support::SupportPolygon;
 
 /// Options of a run.
@@ -123,7 +126,7 @@ where
     let mut wrenches: Vec<ContactWrench> = Vec::with_capacity(sensor_frames.len());
     let mut q_ref = DVector::zeros(model.nq);
     let mut v_ref = DVector::zeros(model.nv);
-    let mut summary = summary::Accumulator::new(&task_names, cycles);
+    let mut summary = summary::Accumulator::new(controller, cycles);
     // Each task's reference columns: its dimension (the first phase holding it decides), and for
     // each phase the (level, slot, first column) of its tasks.
     let mut reference_dims = vec![0usize; task_names.len()];
@@ -262,7 +265,10 @@ where
         }
         let output = controller.output();
         summary.cycle(
+            t,
             controller.task_errors(),
+            controller.task_measures(),
+            controller.task_gave_way(),
             margin,
             cycle_time,
             controller.timing().solve,

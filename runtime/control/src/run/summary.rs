@@ -5,7 +5,9 @@ use std::time::Duration;
 
 use serde::Serialize;
 
+use super::judge::{Episode, Judge, TaskJudgement, PRINTED_EPISODES};
 use crate::controller::Controller;
+use crate::tasks::Measures;
 use sot_backend::FaultKind;
 
 /// How the robot fell.
@@ -77,10 +79,17 @@ pub struct RunSummary {
     pub infeasible_cycles: u64,
     /// Cycles with the top level infeasible.
     pub top_infeasible_cycles: u64,
-    /// One sentence per infeasible level.
+    /// One sentence per infeasible level of each phase, with its counts (in the JSON only: the
+    /// text prints the episodes).
     pub diagnostics: Vec<String>,
     /// Backend faults by kind.
     pub faults: Vec<(String, u64)>,
+    // The judgement against the piece's tolerances (`judge`), a block of its own.
+    /// Each task's errors in its own measures, judged against its tolerance if it states one.
+    pub judged: Vec<TaskJudgement>,
+    /// Each episode of a task beyond its tolerance, or giving way above the lowest level, in
+    /// order of start.
+    pub episodes: Vec<Episode>,
 }
 
 pub(super) struct Accumulator {
@@ -93,10 +102,12 @@ pub(super) struct Accumulator {
     solves: Vec<f64>,
     pub(super) interrupted: bool,
     pub(super) stopped_by_backend: Option<String>,
+    judge: Judge,
 }
 
 impl Accumulator {
-    pub(super) fn new(names: &[String], cycles: usize) -> Accumulator {
+    pub(super) fn new(controller: &Controller, cycles: usize) -> Accumulator {
+        let names = controller.task_names();
         Accumulator {
             names: names.to_vec(),
             sum_sq: vec![0.0; names.len()],
@@ -107,10 +118,24 @@ impl Accumulator {
             solves: Vec::with_capacity(cycles),
             interrupted: false,
             stopped_by_backend: None,
+            judge: Judge::new(names, controller.task_tolerances(), controller.period()),
         }
     }
 
-    pub(super) fn cycle(&mut self, errors: &[f64], margin: f64, time: Duration, solve: Duration) {
+    /// Adds the cycle at `t`: the task errors (norms), their measures, which tasks gave way,
+    /// the ZMP margin and the times.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn cycle(
+        &mut self,
+        t: f64,
+        errors: &[f64],
+        measures: &[Measures],
+        gave_way: &[bool],
+        margin: f64,
+        time: Duration,
+        solve: Duration,
+    ) {
+        self.judge.cycle(t, measures, gave_way);
         for (k, &e) in errors.iter().enumerate() {
             if e.is_finite() {
                 self.sum_sq[k] += e * e;
@@ -145,6 +170,7 @@ impl Accumulator {
         };
         let quantile = |p: f64| of(&self.times, p);
         let counters = controller.counters();
+        let (judged, episodes) = self.judge.finish(duration);
         RunSummary {
             duration,
             cycles: self.times.len() as u64,
@@ -187,6 +213,8 @@ impl Accumulator {
                 .map(|d| d.message)
                 .collect(),
             faults,
+            judged,
+            episodes,
         }
     }
 }
@@ -218,12 +246,17 @@ impl fmt::Display for RunSummary {
                 m * 1e3
             )?;
         }
-        for task in &self.tasks {
-            writeln!(
-                f,
-                "task `{}`: RMS error {:.3e}, max {:.3e} ({} cycles)",
-                task.name, task.rms, task.max, task.cycles
-            )?;
+        for (task, judged) in self.tasks.iter().zip(&self.judged) {
+            if judged.distance.is_some() || judged.angle.is_some() {
+                writeln!(f, "task `{}`: {judged} ({} cycles)", task.name, task.cycles)?;
+            } else {
+                // A momentum or a force: no measure a person reads, the norm in SI units.
+                writeln!(
+                    f,
+                    "task `{}`: RMS error {:.3e}, max {:.3e} (SI units, {} cycles)",
+                    task.name, task.rms, task.max, task.cycles
+                )?;
+            }
         }
         writeln!(f, "torque saturations: {}", self.torque_saturations)?;
         writeln!(
@@ -244,8 +277,24 @@ impl fmt::Display for RunSummary {
             "solver: {} iteration-limit, {} invalid; {} cycles with an infeasible level",
             self.solver_iteration_limit, self.solver_invalid_input, self.infeasible_cycles
         )?;
-        for line in &self.diagnostics {
-            writeln!(f, "  {line}")?;
+        for (k, episode) in self.episodes.iter().enumerate() {
+            let earlier = self.episodes[..k]
+                .iter()
+                .filter(|e| e.task == episode.task)
+                .count();
+            if earlier < PRINTED_EPISODES {
+                writeln!(f, "  {episode}")?;
+            } else if earlier == PRINTED_EPISODES {
+                let more = self.episodes[k..]
+                    .iter()
+                    .filter(|e| e.task == episode.task)
+                    .count();
+                writeln!(
+                    f,
+                    "  `{}`: {more} more episodes (all in summary.json)",
+                    episode.task
+                )?;
+            }
         }
         for (kind, n) in &self.faults {
             let meaning = FaultKind::ALL

@@ -1,0 +1,132 @@
+//! The verdict of `sotc run --check`: a list of named checks on a run's summary, each passed
+//! or failed with a sentence, so that a piece with tolerances is a regression test.
+//!
+//! Each check is one entry of [`Verdict::checks`]; a new kind of check (a torque-rate limit,
+//! say) is one more entry pushed in [`verdict`], with its own name.
+
+use std::fmt;
+
+use serde::Serialize;
+
+use super::judge::millimetres;
+use super::summary::RunSummary;
+
+/// What `--check` demands beyond the piece's own tolerances.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CheckOptions {
+    /// The smallest ZMP margin to the support polygon allowed (m), if one is demanded.
+    pub min_zmp_margin: Option<f64>,
+}
+
+/// One named check.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Check {
+    /// The check's name: `fall`, `tolerance:TASK`, `zmp_margin`, ….
+    pub name: String,
+    /// Whether the run passed it.
+    pub passed: bool,
+    /// What was measured, in a person's units.
+    pub detail: String,
+}
+
+/// Every check of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Verdict {
+    /// Whether every check passed.
+    pub passed: bool,
+    /// The checks, in a fixed order: the fall, each task's tolerance in the order of the
+    /// summary's tasks, the ZMP margin.
+    pub checks: Vec<Check>,
+}
+
+impl Verdict {
+    /// The checks that failed.
+    pub fn failed(&self) -> impl Iterator<Item = &Check> {
+        self.checks.iter().filter(|c| !c.passed)
+    }
+}
+
+/// Judges `summary`: the robot did not fall (nor did the backend stop the run), each task with a
+/// tolerance stayed within it, and the ZMP margin stayed at or above `options.min_zmp_margin`.
+pub fn verdict(summary: &RunSummary, options: &CheckOptions) -> Verdict {
+    let mut checks = Vec::new();
+    checks.push(match (&summary.fall, &summary.stopped_by_backend) {
+        (Some(fall), _) => Check {
+            name: "fall".to_string(),
+            passed: false,
+            detail: format!("fell at t = {:.3} s: {}", fall.t, fall.how),
+        },
+        (None, Some(reason)) => Check {
+            name: "fall".to_string(),
+            passed: false,
+            detail: format!("the backend stopped the run: {reason}"),
+        },
+        (None, None) => Check {
+            name: "fall".to_string(),
+            passed: true,
+            detail: format!("no fall in {:.3} s", summary.duration),
+        },
+    });
+    for judged in &summary.judged {
+        let Some(within) = judged.within_tolerance else {
+            continue;
+        };
+        let detail = match judged.longest_beyond {
+            None => format!("max {}", judged.max_text()),
+            Some(longest) => format!(
+                "beyond for {:.3} s in all, longest from t = {:.3} s to {:.3} s; max {}",
+                judged.seconds_beyond,
+                longest.start,
+                longest.end,
+                judged.max_text()
+            ),
+        };
+        checks.push(Check {
+            name: format!("tolerance:{}", judged.name),
+            passed: within,
+            detail,
+        });
+    }
+    if let Some(min) = options.min_zmp_margin {
+        checks.push(match summary.min_zmp_margin {
+            Some(margin) => Check {
+                name: "zmp_margin".to_string(),
+                passed: margin >= min,
+                detail: format!(
+                    "smallest ZMP margin {} (at least {} asked)",
+                    millimetres(margin),
+                    millimetres(min)
+                ),
+            },
+            None => Check {
+                name: "zmp_margin".to_string(),
+                passed: false,
+                detail: "no ZMP was measured (no normal force on the sensors)".to_string(),
+            },
+        });
+    }
+    Verdict {
+        passed: checks.iter().all(|c| c.passed),
+        checks,
+    }
+}
+
+impl fmt::Display for Verdict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let failed = self.failed().count();
+        if failed == 0 {
+            writeln!(f, "check passed: {} checks", self.checks.len())?;
+        } else {
+            writeln!(
+                f,
+                "check FAILED: {failed} of {} checks",
+                self.checks.len()
+            )?;
+        }
+        for check in &self.checks {
+            let mark = if check.passed { "ok    " } else { "FAILED" };
+            writeln!(f, "  {mark} {}: {}", check.name, check.detail)?;
+        }
+        Ok(())
+    }
+}
