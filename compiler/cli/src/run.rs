@@ -48,7 +48,11 @@ fn parse_length(text: &str) -> Result<f64, String> {
         "m" => 1.0,
         "cm" => 1e-2,
         "mm" => 1e-3,
-        "" => return Err(format!("`{text}` has no unit; write a length such as `1cm` or `10mm`")),
+        "" => {
+            return Err(format!(
+                "`{text}` has no unit; write a length such as `1cm` or `10mm`"
+            ))
+        }
         other => {
             return Err(format!(
                 "unknown length unit `{other}`; use `m`, `cm` or `mm`, e.g. `1cm`"
@@ -180,12 +184,8 @@ pub fn run(args: Args) -> ExitCode {
                 let path = args.out.join("verdict.json");
                 let json = serde_json::to_string_pretty(verdict).expect("the verdict serialises");
                 if let Err(error) = std::fs::write(&path, json + "\n") {
-                    let failure = io_failure(
-                        "write",
-                        &path,
-                        error,
-                        "choose a writable `--out` directory",
-                    );
+                    let failure =
+                        io_failure("write", &path, error, "choose a writable `--out` directory");
                     eprint!("{}", failure.message);
                     return ExitCode::from(failure.status);
                 }

@@ -179,7 +179,14 @@ impl Checker<'_> {
     }
 
     /// Reports a constant that is not positive.
-    pub(super) fn positive(&mut self, value: &Value, span: Span, what: &str, example: &str, gain: bool) {
+    pub(super) fn positive(
+        &mut self,
+        value: &Value,
+        span: Span,
+        what: &str,
+        example: &str,
+        gain: bool,
+    ) {
         let Some(constant) = value.constant else {
             return;
         };

@@ -118,7 +118,9 @@ impl Checker<'_> {
                 }
             };
             let slot = match (dimension, measures) {
-                (Dimension::LENGTH, Measures::Distance | Measures::Either) => &mut tolerance.distance,
+                (Dimension::LENGTH, Measures::Distance | Measures::Either) => {
+                    &mut tolerance.distance
+                }
                 (Dimension::ANGLE, Measures::Angle | Measures::Either) => &mut tolerance.angle,
                 _ => {
                     self.problems.push(mismatch(dimension.describe()));

@@ -305,15 +305,17 @@ impl fmt::Display for TaskJudgement {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "RMS {}, max {}", self.rms_text(), self.max_text())?;
         if let Some(tolerance) = &self.tolerance {
-            write!(f, "; tolerance {}", both(tolerance.distance, tolerance.angle))?;
+            write!(
+                f,
+                "; tolerance {}",
+                both(tolerance.distance, tolerance.angle)
+            )?;
             match self.longest_beyond {
                 None => write!(f, ": met")?,
                 Some(longest) => write!(
                     f,
                     ": EXCEEDED for {:.3} s, longest from t = {:.3} s to {:.3} s",
-                    self.seconds_beyond,
-                    longest.start,
-                    longest.end
+                    self.seconds_beyond, longest.start, longest.end
                 )?,
             }
         }

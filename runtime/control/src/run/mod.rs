@@ -24,8 +24,8 @@ use sot_schedule::Schedule;
 
 pub use start::{stance, start_state};
 pub use summary::{FallReport, RunSummary, TaskSummary};
-pub use verdict::{verdict, Check, CheckOptions, Verdict};
 use support::SupportPolygon;
+pub use verdict::{verdict, Check, CheckOptions, Verdict};
 
 /// Options of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -117,11 +117,7 @@ impl fmt::Display for Verdict {
         if failed == 0 {
             writeln!(f, "check passed: {} checks", self.checks.len())?;
         } else {
-            writeln!(
-                f,
-                "check FAILED: {failed} of {} checks",
-                self.checks.len()
-            )?;
+            writeln!(f, "check FAILED: {failed} of {} checks", self.checks.len())?;
         }
         for check in &self.checks {
             let mark = if check.passed { "ok    " } else { "FAILED" };

@@ -48,7 +48,11 @@ impl TaskKernel {
                 let has_angular = task.order.iter().any(|&r| r);
                 Measures {
                     distance: if has_linear { linear.sqrt() } else { f64::NAN },
-                    angle: if has_angular { angular.sqrt() } else { f64::NAN },
+                    angle: if has_angular {
+                        angular.sqrt()
+                    } else {
+                        f64::NAN
+                    },
                 }
             }
             // The largest joint error: each joint within the tolerance.

@@ -10,8 +10,8 @@ use sot_schedule::robot::content_hash;
 use sot_schedule::{
     Anchor, AnchoredKnot, Axis, BaseKind, Change, Contact, ContactShape, Feature, ForceBounds,
     FrameRef, Gains, Generator, Interpolation, JointBounds, JointRef, JointValue, Knot, KnotValue,
-    Level, Limit, LimitKind, Phase, Reference, RigidOffset, Robot, Schedule, Task, TimeExpr, Tolerance,
-    Transition, SCHEMA_VERSION,
+    Level, Limit, LimitKind, Phase, Reference, RigidOffset, Robot, Schedule, Task, TimeExpr,
+    Tolerance, Transition, SCHEMA_VERSION,
 };
 
 /// Frame placements for schedules without frame anchors: the fixtures' references never ask,
