@@ -6,7 +6,10 @@
 //! in the middle of the 6 s hold, reached by running the piece from its start state.
 //!
 //! Prints the median and p99 of 500 cycles and the shares of dynamics, task evaluation,
-//! problem rows and solve before the benchmark itself.
+//! problem rows and solve before the benchmark itself. With `SOT_HQP_STACKS=DIR` it writes
+//! instead the HQP problems of the cycles at [`CAPTURES`] into `DIR`, in the JSON form of
+//! `sotc hqp solve`: the captured stacks that the solver's benchmark beside DAQP runs
+//! (`runtime/hqp/benches/peer/stacks/`).
 
 #[path = "../tests/scenario_support/mod.rs"]
 mod scenario_support;
@@ -23,12 +26,24 @@ const HOLD_TIME: f64 = 8.0;
 /// Consecutive simulator states recorded from [`HOLD_TIME`] on.
 const RECORDED: usize = 32;
 
+/// The cycles whose HQP problems `SOT_HQP_STACKS` captures: the first cycle at or after each
+/// time (s), and the file name it is written to.
+const CAPTURES: [(f64, &str); 3] = [
+    // Double support, the CoM moving towards the left foot.
+    (1.5, "yoga_double_support"),
+    // The right foot's release and the insertion of its task, both 300 ms ramps from 2.5 s.
+    (2.65, "yoga_transition"),
+    (HOLD_TIME, "yoga_single_support"),
+];
+
 /// A measured state: time, `q`, `v`.
 type Sample = (f64, DVector<f64>, DVector<f64>);
 
 /// The controller after running the piece to [`HOLD_TIME`], and the states of the next
 /// [`RECORDED`] cycles in ping-pong order (consecutive samples are consecutive cycles).
 fn setup() -> (Controller, Vec<Sample>) {
+    let capture_dir = std::env::var_os("SOT_HQP_STACKS").map(std::path::PathBuf::from);
+    let mut captured = 0;
     let piece = compile("examples/yoga.sot");
     let mut session = piece.session(ControllerOptions::default());
     let mut sim = session.simulator().expect("the simulator builds");
@@ -55,6 +70,19 @@ fn setup() -> (Controller, Vec<Sample>) {
         for (k, map) in backend_to_controller.iter().enumerate() {
             command.tau[k] = map.map(|c| output.tau[c]).unwrap_or(0.0);
         }
+        let phase = output.phase;
+        if let Some(dir) = &capture_dir {
+            if captured < CAPTURES.len() && state.t >= CAPTURES[captured].0 {
+                let json = controller.phases()[phase]
+                    .problem
+                    .to_json()
+                    .expect("the controller's stack is regularised to least norm");
+                let path = dir.join(format!("{}.json", CAPTURES[captured].1));
+                std::fs::write(&path, json + "\n").expect("the stack file is writable");
+                println!("t = {:.3} s: phase {phase} written to {}", state.t, path.display());
+                captured += 1;
+            }
+        }
         command.tick = state.tick;
         sim.send_command(&command)
             .expect("the simulator takes the command");
@@ -70,6 +98,9 @@ fn setup() -> (Controller, Vec<Sample>) {
 
 fn main() {
     let (mut controller, samples) = setup();
+    if std::env::var_os("SOT_HQP_STACKS").is_some() {
+        return;
+    }
     let mut shares = [Duration::ZERO; 4];
     let cycles = 500;
     let mut durations = Vec::with_capacity(cycles);

@@ -81,33 +81,11 @@ fn setup() -> (Controller, RobotState, Vec<Sample>) {
 /// the solver's own tests and benchmark run on the controller's stack
 /// (`runtime/hqp/tests/hqp_support/controller_stack.json`).
 fn write_problem(controller: &Controller, path: &str) {
-    let bound =
-        |v: &[f64]| -> Vec<Option<f64>> { v.iter().map(|x| x.is_finite().then_some(*x)).collect() };
-    let problem = &controller.phases()[0].problem;
-    let levels: Vec<serde_json::Value> = problem
-        .levels
-        .iter()
-        .map(|level| {
-            let (eq, ineq) = (&level.equalities, &level.inequalities);
-            let a: Vec<&[f64]> = (0..eq.rows()).map(|i| eq.a.row(i)).collect();
-            let c: Vec<&[f64]> = (0..ineq.rows()).map(|i| ineq.c.row(i)).collect();
-            serde_json::json!({
-                "name": level.name,
-                "equalities": {"A": a, "b": &eq.b[..eq.rows()]},
-                "inequalities": {
-                    "C": c,
-                    "lower": bound(&ineq.lower[..ineq.rows()]),
-                    "upper": bound(&ineq.upper[..ineq.rows()]),
-                },
-            })
-        })
-        .collect();
-    let json = serde_json::json!({"n": problem.n(), "levels": levels});
-    std::fs::write(
-        path,
-        serde_json::to_string(&json).expect("finite data") + "\n",
-    )
-    .expect("the problem file is writable");
+    let json = controller.phases()[0]
+        .problem
+        .to_json()
+        .expect("the controller's stack is regularised to least norm");
+    std::fs::write(path, json + "\n").expect("the problem file is writable");
 }
 
 fn main() {

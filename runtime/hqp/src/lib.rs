@@ -30,6 +30,7 @@ mod factor;
 mod kernels;
 mod least_squares;
 mod problem;
+mod problem_json;
 mod solution;
 mod solver;
 mod wy;

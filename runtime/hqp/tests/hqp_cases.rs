@@ -407,3 +407,20 @@ fn a_regularisation_target_matches_the_cascade_on_random_problems() {
     }
     assert!(compared > 280, "{compared} problems compared");
 }
+
+#[test]
+fn a_problem_written_as_json_reads_back_the_same() {
+    let mut rng = Rng::new(23);
+    for case in 0..200 {
+        let mut p = random_problem(&mut rng, 8);
+        if case % 3 == 0 {
+            p.levels[0].damping = rng.uniform(0.0, 1.0);
+        }
+        let text = p.to_json().expect("a least-norm problem has a JSON form");
+        assert_eq!(hqp_support::fixture::parse(&text), p, "case {case}: {text}");
+    }
+    let mut p = humanoid_problem(3, 0, 0.0);
+    assert_eq!(hqp_support::fixture::parse(&p.to_json().unwrap()), p);
+    p.regularization = Regularization::Off;
+    assert_eq!(p.to_json(), None, "the format has no regularisation");
+}

@@ -67,6 +67,7 @@ pub fn parse(text: &str) -> Problem {
         problem.levels.iter_mut().zip(levels).zip(&blocks)
     {
         level.name = json["name"].as_str().unwrap_or_default().to_string();
+        level.damping = json["damping"].as_f64().unwrap_or(0.0);
         for (i, row) in a.iter().enumerate() {
             level.equalities.set_row(i, row, b[i]);
         }
