@@ -13,6 +13,15 @@ wall time of an empty call for reference). Ours is measured by the bench around 
 Both are medians over REPEAT solves of each problem, then the median over the family's problems.
 
     python3 runtime/hqp/benches/peer/daqp_peer.py [--repeat 201] [--families NAME,...]
+        [--primal-tol 1e-6] [--json FILE]
+
+DAQP runs with its default settings; `--primal-tol` sets its primal feasibility tolerance (its
+default is 1e-6; at 1e-9 its levels come out as far above the lexicographic optimum as with the
+default, on every family).
+The controller's stacks are `runtime/hqp/tests/hqp_support/controller_stack.json` (the
+controller benchmark's double support) and `stacks/*.json` (examples/yoga.sot in double support,
+in a transition and in single support, written by
+`SOT_HQP_STACKS=DIR cargo bench -p sot-tests --bench yoga_cycle`).
 
 Requirements: numpy and daqp (`pip install -r runtime/hqp/benches/peer/requirements.txt`).
 """
@@ -170,11 +179,12 @@ def compare(ours, theirs):
     return None
 
 
-def time_daqp(problem, repeat):
+def time_daqp(problem, repeat, primal_tol):
     a, up, lo, sense, breaks = daqp_arrays(problem)
     times, result = [], None
     for _ in range(repeat):
-        result = daqp.solve(None, None, a, up.copy(), lo.copy(), sense.copy(), breaks)
+        result = daqp.solve(None, None, a, up.copy(), lo.copy(), sense.copy(), breaks,
+                            primal_tol=primal_tol)
         info = result[3]
         times.append((info["setup_time"] + info["solve_time"]) * 1e6)
     x, _, exitflag, info = result
@@ -197,6 +207,8 @@ def main():
     parser.add_argument("--repeat", type=int, default=201)
     parser.add_argument("--families", default=",".join(FAMILIES) + ",controller")
     parser.add_argument("--json", type=pathlib.Path, help="also write the rows here")
+    parser.add_argument("--primal-tol", type=float, default=1e-6,
+                        help="DAQP's primal feasibility tolerance (its default: 1e-6)")
     args = parser.parse_args()
     chosen = args.families.split(",")
     with tempfile.TemporaryDirectory() as tmp:
@@ -223,7 +235,7 @@ def main():
         rows = []
         for key, problem in problems.items():
             o = ours[key]
-            d_us, d_x, flag, d_iter = time_daqp(problem, args.repeat)
+            d_us, d_x, flag, d_iter = time_daqp(problem, args.repeat, args.primal_tol)
             our_slack = slacks(problem, np.array(o["x"]))
             their_slack = slacks(problem, d_x)
             rows.append({
@@ -234,8 +246,8 @@ def main():
                 "first_difference": compare(our_slack, their_slack),
                 "ours_slack": our_slack, "daqp_slack": their_slack,
             })
-    print(f"DAQP {daqp.__version__ if hasattr(daqp, '__version__') else ''} empty hierarchical "
-          f"call from Python: {empty_call_us(args.repeat):.1f} us wall (not in DAQP's times)")
+    print(f"DAQP (primal_tol {args.primal_tol:g}): an empty hierarchical call from Python takes "
+          f"{empty_call_us(args.repeat):.1f} us wall (not in DAQP's times)")
     print()
     print("| family | problems | ours cold µs | ours warm µs | DAQP µs | cold / DAQP | warm / DAQP "
           "| iterations ours / DAQP | active | DAQP above ours (levels, max excess) | ours above DAQP |")
