@@ -79,7 +79,11 @@ fn setup() -> (Controller, Vec<Sample>) {
                     .expect("the controller's stack is regularised to least norm");
                 let path = dir.join(format!("{}.json", CAPTURES[captured].1));
                 std::fs::write(&path, json + "\n").expect("the stack file is writable");
-                println!("t = {:.3} s: phase {phase} written to {}", state.t, path.display());
+                println!(
+                    "t = {:.3} s: phase {phase} written to {}",
+                    state.t,
+                    path.display()
+                );
                 captured += 1;
             }
         }
