@@ -586,7 +586,20 @@ mod tests {
             mode: Mode::Torque,
             report: false,
             log: LogFormat::Csv,
+            check: false,
+            min_zmp_margin: None,
         }
+    }
+
+    #[test]
+    fn a_length_takes_metres_centimetres_or_millimetres() {
+        assert_eq!(parse_length("1cm"), Ok(0.01));
+        assert_eq!(parse_length("1 cm"), Ok(0.01));
+        assert_eq!(parse_length("10mm"), Ok(0.01));
+        assert_eq!(parse_length("0.5m"), Ok(0.5));
+        assert!(parse_length("1").is_err());
+        assert!(parse_length("cm").is_err());
+        assert!(parse_length("1 in").is_err());
     }
 
     #[test]
