@@ -345,3 +345,87 @@ impl fmt::Display for Episode {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PERIOD: f64 = 0.005;
+
+    fn distance(d: f64) -> Measures {
+        Measures {
+            distance: d,
+            angle: f64::NAN,
+        }
+    }
+
+    /// A known sequence: two stretches beyond a 1 cm tolerance (3 cycles, then 5 to the end),
+    /// and a task without tolerance giving way for 2 cycles.
+    #[test]
+    fn episodes_are_reported_once_with_the_longest_stretch() {
+        let names = ["hand".to_string(), "head".to_string()];
+        let tolerances = [
+            Some(Tolerance {
+                distance: Some(0.01),
+                angle: None,
+            }),
+            None,
+        ];
+        let mut judge = Judge::new(&names, &tolerances, PERIOD);
+        let hand = [
+            0.0, 0.02, 0.03, 0.02, 0.0, 0.0, 0.011, 0.012, 0.05, 0.012, 0.011,
+        ];
+        let head_gave_way = [
+            false, false, true, true, false, false, false, false, false, false, false,
+        ];
+        for (k, (&h, &g)) in hand.iter().zip(&head_gave_way).enumerate() {
+            let t = k as f64 * PERIOD;
+            judge.cycle(t, &[distance(h), distance(0.001)], &[false, g]);
+        }
+        let (judged, episodes) = judge.finish(hand.len() as f64 * PERIOD);
+        assert_eq!(episodes.len(), 3, "{episodes:?}");
+        let hand_episodes: Vec<&Episode> = episodes.iter().filter(|e| e.task == "hand").collect();
+        assert_eq!(hand_episodes[0].cycles, 3);
+        assert_eq!(hand_episodes[0].max_distance, Some(0.03));
+        assert_eq!(hand_episodes[1].cycles, 5);
+        let head = episodes.iter().find(|e| e.task == "head").expect("head");
+        assert_eq!(head.kind, EpisodeKind::GaveWay);
+        assert_eq!(head.cycles, 2);
+        assert!((head.during.start - 2.0 * PERIOD).abs() < 1e-12);
+        assert!((head.during.end - 4.0 * PERIOD).abs() < 1e-12);
+        let hand = &judged[0];
+        assert_eq!(hand.cycles_beyond, 8);
+        assert_eq!(hand.within_tolerance, Some(false));
+        let longest = hand.longest_beyond.expect("a stretch beyond");
+        assert!((longest.start - 6.0 * PERIOD).abs() < 1e-12);
+        assert!((longest.end - 11.0 * PERIOD).abs() < 1e-12);
+        let stats = hand.distance.expect("a distance");
+        assert_eq!(stats.max, 0.05);
+        assert!((stats.max_t - 8.0 * PERIOD).abs() < 1e-12);
+        assert!(hand.angle.is_none());
+        assert_eq!(judged[1].within_tolerance, None);
+    }
+
+    #[test]
+    fn a_placement_is_beyond_when_either_measure_is() {
+        let tolerance = Tolerance {
+            distance: Some(0.01),
+            angle: Some(0.02),
+        };
+        let m = |distance, angle| Measures { distance, angle };
+        assert!(!beyond(&m(0.005, 0.01), &tolerance));
+        assert!(beyond(&m(0.02, 0.01), &tolerance));
+        assert!(beyond(&m(0.005, 0.03), &tolerance));
+        let distance_only = Tolerance {
+            distance: Some(0.01),
+            angle: None,
+        };
+        assert!(!beyond(&m(0.005, 3.0), &distance_only));
+    }
+
+    #[test]
+    fn measures_print_in_millimetres_and_degrees() {
+        assert_eq!(millimetres(0.0012), "1.20 mm");
+        assert_eq!(degrees(std::f64::consts::PI / 2.0), "90.00 deg");
+    }
+}
