@@ -73,6 +73,10 @@ const GRAPH: &[(&str, &[&str])] = &[
     ("runtime/report", &["sot-model", "sot-schedule"]),
     ("compiler/core", &["sot-lang", "sot-model", "sot-schedule"]),
     ("compiler/lsp", &["sot-lang", "sot-compiler", "sot-model"]),
+    (
+        "compiler/retarget",
+        &["sot-compiler", "sot-lang", "sot-model", "sot-suggest"],
+    ),
 ];
 
 /// The crates at the top of the graph, which may use any crate below them.

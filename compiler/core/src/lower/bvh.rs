@@ -69,6 +69,14 @@ pub struct Joint {
     pub channels: Vec<Channel>,
     /// The index of its first channel in a motion line.
     pub first_channel: usize,
+    /// The index of its parent in [`Bvh::joints`] (`None` for the root); parents come first.
+    pub parent: Option<usize>,
+    /// `OFFSET`: its origin in its parent's frame at rest, in the file's length unit.
+    pub offset: [f64; 3],
+    /// The `OFFSET` of its `End Site`, if it has one, in its own frame.
+    pub end_site: Option<[f64; 3]>,
+    /// The 1-based line of its `ROOT` or `JOINT`.
+    pub line: usize,
 }
 
 /// A parsed BVH file.
@@ -127,7 +135,10 @@ impl Bvh {
                 ))
             }
         }
-        let mut joints = Vec::new();
+        let mut joints: Vec<Joint> = Vec::new();
+        // The joint that each open `{` belongs to (`None` for an end site's brace).
+        let mut open: Vec<Option<usize>> = Vec::new();
+        let mut pending_joint: Option<usize> = None;
         let mut depth = 0usize;
         let mut channel_count = 0usize;
         let mut in_end_site = false;
@@ -158,25 +169,51 @@ impl Bvh {
                     let Some(name) = words.next() else {
                         return Err(error(line, format!("`{keyword}` without a name"), format!("write `{keyword} Name`")));
                     };
+                    let parent = open.iter().rev().find_map(|joint| *joint);
                     joints.push(Joint {
                         name: name.to_string(),
                         channels: Vec::new(),
                         first_channel: channel_count,
+                        parent,
+                        offset: [0.0; 3],
+                        end_site: None,
+                        line,
                     });
+                    pending_joint = Some(joints.len() - 1);
                 }
-                "End" => in_end_site = true,
-                "{" => depth += 1,
+                "End" => {
+                    in_end_site = true;
+                    pending_joint = None;
+                }
+                "{" => {
+                    depth += 1;
+                    open.push(if in_end_site { None } else { pending_joint.take() });
+                }
                 "}" => {
                     if depth == 0 {
                         return Err(error(line, "a `}` without its `{`", "remove the extra `}`"));
                     }
                     depth -= 1;
+                    open.pop();
                     in_end_site = false;
                 }
                 "OFFSET" => {
-                    let values: Vec<&str> = words.collect();
-                    if values.len() != 3 || values.iter().any(|v| v.parse::<f64>().is_err()) {
+                    let values: Vec<f64> = words
+                        .map(|v| v.parse::<f64>().ok().filter(|v| v.is_finite()))
+                        .collect::<Option<_>>()
+                        .unwrap_or_default();
+                    if values.len() != 3 {
                         return Err(error(line, "`OFFSET` needs three numbers", "write `OFFSET x y z`"));
+                    }
+                    let offset = [values[0], values[1], values[2]];
+                    if in_end_site {
+                        if let Some(joint) = open.iter().rev().find_map(|joint| *joint) {
+                            joints[joint].end_site = Some(offset);
+                        }
+                    } else if let Some(joint) = open.last().copied().flatten() {
+                        joints[joint].offset = offset;
+                    } else {
+                        return Err(error(line, "an `OFFSET` outside a joint's braces", "put `OFFSET x y z` right after the `{` of a joint"));
                     }
                 }
                 "CHANNELS" => {
@@ -327,6 +364,17 @@ fn header_number(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn offsets_parents_and_end_sites_are_kept() {
+        let bvh = Bvh::parse(TWO_FRAMES).expect("a valid file");
+        let arm = bvh.joint("LeftArm").expect("LeftArm");
+        assert_eq!(arm.parent, Some(0));
+        assert_eq!(arm.offset, [10.0, 0.0, 0.0]);
+        assert_eq!(arm.end_site, Some([25.0, 0.0, 0.0]));
+        assert_eq!(bvh.joints[0].parent, None);
+        assert_eq!(arm.line, 6);
+    }
 
     const TWO_FRAMES: &str = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n  JOINT LeftArm\n  {\n    OFFSET 10 0 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    End Site\n    {\n      OFFSET 25 0 0\n    }\n  }\n}\nMOTION\nFrames: 2\nFrame Time: 0.5\n0 90 0 0 0 0 10 0 0\n0 90 0 0 0 0 20 0 0\n";
 

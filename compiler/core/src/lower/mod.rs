@@ -5,7 +5,7 @@
 //! the piece names ([`files_named`]) and hands over their bytes.
 
 mod anchor;
-mod bvh;
+pub mod bvh;
 pub mod error;
 mod items;
 mod mocap;

@@ -1,0 +1,376 @@
+//! The written piece (seed III-E): `dance.sot` with the posture trajectory at the lowest level in
+//! double support and no CoM task there; for each single support, the CoM driven over the
+//! support foot and back by minimum-jerk splines and the free foot's placement tracked; limits
+//! and levels as the seed's Fig. 3. Stretches that need stepping or flight are kept in double
+//! support and listed. Returns the text of every file; the CLI writes them.
+
+use std::fmt::Write as _;
+
+use nalgebra::{DVector, Vector3};
+use sot_model::model::{JointKind, Model};
+
+use crate::contacts::Support;
+use crate::mapping::Mapping;
+use crate::quality::Quality;
+
+/// The time from the start posture to the capture's first frame (s): slow enough for the
+/// balance controller (a whole-body move of up to a radian in 2 s).
+pub const LEAD_IN: f64 = 2.0;
+/// The time the last frame is held before the piece ends (s).
+pub const HOLD: f64 = 1.0;
+/// The CoM's move over the support foot before a lift, at most (s).
+const COM_SHIFT: f64 = 1.0;
+/// The shortest CoM move that a lift can follow (s); a shorter double support before a lift
+/// keeps the foot down.
+const SHORTEST_COM_SHIFT: f64 = 0.5;
+/// The blend of a task inserted or removed and of a contact released (s).
+const BLEND: f64 = 0.1;
+/// A foot that comes down within this distance (m) and yaw (rad) of where it lifted off makes
+/// a lift, not a step.
+const SAME_FOOTPRINT: (f64, f64) = (0.05, 0.15);
+
+/// Where the piece finds the robot, relative to the output directory.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotPaths {
+    /// The URDF.
+    pub urdf: String,
+    /// The SRDF, if the start posture is one of its states.
+    pub srdf: Option<String>,
+    /// The start posture's name in the SRDF.
+    pub start: Option<String>,
+}
+
+/// A stretch that the piece does not perform as captured.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Kept {
+    /// From (s, capture time).
+    pub from: f64,
+    /// To (s, capture time).
+    pub to: f64,
+    /// What the capture does there, and what the piece does instead.
+    pub reason: String,
+}
+
+/// The files of a piece.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Written {
+    /// Each file's name (relative to the output directory) and text, the piece first.
+    pub files: Vec<(String, String)>,
+    /// The stretches kept in double support.
+    pub kept: Vec<Kept>,
+    /// The single supports the piece performs (side, from, to; capture time).
+    pub lifts: Vec<(String, f64, f64)>,
+}
+
+struct Lift {
+    side: usize,
+    start: usize,
+    end: usize,
+}
+
+/// `min_jerk(s) = 10 s³ - 15 s⁴ + 6 s⁵` on `[0, 1]`.
+fn min_jerk(s: f64) -> f64 {
+    let s = s.clamp(0.0, 1.0);
+    s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+}
+
+fn seconds(t: f64) -> String {
+    let text = format!("{t:.3}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    format!("{text} s")
+}
+
+/// Writes the piece for the retargeted trajectory `q` (frames `dt` apart, each nq), starting at
+/// `q_start` (nq, the start posture) with the soles at `nominal_soles` (left, right; where the
+/// robot stands at the start). `source` names the capture in the piece's comments.
+#[allow(clippy::too_many_arguments)]
+pub fn write(
+    model: &Model,
+    mapping: &Mapping,
+    q: &[DVector<f64>],
+    dt: f64,
+    quality: &Quality,
+    q_start: &DVector<f64>,
+    nominal_soles: [Vector3<f64>; 2],
+    robot: &RobotPaths,
+    source: &str,
+) -> Written {
+    let nframes = q.len();
+    let time = |f: usize| f as f64 * dt;
+    let sides = ["left", "right"];
+    let mut kept = Vec::new();
+    let mut lifts = Vec::new();
+    for side in 0..2 {
+        let phases: &[Support] = &quality.supports[side];
+        let other = &quality.supports[1 - side];
+        let first = phases.first().map_or(nframes, |p| p.start);
+        if first > 0 {
+            kept.push(Kept {
+                from: 0.0,
+                to: time(first.min(nframes.saturating_sub(1))),
+                reason: format!("the {} foot is not in support at the start; it stays down", sides[side]),
+            });
+        }
+        if let Some(last) = phases.last() {
+            if last.end + 1 < nframes {
+                kept.push(Kept {
+                    from: time(last.end + 1),
+                    to: time(nframes - 1),
+                    reason: format!("the {} foot is not in support at the end; it stays down", sides[side]),
+                });
+            }
+        }
+        for pair in phases.windows(2) {
+            let (a, b) = (pair[0], pair[1]);
+            let (start, end) = (a.end + 1, b.start);
+            let moved = ((a.position[0] - b.position[0]).powi(2)
+                + (a.position[1] - b.position[1]).powi(2))
+            .sqrt();
+            let turned = (a.yaw - b.yaw).sin().abs();
+            let other_down = other.iter().any(|p| p.start <= start && end <= p.end);
+            if !other_down {
+                kept.push(Kept {
+                    from: time(start),
+                    to: time(end),
+                    reason: "no foot is in support (a flight); both feet stay down".to_string(),
+                });
+            } else if moved > SAME_FOOTPRINT.0 || turned > SAME_FOOTPRINT.1 {
+                kept.push(Kept {
+                    from: time(start),
+                    to: time(end),
+                    reason: format!(
+                        "the {} foot steps {:.0} mm (stepping needs the footstep planner); it stays down",
+                        sides[side],
+                        moved * 1000.0
+                    ),
+                });
+            } else {
+                lifts.push(Lift { side, start, end });
+            }
+        }
+    }
+    lifts.sort_by_key(|l| l.start);
+    // Each lift needs its CoM move before it, after the previous lift's return.
+    let mut accepted: Vec<(Lift, f64)> = Vec::new();
+    let mut free_from = 0.0;
+    for lift in lifts {
+        let t1 = LEAD_IN + time(lift.start);
+        let t2 = LEAD_IN + time(lift.end);
+        let shift_start = (t1 - COM_SHIFT).max(free_from);
+        if t1 - shift_start < SHORTEST_COM_SHIFT || t2 - t1 < 3.0 * BLEND {
+            kept.push(Kept {
+                from: time(lift.start),
+                to: time(lift.end),
+                reason: format!(
+                    "the {} foot lifts too soon after the last support change for the CoM to move over the other foot; it stays down",
+                    sides[lift.side]
+                ),
+            });
+            continue;
+        }
+        free_from = t2 + COM_SHIFT + 2.0 * BLEND;
+        accepted.push((lift, shift_start));
+    }
+    kept.sort_by(|a, b| a.from.total_cmp(&b.from));
+
+    let joints: Vec<&sot_model::model::Joint> = model
+        .joints
+        .iter()
+        .skip(1)
+        .filter(|j| j.nq == 1 && !matches!(j.kind, JointKind::FreeFlyer))
+        .collect();
+    let mut files = Vec::new();
+    // The posture trajectory: lead-in from the start posture, the capture, the hold.
+    let mut csv = String::from("t");
+    for j in &joints {
+        csv.push(',');
+        csv.push_str(&j.name);
+    }
+    csv.push('\n');
+    let lead_samples = (LEAD_IN / dt).round() as usize;
+    let hold_samples = (HOLD / dt).round() as usize;
+    let empty = DVector::zeros(model.nq);
+    let q0 = q.first().unwrap_or(&empty);
+    let q_last = q.last().unwrap_or(&empty);
+    let row = |csv: &mut String, t: f64, value: &dyn Fn(usize) -> f64| {
+        let _ = write!(csv, "{t:.6}");
+        for j in &joints {
+            let _ = write!(csv, ",{:.6}", value(j.idx_q));
+        }
+        csv.push('\n');
+    };
+    for k in 0..lead_samples {
+        let s = min_jerk(k as f64 / lead_samples as f64);
+        row(&mut csv, k as f64 * dt, &|i| q_start[i] + s * (q0[i] - q_start[i]));
+    }
+    for (f, qf) in q.iter().enumerate() {
+        row(&mut csv, LEAD_IN + time(f), &|i| qf[i]);
+    }
+    for k in 1..=hold_samples {
+        row(&mut csv, LEAD_IN + time(nframes.saturating_sub(1)) + k as f64 * dt, &|i| q_last[i]);
+    }
+    let end = LEAD_IN + time(nframes.saturating_sub(1)) + HOLD;
+    files.push(("posture.csv".to_string(), csv));
+
+    let contact_names = ["left_foot", "right_foot"];
+    let sole_frames = ["lsole", "rsole"];
+    let foot_tasks = ["lfoot", "rfoot"];
+    let flat_tasks = ["lfoot_flat", "rfoot_flat"];
+    let mut timeline = String::new();
+    let _ = writeln!(timeline, "    at 0 s: contact left_foot, right_foot; stack dance");
+    let mut used = [false; 2];
+    for (n, (lift, shift_start)) in accepted.iter().enumerate() {
+        let (s, o) = (lift.side, 1 - lift.side);
+        used[s] = true;
+        let t1 = LEAD_IN + time(lift.start);
+        let t2 = LEAD_IN + time(lift.end);
+        // The free sole's path: where it stands in the piece plus the capture's displacement,
+        // with the displacement between lift-off and touch-down blended out so that it lands
+        // where it lifted off.
+        let track = t1 + BLEND;
+        let (a, b) = (lift.start, lift.end);
+        let soles = &quality.soles[s];
+        let mut path = String::from("t,x,y,z\n");
+        let samples = ((t2 - track) / dt).round().max(1.0) as usize;
+        for k in 0..=samples {
+            let local = k as f64 * dt;
+            let f = (((track - LEAD_IN) / dt).round() as usize + k).min(b);
+            let blend = min_jerk(local / (t2 - track));
+            let d = soles[f] - soles[a] - blend * (soles[b] - soles[a]);
+            let p = nominal_soles[s] + d;
+            let _ = writeln!(path, "{local:.6},{:.6},{:.6},{:.6}", p.x, p.y, p.z.max(nominal_soles[s].z));
+        }
+        let file = format!("{}_sole_{}.csv", sides[s], n + 1);
+        let _ = writeln!(
+            timeline,
+            "    # single support on the {} foot, capture {} to {}",
+            sides[o],
+            seconds(time(a)),
+            seconds(time(b))
+        );
+        let _ = writeln!(timeline, "    at {}: insert com before posture over {}", seconds(*shift_start), seconds(2.0 * BLEND));
+        let _ = writeln!(
+            timeline,
+            "    from {} to {}: com follows spline min_jerk {{ 0 s: initial, {}: above({}) }}",
+            seconds(shift_start + 2.0 * BLEND),
+            seconds(t1),
+            seconds(t1 - shift_start - 2.0 * BLEND),
+            contact_names[o]
+        );
+        let _ = writeln!(
+            timeline,
+            "    at {}: release {} over {}; insert {} before posture over {}; insert {} with {} over {}",
+            seconds(t1),
+            contact_names[s],
+            seconds(BLEND),
+            foot_tasks[s],
+            seconds(BLEND),
+            flat_tasks[s],
+            foot_tasks[s],
+            seconds(BLEND)
+        );
+        let _ = writeln!(
+            timeline,
+            "    from {} to {}: {} follows track(\"{file}\", columns: [\"x\", \"y\", \"z\"], time: \"t\")",
+            seconds(track),
+            seconds(t2),
+            foot_tasks[s]
+        );
+        let _ = writeln!(
+            timeline,
+            "    at {}: contact {}; remove {} over {}; remove {} over {}",
+            seconds(t2),
+            contact_names[s],
+            foot_tasks[s],
+            seconds(BLEND),
+            flat_tasks[s],
+            seconds(BLEND)
+        );
+        let _ = writeln!(
+            timeline,
+            "    from {} to {}: com follows spline min_jerk {{ 0 s: initial, {}: above(left_foot, right_foot) }}",
+            seconds(t2 + BLEND),
+            seconds(t2 + COM_SHIFT),
+            seconds(COM_SHIFT - BLEND)
+        );
+        let _ = writeln!(timeline, "    at {}: remove com over {}", seconds(t2 + COM_SHIFT), seconds(2.0 * BLEND));
+        files.push((file, path));
+    }
+    let _ = writeln!(timeline, "    at {}: end", seconds(end));
+
+    let mut piece = String::new();
+    let _ = writeln!(piece, "## Retargeted from the capture `{source}` by `sotc retarget` (seed III-B to III-E).");
+    let _ = writeln!(piece, "## Double support: the posture task at the lowest level tracks the retargeted joints");
+    let _ = writeln!(piece, "## (`posture.csv`), with no CoM task. Single support: the CoM moves over the support foot");
+    let _ = writeln!(piece, "## and back (minimum-jerk splines) and the free sole follows the capture (`*_sole_*.csv`).");
+    let _ = writeln!(piece, "## The first {} move from the start posture to the capture's first frame.", seconds(LEAD_IN));
+    for k in &kept {
+        let _ = writeln!(piece, "## Not as captured, {} to {}: {}.", seconds(k.from), seconds(k.to), k.reason);
+    }
+    piece.push('\n');
+    let _ = writeln!(piece, "robot rb = urdf \"{}\" {{", robot.urdf);
+    let _ = writeln!(piece, "    base: free_flyer,");
+    if let (Some(srdf), Some(start)) = (&robot.srdf, &robot.start) {
+        let _ = writeln!(piece, "    srdf: \"{srdf}\",");
+        let _ = writeln!(piece, "    start: \"{start}\",");
+    }
+    let _ = writeln!(piece, "}}\n");
+    for side in 0..2 {
+        let name = &model.frames[mapping.feet[side].0].name;
+        let _ = writeln!(piece, "frame {} = rb.frame(\"{name}\")", sole_frames[side]);
+    }
+    piece.push('\n');
+    let [length, width] = mapping.foot_size;
+    for side in 0..2 {
+        let _ = writeln!(
+            piece,
+            "contact {} = plane({}) {{ size: {} cm x {} cm, friction: 0.7, normal_force: 10 N .. 900 N }}",
+            contact_names[side],
+            sole_frames[side],
+            fmt_number(length * 100.0),
+            fmt_number(width * 100.0)
+        );
+    }
+    piece.push('\n');
+    let names: Vec<String> = joints.iter().map(|j| format!("\"{}\"", j.name)).collect();
+    let _ = writeln!(piece, "## The retargeted joints, the capture's first frame at {}.", seconds(LEAD_IN));
+    let _ = writeln!(
+        piece,
+        "task posture = posture(rb.joints) {{ kp: 100, kv: 20, ref: track(\"posture.csv\", columns: [{}], time: \"t\") }}",
+        names.join(", ")
+    );
+    if !accepted.is_empty() {
+        let _ = writeln!(piece, "task com = com(axes: xy) {{ kp: 30, ref: initial }}");
+    }
+    for side in 0..2 {
+        if used[side] {
+            let _ = writeln!(piece, "task {} = position({}) {{ kp: 100, ref: initial }}", foot_tasks[side], sole_frames[side]);
+            let _ = writeln!(piece, "task {} = orientation({}) {{ kp: 100, ref: initial }}", flat_tasks[side], sole_frames[side]);
+        }
+    }
+    piece.push('\n');
+    let _ = writeln!(piece, "limit joints = joint_position within urdf");
+    let _ = writeln!(piece, "limit speed = joint_velocity within urdf");
+    let _ = writeln!(piece, "limit torque = torque within urdf\n");
+    let _ = writeln!(piece, "## The levels of the seed's Fig. 3: the contacts (implicit), the limits, the CoM and the");
+    let _ = writeln!(piece, "## free foot when a foot is lifted (inserted by the timeline), the posture.");
+    let _ = writeln!(piece, "stack dance {{");
+    let _ = writeln!(piece, "    level joints, speed, torque");
+    let _ = writeln!(piece, "    level posture");
+    let _ = writeln!(piece, "}}\n");
+    let _ = writeln!(piece, "timeline {{");
+    piece.push_str(&timeline);
+    let _ = writeln!(piece, "}}");
+    let piece = sot_lang::format::format_source(&piece).unwrap_or(piece);
+    files.insert(0, ("dance.sot".to_string(), piece));
+    let lifts = accepted
+        .iter()
+        .map(|(l, _)| (sides[l.side].to_string(), time(l.start), time(l.end)))
+        .collect();
+    Written { files, kept, lifts }
+}
+
+fn fmt_number(x: f64) -> String {
+    let text = format!("{x:.2}");
+    text.trim_end_matches('0').trim_end_matches('.').to_string()
+}

@@ -1,0 +1,266 @@
+//! Known-truth captures for the tests and the benchmark: humanoid30 moved through known joint
+//! trajectories, written as BVH in the styles of common exporters.
+
+#![allow(dead_code, non_snake_case)]
+
+use std::fmt::Write as _;
+
+use nalgebra::{DVector, Matrix3, Vector3};
+use sot_model::dynamics::{forward_kinematics_positions, Data};
+use sot_model::model::{BaseKind, JointKind, Model};
+
+/// The humanoid model's URDF.
+pub const HUMANOID30: &str = include_str!("../../../../models/humanoid30/humanoid30.urdf");
+
+/// Loads humanoid30 with a free-flyer base.
+pub fn humanoid30() -> Model {
+    Model::from_urdf_str(HUMANOID30, BaseKind::FreeFlyer)
+        .expect("humanoid30 loads")
+        .0
+}
+
+/// How an exporter writes a BVH file.
+#[derive(Clone, Copy, Debug)]
+pub struct Style {
+    /// The rotation channels' order, e.g. `[2, 0, 1]` for `Zrotation Xrotation Yrotation`.
+    pub order: [usize; 3],
+    /// Metres per file unit.
+    pub unit: f64,
+    /// Y up (Z forward, X left) when true, else Z up (X forward, Y left).
+    pub y_up: bool,
+    /// Every joint with six channels (else the root only).
+    pub six_channels: bool,
+    /// A namespace before each name (`mixamorig:`).
+    pub prefix: &'static str,
+}
+
+/// CMU-style: inches, Y up, root 6 channels then 3, `Zrotation Yrotation Xrotation`.
+pub const CMU: Style = Style {
+    order: [2, 1, 0],
+    unit: 0.0254,
+    y_up: true,
+    six_channels: false,
+    prefix: "",
+};
+/// Mixamo-style: centimetres, Y up, `mixamorig:` names, `Zrotation Xrotation Yrotation`.
+pub const MIXAMO: Style = Style {
+    order: [2, 0, 1],
+    unit: 0.01,
+    y_up: true,
+    six_channels: false,
+    prefix: "mixamorig:",
+};
+/// Every joint with 6 channels, metres, Z up, `Xrotation Yrotation Zrotation`.
+pub const SIX: Style = Style {
+    order: [0, 1, 2],
+    unit: 1.0,
+    y_up: false,
+    six_channels: true,
+    prefix: "",
+};
+
+/// The capture name of each robot joint: the roles the built-in mapping follows get the
+/// common names, the other joints keep the robot's.
+pub fn capture_name(joint: &str) -> String {
+    match joint {
+        "root_joint" => "Hips",
+        "l_hip_roll" => "LeftUpLeg",
+        "l_knee" => "LeftLeg",
+        "l_ankle_roll" => "LeftFoot",
+        "r_hip_roll" => "RightUpLeg",
+        "r_knee" => "RightLeg",
+        "r_ankle_roll" => "RightFoot",
+        "chest_pitch" => "Spine2",
+        "neck_pitch" => "Head",
+        "l_shoulder_pitch" => "LeftArm",
+        "l_elbow" => "LeftForeArm",
+        "l_wrist_pitch" => "LeftHand",
+        "r_shoulder_pitch" => "RightArm",
+        "r_elbow" => "RightForeArm",
+        "r_wrist_pitch" => "RightHand",
+        other => other,
+    }
+    .to_string()
+}
+
+fn axis_rotation(axis: usize, angle: f64) -> Matrix3<f64> {
+    let mut a = Vector3::zeros();
+    a[axis] = 1.0;
+    nalgebra::Rotation3::from_scaled_axis(a * angle).into_inner()
+}
+
+/// Angles `(α, β, γ)` with `R = R_a(α) R_b(β) R_c(γ)` for the Tait–Bryan order `(a, b, c)`.
+pub fn euler(R: &Matrix3<f64>, [a, b, c]: [usize; 3]) -> [f64; 3] {
+    let e = if (a + 1) % 3 == b { 1.0 } else { -1.0 };
+    let beta = (e * R[(a, c)]).clamp(-1.0, 1.0).asin();
+    let alpha = (-e * R[(b, c)]).atan2(R[(c, c)]);
+    let gamma = (-e * R[(a, b)]).atan2(R[(a, a)]);
+    let back = axis_rotation(a, alpha) * axis_rotation(b, beta) * axis_rotation(c, gamma);
+    assert!((back - R).amax() < 1e-9, "Euler angles of the order {a}{b}{c} do not reproduce R");
+    [alpha, beta, gamma]
+}
+
+/// A known joint trajectory of humanoid30: half sitting, arms bent, every joint swinging by a
+/// few tenths of a radian at its own frequency, the base swaying; (nframes) configurations
+/// `dt` apart.
+pub fn known_motion(model: &Model, nframes: usize, dt: f64) -> Vec<DVector<f64>> {
+    let rest: &[(&str, f64)] = &[
+        ("l_hip_pitch", -0.5),
+        ("r_hip_pitch", -0.5),
+        ("l_knee", 0.9),
+        ("r_knee", 0.9),
+        ("l_ankle_pitch", -0.4),
+        ("r_ankle_pitch", -0.4),
+        ("l_elbow", -0.9),
+        ("r_elbow", -0.9),
+        ("l_shoulder_roll", 0.2),
+        ("r_shoulder_roll", -0.2),
+    ];
+    let mut out = Vec::with_capacity(nframes);
+    for f in 0..nframes {
+        let t = f as f64 * dt;
+        let mut q = model.neutral();
+        q[2] = 0.75 + 0.02 * (1.3 * t).sin();
+        q[0] = 0.03 * (0.7 * t).sin();
+        // A yaw and roll of the base.
+        let yaw = 0.2 * (0.5 * t).sin();
+        let roll = 0.05 * (0.9 * t).sin();
+        let r = nalgebra::UnitQuaternion::from_euler_angles(roll, 0.0, yaw);
+        q[3] = r.i;
+        q[4] = r.j;
+        q[5] = r.k;
+        q[6] = r.w;
+        for (k, joint) in model.joints.iter().enumerate().skip(2) {
+            if joint.nq != 1 || joint.name.contains("gripper") || joint.name.contains("wrist") {
+                continue;
+            }
+            let base = rest
+                .iter()
+                .find(|(n, _)| *n == joint.name)
+                .map_or(0.0, |(_, v)| *v);
+            let w = 0.6 + 0.17 * k as f64;
+            let amplitude = if joint.name.contains("elbow") || joint.name.contains("knee") {
+                0.3
+            } else {
+                0.25
+            };
+            let value = base + amplitude * (w * t + k as f64).sin();
+            let (lo, hi) = (
+                model.lower_position_limit[joint.idx_q],
+                model.upper_position_limit[joint.idx_q],
+            );
+            q[joint.idx_q] = value.clamp(lo + 0.05, hi - 0.05);
+        }
+        out.push(q);
+    }
+    out
+}
+
+/// Writes the motion `qs` of `model` as a BVH file in `style`: one capture joint per moving
+/// joint of the robot (its frame after its motion), named by [`capture_name`].
+pub fn write_bvh(model: &Model, qs: &[DVector<f64>], dt: f64, style: Style) -> String {
+    let mut data = Data::new(model);
+    let mut rest = model.neutral();
+    rest[2] = 0.0;
+    forward_kinematics_positions(model, &mut data, &rest);
+    let X_rest = data.oMi.clone();
+    // p_file = B p_W.
+    let B = if style.y_up {
+        Matrix3::new(0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0)
+    } else {
+        Matrix3::identity()
+    };
+    let joints: Vec<usize> = (1..model.njoints())
+        .filter(|&j| !matches!(model.joints[j].kind, JointKind::Universe))
+        .collect();
+    let names = ["X", "Y", "Z"];
+    let rotations = style
+        .order
+        .iter()
+        .map(|&a| format!("{}rotation", names[a]))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let mut text = String::from("HIERARCHY\n");
+    let children = |j: usize| -> Vec<usize> {
+        joints
+            .iter()
+            .copied()
+            .filter(|&c| model.joints[c].parent.0 == j)
+            .collect()
+    };
+    fn emit(
+        text: &mut String,
+        j: usize,
+        depth: usize,
+        model: &Model,
+        X_rest: &[sot_model::spatial::Se3],
+        B: &Matrix3<f64>,
+        style: &Style,
+        rotations: &str,
+        children: &dyn Fn(usize) -> Vec<usize>,
+    ) {
+        let pad = "  ".repeat(depth);
+        let keyword = if depth == 0 { "ROOT" } else { "JOINT" };
+        let parent = model.joints[j].parent.0;
+        let offset = if depth == 0 {
+            Vector3::zeros()
+        } else {
+            B * (X_rest[j].translation - X_rest[parent].translation) / style.unit
+        };
+        let _ = writeln!(text, "{pad}{keyword} {}{}", style.prefix, capture_name(&model.joints[j].name));
+        let _ = writeln!(text, "{pad}{{");
+        let _ = writeln!(text, "{pad}  OFFSET {} {} {}", offset.x, offset.y, offset.z);
+        if depth == 0 || style.six_channels {
+            let _ = writeln!(text, "{pad}  CHANNELS 6 Xposition Yposition Zposition {rotations}");
+        } else {
+            let _ = writeln!(text, "{pad}  CHANNELS 3 {rotations}");
+        }
+        let kids = children(j);
+        if kids.is_empty() {
+            let _ = writeln!(text, "{pad}  End Site\n{pad}  {{\n{pad}    OFFSET 0 0 -1\n{pad}  }}");
+        }
+        for c in kids {
+            emit(text, c, depth + 1, model, X_rest, B, style, rotations, children);
+        }
+        let _ = writeln!(text, "{pad}}}");
+    }
+    emit(&mut text, 1, 0, model, &X_rest, &B, &style, &rotations, &children);
+    let _ = writeln!(text, "MOTION\nFrames: {}\nFrame Time: {dt}", qs.len());
+    // The file's joint order is the depth-first order of the emitted hierarchy.
+    let mut order = Vec::new();
+    fn walk(j: usize, children: &dyn Fn(usize) -> Vec<usize>, order: &mut Vec<usize>) {
+        order.push(j);
+        for c in children(j) {
+            walk(c, children, order);
+        }
+    }
+    walk(1, &children, &mut order);
+    for q in qs {
+        forward_kinematics_positions(model, &mut data, q);
+        let rel = |j: usize| data.oMi[j].rotation * X_rest[j].rotation.transpose();
+        let mut values = Vec::new();
+        for &j in &order {
+            let R_local = if j == 1 {
+                rel(j)
+            } else {
+                rel(model.joints[j].parent.0).transpose() * rel(j)
+            };
+            let R_file = B * R_local * B.transpose();
+            if j == 1 || style.six_channels {
+                let p = if j == 1 {
+                    B * data.oMi[j].translation / style.unit
+                } else {
+                    B * (X_rest[j].translation - X_rest[model.joints[j].parent.0].translation)
+                        / style.unit
+                };
+                values.extend([p.x, p.y, p.z]);
+            }
+            for angle in euler(&R_file, style.order) {
+                values.push(angle.to_degrees());
+            }
+        }
+        let line: Vec<String> = values.iter().map(|v| format!("{v:.9}")).collect();
+        let _ = writeln!(text, "{}", line.join(" "));
+    }
+    text
+}
