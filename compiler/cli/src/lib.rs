@@ -18,6 +18,7 @@ mod lsp;
 mod model;
 mod progress;
 mod report;
+mod retarget;
 mod row_writer;
 mod run;
 mod schedule;
@@ -53,6 +54,8 @@ enum Command {
     Run(run::Args),
     /// Write the self-contained HTML report (3D replay, plots, verdict) of a run directory.
     Report(report::Args),
+    /// Retarget a motion capture (BVH) onto the robot and write a piece that performs it.
+    Retarget(retarget::Args),
     /// Run the built-in physics simulator open loop.
     Sim(sim::Args),
     /// Inspect compiled schedules.
@@ -73,6 +76,7 @@ pub fn main() -> ExitCode {
         Command::Hqp(command) => hqp::run(command),
         Command::Run(args) => run::run(args),
         Command::Report(args) => report::run(args),
+        Command::Retarget(args) => retarget::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Schedule(command) => schedule::run(command),
     }

@@ -25,13 +25,16 @@ pub struct Progress {
 impl Progress {
     /// A hidden bar for a run of `cycles` control cycles.
     pub fn new(cycles: u64) -> Self {
+        Self::counting(cycles, "{bar:30} {pos}/{len} cycles, {eta} left (Ctrl-C stops)")
+    }
+
+    /// A hidden bar of `total` steps drawn with the indicatif `template`.
+    pub fn counting(total: u64, template: &str) -> Self {
         let enabled = std::io::stderr().is_terminal()
             && std::env::var_os("NO_COLOR").is_none()
             && std::env::var_os("CI").is_none();
-        let bar = ProgressBar::with_draw_target(Some(cycles), ProgressDrawTarget::hidden());
-        if let Ok(style) =
-            ProgressStyle::with_template("{bar:30} {pos}/{len} cycles, {eta} left (Ctrl-C stops)")
-        {
+        let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden());
+        if let Ok(style) = ProgressStyle::with_template(template) {
             bar.set_style(style);
         }
         Progress {

@@ -116,6 +116,24 @@ impl Capture {
         self.names.iter().position(|n| n == name)
     }
 
+    /// Keeps the frames from `from` to `to` (seconds from the first frame, both included);
+    /// `None` keeps the capture's start or end. Errors when the window holds no frame.
+    pub fn window(&mut self, from: Option<f64>, to: Option<f64>) -> Result<(), String> {
+        let n = self.njoints();
+        let last = self.nframes().saturating_sub(1);
+        let first = from.map_or(0, |t| (t / self.frame_time).ceil().max(0.0) as usize);
+        let end = to.map_or(last, |t| ((t / self.frame_time).floor().max(0.0) as usize).min(last));
+        if first > end || self.nframes() == 0 {
+            let length = last as f64 * self.frame_time;
+            return Err(format!(
+                "the window holds no frame of the capture, which lasts {length:.3} s"
+            ));
+        }
+        self.p_WJ = self.p_WJ[first * n..(end + 1) * n].to_vec();
+        self.R_WJ = self.R_WJ[first * n..(end + 1) * n].to_vec();
+        Ok(())
+    }
+
     /// Reads a BVH file's text (`file` names it in errors) and runs the forward kinematics of
     /// every frame.
     pub fn from_bvh(

@@ -3,7 +3,7 @@
 //! [`naming`]), the scaling of the capture to the robot ([`scale`]), geometric retargeting by
 //! nonlinear least squares on the project's own frame Jacobians ([`solve`]), contact extraction
 //! ([`contacts`]), the measured quality of the result ([`quality`]) and the written piece
-//! ([`piece`]). Like the compiler core it does no IO: the CLI reads and writes the files.
+//! ([`piece`]), chained by [`pipeline`]. Like the compiler core it does no IO: the CLI reads and writes the files.
 
 #![allow(non_snake_case)]
 
@@ -13,6 +13,7 @@ pub mod error;
 pub mod mapping;
 pub mod naming;
 pub mod piece;
+pub mod pipeline;
 pub mod quality;
 pub mod scale;
 pub mod solve;

@@ -25,6 +25,9 @@ const COM_SHIFT: f64 = 1.0;
 const SHORTEST_COM_SHIFT: f64 = 0.5;
 /// The blend of a task inserted or removed and of a contact released (s).
 const BLEND: f64 = 0.1;
+/// The gap between two transitions of one task (s): the piece's times are printed to the
+/// millisecond, and transitions that touch may overlap by a rounding error.
+const GAP: f64 = 0.05;
 /// A foot that comes down within this distance (m) and yaw (rad) of where it lifted off makes
 /// a lift, not a step.
 const SAME_FOOTPRINT: (f64, f64) = (0.05, 0.15);
@@ -72,6 +75,11 @@ struct Lift {
 fn min_jerk(s: f64) -> f64 {
     let s = s.clamp(0.0, 1.0);
     s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+}
+
+/// `t` to the millisecond.
+fn millis(t: f64) -> f64 {
+    (t * 1000.0).round() / 1000.0
 }
 
 fn seconds(t: f64) -> String {
@@ -154,10 +162,10 @@ pub fn write(
     let mut accepted: Vec<(Lift, f64)> = Vec::new();
     let mut free_from = 0.0;
     for lift in lifts {
-        let t1 = LEAD_IN + time(lift.start);
-        let t2 = LEAD_IN + time(lift.end);
-        let shift_start = (t1 - COM_SHIFT).max(free_from);
-        if t1 - shift_start < SHORTEST_COM_SHIFT || t2 - t1 < 3.0 * BLEND {
+        let t1 = millis(LEAD_IN + time(lift.start));
+        let t2 = millis(LEAD_IN + time(lift.end));
+        let shift_start = millis((t1 - COM_SHIFT).max(free_from));
+        if t1 - shift_start < SHORTEST_COM_SHIFT || t2 - t1 < 3.0 * BLEND + GAP {
             kept.push(Kept {
                 from: time(lift.start),
                 to: time(lift.end),
@@ -168,7 +176,7 @@ pub fn write(
             });
             continue;
         }
-        free_from = t2 + COM_SHIFT + 2.0 * BLEND;
+        free_from = t2 + COM_SHIFT + 2.0 * BLEND + 2.0 * GAP;
         accepted.push((lift, shift_start));
     }
     kept.sort_by(|a, b| a.from.total_cmp(&b.from));
@@ -222,12 +230,12 @@ pub fn write(
     for (n, (lift, shift_start)) in accepted.iter().enumerate() {
         let (s, o) = (lift.side, 1 - lift.side);
         used[s] = true;
-        let t1 = LEAD_IN + time(lift.start);
-        let t2 = LEAD_IN + time(lift.end);
+        let t1 = millis(LEAD_IN + time(lift.start));
+        let t2 = millis(LEAD_IN + time(lift.end));
         // The free sole's path: where it stands in the piece plus the capture's displacement,
         // with the displacement between lift-off and touch-down blended out so that it lands
         // where it lifted off.
-        let track = t1 + BLEND;
+        let track = t1 + BLEND + GAP;
         let (a, b) = (lift.start, lift.end);
         let soles = &quality.soles[s];
         let mut path = String::from("t,x,y,z\n");
@@ -252,9 +260,9 @@ pub fn write(
         let _ = writeln!(
             timeline,
             "    from {} to {}: com follows spline min_jerk {{ 0 s: initial, {}: above({}) }}",
-            seconds(shift_start + 2.0 * BLEND),
+            seconds(shift_start + 2.0 * BLEND + GAP),
             seconds(t1),
-            seconds(t1 - shift_start - 2.0 * BLEND),
+            seconds(t1 - shift_start - 2.0 * BLEND - GAP),
             contact_names[o]
         );
         let _ = writeln!(
@@ -289,11 +297,11 @@ pub fn write(
         let _ = writeln!(
             timeline,
             "    from {} to {}: com follows spline min_jerk {{ 0 s: initial, {}: above(left_foot, right_foot) }}",
-            seconds(t2 + BLEND),
+            seconds(t2 + BLEND + GAP),
             seconds(t2 + COM_SHIFT),
-            seconds(COM_SHIFT - BLEND)
+            seconds(COM_SHIFT - BLEND - GAP)
         );
-        let _ = writeln!(timeline, "    at {}: remove com over {}", seconds(t2 + COM_SHIFT), seconds(2.0 * BLEND));
+        let _ = writeln!(timeline, "    at {}: remove com over {}", seconds(t2 + COM_SHIFT + GAP), seconds(2.0 * BLEND));
         files.push((file, path));
     }
     let _ = writeln!(timeline, "    at {}: end", seconds(end));

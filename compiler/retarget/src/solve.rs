@@ -18,6 +18,8 @@ use sot_model::spatial::log3;
 const VELOCITY_WEIGHT: f64 = 1e-4;
 /// Starting Levenberg–Marquardt damping, relative to the regularised normal matrix.
 const INITIAL_DAMPING: f64 = 1e-3;
+/// The damping's cap: steps are then a millionth of Gauss–Newton's, a stop in all but name.
+const LARGEST_DAMPING: f64 = 1e6;
 /// A step whose largest component is below this (rad or m) ends the iterations: far below
 /// any capture's noise (0.1 mm, 1e-5 rad).
 const STEP_TOLERANCE: f64 = 1e-5;
@@ -135,6 +137,9 @@ impl Solver {
     pub fn solve(&mut self, goals: &[Goal], max_iterations: usize) -> FrameFit {
         debug_assert_eq!(goals.len(), self.targets.len());
         self.q_prev.copy_from(&self.q);
+        // Each frame starts with the same damping: a frame that sat at its optimum (where
+        // every trial is rejected by rounding) must not leave the next one crawling.
+        self.mu = INITIAL_DAMPING;
         forward_kinematics_positions(&self.model, &mut self.data, &self.q);
         let mut cost = self.target_cost(goals) + self.regularisation(0);
         let mut iterations = 0;
@@ -147,7 +152,7 @@ impl Solver {
                 self.H[(k, k)] = d + self.mu * d.max(1e-9);
             }
             if !cholesky_solve(&mut self.H, &mut self.g) {
-                self.mu *= 10.0;
+                self.mu = (self.mu * 10.0).min(LARGEST_DAMPING);
                 continue;
             }
             self.dv.copy_from(&self.g);
@@ -173,7 +178,7 @@ impl Solver {
                     break;
                 }
             } else {
-                self.mu *= 10.0;
+                self.mu = (self.mu * 10.0).min(LARGEST_DAMPING);
                 forward_kinematics_positions(&self.model, &mut self.data, &self.q);
                 if step < STEP_TOLERANCE {
                     break;

@@ -264,3 +264,73 @@ pub fn write_bvh(model: &Model, qs: &[DVector<f64>], dt: f64, style: Style) -> S
     }
     text
 }
+
+/// `min_jerk(s)` on `[0, 1]`, 0 before and 1 after.
+fn smooth(s: f64) -> f64 {
+    let s = s.clamp(0.0, 1.0);
+    s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+}
+
+/// A bump from 0 up to 1 between `t0` and `t0 + rise`, held, and back down to 0 by `t1`.
+fn bump(t: f64, t0: f64, t1: f64, rise: f64) -> f64 {
+    smooth((t - t0) / rise) * (1.0 - smooth((t - (t1 - rise)) / rise))
+}
+
+/// A synthetic dance of humanoid30, 33 s at `dt`: the base and the support legs still in half
+/// sitting (so the feet stand where the robot stands), fast arm swings (1 Hz), a torso and head
+/// turn, the right foot lifted from 15 s to 18 s and the left one from 26 s to 29 s, each
+/// coming down where it lifted off.
+pub fn dance_motion(model: &Model, dt: f64) -> Vec<DVector<f64>> {
+    let joint = |name: &str| {
+        model.joints[model.joint_id(name).expect("a humanoid30 joint").0].idx_q
+    };
+    let mut stance = model.neutral();
+    for (name, value) in [
+        ("l_hip_pitch", -0.5),
+        ("r_hip_pitch", -0.5),
+        ("l_knee", 0.9),
+        ("r_knee", 0.9),
+        ("l_ankle_pitch", -0.4),
+        ("r_ankle_pitch", -0.4),
+        ("l_elbow", -0.9),
+        ("r_elbow", -0.9),
+        ("l_shoulder_roll", 0.1),
+        ("r_shoulder_roll", -0.1),
+    ] {
+        stance[joint(name)] = value;
+    }
+    // The base at the height that puts the half-sitting soles on the floor.
+    let mut data = Data::new(model);
+    forward_kinematics_positions(model, &mut data, &stance);
+    let sole = model.frame_id("l_sole").expect("l_sole");
+    stance[2] = -sot_model::dynamics::frame_placement(model, &data, sole).translation.z;
+    let nframes = (33.0 / dt).round() as usize + 1;
+    let tau = std::f64::consts::TAU;
+    (0..nframes)
+        .map(|f| {
+            let t = f as f64 * dt;
+            let mut q = stance.clone();
+            let arms = bump(t, 1.0, 9.0, 1.0) + bump(t, 19.0, 25.0, 1.0);
+            let swing = (tau * 1.0 * t).sin();
+            q[joint("l_shoulder_pitch")] += 0.6 * arms * swing;
+            q[joint("r_shoulder_pitch")] -= 0.6 * arms * swing;
+            q[joint("l_elbow")] -= 0.4 * arms * (0.5 + 0.5 * swing);
+            q[joint("r_elbow")] -= 0.4 * arms * (0.5 - 0.5 * swing);
+            let torso = bump(t, 8.0, 14.0, 1.0);
+            q[joint("chest_yaw")] += 0.3 * torso * (tau * 0.5 * t).sin();
+            q[joint("neck_yaw")] += 0.4 * torso * (tau * 0.25 * t).sin();
+            q[joint("l_shoulder_roll")] += 0.3 * torso;
+            q[joint("r_shoulder_roll")] -= 0.3 * torso;
+            for (side, t0, t1) in [("r", 15.0, 18.0), ("l", 26.0, 29.0)] {
+                let lift = bump(t, t0, t1, 1.0);
+                let hip = -0.5 - 0.35 * lift;
+                let knee = 0.9 + 0.7 * lift;
+                q[joint(&format!("{side}_hip_pitch"))] = hip;
+                q[joint(&format!("{side}_knee"))] = knee;
+                // The sole stays level: hip + knee + ankle pitch = 0.
+                q[joint(&format!("{side}_ankle_pitch"))] = -(hip + knee);
+            }
+            q
+        })
+        .collect()
+}

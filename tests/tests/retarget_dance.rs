@@ -1,0 +1,114 @@
+//! `sotc retarget`'s chain end to end: a synthetic 33 s dance of humanoid30 (fast arms, a torso
+//! turn, a lift of each foot) written as a Mixamo-style BVH, retargeted into a piece, checked,
+//! formatted and run in the simulator, judged on the simulator's state.
+
+#[path = "../../compiler/retarget/tests/support/mod.rs"]
+mod capture_support;
+mod scenario_support;
+
+use std::path::Path;
+
+use scenario_support::{compile, run_piece};
+use sot_compiler::lower::srdf::Srdf;
+use sot_control::controller::ControllerOptions;
+use sot_retarget::piece::RobotPaths;
+use sot_retarget::pipeline::{run, Request};
+use sot_retarget::{Capture, CaptureOptions, MappingSpec};
+use sot_tests::workspace_root;
+
+/// Frames per second of the synthetic capture.
+const RATE: f64 = 60.0;
+/// Largest RMS of the performed joints against the retargeted ones (rad): the controller
+/// low-passes the trajectory (the seed's Fig. 10) and the contacts win over the posture.
+const POSTURE_RMS_MAX: f64 = 0.1;
+
+fn write_dance(dir: &Path) -> sot_retarget::pipeline::Output {
+    let model = capture_support::humanoid30();
+    let dt = 1.0 / RATE;
+    let motion = capture_support::dance_motion(&model, dt);
+    let bvh = capture_support::write_bvh(&model, &motion, dt, capture_support::MIXAMO);
+    let capture = Capture::from_bvh(&bvh, "dance.bvh", &CaptureOptions::default())
+        .expect("the dance reads back");
+    let mapping = MappingSpec::built_in("humanoid30")
+        .and_then(|m| m.resolve(&model, &capture))
+        .expect("the built-in mapping resolves");
+    let root = workspace_root();
+    let srdf = std::fs::read_to_string(root.join("models/humanoid30/humanoid30.srdf"))
+        .expect("the SRDF reads");
+    let state = Srdf::parse(&srdf).expect("the SRDF parses");
+    let mut q_start = model.neutral();
+    for joint in &state.state("half_sitting").expect("half_sitting").joints {
+        if let Some(id) = model.joint_id(&joint.name) {
+            q_start[model.joint(id).idx_q] = joint.values[0];
+        }
+    }
+    let request = Request {
+        model: &model,
+        capture: &capture,
+        mapping: &mapping,
+        q_start,
+        robot: RobotPaths {
+            urdf: "../../models/humanoid30/humanoid30.urdf".to_string(),
+            srdf: Some("../../models/humanoid30/humanoid30.srdf".to_string()),
+            start: Some("half_sitting".to_string()),
+        },
+        source: "dance.bvh".to_string(),
+    };
+    let output = run(&request, &mut |_, _| {});
+    std::fs::create_dir_all(dir).expect("the output directory");
+    for (name, text) in &output.written.files {
+        std::fs::write(dir.join(name), text).expect("a file is written");
+    }
+    output
+}
+
+#[test]
+fn a_retargeted_dance_checks_clean_and_is_danced_without_a_fall() {
+    // The piece names the robot relative to itself, two directories below the root.
+    let dir = workspace_root().join("target/retarget-dance");
+    let output = write_dance(&dir);
+    let piece_text = &output.written.files[0].1;
+    assert_eq!(
+        sot_lang::format::format_source(piece_text).as_deref(),
+        Ok(piece_text.as_str()),
+        "the piece is `sotc fmt`-clean"
+    );
+    insta::assert_snapshot!("retargeted_dance_piece", piece_text);
+    let lifts: Vec<&str> = output.written.lifts.iter().map(|l| l.0.as_str()).collect();
+    assert_eq!(lifts, ["right", "left"], "both lifts become single supports");
+    let e = output.quality.overall;
+    println!(
+        "retargeting: position error mean {:.2} mm max {:.2} mm, orientation mean {:.4} rad max {:.4} rad, sliding {:.2} mm",
+        e.position_mean * 1e3,
+        e.position_max * 1e3,
+        e.orientation_mean,
+        e.orientation_max,
+        output.quality.foot_sliding_mm
+    );
+    let (checked, source) = sot_tests::compile_file(&dir.join("dance.sot"));
+    assert!(
+        checked.problems.is_empty(),
+        "the piece checks clean:\n{}",
+        sot_tests::rendered(&checked.problems, "dance.sot", &source)
+    );
+    let piece = compile("target/retarget-dance/dance.sot");
+    let run = run_piece(&piece, ControllerOptions::default());
+    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    let duration = run.cycles.last().map_or(0.0, |c| c.t);
+    assert!(duration > 33.0, "the run lasts the whole dance ({duration} s)");
+    let margin = run
+        .cycles
+        .iter()
+        .map(|c| c.zmp_margin)
+        .fold(f64::INFINITY, f64::min);
+    println!("ZMP margin: {:.1} mm", margin * 1e3);
+    assert!(margin > 0.0, "the ZMP left the support polygon by {} m", -margin);
+    let posture = run
+        .summary
+        .tasks
+        .iter()
+        .find(|t| t.name == "posture")
+        .expect("the posture task");
+    println!("posture RMS: {:.4} rad", posture.rms);
+    assert!(posture.rms < POSTURE_RMS_MAX, "posture RMS {} rad", posture.rms);
+}
