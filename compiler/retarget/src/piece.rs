@@ -18,11 +18,14 @@ use crate::quality::Quality;
 pub const LEAD_IN: f64 = 2.0;
 /// The time the last frame is held before the piece ends (s).
 pub const HOLD: f64 = 1.0;
-/// The CoM's move over the support foot before a lift, at most (s).
-const COM_SHIFT: f64 = 1.0;
+/// The CoM's move over the support foot before a lift, at most (s), and back after it.
+const COM_SHIFT: f64 = 1.5;
+/// The CoM arrives over the support foot this long before the lift (s), so that its
+/// dynamics have settled when the other foot lets go.
+const COM_SETTLE: f64 = 0.3;
 /// The shortest CoM move that a lift can follow (s); a shorter double support before a lift
 /// keeps the foot down.
-const SHORTEST_COM_SHIFT: f64 = 0.5;
+const SHORTEST_COM_SHIFT: f64 = 0.9;
 /// The blend of a task inserted or removed and of a contact released (s).
 const BLEND: f64 = 0.1;
 /// The gap between two transitions of one task (s): the piece's times are printed to the
@@ -214,10 +217,16 @@ pub fn write(
     for (f, qf) in q.iter().enumerate() {
         row(&mut csv, LEAD_IN + time(f), &|i| qf[i]);
     }
+    let end = millis(LEAD_IN + time(nframes.saturating_sub(1)) + HOLD);
     for k in 1..=hold_samples {
-        row(&mut csv, LEAD_IN + time(nframes.saturating_sub(1)) + k as f64 * dt, &|i| q_last[i]);
+        // The last row past the end, so that the file covers the whole piece.
+        let t = if k == hold_samples {
+            end + GAP
+        } else {
+            LEAD_IN + time(nframes.saturating_sub(1)) + k as f64 * dt
+        };
+        row(&mut csv, t, &|i| q_last[i]);
     }
-    let end = LEAD_IN + time(nframes.saturating_sub(1)) + HOLD;
     files.push(("posture.csv".to_string(), csv));
 
     let contact_names = ["left_foot", "right_foot"];
@@ -232,19 +241,24 @@ pub fn write(
         used[s] = true;
         let t1 = millis(LEAD_IN + time(lift.start));
         let t2 = millis(LEAD_IN + time(lift.end));
-        // The free sole's path: where it stands in the piece plus the capture's displacement,
-        // with the displacement between lift-off and touch-down blended out so that it lands
-        // where it lifted off.
+        // The free sole's path: where it stands in the piece plus the capture's displacement
+        // since the track starts, with the displacement between then and touch-down blended
+        // out, so that it starts where it stands and lands where it lifted off.
         let track = t1 + BLEND + GAP;
         let (a, b) = (lift.start, lift.end);
         let soles = &quality.soles[s];
         let mut path = String::from("t,x,y,z\n");
-        let samples = ((t2 - track) / dt).round().max(1.0) as usize;
+        let span = t2 - track;
+        // The capture's frame when the track starts: the path is its displacement from there.
+        let first = (((track - LEAD_IN) / dt).round().max(0.0) as usize).clamp(a, b);
+        let samples = (span / dt).ceil().max(1.0) as usize;
         for k in 0..=samples {
-            let local = k as f64 * dt;
-            let f = (((track - LEAD_IN) / dt).round() as usize + k).min(b);
-            let blend = min_jerk(local / (t2 - track));
-            let d = soles[f] - soles[a] - blend * (soles[b] - soles[a]);
+            // The last sample past the span and its removal blend, holding the landing, so that the file
+            // covers the span whatever the rounding of the piece's printed times.
+            let local = if k == samples { span + BLEND + GAP } else { k as f64 * dt };
+            let f = (first + k).min(b);
+            let blend = min_jerk(local / span);
+            let d = soles[f] - soles[first] - blend * (soles[b] - soles[first]);
             let p = nominal_soles[s] + d;
             let _ = writeln!(path, "{local:.6},{:.6},{:.6},{:.6}", p.x, p.y, p.z.max(nominal_soles[s].z));
         }
@@ -261,8 +275,8 @@ pub fn write(
             timeline,
             "    from {} to {}: com follows spline min_jerk {{ 0 s: initial, {}: above({}) }}",
             seconds(shift_start + 2.0 * BLEND + GAP),
-            seconds(t1),
-            seconds(t1 - shift_start - 2.0 * BLEND - GAP),
+            seconds(t1 - COM_SETTLE),
+            seconds(t1 - COM_SETTLE - shift_start - 2.0 * BLEND - GAP),
             contact_names[o]
         );
         let _ = writeln!(
@@ -344,9 +358,11 @@ pub fn write(
     let _ = writeln!(piece, "## The retargeted joints, the capture's first frame at {}.", seconds(LEAD_IN));
     let _ = writeln!(
         piece,
-        "task posture = posture(rb.joints) {{ kp: 100, kv: 20, ref: track(\"posture.csv\", columns: [{}], time: \"t\") }}",
+        "task posture = posture(rb.joints) {{ kp: 60, ref: track(\"posture.csv\", columns: [{}], time: \"t\") }}",
         names.join(", ")
     );
+    let _ = writeln!(piece, "## Damps the angular momentum that the posture's conflicts with the contacts would create.");
+    let _ = writeln!(piece, "task momentum = angular_momentum() {{ kp: 5 }}");
     if !accepted.is_empty() {
         let _ = writeln!(piece, "task com = com(axes: xy) {{ kp: 30, ref: initial }}");
     }
@@ -364,7 +380,7 @@ pub fn write(
     let _ = writeln!(piece, "## free foot when a foot is lifted (inserted by the timeline), the posture.");
     let _ = writeln!(piece, "stack dance {{");
     let _ = writeln!(piece, "    level joints, speed, torque");
-    let _ = writeln!(piece, "    level posture");
+    let _ = writeln!(piece, "    level posture, momentum weight 0.1");
     let _ = writeln!(piece, "}}\n");
     let _ = writeln!(piece, "timeline {{");
     piece.push_str(&timeline);
