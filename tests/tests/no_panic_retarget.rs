@@ -35,7 +35,13 @@ fn garble(text: &str, cut: usize, at: usize, with: char) -> String {
 
 fn garbled(text: &'static str) -> impl Strategy<Value = String> {
     let n = text.chars().count();
-    (0..=n, 0..n, prop::sample::select(vec!['x', '{', '}', ' ', '\n', '-', '9', '.', ':', '"', '[', '=']))
+    (
+        0..=n,
+        0..n,
+        prop::sample::select(vec![
+            'x', '{', '}', ' ', '\n', '-', '9', '.', ':', '"', '[', '=',
+        ]),
+    )
         .prop_map(move |(cut, at, with)| garble(text, cut, at, with))
 }
 

@@ -77,7 +77,11 @@ fn a_retargeted_dance_checks_clean_and_is_danced_without_a_fall() {
     );
     insta::assert_snapshot!("retargeted_dance_piece", piece_text);
     let lifts: Vec<&str> = output.written.lifts.iter().map(|l| l.0.as_str()).collect();
-    assert_eq!(lifts, ["right", "left"], "both lifts become single supports");
+    assert_eq!(
+        lifts,
+        ["right", "left"],
+        "both lifts become single supports"
+    );
     let e = output.quality.overall;
     println!(
         "retargeting: position error mean {:.2} mm max {:.2} mm, orientation mean {:.4} rad max {:.4} rad, sliding {:.2} mm",
@@ -97,7 +101,10 @@ fn a_retargeted_dance_checks_clean_and_is_danced_without_a_fall() {
     let run = run_piece(&piece, ControllerOptions::default());
     assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
     let duration = run.cycles.last().map_or(0.0, |c| c.t);
-    assert!(duration > 33.0, "the run lasts the whole dance ({duration} s)");
+    assert!(
+        duration > 33.0,
+        "the run lasts the whole dance ({duration} s)"
+    );
     let (margin, at) = run
         .cycles
         .iter()
@@ -123,5 +130,9 @@ fn a_retargeted_dance_checks_clean_and_is_danced_without_a_fall() {
         .find(|t| t.name == "posture")
         .expect("the posture task");
     println!("posture RMS: {:.4} rad", posture.rms);
-    assert!(posture.rms < POSTURE_RMS_MAX, "posture RMS {} rad", posture.rms);
+    assert!(
+        posture.rms < POSTURE_RMS_MAX,
+        "posture RMS {} rad",
+        posture.rms
+    );
 }

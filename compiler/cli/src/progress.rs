@@ -25,7 +25,10 @@ pub struct Progress {
 impl Progress {
     /// A hidden bar for a run of `cycles` control cycles.
     pub fn new(cycles: u64) -> Self {
-        Self::counting(cycles, "{bar:30} {pos}/{len} cycles, {eta} left (Ctrl-C stops)")
+        Self::counting(
+            cycles,
+            "{bar:30} {pos}/{len} cycles, {eta} left (Ctrl-C stops)",
+        )
     }
 
     /// A hidden bar of `total` steps drawn with the indicatif `template`.

@@ -87,7 +87,9 @@ fn retarget(args: &Args) -> Result<(), Failure> {
     let mut capture = Capture::from_bvh(&text, &shown, &options).map_err(input)?;
     if args.from.is_some() || args.to.is_some() {
         capture.window(args.from, args.to).map_err(|reason| {
-            input(format!("`--from`/`--to`: {reason}\nhelp: give times inside the capture"))
+            input(format!(
+                "`--from`/`--to`: {reason}\nhelp: give times inside the capture"
+            ))
         })?;
     }
     let (model, _) = Model::from_urdf_file(&args.robot, BaseKind::FreeFlyer).map_err(input)?;
@@ -175,7 +177,10 @@ fn retarget(args: &Args) -> Result<(), Failure> {
         );
     }
     for k in &written.kept {
-        println!("not as captured, {:.2} s to {:.2} s: {}", k.from, k.to, k.reason);
+        println!(
+            "not as captured, {:.2} s to {:.2} s: {}",
+            k.from, k.to, k.reason
+        );
     }
     println!("wrote {}", args.output.join("dance.sot").display());
     Ok(())
@@ -198,18 +203,15 @@ fn start_posture(model: &Model, args: &Args) -> Result<DVector<f64>, Failure> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| (2, format!("error: cannot read `{file}`: {e}")))?;
-    let srdf = Srdf::parse(&text).map_err(|e| {
-        input(format!("{file}:{}: {}\nhelp: {}", e.line, e.reason, e.help))
-    })?;
+    let srdf = Srdf::parse(&text)
+        .map_err(|e| input(format!("{file}:{}: {}\nhelp: {}", e.line, e.reason, e.help)))?;
     let Some(state) = srdf.state(name) else {
         let names: Vec<&str> = srdf.states.iter().map(|s| s.name.as_str()).collect();
         let help = match sot_suggest::did_you_mean(name, names.iter().copied()) {
             Some(near) => format!("did you mean `{near}`?"),
             None => format!("the SRDF's states are `{}`", names.join("`, `")),
         };
-        return Err(input(format!(
-            "{file}: no state `{name}`\nhelp: {help}"
-        )));
+        return Err(input(format!("{file}: no state `{name}`\nhelp: {help}")));
     };
     for joint in &state.joints {
         if let (Some(id), Some(&value)) = (model.joint_id(&joint.name), joint.values.first()) {

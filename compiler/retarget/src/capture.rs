@@ -122,7 +122,9 @@ impl Capture {
         let n = self.njoints();
         let last = self.nframes().saturating_sub(1);
         let first = from.map_or(0, |t| (t / self.frame_time).ceil().max(0.0) as usize);
-        let end = to.map_or(last, |t| ((t / self.frame_time).floor().max(0.0) as usize).min(last));
+        let end = to.map_or(last, |t| {
+            ((t / self.frame_time).floor().max(0.0) as usize).min(last)
+        });
         if first > end || self.nframes() == 0 {
             let length = last as f64 * self.frame_time;
             return Err(format!(
@@ -170,9 +172,11 @@ impl Capture {
             }
         }
         let extent = |axis: usize| {
-            let (lo, hi) = tips.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(p[axis]), hi.max(p[axis]))
-            });
+            let (lo, hi) = tips
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(p[axis]), hi.max(p[axis]))
+                });
             if lo.is_finite() {
                 hi - lo
             } else {
@@ -217,10 +221,8 @@ impl Capture {
                             // R = R_c1 R_c2 R_c3, the channels in file order (intrinsic).
                             let mut unit_axis = Vector3::zeros();
                             unit_axis[axis] = 1.0;
-                            rotation *= Rotation3::from_scaled_axis(
-                                unit_axis * value.to_radians(),
-                            )
-                            .into_inner();
+                            rotation *= Rotation3::from_scaled_axis(unit_axis * value.to_radians())
+                                .into_inner();
                         }
                     }
                 }
@@ -261,9 +263,8 @@ impl Capture {
 fn axes(names: &[String], rest: &[Vector3<f64>], up_index: usize) -> Matrix3<f64> {
     let mut up = Vector3::zeros();
     up[up_index] = 1.0;
-    let find = |side: crate::naming::Side| {
-        crate::naming::find_role(names, crate::naming::Role::Hip(side))
-    };
+    let find =
+        |side: crate::naming::Side| crate::naming::find_role(names, crate::naming::Role::Hip(side));
     let mut left = match (
         find(crate::naming::Side::Left),
         find(crate::naming::Side::Right),

@@ -185,7 +185,10 @@ mod tests {
         }];
         let lift = stretches(&left, &standing, 200);
         let kinds: Vec<Stance> = lift.iter().map(|s| s.stance).collect();
-        assert_eq!(kinds, vec![Stance::Double, Stance::RightSingle, Stance::Double]);
+        assert_eq!(
+            kinds,
+            vec![Stance::Double, Stance::RightSingle, Stance::Double]
+        );
         let hop = stretches(&left, &left, 200);
         let kinds: Vec<Stance> = hop.iter().map(|s| s.stance).collect();
         assert_eq!(kinds, vec![Stance::Double, Stance::Flight, Stance::Double]);

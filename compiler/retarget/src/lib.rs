@@ -6,6 +6,8 @@
 //! ([`piece`]), chained by [`pipeline`]. Like the compiler core it does no IO: the CLI reads and writes the files.
 
 #![allow(non_snake_case)]
+// Loops over the two feet and over the joints index several arrays at once.
+#![allow(clippy::needless_range_loop)]
 
 pub mod capture;
 pub mod contacts;

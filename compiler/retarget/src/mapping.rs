@@ -88,7 +88,9 @@ pub struct Mapping {
 }
 
 fn line_of(text: &str, span: Option<Range<usize>>) -> usize {
-    span.map_or(0, |span| text[..span.start.min(text.len())].matches('\n').count() + 1)
+    span.map_or(0, |span| {
+        text[..span.start.min(text.len())].matches('\n').count() + 1
+    })
 }
 
 impl MappingSpec {
@@ -128,7 +130,10 @@ impl MappingSpec {
         for (key, item) in top.iter() {
             if !["robot", "feet", "target"].contains(&key) {
                 return Err(error(
-                    line_of(text, item.span().or_else(|| top.key(key).and_then(|k| k.span()))),
+                    line_of(
+                        text,
+                        item.span().or_else(|| top.key(key).and_then(|k| k.span())),
+                    ),
                     format!("unknown key `{key}`"),
                     "a mapping holds `robot`, `[feet]` and `[[target]]` tables",
                 ));
@@ -156,30 +161,29 @@ impl MappingSpec {
             string(feet_item, "left", feet_line)?,
             string(feet_item, "right", feet_line)?,
         ];
-        let foot_size = match feet_item.get("size") {
-            None => {
-                return Err(error(
-                    feet_line,
-                    "`[feet]` has no `size`".to_string(),
-                    "write `size = [0.23, 0.13]`, the soles' length and width in metres",
-                ))
-            }
-            Some(item) => {
-                let numbers: Option<Vec<f64>> = item
-                    .as_array()
-                    .and_then(|a| a.iter().map(number).collect::<Option<Vec<f64>>>());
-                match numbers.as_deref() {
-                    Some([l, w]) if *l > 0.0 && *w > 0.0 => [*l, *w],
-                    _ => {
-                        return Err(error(
+        let foot_size =
+            match feet_item.get("size") {
+                None => {
+                    return Err(error(
+                        feet_line,
+                        "`[feet]` has no `size`".to_string(),
+                        "write `size = [0.23, 0.13]`, the soles' length and width in metres",
+                    ))
+                }
+                Some(item) => {
+                    let numbers: Option<Vec<f64>> = item
+                        .as_array()
+                        .and_then(|a| a.iter().map(number).collect::<Option<Vec<f64>>>());
+                    match numbers.as_deref() {
+                        Some([l, w]) if *l > 0.0 && *w > 0.0 => [*l, *w],
+                        _ => return Err(error(
                             line_of(text, item.span()).max(feet_line),
                             "`size` is not two positive lengths".to_string(),
                             "write `size = [0.23, 0.13]`, the soles' length and width in metres",
-                        ))
+                        )),
                     }
                 }
-            }
-        };
+            };
         let Some(tables) = top.get("target").and_then(Item::as_array_of_tables) else {
             return Err(error(
                 0,
@@ -191,14 +195,36 @@ impl MappingSpec {
         for table in tables.iter() {
             let line = line_of(text, table.span());
             for (key, item) in table.iter() {
-                if !["frame", "joint", "role", "position", "orientation", "offset"].contains(&key) {
-                    let place = item.span().or_else(|| table.key(key).and_then(|k| k.span()));
+                if ![
+                    "frame",
+                    "joint",
+                    "role",
+                    "position",
+                    "orientation",
+                    "offset",
+                ]
+                .contains(&key)
+                {
+                    let place = item
+                        .span()
+                        .or_else(|| table.key(key).and_then(|k| k.span()));
                     let mut help = "a target holds `frame`, `joint` or `role`, `position`, `orientation` and `offset`".to_string();
-                    let known = ["frame", "joint", "role", "position", "orientation", "offset"];
+                    let known = [
+                        "frame",
+                        "joint",
+                        "role",
+                        "position",
+                        "orientation",
+                        "offset",
+                    ];
                     if let Some(near) = sot_suggest::did_you_mean(key, known) {
                         help = format!("did you mean `{near}`?");
                     }
-                    return Err(error(line_of(text, place).max(line), format!("unknown key `{key}` in a target"), &help));
+                    return Err(error(
+                        line_of(text, place).max(line),
+                        format!("unknown key `{key}` in a target"),
+                        &help,
+                    ));
                 }
             }
             let item = Item::Table(table.clone());
@@ -206,13 +232,11 @@ impl MappingSpec {
             let joint = match (table.get("joint"), table.get("role")) {
                 (Some(_), None) => JointName::Joint(string(&item, "joint", line)?),
                 (None, Some(_)) => JointName::Role(string(&item, "role", line)?),
-                _ => {
-                    return Err(error(
-                        line,
-                        format!("the target of `{frame}` needs one of `joint` and `role`"),
-                        "write `joint = \"LeftForeArm\"` (a capture joint) or `role = \"left_elbow\"`",
-                    ))
-                }
+                _ => return Err(error(
+                    line,
+                    format!("the target of `{frame}` needs one of `joint` and `role`"),
+                    "write `joint = \"LeftForeArm\"` (a capture joint) or `role = \"left_elbow\"`",
+                )),
             };
             let weight = |key: &str| -> Result<f64, RetargetError> {
                 let Some(value) = table.get(key) else {
@@ -304,11 +328,16 @@ impl MappingSpec {
                         Some(near) => format!("did you mean `{near}`?"),
                         None => "name a `JOINT` of the capture's hierarchy".to_string(),
                     };
-                    error(spec.line, format!("the capture has no joint `{name}`"), help)
+                    error(
+                        spec.line,
+                        format!("the capture has no joint `{name}`"),
+                        help,
+                    )
                 })?,
                 JointName::Role(name) => {
                     let Some(role) = Role::parse(name) else {
-                        let help = match sot_suggest::did_you_mean(name, ROLE_NAMES.iter().copied()) {
+                        let help = match sot_suggest::did_you_mean(name, ROLE_NAMES.iter().copied())
+                        {
                             Some(near) => format!("did you mean `{near}`?"),
                             None => format!("roles are `{}`", ROLE_NAMES.join("`, `")),
                         };
@@ -341,9 +370,10 @@ impl MappingSpec {
         let ankle = |sole: FrameId| -> Result<usize, RetargetError> {
             let mut joint = model.frames[sole.0].joint;
             loop {
-                if let Some(t) = targets.iter().find(|t| {
-                    t.position_weight > 0.0 && model.frames[t.frame.0].joint == joint
-                }) {
+                if let Some(t) = targets
+                    .iter()
+                    .find(|t| t.position_weight > 0.0 && model.frames[t.frame.0].joint == joint)
+                {
                     return Ok(t.joint);
                 }
                 if joint.0 == 0 {
@@ -353,8 +383,12 @@ impl MappingSpec {
             }
             Err(error(
                 0,
-                format!("no position target moves with the sole `{}`", model.frames[sole.0].name),
-                "add a `[[target]]` for the ankle or the foot, with a `position` weight".to_string(),
+                format!(
+                    "no position target moves with the sole `{}`",
+                    model.frames[sole.0].name
+                ),
+                "add a `[[target]]` for the ankle or the foot, with a `position` weight"
+                    .to_string(),
             ))
         };
         let ankles = [ankle(feet[0])?, ankle(feet[1])?];
@@ -369,5 +403,7 @@ impl MappingSpec {
 }
 
 fn number(value: &Value) -> Option<f64> {
-    value.as_float().or_else(|| value.as_integer().map(|i| i as f64))
+    value
+        .as_float()
+        .or_else(|| value.as_integer().map(|i| i as f64))
 }

@@ -159,11 +159,22 @@ mod tests {
 
     #[test]
     fn the_common_namings_find_their_joints() {
-        let cmu = names(&["Hips", "LHipJoint", "LeftUpLeg", "LeftLeg", "LeftFoot", "Spine1"]);
+        let cmu = names(&[
+            "Hips",
+            "LHipJoint",
+            "LeftUpLeg",
+            "LeftLeg",
+            "LeftFoot",
+            "Spine1",
+        ]);
         assert_eq!(find_role(&cmu, Role::Hip(Side::Left)), Some(2));
         assert_eq!(find_role(&cmu, Role::Knee(Side::Left)), Some(3));
         assert_eq!(find_role(&cmu, Role::Chest), Some(5));
-        let mixamo = names(&["mixamorig:Hips", "mixamorig:RightForeArm", "mixamorig:RightArm"]);
+        let mixamo = names(&[
+            "mixamorig:Hips",
+            "mixamorig:RightForeArm",
+            "mixamorig:RightArm",
+        ]);
         assert_eq!(find_role(&mixamo, Role::Pelvis), Some(0));
         assert_eq!(find_role(&mixamo, Role::Shoulder(Side::Right)), Some(2));
         assert_eq!(find_role(&mixamo, Role::Elbow(Side::Right)), Some(1));

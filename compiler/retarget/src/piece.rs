@@ -119,7 +119,10 @@ pub fn write(
             kept.push(Kept {
                 from: 0.0,
                 to: time(first.min(nframes.saturating_sub(1))),
-                reason: format!("the {} foot is not in support at the start; it stays down", sides[side]),
+                reason: format!(
+                    "the {} foot is not in support at the start; it stays down",
+                    sides[side]
+                ),
             });
         }
         if let Some(last) = phases.last() {
@@ -127,7 +130,10 @@ pub fn write(
                 kept.push(Kept {
                     from: time(last.end + 1),
                     to: time(nframes - 1),
-                    reason: format!("the {} foot is not in support at the end; it stays down", sides[side]),
+                    reason: format!(
+                        "the {} foot is not in support at the end; it stays down",
+                        sides[side]
+                    ),
                 });
             }
         }
@@ -212,7 +218,9 @@ pub fn write(
     };
     for k in 0..lead_samples {
         let s = min_jerk(k as f64 / lead_samples as f64);
-        row(&mut csv, k as f64 * dt, &|i| q_start[i] + s * (q0[i] - q_start[i]));
+        row(&mut csv, k as f64 * dt, &|i| {
+            q_start[i] + s * (q0[i] - q_start[i])
+        });
     }
     for (f, qf) in q.iter().enumerate() {
         row(&mut csv, LEAD_IN + time(f), &|i| qf[i]);
@@ -234,7 +242,10 @@ pub fn write(
     let foot_tasks = ["lfoot", "rfoot"];
     let flat_tasks = ["lfoot_flat", "rfoot_flat"];
     let mut timeline = String::new();
-    let _ = writeln!(timeline, "    at 0 s: contact left_foot, right_foot; stack dance");
+    let _ = writeln!(
+        timeline,
+        "    at 0 s: contact left_foot, right_foot; stack dance"
+    );
     let mut used = [false; 2];
     for (n, (lift, shift_start)) in accepted.iter().enumerate() {
         let (s, o) = (lift.side, 1 - lift.side);
@@ -255,12 +266,22 @@ pub fn write(
         for k in 0..=samples {
             // The last sample past the span and its removal blend, holding the landing, so that the file
             // covers the span whatever the rounding of the piece's printed times.
-            let local = if k == samples { span + BLEND + GAP } else { k as f64 * dt };
+            let local = if k == samples {
+                span + BLEND + GAP
+            } else {
+                k as f64 * dt
+            };
             let f = (first + k).min(b);
             let blend = min_jerk(local / span);
             let d = soles[f] - soles[first] - blend * (soles[b] - soles[first]);
             let p = nominal_soles[s] + d;
-            let _ = writeln!(path, "{local:.6},{:.6},{:.6},{:.6}", p.x, p.y, p.z.max(nominal_soles[s].z));
+            let _ = writeln!(
+                path,
+                "{local:.6},{:.6},{:.6},{:.6}",
+                p.x,
+                p.y,
+                p.z.max(nominal_soles[s].z)
+            );
         }
         let file = format!("{}_sole_{}.csv", sides[s], n + 1);
         let _ = writeln!(
@@ -270,7 +291,12 @@ pub fn write(
             seconds(time(a)),
             seconds(time(b))
         );
-        let _ = writeln!(timeline, "    at {}: insert com before posture over {}", seconds(*shift_start), seconds(2.0 * BLEND));
+        let _ = writeln!(
+            timeline,
+            "    at {}: insert com before posture over {}",
+            seconds(*shift_start),
+            seconds(2.0 * BLEND)
+        );
         let _ = writeln!(
             timeline,
             "    from {} to {}: com follows spline min_jerk {{ 0 s: initial, {}: above({}) }}",
@@ -315,19 +341,43 @@ pub fn write(
             seconds(t2 + COM_SHIFT),
             seconds(COM_SHIFT - BLEND - GAP)
         );
-        let _ = writeln!(timeline, "    at {}: remove com over {}", seconds(t2 + COM_SHIFT + GAP), seconds(2.0 * BLEND));
+        let _ = writeln!(
+            timeline,
+            "    at {}: remove com over {}",
+            seconds(t2 + COM_SHIFT + GAP),
+            seconds(2.0 * BLEND)
+        );
         files.push((file, path));
     }
     let _ = writeln!(timeline, "    at {}: end", seconds(end));
 
     let mut piece = String::new();
-    let _ = writeln!(piece, "## Retargeted from the capture `{source}` by `sotc retarget` (seed III-B to III-E).");
-    let _ = writeln!(piece, "## Double support: the posture task at the lowest level tracks the retargeted joints");
-    let _ = writeln!(piece, "## (`posture.csv`), with no CoM task. Single support: the CoM moves over the support foot");
+    let _ = writeln!(
+        piece,
+        "## Retargeted from the capture `{source}` by `sotc retarget` (seed III-B to III-E)."
+    );
+    let _ = writeln!(
+        piece,
+        "## Double support: the posture task at the lowest level tracks the retargeted joints"
+    );
+    let _ = writeln!(
+        piece,
+        "## (`posture.csv`), with no CoM task. Single support: the CoM moves over the support foot"
+    );
     let _ = writeln!(piece, "## and back (minimum-jerk splines) and the free sole follows the capture (`*_sole_*.csv`).");
-    let _ = writeln!(piece, "## The first {} move from the start posture to the capture's first frame.", seconds(LEAD_IN));
+    let _ = writeln!(
+        piece,
+        "## The first {} move from the start posture to the capture's first frame.",
+        seconds(LEAD_IN)
+    );
     for k in &kept {
-        let _ = writeln!(piece, "## Not as captured, {} to {}: {}.", seconds(k.from), seconds(k.to), k.reason);
+        let _ = writeln!(
+            piece,
+            "## Not as captured, {} to {}: {}.",
+            seconds(k.from),
+            seconds(k.to),
+            k.reason
+        );
     }
     piece.push('\n');
     let _ = writeln!(piece, "robot rb = urdf \"{}\" {{", robot.urdf);
@@ -355,7 +405,11 @@ pub fn write(
     }
     piece.push('\n');
     let names: Vec<String> = joints.iter().map(|j| format!("\"{}\"", j.name)).collect();
-    let _ = writeln!(piece, "## The retargeted joints, the capture's first frame at {}.", seconds(LEAD_IN));
+    let _ = writeln!(
+        piece,
+        "## The retargeted joints, the capture's first frame at {}.",
+        seconds(LEAD_IN)
+    );
     let _ = writeln!(
         piece,
         "task posture = posture(rb.joints) {{ kp: 60, ref: track(\"posture.csv\", columns: [{}], time: \"t\") }}",
@@ -368,16 +422,30 @@ pub fn write(
     }
     for side in 0..2 {
         if used[side] {
-            let _ = writeln!(piece, "task {} = position({}) {{ kp: 100, ref: initial }}", foot_tasks[side], sole_frames[side]);
-            let _ = writeln!(piece, "task {} = orientation({}) {{ kp: 100, ref: initial }}", flat_tasks[side], sole_frames[side]);
+            let _ = writeln!(
+                piece,
+                "task {} = position({}) {{ kp: 100, ref: initial }}",
+                foot_tasks[side], sole_frames[side]
+            );
+            let _ = writeln!(
+                piece,
+                "task {} = orientation({}) {{ kp: 100, ref: initial }}",
+                flat_tasks[side], sole_frames[side]
+            );
         }
     }
     piece.push('\n');
     let _ = writeln!(piece, "limit joints = joint_position within urdf");
     let _ = writeln!(piece, "limit speed = joint_velocity within urdf");
     let _ = writeln!(piece, "limit torque = torque within urdf\n");
-    let _ = writeln!(piece, "## The levels of the seed's Fig. 3: the contacts (implicit), the limits, the CoM and the");
-    let _ = writeln!(piece, "## free foot when a foot is lifted (inserted by the timeline), the posture.");
+    let _ = writeln!(
+        piece,
+        "## The levels of the seed's Fig. 3: the contacts (implicit), the limits, the CoM and the"
+    );
+    let _ = writeln!(
+        piece,
+        "## free foot when a foot is lifted (inserted by the timeline), the posture."
+    );
     let _ = writeln!(piece, "stack dance {{");
     let _ = writeln!(piece, "    level joints, speed, torque");
     let _ = writeln!(piece, "    level posture, momentum weight 0.1");

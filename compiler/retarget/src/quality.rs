@@ -171,10 +171,7 @@ pub fn measure(
             continue;
         }
         let k = joint.idx_q;
-        let (lo, hi) = (
-            model.lower_position_limit[k],
-            model.upper_position_limit[k],
-        );
+        let (lo, hi) = (model.lower_position_limit[k], model.upper_position_limit[k]);
         let (mut hits, mut run, mut longest) = (0usize, 0usize, 0usize);
         for q in &retargeted.q {
             if lo < hi && (q[k] - lo < AT_LIMIT || hi - q[k] < AT_LIMIT) {

@@ -66,7 +66,9 @@ pub fn goals(model: &Model, q_rest: &DVector<f64>, capture: &Capture, mapping: &
         .collect();
     let ratio = |i: usize, p: usize| {
         let robot = (X_rest[i].translation - X_rest[p].translation).norm();
-        let human = (capture.p_rest[mapping.targets[i].joint] - capture.p_rest[mapping.targets[p].joint]).norm();
+        let human = (capture.p_rest[mapping.targets[i].joint]
+            - capture.p_rest[mapping.targets[p].joint])
+            .norm();
         (human > SHORTEST_SEGMENT).then(|| robot / human)
     };
     // The legs' scale: hip to ankle, robot over capture, averaged over the chains that have one.
@@ -94,7 +96,11 @@ pub fn goals(model: &Model, q_rest: &DVector<f64>, capture: &Capture, mapping: &
         leg.iter().sum::<f64>() / leg.len() as f64
     };
     let segment_scales: Vec<f64> = (0..mapping.targets.len())
-        .map(|i| parent_target[i].and_then(|p| ratio(i, p)).unwrap_or(leg_scale))
+        .map(|i| {
+            parent_target[i]
+                .and_then(|p| ratio(i, p))
+                .unwrap_or(leg_scale)
+        })
         .collect();
     // Each capture joint takes the scale of the segment it lies on.
     let mut joint_scale = vec![leg_scale; n];
@@ -134,7 +140,9 @@ pub fn goals(model: &Model, q_rest: &DVector<f64>, capture: &Capture, mapping: &
     let ankle_height: f64 = {
         let heights: Vec<f64> = (0..2)
             .map(|side| {
-                let sole = frame_placement(model, &data, mapping.feet[side]).translation.z;
+                let sole = frame_placement(model, &data, mapping.feet[side])
+                    .translation
+                    .z;
                 let ankle = mapping
                     .targets
                     .iter()
@@ -158,7 +166,11 @@ pub fn goals(model: &Model, q_rest: &DVector<f64>, capture: &Capture, mapping: &
         .unwrap_or_else(Vector3::zeros);
     let shift = if nframes > 0 {
         let first = scaled[root];
-        Vector3::new(pelvis.x - first.x, pelvis.y - first.y, ankle_height - lowest)
+        Vector3::new(
+            pelvis.x - first.x,
+            pelvis.y - first.y,
+            ankle_height - lowest,
+        )
     } else {
         Vector3::zeros()
     };

@@ -57,8 +57,14 @@ fn a_misspelt_capture_joint_suggests_the_joint() {
 fn a_misspelt_role_and_key_suggest_theirs() {
     let text = GOOD.replace("joint = \"LeftForeArm\"", "role = \"left_elbw\"");
     let (_, reason, help) = mapping_error(resolve(&text));
-    assert_eq!((reason.as_str(), help.as_str()), ("unknown role `left_elbw`", "did you mean `left_elbow`?"));
-    let text = GOOD.replace("position = 1.0\n\n[[target]]\nframe = \"l_ankle", "positon = 1.0\n\n[[target]]\nframe = \"l_ankle");
+    assert_eq!(
+        (reason.as_str(), help.as_str()),
+        ("unknown role `left_elbw`", "did you mean `left_elbow`?")
+    );
+    let text = GOOD.replace(
+        "position = 1.0\n\n[[target]]\nframe = \"l_ankle",
+        "positon = 1.0\n\n[[target]]\nframe = \"l_ankle",
+    );
     let (line, reason, help) = mapping_error(resolve(&text));
     assert_eq!(line, 9);
     assert_eq!(reason, "unknown key `positon` in a target");
@@ -67,12 +73,20 @@ fn a_misspelt_role_and_key_suggest_theirs() {
 
 #[test]
 fn bad_toml_and_bad_values_name_their_line() {
-    let (line, reason, _) = mapping_error(resolve(&GOOD.replace("position = 1.0\n\n", "position = = 1\n\n")));
+    let (line, reason, _) = mapping_error(resolve(
+        &GOOD.replace("position = 1.0\n\n", "position = = 1\n\n"),
+    ));
     assert_eq!(line, 9);
     assert!(reason.starts_with("it is not valid TOML"), "{reason}");
-    let (line, reason, _) = mapping_error(resolve(&GOOD.replacen("position = 1.0", "position = -1.0", 1)));
+    let (line, reason, _) = mapping_error(resolve(&GOOD.replacen(
+        "position = 1.0",
+        "position = -1.0",
+        1,
+    )));
     assert_eq!((line, reason.as_str()), (9, "`position` is not a weight"));
-    let (_, reason, _) = mapping_error(resolve(&GOOD.replace("size = [0.23, 0.13]", "size = [0.23]")));
+    let (_, reason, _) = mapping_error(resolve(
+        &GOOD.replace("size = [0.23, 0.13]", "size = [0.23]"),
+    ));
     assert_eq!(reason, "`size` is not two positive lengths");
 }
 
@@ -89,15 +103,29 @@ fn a_robot_without_a_built_in_mapping_is_told_to_write_one() {
 
 #[test]
 fn malformed_captures_name_the_file_and_line() {
-    let error = |text: &str| match Capture::from_bvh(text, "dance.bvh", &CaptureOptions::default()) {
-        Err(RetargetError::Capture { file, line, reason, .. }) => {
+    let error = |text: &str| match Capture::from_bvh(text, "dance.bvh", &CaptureOptions::default())
+    {
+        Err(RetargetError::Capture {
+            file, line, reason, ..
+        }) => {
             assert_eq!(file, "dance.bvh");
             (line, reason)
         }
         other => panic!("{other:?}"),
     };
-    assert_eq!(error(&CAPTURE.replace("OFFSET 10 0 0", "OFFSET 10 0")), (8, "`OFFSET` needs three numbers".to_string()));
-    assert_eq!(error(&CAPTURE.replace("Xrotation Yrotation\n    End", "Xrot Yrotation\n    End")).0, 9);
-    assert_eq!(error(&CAPTURE.replace("0 90 0 0 0 0 10 0 0", "0 90 0 0 0 0 10 0 x")), (19, "`x` is not a number".to_string()));
-    assert!(error(&CAPTURE.replace("Frames: 1", "Frames: 2")).1.contains("has 1 frames"));
+    assert_eq!(
+        error(&CAPTURE.replace("OFFSET 10 0 0", "OFFSET 10 0")),
+        (8, "`OFFSET` needs three numbers".to_string())
+    );
+    assert_eq!(
+        error(&CAPTURE.replace("Xrotation Yrotation\n    End", "Xrot Yrotation\n    End")).0,
+        9
+    );
+    assert_eq!(
+        error(&CAPTURE.replace("0 90 0 0 0 0 10 0 0", "0 90 0 0 0 0 10 0 x")),
+        (19, "`x` is not a number".to_string())
+    );
+    assert!(error(&CAPTURE.replace("Frames: 1", "Frames: 2"))
+        .1
+        .contains("has 1 frames"));
 }

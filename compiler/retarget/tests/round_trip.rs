@@ -36,7 +36,11 @@ fn round_trip_of(
     let text = write_bvh(&model, truth, dt, style);
     let capture = Capture::from_bvh(&text, "truth.bvh", &CaptureOptions::default())
         .expect("the written capture reads back");
-    assert_eq!((capture.unit, capture.up), (unit, up), "units and up axis detected");
+    assert_eq!(
+        (capture.unit, capture.up),
+        (unit, up),
+        "units and up axis detected"
+    );
     let mapping = MappingSpec::built_in("humanoid30")
         .expect("built in")
         .resolve(&model, &capture)
@@ -49,7 +53,11 @@ fn round_trip_of(
         &sot_retarget::contacts::Thresholds::default(),
     );
     let worst_frame = (0..quality.frames.len())
-        .max_by(|&a, &b| quality.frames[a].position_max.total_cmp(&quality.frames[b].position_max))
+        .max_by(|&a, &b| {
+            quality.frames[a]
+                .position_max
+                .total_cmp(&quality.frames[b].position_max)
+        })
         .unwrap_or(0);
     assert!(
         quality.overall.position_max < POSITION_TOLERANCE,
@@ -108,5 +116,12 @@ fn the_synthetic_dance_round_trips() {
     let model = humanoid30();
     let dt = 1.0 / 60.0;
     let truth = dance_motion(&model, dt);
-    round_trip_of(&model, &truth, dt, MIXAMO, LengthUnit::Centimetre, UpAxis::Y);
+    round_trip_of(
+        &model,
+        &truth,
+        dt,
+        MIXAMO,
+        LengthUnit::Centimetre,
+        UpAxis::Y,
+    );
 }

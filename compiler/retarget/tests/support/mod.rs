@@ -1,7 +1,7 @@
 //! Known-truth captures for the tests and the benchmark: humanoid30 moved through known joint
 //! trajectories, written as BVH in the styles of common exporters.
 
-#![allow(dead_code, non_snake_case)]
+#![allow(dead_code, non_snake_case, clippy::too_many_arguments)]
 
 use std::fmt::Write as _;
 
@@ -96,7 +96,10 @@ pub fn euler(R: &Matrix3<f64>, [a, b, c]: [usize; 3]) -> [f64; 3] {
     let alpha = (-e * R[(b, c)]).atan2(R[(c, c)]);
     let gamma = (-e * R[(a, b)]).atan2(R[(a, a)]);
     let back = axis_rotation(a, alpha) * axis_rotation(b, beta) * axis_rotation(c, gamma);
-    assert!((back - R).amax() < 1e-9, "Euler angles of the order {a}{b}{c} do not reproduce R");
+    assert!(
+        (back - R).amax() < 1e-9,
+        "Euler angles of the order {a}{b}{c} do not reproduce R"
+    );
     [alpha, beta, gamma]
 }
 
@@ -207,24 +210,47 @@ pub fn write_bvh(model: &Model, qs: &[DVector<f64>], dt: f64, style: Style) -> S
         } else {
             B * (X_rest[j].translation - X_rest[parent].translation) / style.unit
         };
-        let _ = writeln!(text, "{pad}{keyword} {}{}", style.prefix, capture_name(&model.joints[j].name));
+        let _ = writeln!(
+            text,
+            "{pad}{keyword} {}{}",
+            style.prefix,
+            capture_name(&model.joints[j].name)
+        );
         let _ = writeln!(text, "{pad}{{");
         let _ = writeln!(text, "{pad}  OFFSET {} {} {}", offset.x, offset.y, offset.z);
         if depth == 0 || style.six_channels {
-            let _ = writeln!(text, "{pad}  CHANNELS 6 Xposition Yposition Zposition {rotations}");
+            let _ = writeln!(
+                text,
+                "{pad}  CHANNELS 6 Xposition Yposition Zposition {rotations}"
+            );
         } else {
             let _ = writeln!(text, "{pad}  CHANNELS 3 {rotations}");
         }
         let kids = children(j);
         if kids.is_empty() {
-            let _ = writeln!(text, "{pad}  End Site\n{pad}  {{\n{pad}    OFFSET 0 0 -1\n{pad}  }}");
+            let _ = writeln!(
+                text,
+                "{pad}  End Site\n{pad}  {{\n{pad}    OFFSET 0 0 -1\n{pad}  }}"
+            );
         }
         for c in kids {
-            emit(text, c, depth + 1, model, X_rest, B, style, rotations, children);
+            emit(
+                text,
+                c,
+                depth + 1,
+                model,
+                X_rest,
+                B,
+                style,
+                rotations,
+                children,
+            );
         }
         let _ = writeln!(text, "{pad}}}");
     }
-    emit(&mut text, 1, 0, model, &X_rest, &B, &style, &rotations, &children);
+    emit(
+        &mut text, 1, 0, model, &X_rest, &B, &style, &rotations, &children,
+    );
     let _ = writeln!(text, "MOTION\nFrames: {}\nFrame Time: {dt}", qs.len());
     // The file's joint order is the depth-first order of the emitted hierarchy.
     let mut order = Vec::new();
@@ -281,9 +307,8 @@ fn bump(t: f64, t0: f64, t1: f64, rise: f64) -> f64 {
 /// turn, the right foot lifted from 15 s to 18 s and the left one from 26 s to 29 s, each
 /// coming down where it lifted off.
 pub fn dance_motion(model: &Model, dt: f64) -> Vec<DVector<f64>> {
-    let joint = |name: &str| {
-        model.joints[model.joint_id(name).expect("a humanoid30 joint").0].idx_q
-    };
+    let joint =
+        |name: &str| model.joints[model.joint_id(name).expect("a humanoid30 joint").0].idx_q;
     let mut stance = model.neutral();
     for (name, value) in [
         ("l_hip_pitch", -0.5),
@@ -303,7 +328,9 @@ pub fn dance_motion(model: &Model, dt: f64) -> Vec<DVector<f64>> {
     let mut data = Data::new(model);
     forward_kinematics_positions(model, &mut data, &stance);
     let sole = model.frame_id("l_sole").expect("l_sole");
-    stance[2] = -sot_model::dynamics::frame_placement(model, &data, sole).translation.z;
+    stance[2] = -sot_model::dynamics::frame_placement(model, &data, sole)
+        .translation
+        .z;
     let nframes = (33.0 / dt).round() as usize + 1;
     let tau = std::f64::consts::TAU;
     (0..nframes)

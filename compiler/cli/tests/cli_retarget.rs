@@ -1,0 +1,170 @@
+//! End to end: `sotc retarget` on a capture of humanoid30's own known motion writes a piece that
+//! `sotc check` accepts, with its trajectories and `retarget.json`; bad inputs exit 1 with the
+//! file, the place and the fix.
+
+#[path = "../../retarget/tests/support/mod.rs"]
+mod support;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The retargeting error of a capture of the robot itself (m): far below a millimetre.
+const POSITION_ERROR_MAX: f64 = 1e-3;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn sotc(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sotc"))
+        .args(args)
+        .current_dir(dir)
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("sotc runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sotc-retarget-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a scratch directory");
+    dir
+}
+
+fn write_capture(dir: &Path) {
+    let model = support::humanoid30();
+    let dt = 1.0 / 60.0;
+    let motion = support::known_motion(&model, 120, dt);
+    let text = support::write_bvh(&model, &motion, dt, support::CMU);
+    std::fs::write(dir.join("dance.bvh"), text).expect("the capture is written");
+}
+
+#[test]
+fn retarget_writes_a_piece_that_checks_clean() {
+    let dir = scratch("ok");
+    write_capture(&dir);
+    let root = root();
+    let urdf = root.join("models/humanoid30/humanoid30.urdf");
+    let srdf = root.join("models/humanoid30/humanoid30.srdf");
+    let output = sotc(
+        &[
+            "retarget",
+            "dance.bvh",
+            "--robot",
+            urdf.to_str().unwrap(),
+            "--srdf",
+            srdf.to_str().unwrap(),
+            "--start",
+            "half_sitting",
+            "--to",
+            "1.5",
+            "-o",
+            "dance",
+        ],
+        &dir,
+    );
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(stdout.contains("retargeted 91 frames"), "{stdout}");
+    assert!(stdout.contains("in with y up"), "{stdout}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("dance/retarget.json")).unwrap())
+            .expect("retarget.json is JSON");
+    assert_eq!(report["frames"], 91);
+    assert_eq!(report["unit"], "inch");
+    let error = report["error"]["position_max"].as_f64().expect("a number");
+    assert!(error < POSITION_ERROR_MAX, "position error {error} m");
+    assert!(report["frames_per_second"].as_f64().unwrap() > 0.0);
+    let header = std::fs::read_to_string(dir.join("dance/posture.csv")).unwrap();
+    assert!(header.starts_with("t,l_hip_yaw,"), "{}", &header[..40]);
+    let check = sotc(&["check", "dance/dance.sot"], &dir);
+    assert_eq!(
+        check.status.code(),
+        Some(0),
+        "{}{}",
+        String::from_utf8_lossy(&check.stdout),
+        String::from_utf8_lossy(&check.stderr)
+    );
+    let fmt = sotc(&["fmt", "--check", "dance/dance.sot"], &dir);
+    assert_eq!(fmt.status.code(), Some(0), "the piece is fmt-clean");
+}
+
+#[test]
+fn bad_inputs_exit_1_with_the_place_and_the_fix() {
+    let dir = scratch("bad");
+    std::fs::write(
+        dir.join("bad.bvh"),
+        "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n}\n",
+    )
+    .unwrap();
+    let urdf = root().join("models/humanoid30/humanoid30.urdf");
+    let srdf = root().join("models/humanoid30/humanoid30.srdf");
+    let urdf = urdf.to_str().unwrap();
+    let output = sotc(&["retarget", "bad.bvh", "--robot", urdf, "-o", "out"], &dir);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("bad.bvh:4: `OFFSET` needs three numbers"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("help: write `OFFSET x y z`"), "{stderr}");
+    write_capture(&dir);
+    let srdf = srdf.to_str().unwrap();
+    let args = [
+        "retarget",
+        "dance.bvh",
+        "--robot",
+        urdf,
+        "--srdf",
+        srdf,
+        "--start",
+        "half_siting",
+        "-o",
+        "out",
+    ];
+    let output = sotc(&args, &dir);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("did you mean `half_sitting`?"), "{stderr}");
+    std::fs::write(dir.join("map.toml"), "[feet]\nleft = \"l_sole\"\nright = \"r_sole\"\nsize = [0.2, 0.1]\n\n[[target]]\nframe = \"base_link\"\njoint = \"Hip\"\nposition = 1.0\n").unwrap();
+    let output = sotc(
+        &[
+            "retarget",
+            "dance.bvh",
+            "--robot",
+            urdf,
+            "--map",
+            "map.toml",
+            "-o",
+            "out",
+        ],
+        &dir,
+    );
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("map.toml:6: the capture has no joint `Hip`"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("did you mean `Hips`?"), "{stderr}");
+    let output = sotc(
+        &[
+            "retarget",
+            "dance.bvh",
+            "--robot",
+            urdf,
+            "--from",
+            "50",
+            "-o",
+            "out",
+        ],
+        &dir,
+    );
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("the window holds no frame"), "{stderr}");
+}
