@@ -4,6 +4,7 @@ pub mod log;
 pub mod start;
 mod summary;
 pub mod support;
+pub mod torque_jumps;
 
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -123,7 +124,11 @@ where
     let mut wrenches: Vec<ContactWrench> = Vec::with_capacity(sensor_frames.len());
     let mut q_ref = DVector::zeros(model.nq);
     let mut v_ref = DVector::zeros(model.nv);
-    let mut summary = summary::Accumulator::new(&task_names, cycles);
+    let mut summary = summary::Accumulator::new(
+        &task_names,
+        cycles,
+        torque_jumps::JumpTracker::new(&info.actuated_joints, &schedule.transitions),
+    );
     // Each task's reference columns: its dimension (the first phase holding it decides), and for
     // each phase the (level, slot, first column) of its tasks.
     let mut reference_dims = vec![0usize; task_names.len()];
@@ -261,6 +266,7 @@ where
             references[offset..offset + value.len()].copy_from_slice(value);
         }
         let output = controller.output();
+        summary.jumps.cycle(t, command.tau.as_slice());
         summary.cycle(
             controller.task_errors(),
             margin,

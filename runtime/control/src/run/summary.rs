@@ -5,6 +5,7 @@ use std::time::Duration;
 
 use serde::Serialize;
 
+use super::torque_jumps::{JumpTracker, TorqueJump, TransitionJumps};
 use crate::controller::Controller;
 use sot_backend::FaultKind;
 
@@ -81,6 +82,12 @@ pub struct RunSummary {
     pub diagnostics: Vec<String>,
     /// Backend faults by kind.
     pub faults: Vec<(String, u64)>,
+
+    // Torque smoothness: the jumps of the commanded torques between consecutive cycles.
+    /// The largest `|Δτ|` between consecutive cycles over the run, with its time and joint.
+    pub max_torque_jump: Option<TorqueJump>,
+    /// The largest `|Δτ|` around each transition time of the schedule.
+    pub transition_torque_jumps: Vec<TransitionJumps>,
 }
 
 pub(super) struct Accumulator {
@@ -93,10 +100,11 @@ pub(super) struct Accumulator {
     solves: Vec<f64>,
     pub(super) interrupted: bool,
     pub(super) stopped_by_backend: Option<String>,
+    pub(super) jumps: JumpTracker,
 }
 
 impl Accumulator {
-    pub(super) fn new(names: &[String], cycles: usize) -> Accumulator {
+    pub(super) fn new(names: &[String], cycles: usize, jumps: JumpTracker) -> Accumulator {
         Accumulator {
             names: names.to_vec(),
             sum_sq: vec![0.0; names.len()],
@@ -107,6 +115,7 @@ impl Accumulator {
             solves: Vec::with_capacity(cycles),
             interrupted: false,
             stopped_by_backend: None,
+            jumps,
         }
     }
 
@@ -145,6 +154,7 @@ impl Accumulator {
         };
         let quantile = |p: f64| of(&self.times, p);
         let counters = controller.counters();
+        let (max_torque_jump, transition_torque_jumps) = self.jumps.finish();
         RunSummary {
             duration,
             cycles: self.times.len() as u64,
@@ -187,6 +197,8 @@ impl Accumulator {
                 .map(|d| d.message)
                 .collect(),
             faults,
+            max_torque_jump,
+            transition_torque_jumps,
         }
     }
 }
@@ -226,6 +238,7 @@ impl fmt::Display for RunSummary {
             )?;
         }
         writeln!(f, "torque saturations: {}", self.torque_saturations)?;
+        self.fmt_torque_jumps(f)?;
         writeln!(
             f,
             "cycle time: median {:.0} µs, p99 {:.0} µs, max {:.0} µs; real-time factor {:.2}",
@@ -254,6 +267,30 @@ impl fmt::Display for RunSummary {
                 .map(|k| k.meaning())
                 .unwrap_or("counted by the backend");
             writeln!(f, "backend fault `{kind}`: {n} ({meaning})")?;
+        }
+        Ok(())
+    }
+}
+
+impl RunSummary {
+    /// The torque-smoothness block of the text summary.
+    fn fmt_torque_jumps(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Some(jump) = &self.max_torque_jump else {
+            return Ok(());
+        };
+        writeln!(
+            f,
+            "max |Δτ| between cycles: {:.2} N·m at {:.3} s (`{}`)",
+            jump.delta, jump.t, jump.joint
+        )?;
+        for around in &self.transition_torque_jumps {
+            if let Some(jump) = &around.max {
+                writeln!(
+                    f,
+                    "  around {:.3} s ({}): {:.2} N·m at {:.3} s (`{}`)",
+                    around.t, around.what, jump.delta, jump.t, jump.joint
+                )?;
+            }
         }
         Ok(())
     }
