@@ -40,6 +40,8 @@ impl Dimension {
     pub const VELOCITY: Dimension = Dimension::new(1, 0, -1, 0);
     /// An angular velocity, in rad/s.
     pub const ANGULAR_VELOCITY: Dimension = Dimension::new(0, 0, -1, 1);
+    /// A torque rate, in Nm/s.
+    pub const TORQUE_RATE: Dimension = Dimension::new(2, 1, -3, 0);
 
     /// Creates a dimension from its exponents of length, mass, time and angle.
     pub const fn new(length: i8, mass: i8, time: i8, angle: i8) -> Self {
@@ -102,6 +104,7 @@ impl Dimension {
             Dimension::TORQUE => "torques",
             Dimension::VELOCITY => "velocities",
             Dimension::ANGULAR_VELOCITY => "angular velocities",
+            Dimension::TORQUE_RATE => "torque rates",
             _ => return format!("quantities in {self}"),
         };
         plural.to_string()
@@ -132,6 +135,7 @@ const NAMED: &[(Dimension, &str, &str)] = &[
         "an angular velocity",
         "2 rad/s",
     ),
+    (Dimension::TORQUE_RATE, "a torque rate", "1500 Nm/s"),
 ];
 
 impl fmt::Display for Dimension {

@@ -250,3 +250,52 @@ fn contacts_on_frames_with_an_offset_carry_the_robot_in_the_simulator() {
         .expect("com");
     assert!(com.rms < 5e-3, "CoM RMS error {} m", com.rms);
 }
+
+/// The standard torque-rate limit's bound on one 5 ms cycle (N m): `std::limits::torque_rate`
+/// allows 1000 N m/s.
+const STD_TORQUE_STEP: f64 = 1000.0 * 0.005;
+/// What the HQP may exceed an inequality by (N m), as `TORQUE_RATE_TOLERANCE` counts it.
+const TORQUE_STEP_TOLERANCE: f64 = 1e-6;
+/// The smallest ZMP margin the torque scenarios keep (m), issue 14.
+const ZMP_MARGIN_MIN: f64 = 0.01;
+
+#[test]
+fn a_stepping_reference_and_a_foot_put_back_keep_torque_steps_under_the_rate_limit() {
+    let piece = compile("tests/scenarios/step_reference.sot");
+    let run = run_piece(&piece, ControllerOptions::default());
+    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    let n = run.cycles.len();
+    assert_eq!(n, 1800, "the run completes");
+    // Measured on the torques the simulator received, every cycle.
+    let (t, step) = largest_torque_step_time(&run, 1, n);
+    let landing = largest_torque_step(&run, cycle_at(&run, 6.2), cycle_at(&run, 6.9));
+    let margin = smallest_margin(&run, 0, n);
+    let feet = frame_positions(&piece.model, &run, &["l_sole", "r_sole"]);
+    let slip = largest_slip(&feet, 0, n, 0);
+    let back = cycle_at(&run, 6.5);
+    let right_slip = largest_slip(&feet, back, n, 1);
+    // The hand 1.5 s after its reference stepped 10 cm forward, before the CoM moves.
+    let hand = frame_positions(&piece.model, &run, &["r_hand"]);
+    let target = hand[0][0] + nalgebra::Vector3::new(0.1, 0.0, 0.0);
+    let reach = (hand[cycle_at(&run, 2.5)][0] - target).norm();
+    println!(
+        "step reference: max |Δτ| {step:.3} N m at {t:.3} s, around the foot put back \
+         {landing:.3} N m, ZMP margin {:.1} mm, left foot slip {slip:.2e} m, right foot slip \
+         {right_slip:.2e} m, hand 1.5 s after the step {reach:.4} m from its target",
+        margin * 1e3
+    );
+    assert!(
+        step <= STD_TORQUE_STEP + TORQUE_STEP_TOLERANCE,
+        "max |Δτ| {step} N m at {t} s"
+    );
+    assert_eq!(run.summary.torque_rate_violations, 0);
+    assert!(
+        landing < STD_TORQUE_STEP,
+        "the foot put back makes the torques jump by {landing} N m"
+    );
+    assert!(margin >= ZMP_MARGIN_MIN, "ZMP margin {margin} m");
+    assert!(slip < SLIP_MAX, "left foot slip {slip} m");
+    assert!(right_slip < SLIP_MAX, "right foot slip {right_slip} m");
+    assert!(reach < 5e-3, "the hand is {reach} m from its stepped target");
+    assert_eq!(run.summary.solver_iteration_limit, 0);
+}

@@ -155,9 +155,12 @@ fn a_feature_limit_row_at_its_bound_lands_the_feature_on_the_bound_after_one_per
                 &mut labels,
                 owner,
                 (&q, &v, PERIOD),
-                &DMatrix::zeros(nv, nv),
-                &DVector::zeros(nv),
-                &DMatrix::zeros(nv, 0),
+                (
+                    &DMatrix::zeros(nv, nv),
+                    &DVector::zeros(nv),
+                    &DMatrix::zeros(nv, 0),
+                ),
+                None,
                 0,
             );
             assert_eq!(rows, 1);

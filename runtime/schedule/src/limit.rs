@@ -42,6 +42,15 @@ pub enum LimitKind {
         /// Where the bounds come from.
         bounds: JointBounds,
     },
+    /// Joint torque rates within bounds: `lower ≤ (τ − τ_prev) / δt ≤ upper`, where `τ_prev` is
+    /// the torque commanded in the previous cycle (none in the first cycle). A URDF has no torque
+    /// rate, so the bounds are explicit (N m/s).
+    JointTorqueRate {
+        /// The bounded joints, each once.
+        joints: Vec<JointRef>,
+        /// Where the bounds come from.
+        bounds: JointBounds,
+    },
     /// `lower <= feature <= upper`, component by component; `null` is unbounded.
     Feature {
         /// The bounded feature.
@@ -75,6 +84,7 @@ impl LimitKind {
             LimitKind::JointPosition { .. } => "joint_position",
             LimitKind::JointVelocity { .. } => "joint_velocity",
             LimitKind::JointTorque { .. } => "joint_torque",
+            LimitKind::JointTorqueRate { .. } => "joint_torque_rate",
             LimitKind::Feature { .. } => "feature",
         }
     }

@@ -90,6 +90,11 @@ pub const BUILTINS: &[(&str, &str, &str)] = &[
         "optionally a set of joints",
     ),
     ("torque", "torque(joints)", "optionally a set of joints"),
+    (
+        "torque_rate",
+        "torque_rate(joints)",
+        "optionally a set of joints",
+    ),
 ];
 
 /// The call arguments split into positional and named ones.
@@ -303,7 +308,7 @@ impl Checker<'_> {
             "above" => (1..=usize::MAX, &[]),
             "track" => (1..=1, &["columns", "time"]),
             "mocap" => (1..=1, &["joint", "marker"]),
-            "joint_position" | "joint_velocity" | "torque" => (0..=1, &[]),
+            "joint_position" | "joint_velocity" | "torque" | "torque_rate" => (0..=1, &[]),
             _ => (1..=1, &[]),
         };
         let Some(args) = self.arguments(function, arguments, positional, named, span, &signature)

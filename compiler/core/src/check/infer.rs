@@ -18,6 +18,7 @@ pub const JOINT_FEATURES: &[(&str, Dimension)] = &[
     ("joint_position", Dimension::ANGLE),
     ("joint_velocity", Dimension::ANGULAR_VELOCITY),
     ("torque", Dimension::TORQUE),
+    ("torque_rate", Dimension::TORQUE_RATE),
 ];
 
 /// The interpolation kinds of a spline.

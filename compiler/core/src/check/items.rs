@@ -365,6 +365,18 @@ impl Checker<'_> {
                         });
                     }
                     (_, Ty::Range(_) | Ty::Unknown) => {}
+                    // `torque_rate within 1500 Nm/s`: a rate is bounded symmetrically by a
+                    // magnitude, since a torque may fall as fast as it rises.
+                    (Some(Dimension::TORQUE_RATE), Ty::Quantity(Dimension::TORQUE_RATE)) => {
+                        if let Some(rate) = value.constant.filter(|rate| *rate <= 0.0) {
+                            self.problems.push(CheckError::NonPositiveParameter {
+                                what: "a torque-rate bound".to_string(),
+                                span: range.span,
+                                value: format!("{rate} Nm/s"),
+                                help: "use a positive rate, e.g. `within 1500 Nm/s`".to_string(),
+                            });
+                        }
+                    }
                     (_, other) => {
                         self.wrong_type(
                             "a range like `-1 rad .. 1 rad`",

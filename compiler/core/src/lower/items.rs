@@ -20,6 +20,7 @@ enum JointFeature {
     Position,
     Velocity,
     Torque,
+    TorqueRate,
 }
 
 impl JointFeature {
@@ -28,6 +29,7 @@ impl JointFeature {
             "joint_position" => JointFeature::Position,
             "joint_velocity" => JointFeature::Velocity,
             "torque" => JointFeature::Torque,
+            "torque_rate" => JointFeature::TorqueRate,
             _ => return None,
         })
     }
@@ -37,6 +39,7 @@ impl JointFeature {
             JointFeature::Position => "position",
             JointFeature::Velocity => "velocity",
             JointFeature::Torque => "effort",
+            JointFeature::TorqueRate => "torque rate",
         }
     }
 
@@ -45,6 +48,7 @@ impl JointFeature {
             JointFeature::Position => "rad",
             JointFeature::Velocity => "rad/s",
             JointFeature::Torque => "Nm",
+            JointFeature::TorqueRate => "Nm/s",
         }
     }
 }
@@ -329,6 +333,8 @@ impl<'p> Lowerer<'p, '_> {
                         }
                         JointFeature::Velocity => written.velocity,
                         JointFeature::Torque => written.effort,
+                        // A URDF has no torque rate; the checks refuse `torque_rate within urdf`.
+                        JointFeature::TorqueRate => false,
                     };
                     if !present {
                         let joint_name = self.robot.input.model.joint(*joint).name.clone();
@@ -357,6 +363,25 @@ impl<'p> Lowerer<'p, '_> {
             }
             Constraint::Within { feature, range } => {
                 let ExprKind::Range(lo, hi) = &range.kind else {
+                    // `torque_rate within 1500 Nm/s`: `-r .. r` (the checks allow a magnitude
+                    // for torque rates only).
+                    let Some(rate) = self.eval_constant(range) else {
+                        return;
+                    };
+                    let Some((JointFeature::TorqueRate, joints, _)) = self.joint_feature(feature)
+                    else {
+                        return;
+                    };
+                    let lower = vec![-rate; joints.len()];
+                    let upper = vec![rate; joints.len()];
+                    let joints = joints.into_iter().map(|id| self.joint_ref(id)).collect();
+                    let kind = joint_limit(
+                        JointFeature::TorqueRate,
+                        joints,
+                        JointBounds::Explicit { lower, upper },
+                    );
+                    self.limits
+                        .insert(name.clone(), (Limit { name, kind }, order));
                     return;
                 };
                 let Some(kind) = self.bounded(feature, Some(lo), Some(hi)) else {
@@ -449,6 +474,7 @@ impl<'p> Lowerer<'p, '_> {
                         let e = self.robot.rate_limits(*joint).1;
                         (-e, e)
                     }
+                    JointFeature::TorqueRate => (f64::NEG_INFINITY, f64::INFINITY),
                 };
                 let lo = lower_value.map_or(urdf_lower, |(value, _)| value);
                 let hi = upper_value.map_or(urdf_upper, |(value, _)| value);
@@ -537,5 +563,6 @@ fn joint_limit(
         JointFeature::Position => LimitKind::JointPosition { joints, bounds },
         JointFeature::Velocity => LimitKind::JointVelocity { joints, bounds },
         JointFeature::Torque => LimitKind::JointTorque { joints, bounds },
+        JointFeature::TorqueRate => LimitKind::JointTorqueRate { joints, bounds },
     }
 }

@@ -22,6 +22,13 @@ use sot_schedule::{
 use super::error::LowerError;
 use super::{Lowered, Lowerer};
 
+/// How long a contact made while others hold the robot takes to carry its share of the load when
+/// the piece gives no `over` (s): a foot put down with its force bounds switched on at once makes the
+/// torques of the legs jump by more than 15 N·m in one 5 ms cycle; over 200 ms (40 cycles) the
+/// minimum-jerk ramp of the bounds spreads that change, and the blend stays shorter than the
+/// 300 ms a release usually takes.
+pub const DEFAULT_CONTACT_RAMP: f64 = 0.2;
+
 /// Where a task's reference comes from in one stretch of time.
 #[derive(Clone, Copy)]
 enum Source<'p> {
@@ -190,6 +197,17 @@ impl<'p> Lowerer<'p, '_> {
                     .and_then(|blend| self.eval_constant(blend))
                     .unwrap_or(0.0)
                     .max(0.0);
+                // A contact made beside others ramps its share of the load in, by default over
+                // `DEFAULT_CONTACT_RAMP`; one made at the start is already carrying the robot,
+                // and a landing (no contact before) must carry it at once.
+                let blend = match &action.kind {
+                    ActionKind::MakeContact(_)
+                        if action.blend.is_none() && start > 0.0 && !state.contacts.is_empty() =>
+                    {
+                        DEFAULT_CONTACT_RAMP
+                    }
+                    _ => blend,
+                };
                 let end = match stop {
                     Some(stop) => stop,
                     None => start + blend,

@@ -369,7 +369,7 @@ fn feature_functions() -> Vec<(&'static str, &'static str, &'static str)> {
         .filter(|(name, _, _)| {
             matches!(
                 *name,
-                "joint_position" | "joint_velocity" | "torque" | "distance"
+                "joint_position" | "joint_velocity" | "torque" | "torque_rate" | "distance"
             )
         })
         .collect()

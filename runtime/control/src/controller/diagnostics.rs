@@ -130,6 +130,9 @@ pub struct Counters {
     /// Task and limit features evaluated at a singular point (a gaze target outside the
     /// camera's cone, two frames at the same place), summed over cycles.
     pub singular_features: u64,
+    /// Actuated torques whose change from the previous cycle exceeded a torque-rate limit of
+    /// the phase, summed over cycles and joints.
+    pub torque_rate_violations: u64,
 }
 
 /// One line of the end-of-run diagnostics summary.

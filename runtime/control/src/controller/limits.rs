@@ -1,6 +1,6 @@
 //! Limits as inequality rows: joint positions through the one-step Taylor inequality (seed
-//! paper, eq. 8), velocities over one period, torques through the actuated dynamics rows, and
-//! features (a task kernel's value) through the same Taylor inequality.
+//! paper, eq. 8), velocities over one period, torques and torque rates through the actuated
+//! dynamics rows, and features (a task kernel's value) through the same Taylor inequality.
 
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 
@@ -16,6 +16,11 @@ use super::contacts::ContactBlock;
 use super::diagnostics::{RowLabel, RowOwner};
 use super::error::ControllerError;
 
+/// How far a torque may step past a torque-rate limit's bound in one cycle before it counts as
+/// a violation (N m): the HQP meets an inequality up to its own tolerances, about 1e-9 of the
+/// rows' scale, and the torques of a humanoid reach 1e2 N m, so 1e-6 N m is round-off only.
+pub const TORQUE_RATE_TOLERANCE: f64 = 1e-6;
+
 /// The quantity a limit bounds.
 #[derive(Debug, Clone)]
 pub enum LimitQuantity {
@@ -25,6 +30,8 @@ pub enum LimitQuantity {
     Velocity,
     /// Joint torque.
     Torque,
+    /// Joint torque rate, against the previous cycle's torque.
+    TorqueRate,
     /// Components of a feature, evaluated by its task kernel.
     Feature(Box<FeatureBound>),
 }
@@ -79,6 +86,9 @@ impl LimitBlock {
                 (LimitQuantity::Velocity, joints, bounds)
             }
             LimitKind::JointTorque { joints, bounds } => (LimitQuantity::Torque, joints, bounds),
+            LimitKind::JointTorqueRate { joints, bounds } => {
+                (LimitQuantity::TorqueRate, joints, bounds)
+            }
             LimitKind::Feature {
                 feature,
                 lower,
@@ -131,7 +141,10 @@ impl LimitBlock {
                         let e = model.effort_limit[joint.idx_v];
                         (-e, e)
                     }
-                    LimitQuantity::Feature(_) => (f64::NEG_INFINITY, f64::INFINITY),
+                    // A URDF has no torque rate (the schedule's validation refuses the pair).
+                    LimitQuantity::TorqueRate | LimitQuantity::Feature(_) => {
+                        (f64::NEG_INFINITY, f64::INFINITY)
+                    }
                 },
             };
             if lower.is_finite() || upper.is_finite() {
@@ -237,6 +250,26 @@ impl LimitBlock {
         self.joints.len()
     }
 
+    /// For a torque-rate limit, the number of joints whose torque `tau` (nv) moved from
+    /// `tau_prev` (nv) by more than the bounds allow over `dt` (by more than
+    /// [`TORQUE_RATE_TOLERANCE`]); 0 for the other kinds. Allocates nothing.
+    pub fn rate_violations(&self, tau: &DVector<f64>, tau_prev: &DVector<f64>, dt: f64) -> u64 {
+        if !matches!(self.quantity, LimitQuantity::TorqueRate) {
+            return 0;
+        }
+        let mut count = 0;
+        for k in 0..self.rows() {
+            let iv = self.v_index[k];
+            let delta = tau[iv] - tau_prev[iv];
+            if delta < dt * self.lower[k] - TORQUE_RATE_TOLERANCE
+                || delta > dt * self.upper[k] + TORQUE_RATE_TOLERANCE
+            {
+                count += 1;
+            }
+        }
+        count
+    }
+
     /// Evaluates a feature limit's kernel at `(q, v)` when its kinematics need is `pass` (see
     /// [`TaskKernel::evaluate`]); joint limits need nothing. Returns 1 when the feature was
     /// evaluated at a singular point, else 0. Allocates nothing.
@@ -267,7 +300,8 @@ impl LimitBlock {
     }
 
     /// Writes the rows from `row`, with `M` and `b` of the dynamics and the force map `G`
-    /// (`τ = M q̈ + b − G f`), at state `(q, v)` and period `dt`; returns the next free row.
+    /// (`τ = M q̈ + b − G f`), at state `(q, v)` and period `dt`, and the torques of the previous
+    /// cycle `τ_prev` (nv, none in the first cycle); returns the next free row.
     #[allow(clippy::too_many_arguments)]
     pub fn write_rows(
         &self,
@@ -275,9 +309,8 @@ impl LimitBlock {
         labels: &mut [RowLabel],
         owner: RowOwner,
         (q, v, dt): (&DVector<f64>, &DVector<f64>, f64),
-        mass: &DMatrix<f64>,
-        bias: &DVector<f64>,
-        force_map: &DMatrix<f64>,
+        (mass, bias, force_map): (&DMatrix<f64>, &DVector<f64>, &DMatrix<f64>),
+        tau_prev: Option<&DVector<f64>>,
         mut row: usize,
     ) -> usize {
         let nv = v.len();
@@ -314,6 +347,23 @@ impl LimitBlock {
                         c[nv + j] = -force_map[(iv, j)];
                     }
                     (self.lower[k] - bias[iv], self.upper[k] - bias[iv])
+                }
+                LimitQuantity::TorqueRate => {
+                    // τ_prev + δt lower ≤ M_i q̈ + b_i − G_i f ≤ τ_prev + δt upper (seed paper,
+                    // eq. 1, actuated rows); unbounded in the first cycle.
+                    for j in 0..nv {
+                        c[j] = mass[(iv, j)];
+                    }
+                    for j in 0..force_map.ncols() {
+                        c[nv + j] = -force_map[(iv, j)];
+                    }
+                    match tau_prev {
+                        Some(tau_prev) => (
+                            tau_prev[iv] + dt * self.lower[k] - bias[iv],
+                            tau_prev[iv] + dt * self.upper[k] - bias[iv],
+                        ),
+                        None => (f64::NEG_INFINITY, f64::INFINITY),
+                    }
                 }
                 LimitQuantity::Feature(bound) => {
                     let space = &bound.space;

@@ -122,6 +122,10 @@ pub struct Controller {
     /// q̈ of the stack without the tasks ramping out, this cycle, (nv).
     ddq_without: DVector<f64>,
     tau_full: DVector<f64>,
+    /// The torques of the last solved cycle, for the torque-rate rows, (nv).
+    tau_prev: DVector<f64>,
+    /// Whether a cycle was solved yet (`tau_prev` holds its torques).
+    has_tau_prev: bool,
     output: Output,
     counters: Counters,
     timing: CycleTiming,
@@ -203,6 +207,8 @@ impl Controller {
             ddq_prev: DVector::zeros(nv),
             ddq_without: DVector::zeros(nv),
             tau_full: DVector::zeros(nv),
+            tau_prev: DVector::zeros(nv),
+            has_tau_prev: false,
             output: Output {
                 phase: 0,
                 tau: DVector::zeros(actuated_v.len()),
@@ -380,6 +386,14 @@ impl Controller {
                     self.counters.torque_saturations += 1;
                 }
             }
+            if self.has_tau_prev {
+                for limit in stack.levels.iter().flat_map(|level| &level.limits) {
+                    self.counters.torque_rate_violations +=
+                        limit.rate_violations(&self.tau_full, &self.tau_prev, self.period);
+                }
+            }
+            self.tau_prev.copy_from(&self.tau_full);
+            self.has_tau_prev = true;
             let mut point = 0;
             for contact in &stack.contacts {
                 for k in 0..contact.points.len() {
@@ -491,6 +505,8 @@ fn fill_problem(
         free_flyer,
         ddq_prev,
         ddq_without,
+        tau_prev,
+        has_tau_prev,
         ..
     } = controller;
     let nv = model.nv;
@@ -556,9 +572,8 @@ fn fill_problem(
                     slot,
                 },
                 (q, v, *period),
-                &data.M,
-                &data.nle,
-                force_map,
+                (&data.M, &data.nle, force_map),
+                has_tau_prev.then_some(&*tau_prev),
                 row,
             );
         }

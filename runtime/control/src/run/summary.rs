@@ -88,6 +88,9 @@ pub struct RunSummary {
     pub max_torque_jump: Option<TorqueJump>,
     /// The largest `|Δτ|` around each transition time of the schedule.
     pub transition_torque_jumps: Vec<TransitionJumps>,
+    /// Torques that moved faster than a torque-rate limit of their phase allows, summed over
+    /// cycles and joints.
+    pub torque_rate_violations: u64,
 }
 
 pub(super) struct Accumulator {
@@ -199,6 +202,7 @@ impl Accumulator {
             faults,
             max_torque_jump,
             transition_torque_jumps,
+            torque_rate_violations: counters.torque_rate_violations,
         }
     }
 }
@@ -275,6 +279,9 @@ impl fmt::Display for RunSummary {
 impl RunSummary {
     /// The torque-smoothness block of the text summary.
     fn fmt_torque_jumps(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.torque_rate_violations > 0 {
+            writeln!(f, "torque-rate violations: {}", self.torque_rate_violations)?;
+        }
         let Some(jump) = &self.max_torque_jump else {
             return Ok(());
         };

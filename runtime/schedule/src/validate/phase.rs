@@ -280,9 +280,17 @@ fn check_limit(
     match kind {
         LimitKind::JointPosition { joints, bounds }
         | LimitKind::JointVelocity { joints, bounds }
-        | LimitKind::JointTorque { joints, bounds } => {
+        | LimitKind::JointTorque { joints, bounds }
+        | LimitKind::JointTorqueRate { joints, bounds } => {
             // An empty list with URDF bounds means every actuated joint.
             let explicit = matches!(bounds, JointBounds::Explicit { .. });
+            if !explicit && matches!(kind, LimitKind::JointTorqueRate { .. }) {
+                return Err(invalid(
+                    &format!("{at}.kind.bounds"),
+                    "a URDF has no torque rate",
+                    "give explicit bounds in N m/s, e.g. `{\"from\": \"explicit\", \"lower\": [-1500], \"upper\": [1500]}`",
+                ));
+            }
             check_joint_list(tables, &format!("{at}.kind"), joints, explicit)?;
             if let JointBounds::Explicit { lower, upper } = bounds {
                 for (name, list) in [("lower", lower), ("upper", upper)] {
