@@ -37,6 +37,10 @@ pub struct LeastSquares {
     norms: Vec<f64>,
     /// Squared norms of the rows before the decomposition, `(max_rows)`.
     norms0: Vec<f64>,
+    /// Smallest pivot magnitude `|L_kk|` of the last undamped solve (infinite without rows).
+    min_pivot: f64,
+    /// Largest pivot magnitude of the last undamped solve, the first (zero without rows).
+    max_pivot: f64,
 }
 
 impl LeastSquares {
@@ -53,6 +57,8 @@ impl LeastSquares {
             w: vec![0.0; max_rows.max(n)],
             norms: vec![0.0; max_rows],
             norms0: vec![0.0; max_rows],
+            min_pivot: f64::INFINITY,
+            max_pivot: 0.0,
         }
     }
 
@@ -70,6 +76,8 @@ impl LeastSquares {
         dz: &mut [f64],
     ) -> usize {
         let dz = &mut dz[..r];
+        self.min_pivot = f64::INFINITY;
+        self.max_pivot = 0.0;
         if m == 0 || r == 0 {
             dz.copy_from_slice(&d[..r]);
             if mu == 0.0 {
@@ -83,6 +91,19 @@ impl LeastSquares {
         } else {
             self.least_norm(m, r, row_scale, dz)
         }
+    }
+
+    /// The smallest pivot `|L_kk|` of the row-pivoted LQ factorisation of the last undamped
+    /// solve: an estimate of the smallest singular value of the rows it kept (infinite when it
+    /// kept none, or the solve was damped).
+    pub fn min_pivot(&self) -> f64 {
+        self.min_pivot
+    }
+
+    /// The largest pivot of the last undamped solve: an estimate of the largest singular value
+    /// of the rows it kept (zero when it kept none, or the solve was damped).
+    pub fn max_pivot(&self) -> f64 {
+        self.max_pivot
     }
 
     fn damped(&mut self, m: usize, r: usize, mu: f64, d: &[f64], dz: &mut [f64]) {
@@ -179,6 +200,12 @@ impl LeastSquares {
             }
             rank += 1;
         }
+        self.min_pivot = self.diag[..rank]
+            .iter()
+            .fold(f64::INFINITY, |least, d| least.min(d.abs()));
+        self.max_pivot = self.diag[..rank]
+            .iter()
+            .fold(0.0, |most, d| most.max(d.abs()));
         let y = &mut self.w[..r];
         y.fill(0.0);
         if rank == m {

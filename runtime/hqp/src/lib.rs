@@ -35,7 +35,8 @@ mod solver;
 mod wy;
 
 pub use problem::{
-    Defect, Equalities, Inequalities, Level, LevelCapacity, Problem, Regularization, RowMatrix,
+    AdaptiveDamping, Defect, Equalities, Inequalities, Level, LevelCapacity, Problem,
+    Regularization, RowMatrix,
 };
 pub use solution::{ActiveRow, Conflict, LevelReport, Solution, Status, WarmStartReport};
 pub use solver::{Settings, Solver};

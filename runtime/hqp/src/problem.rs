@@ -186,6 +186,43 @@ pub struct Level {
     /// Damping `μ ≥ 0`: the level minimises `½‖w‖² + ½μ²‖x − x₀‖²`, with `x₀` the optimum of the
     /// levels above. Zero gives the strict, undamped least-squares slack.
     pub damping: f64,
+    /// Damping that switches on only near a singularity of the level, when `damping` is zero;
+    /// `None` keeps the strict optimum everywhere.
+    pub adaptive_damping: Option<AdaptiveDamping>,
+}
+
+/// The law of a level's adaptive damping (Chiaverini 1997, after Nakamura and Hanafusa 1986,
+/// and Deo and Walker 1995): with `σ` and `s` the smallest and the largest pivot of the
+/// row-pivoted LQ factorisation of the level's rows projected onto the null space of the rows
+/// held above (estimates of their smallest and largest singular values, so `σ / s` is the
+/// inverse of their condition number), the level is damped by
+/// `μ² = (1 − (σ / (ε s))²) (μ_max s)²` when `σ < ε s`, and not at all otherwise. Away from a
+/// singularity the level's optimum is then the strict one, bit for bit. The ratio, not `σ`
+/// alone, decides: the projection shrinks rows that the levels above nearly determine (the
+/// CoM through the dynamics) without making the level ill-conditioned.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AdaptiveDamping {
+    /// `ε`: the relative size of the smallest pivot under which the damping switches on, in
+    /// `(0, 1]`.
+    pub threshold: f64,
+    /// `μ_max`: the relative damping at an exact singularity, `> 0`.
+    pub max: f64,
+}
+
+impl AdaptiveDamping {
+    /// The damping `μ` for the smallest pivot `sigma` and the largest pivot `scale`.
+    pub fn damping(&self, sigma: f64, scale: f64) -> f64 {
+        let edge = self.threshold * scale;
+        if sigma >= edge || scale <= 0.0 {
+            return 0.0;
+        }
+        let ratio = sigma / edge;
+        (1.0 - ratio * ratio).sqrt() * self.max * scale
+    }
+
+    fn is_valid(&self) -> bool {
+        self.threshold > 0.0 && self.threshold <= 1.0 && self.max > 0.0 && self.max.is_finite()
+    }
 }
 
 impl Level {
@@ -197,6 +234,7 @@ impl Level {
             equalities: Equalities::zeros(capacity.equalities, n),
             inequalities: Inequalities::zeros(capacity.inequalities, n),
             damping: 0.0,
+            adaptive_damping: None,
         }
     }
 
@@ -260,7 +298,9 @@ impl Problem {
     /// or target, a NaN bound, `lower > upper`, a negative damping or a badly sized target.
     pub fn defect(&self) -> Option<Defect> {
         for (k, level) in self.levels.iter().enumerate() {
-            if !(level.damping >= 0.0 && level.damping.is_finite()) {
+            if !(level.damping >= 0.0 && level.damping.is_finite())
+                || level.adaptive_damping.is_some_and(|law| !law.is_valid())
+            {
                 return Some(Defect::Damping { level: k });
             }
             let eq = &level.equalities;
@@ -330,7 +370,7 @@ pub enum Defect {
         /// Inequality row index.
         row: usize,
     },
-    /// The damping of this level is negative or not finite.
+    /// The damping of this level is negative or not finite, or its adaptive law is out of range.
     Damping {
         /// Level index, from 0.
         level: usize,

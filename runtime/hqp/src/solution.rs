@@ -74,6 +74,9 @@ pub struct Solution {
     pub iterations: usize,
     /// How the searches used the working sets remembered from the previous solve.
     pub warm_start: WarmStartReport,
+    /// Levels whose adaptive damping switched on in this solve (near a singularity of their
+    /// projected rows, `Level::adaptive_damping`).
+    pub adaptive_damped: usize,
     /// Outcome.
     pub status: Status,
 }

@@ -150,6 +150,11 @@ pub struct Solver {
     /// Whether the current objective is a level's slack at zero (within [`ZERO_SLACK_TOL`]):
     /// its global minimum, whatever the multipliers.
     zero_slack: bool,
+    /// The damping of the level being searched: its own, or the adaptive law's once decided.
+    mu: f64,
+    /// Whether the level being searched still has to decide its adaptive damping (at its first
+    /// least-squares step).
+    mu_open: bool,
     /// Scratch in the range or the null space, `(n)`.
     d: Vec<f64>,
     /// Step in the null space, `(n)`.
@@ -221,6 +226,8 @@ impl Solver {
             g: vec![0.0; n],
             g_scale: 0.0,
             zero_slack: false,
+            mu: 0.0,
+            mu_open: false,
             d: vec![0.0; n],
             dz: vec![0.0; n],
             nu: vec![0.0; n],
@@ -241,6 +248,7 @@ impl Solver {
                 levels,
                 iterations: 0,
                 warm_start: WarmStartReport::default(),
+                adaptive_damped: 0,
                 status: Status::Optimal,
             },
         }
@@ -306,6 +314,7 @@ impl Solver {
         }
         self.state.fill(RowState::Pending);
         self.skipped.clear();
+        self.solution.adaptive_damped = 0;
         let levels = problem.levels.len();
         let mut status = Status::Optimal;
         for k in 0..levels {
@@ -429,6 +438,14 @@ impl Solver {
     /// One active-set search; `false` when the iteration cap is hit.
     fn search(&mut self, problem: &Problem, objective: Objective) -> bool {
         self.x0.copy_from_slice(&self.x);
+        (self.mu, self.mu_open) = match objective {
+            Objective::Level(k) => {
+                let level = &problem.levels[k];
+                let open = level.damping == 0.0 && level.adaptive_damping.is_some();
+                (level.damping, open)
+            }
+            Objective::Regularization => (0.0, false),
+        };
         // The search above kept `C x` of its levels current, and `x` has not moved since: only
         // the rows of a new level need it.
         match objective {
@@ -574,31 +591,24 @@ impl Solver {
                     self.jz_rows.extend_from_slice(&self.soft_now);
                 }
                 self.jz_source = Some((objective, self.factor.version()));
-                let mut m = 0;
-                let mut row_scale = 0.0f64;
-                for i in 0..eq.rows() {
-                    self.ls.e[m] = eq.b[i] - dot(eq.a.row(i), &self.x);
-                    row_scale = row_scale.max(norm(eq.a.row(i)));
-                    m += 1;
-                }
-                for i in 0..ineq.rows() {
-                    if let RowState::Soft(Some(bound)) = self.state[offset + i] {
-                        let target = Self::bound_value(problem, k, i, bound);
-                        self.ls.e[m] = target - dot(ineq.c.row(i), &self.x);
-                        row_scale = row_scale.max(self.row_norm[offset + i]);
-                        m += 1;
+                let (m, row_scale) = self.level_targets(problem, k);
+                self.damped_step(m, r, row_scale);
+                if self.mu_open {
+                    // The first step of the level decides its adaptive damping from the
+                    // smallest pivot of its projected rows; away from a singularity the strict
+                    // step just taken stands.
+                    self.mu_open = false;
+                    let (sigma, scale) = (self.ls.min_pivot(), self.ls.max_pivot());
+                    let mu = level
+                        .adaptive_damping
+                        .map_or(0.0, |law| law.damping(sigma, scale));
+                    if mu > 0.0 {
+                        self.mu = mu;
+                        self.solution.adaptive_damped += 1;
+                        self.level_targets(problem, k);
+                        self.damped_step(m, r, row_scale);
                     }
                 }
-                self.ls.j[..m * r].copy_from_slice(&self.jz[..m * r]);
-                let mu = level.damping;
-                if mu > 0.0 {
-                    for (di, (a, b)) in self.d.iter_mut().zip(self.x0.iter().zip(&self.x)) {
-                        *di = a - b;
-                    }
-                    self.factor.full_to_null(&self.d, &mut self.dz);
-                    self.d[..r].copy_from_slice(&self.dz[..r]);
-                }
-                self.ls.solve(m, r, mu, &self.d, row_scale, &mut self.dz);
             }
             Objective::Regularization => {
                 match &problem.regularization {
@@ -619,13 +629,54 @@ impl Solver {
         self.factor.null_to_full(&self.dz[..r], &mut self.p);
     }
 
+    /// Writes the targets `e = b − A x` of level `k`'s rows in the objective (equalities, then
+    /// the inequalities at a bound) into the least-squares storage, with their projected rows
+    /// from `jz`; returns their number and the largest norm of the rows before projection.
+    fn level_targets(&mut self, problem: &Problem, k: usize) -> (usize, f64) {
+        let level = &problem.levels[k];
+        let (eq, ineq) = (&level.equalities, &level.inequalities);
+        let offset = self.offsets[k];
+        let mut m = 0;
+        let mut row_scale = 0.0f64;
+        for i in 0..eq.rows() {
+            self.ls.e[m] = eq.b[i] - dot(eq.a.row(i), &self.x);
+            row_scale = row_scale.max(norm(eq.a.row(i)));
+            m += 1;
+        }
+        for i in 0..ineq.rows() {
+            if let RowState::Soft(Some(bound)) = self.state[offset + i] {
+                let target = Self::bound_value(problem, k, i, bound);
+                self.ls.e[m] = target - dot(ineq.c.row(i), &self.x);
+                row_scale = row_scale.max(self.row_norm[offset + i]);
+                m += 1;
+            }
+        }
+        let r = self.factor.nullity();
+        self.ls.j[..m * r].copy_from_slice(&self.jz[..m * r]);
+        (m, row_scale)
+    }
+
+    /// The least-squares step `dz` of the `m` rows in the storage, damped by the level's `μ`
+    /// towards `x₀` (the optimum of the levels above) when it is positive.
+    fn damped_step(&mut self, m: usize, r: usize, row_scale: f64) {
+        let mu = self.mu;
+        if mu > 0.0 {
+            for (di, (a, b)) in self.d.iter_mut().zip(self.x0.iter().zip(&self.x)) {
+                *di = a - b;
+            }
+            self.factor.full_to_null(&self.d, &mut self.dz);
+            self.d[..r].copy_from_slice(&self.dz[..r]);
+        }
+        self.ls.solve(m, r, mu, &self.d, row_scale, &mut self.dz);
+    }
+
     /// Gradient `g` of the current objective at `x`.
     fn gradient(&mut self, problem: &Problem, objective: Objective) {
         match objective {
             Objective::Level(k) => {
                 let level = &problem.levels[k];
                 let (eq, ineq) = (&level.equalities, &level.inequalities);
-                let mu2 = level.damping * level.damping;
+                let mu2 = self.mu * self.mu;
                 let mut scale = 0.0;
                 for (gi, (a, b)) in self.g.iter_mut().zip(self.x.iter().zip(&self.x0)) {
                     *gi = mu2 * (a - b);

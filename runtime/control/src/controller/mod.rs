@@ -19,7 +19,7 @@ use std::time::{Duration, Instant};
 use nalgebra::{DVector, Matrix6xX, Vector3};
 
 use crate::tasks::{FeatureOrder, KinematicsNeed};
-use sot_hqp::{RowKind, Status};
+use sot_hqp::{AdaptiveDamping, RowKind, Status};
 use sot_model::dynamics::{crba, forward_kinematics, nle, Data};
 use sot_model::model::BaseKind;
 use sot_model::model::{JointKind, Model};
@@ -43,6 +43,16 @@ pub use stack::{PhaseStack, StackLevel, TaskSlot};
 /// levels that need it (`level reach damping 0.05`).
 pub const DEFAULT_TASK_DAMPING: f64 = 0.0;
 
+/// The adaptive damping of the task levels that the piece does not damp (see
+/// [`ControllerOptions::adaptive_damping`] and `docs/controller.md`, "Damping"): it switches on
+/// when the smallest pivot of a level's rows, projected onto what the levels above leave free,
+/// falls under 5 % of the level's largest row norm, and reaches 5 % of that norm at an exact
+/// singularity. Away from singularities the levels keep their strict optimum.
+pub const DEFAULT_ADAPTIVE_DAMPING: AdaptiveDamping = AdaptiveDamping {
+    threshold: 0.005,
+    max: 0.01,
+};
+
 /// Options of the controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerOptions {
@@ -56,6 +66,9 @@ pub struct ControllerOptions {
     /// The HQP damping of a level with tasks whose schedule level leaves it unset
     /// (`hqp::Level::damping`); levels of limits only are not damped.
     pub task_damping: f64,
+    /// The damping near singularities of a level with tasks whose schedule level leaves its
+    /// damping unset (`hqp::Level::adaptive_damping`); `None` keeps every level strict.
+    pub adaptive_damping: Option<AdaptiveDamping>,
 }
 
 impl Default for ControllerOptions {
@@ -67,6 +80,7 @@ impl Default for ControllerOptions {
             saturation_fraction: 0.999,
             sole_inset: 0.01,
             task_damping: DEFAULT_TASK_DAMPING,
+            adaptive_damping: Some(DEFAULT_ADAPTIVE_DAMPING),
         }
     }
 }
@@ -169,7 +183,7 @@ impl Controller {
                     &references,
                     free_flyer,
                     options.sole_inset,
-                    options.task_damping,
+                    (options.task_damping, options.adaptive_damping),
                 )
             })
             .collect::<Result<Vec<_>, _>>()?;
@@ -562,6 +576,7 @@ fn fill_problem(
         };
         let hqp = &mut problem.levels[h];
         hqp.damping = level.damping;
+        hqp.adaptive_damping = level.adaptive_damping;
         let mut row = 0;
         for (slot, limit) in level.limits.iter().enumerate() {
             row = limit.write_rows(

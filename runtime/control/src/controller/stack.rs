@@ -4,7 +4,7 @@
 use nalgebra::DMatrix;
 
 use crate::tasks::{KernelError, TaskKernel, TaskSpace};
-use sot_hqp::{LevelCapacity, Problem, Solver};
+use sot_hqp::{AdaptiveDamping, LevelCapacity, Problem, Solver};
 use sot_model::model::Model;
 use sot_schedule::eval::{ReferenceSample, References};
 use sot_schedule::task::{Feature, Gains};
@@ -49,6 +49,8 @@ pub struct StackLevel {
     pub hqp: Option<usize>,
     /// The HQP damping of the level (`hqp::Level::damping`).
     pub damping: f64,
+    /// Its damping near singularities (`hqp::Level::adaptive_damping`).
+    pub adaptive_damping: Option<AdaptiveDamping>,
 }
 
 /// Everything one phase needs, allocated when the controller is built.
@@ -87,7 +89,7 @@ impl PhaseStack {
         references: &References,
         free_flyer: bool,
         sole_inset: f64,
-        task_damping: f64,
+        (task_damping, adaptive): (f64, Option<AdaptiveDamping>),
     ) -> Result<PhaseStack, ControllerError> {
         let nv = model.nv;
         let mut contacts = Vec::with_capacity(phase.contacts.len());
@@ -168,6 +170,7 @@ impl PhaseStack {
                     limits,
                     hqp: None,
                     damping: 0.0,
+                    adaptive_damping: None,
                 });
                 continue;
             }
@@ -185,16 +188,18 @@ impl PhaseStack {
                 names.join(", ")
             });
             // The schedule's damping of the level, else the default for levels with tasks.
-            let damping = match level.damping {
-                Some(damping) => damping,
-                None if tasks.is_empty() => 0.0,
-                None => task_damping,
+            // The piece's damping overrides the adaptive one.
+            let (damping, adaptive_damping) = match level.damping {
+                Some(damping) => (damping, None),
+                None if tasks.is_empty() => (0.0, None),
+                None => (task_damping, adaptive),
             };
             levels.push(StackLevel {
                 tasks,
                 limits,
                 hqp: Some(hqp),
                 damping,
+                adaptive_damping,
             });
         }
         let mut problem = Problem::new(n, &capacities);
