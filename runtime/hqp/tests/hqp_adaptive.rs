@@ -54,7 +54,10 @@ fn a_near_singular_level_gets_bounded_steps_equal_to_the_damped_closed_form() {
         let gram = &j * j.transpose() + DMatrix::identity(2, 2) * (mu * mu);
         let x = j.transpose() * gram.cholesky().expect("SPD").solve(&e);
         for (a, b) in damped.x.iter().zip(x.iter()) {
-            assert!((a - b).abs() <= EXACT * (1.0 + b.abs()), "δ = {delta}: {a} vs {b}");
+            assert!(
+                (a - b).abs() <= EXACT * (1.0 + b.abs()),
+                "δ = {delta}: {a} vs {b}"
+            );
         }
         // Bounded by ‖e‖ / (2 μ) along the singular direction, where the strict step is 1/δ.
         let bound = e.norm() / (2.0 * mu) + e.norm();
@@ -64,7 +67,10 @@ fn a_near_singular_level_gets_bounded_steps_equal_to_the_damped_closed_form() {
             DVector::from_column_slice(&strict.x).norm()
         );
         assert!(norm <= bound, "δ = {delta}: ‖x‖ = {norm} > {bound}");
-        assert!((strict.x[1] - 1.0 / delta).abs() <= 1e-6 / delta, "the strict step is 1/δ");
+        assert!(
+            (strict.x[1] - 1.0 / delta).abs() <= 1e-6 / delta,
+            "the strict step is 1/δ"
+        );
     }
 }
 
@@ -109,7 +115,10 @@ fn the_controllers_stack_keeps_its_strict_optimum_with_every_level_adaptive() {
             .zip(&strict.levels)
             .map(|(a, b)| (a.slack_norm, b.slack_norm))
             .collect();
-        println!("damped levels {}, max |Δx| {dx:e}, slacks {slacks:?}", adaptive.adaptive_damped);
+        println!(
+            "damped levels {}, max |Δx| {dx:e}, slacks {slacks:?}",
+            adaptive.adaptive_damped
+        );
         assert_eq!(adaptive.adaptive_damped, 0);
         assert_eq!(adaptive.x, strict.x);
     }

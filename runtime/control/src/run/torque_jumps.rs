@@ -149,7 +149,11 @@ mod tests {
         };
         // Two changes at 1 s (grouped, the window reaching 0.5 s past the longer blend) and one at
         // 3 s.
-        let transitions = [make(1.0, 1.2, "x"), make(1.0, 1.0, "y"), make(3.0, 3.0, "z")];
+        let transitions = [
+            make(1.0, 1.2, "x"),
+            make(1.0, 1.0, "y"),
+            make(3.0, 3.0, "z"),
+        ];
         let mut tracker = JumpTracker::new(&joints, &transitions);
         // Joint `b` jumps by 4 at 1.6 s (inside [0.5, 1.7]), joint `a` by 9 at 2.4 s (outside
         // every window), joint `a` by 2 at 3.2 s.
@@ -166,13 +170,22 @@ mod tests {
         }
         let (overall, around) = tracker.finish();
         let overall = overall.expect("a jump");
-        assert_eq!((overall.delta, overall.t, overall.joint.as_str()), (9.0, 2.4, "a"));
+        assert_eq!(
+            (overall.delta, overall.t, overall.joint.as_str()),
+            (9.0, 2.4, "a")
+        );
         assert_eq!(around.len(), 2);
         assert_eq!(around[0].what, "make contact `x`; make contact `y`");
         assert_eq!(around[0].window, [0.5, 1.7]);
         let first = around[0].max.as_ref().expect("a jump near 1 s");
-        assert_eq!((first.delta, first.t, first.joint.as_str()), (4.0, 1.6, "b"));
+        assert_eq!(
+            (first.delta, first.t, first.joint.as_str()),
+            (4.0, 1.6, "b")
+        );
         let second = around[1].max.as_ref().expect("a jump near 3 s");
-        assert_eq!((second.delta, second.t, second.joint.as_str()), (2.0, 3.2, "a"));
+        assert_eq!(
+            (second.delta, second.t, second.joint.as_str()),
+            (2.0, 3.2, "a")
+        );
     }
 }
