@@ -5,6 +5,7 @@ pub mod log;
 pub mod start;
 mod summary;
 pub mod support;
+pub mod torque_jumps;
 pub mod verdict;
 
 use std::io::Write;
@@ -126,7 +127,11 @@ where
     let mut wrenches: Vec<ContactWrench> = Vec::with_capacity(sensor_frames.len());
     let mut q_ref = DVector::zeros(model.nq);
     let mut v_ref = DVector::zeros(model.nv);
-    let mut summary = summary::Accumulator::new(controller, cycles);
+    let mut summary = summary::Accumulator::new(
+        controller,
+        cycles,
+        torque_jumps::JumpTracker::new(&info.actuated_joints, &schedule.transitions),
+    );
     // Each task's reference columns: its dimension (the first phase holding it decides), and for
     // each phase the (level, slot, first column) of its tasks.
     let mut reference_dims = vec![0usize; task_names.len()];
@@ -264,6 +269,7 @@ where
             references[offset..offset + value.len()].copy_from_slice(value);
         }
         let output = controller.output();
+        summary.jumps.cycle(t, command.tau.as_slice());
         summary.cycle(
             t,
             controller.task_errors(),

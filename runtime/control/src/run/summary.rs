@@ -6,6 +6,7 @@ use std::time::Duration;
 use serde::Serialize;
 
 use super::judge::{Episode, Judge, TaskJudgement, PRINTED_EPISODES};
+use super::torque_jumps::{JumpTracker, TorqueJump, TransitionJumps};
 use crate::controller::Controller;
 use crate::tasks::Measures;
 use sot_backend::FaultKind;
@@ -90,6 +91,15 @@ pub struct RunSummary {
     /// Each episode of a task beyond its tolerance, or giving way above the lowest level, in
     /// order of start.
     pub episodes: Vec<Episode>,
+
+    // Torque smoothness: the jumps of the commanded torques between consecutive cycles.
+    /// The largest `|Δτ|` between consecutive cycles over the run, with its time and joint.
+    pub max_torque_jump: Option<TorqueJump>,
+    /// The largest `|Δτ|` around each transition time of the schedule.
+    pub transition_torque_jumps: Vec<TransitionJumps>,
+    /// Torques that moved faster than a torque-rate limit of their phase allows, summed over
+    /// cycles and joints.
+    pub torque_rate_violations: u64,
 }
 
 pub(super) struct Accumulator {
@@ -103,10 +113,11 @@ pub(super) struct Accumulator {
     pub(super) interrupted: bool,
     pub(super) stopped_by_backend: Option<String>,
     judge: Judge,
+    pub(super) jumps: JumpTracker,
 }
 
 impl Accumulator {
-    pub(super) fn new(controller: &Controller, cycles: usize) -> Accumulator {
+    pub(super) fn new(controller: &Controller, cycles: usize, jumps: JumpTracker) -> Accumulator {
         let names = controller.task_names();
         Accumulator {
             names: names.to_vec(),
@@ -119,6 +130,7 @@ impl Accumulator {
             interrupted: false,
             stopped_by_backend: None,
             judge: Judge::new(names, controller.task_tolerances(), controller.period()),
+            jumps,
         }
     }
 
@@ -171,6 +183,7 @@ impl Accumulator {
         let quantile = |p: f64| of(&self.times, p);
         let counters = controller.counters();
         let (judged, episodes) = self.judge.finish(duration);
+        let (max_torque_jump, transition_torque_jumps) = self.jumps.finish();
         RunSummary {
             duration,
             cycles: self.times.len() as u64,
@@ -215,6 +228,9 @@ impl Accumulator {
             faults,
             judged,
             episodes,
+            max_torque_jump,
+            transition_torque_jumps,
+            torque_rate_violations: counters.torque_rate_violations,
         }
     }
 }
@@ -259,6 +275,7 @@ impl fmt::Display for RunSummary {
             }
         }
         writeln!(f, "torque saturations: {}", self.torque_saturations)?;
+        self.fmt_torque_jumps(f)?;
         writeln!(
             f,
             "cycle time: median {:.0} µs, p99 {:.0} µs, max {:.0} µs; real-time factor {:.2}",
@@ -303,6 +320,33 @@ impl fmt::Display for RunSummary {
                 .map(|k| k.meaning())
                 .unwrap_or("counted by the backend");
             writeln!(f, "backend fault `{kind}`: {n} ({meaning})")?;
+        }
+        Ok(())
+    }
+}
+
+impl RunSummary {
+    /// The torque-smoothness block of the text summary.
+    fn fmt_torque_jumps(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.torque_rate_violations > 0 {
+            writeln!(f, "torque-rate violations: {}", self.torque_rate_violations)?;
+        }
+        let Some(jump) = &self.max_torque_jump else {
+            return Ok(());
+        };
+        writeln!(
+            f,
+            "max |Δτ| between cycles: {:.2} N·m at {:.3} s (`{}`)",
+            jump.delta, jump.t, jump.joint
+        )?;
+        for around in &self.transition_torque_jumps {
+            if let Some(jump) = &around.max {
+                writeln!(
+                    f,
+                    "  around {:.3} s ({}): {:.2} N·m at {:.3} s (`{}`)",
+                    around.t, around.what, jump.delta, jump.t, jump.joint
+                )?;
+            }
         }
         Ok(())
     }

@@ -35,7 +35,7 @@ pub struct Verdict {
     /// Whether every check passed.
     pub passed: bool,
     /// The checks, in a fixed order: the fall, each task's tolerance in the order of the
-    /// summary's tasks, the ZMP margin.
+    /// summary's tasks, the torque rate, the ZMP margin.
     pub checks: Vec<Check>,
 }
 
@@ -47,7 +47,8 @@ impl Verdict {
 }
 
 /// Judges `summary`: the robot did not fall (nor did the backend stop the run), each task with a
-/// tolerance stayed within it, and the ZMP margin stayed at or above `options.min_zmp_margin`.
+/// tolerance stayed within it, no torque moved faster than a torque-rate limit of the piece
+/// (listed only when one did), and the ZMP margin stayed at or above `options.min_zmp_margin`.
 pub fn verdict(summary: &RunSummary, options: &CheckOptions) -> Verdict {
     let mut checks = Vec::new();
     checks.push(match (&summary.fall, &summary.stopped_by_backend) {
@@ -85,6 +86,16 @@ pub fn verdict(summary: &RunSummary, options: &CheckOptions) -> Verdict {
             name: format!("tolerance:{}", judged.name),
             passed: within,
             detail,
+        });
+    }
+    if summary.torque_rate_violations > 0 {
+        checks.push(Check {
+            name: "torque_rate".to_string(),
+            passed: false,
+            detail: format!(
+                "{} joint-cycles moved faster than a torque-rate limit allows",
+                summary.torque_rate_violations
+            ),
         });
     }
     if let Some(min) = options.min_zmp_margin {
