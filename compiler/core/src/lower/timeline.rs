@@ -127,6 +127,10 @@ fn seconds(value: f64) -> String {
     format!("{value} s")
 }
 
+/// Two times of the timeline closer than this (s) are the same instant (a nanosecond, the
+/// schedule's resolution).
+const TIME_EPSILON: f64 = 1e-9;
+
 impl<'p> Lowerer<'p, '_> {
     /// The frames of the contacts made at time zero.
     pub(super) fn contacts_at_start(&self) -> Vec<(FrameId, bool)> {
@@ -287,6 +291,32 @@ impl<'p> Lowerer<'p, '_> {
             }
             ActionKind::Release(names) => {
                 for name in names {
+                    // A contact still ramping in, or made at this instant, cannot start ramping
+                    // out: the schedule would release a contact it does not hold yet.
+                    let making = state.transitions.iter().rev().find_map(|t| match &t.change {
+                        Change::MakeContact { contact } if *contact == name.name => {
+                            Some((t.start, t.end))
+                        }
+                        _ => None,
+                    });
+                    if let Some((_, made)) = making.filter(|&(from, made)| {
+                        state.contacts.contains_key(&name.name)
+                            && (made > start + TIME_EPSILON || from >= start - TIME_EPSILON)
+                    }) {
+                        self.report(LowerError::ContactState {
+                            name: name.name.clone(),
+                            state: "still being made",
+                            time: seconds(start),
+                            span: name.span,
+                            help: format!(
+                                "release the contact once its ramp ends, at {}, or make it with a \
+                                 shorter ramp (`contact {} over …`)",
+                                seconds(made),
+                                name.name
+                            ),
+                        });
+                        continue;
+                    }
                     let Some(from) = state.contacts.remove(&name.name) else {
                         self.report(LowerError::ContactState {
                             name: name.name.clone(),
