@@ -308,12 +308,18 @@ impl<'p> Lowerer<'p, '_> {
                             state: "still being made",
                             time: seconds(start),
                             span: name.span,
-                            help: format!(
-                                "release the contact once its ramp ends, at {}, or make it with a \
-                                 shorter ramp (`contact {} over …`)",
-                                seconds(made),
-                                name.name
-                            ),
+                            help: if made > start + TIME_EPSILON {
+                                format!(
+                                    "release the contact once its ramp ends, at {}, or make it \
+                                     with a shorter ramp (`contact {} over …`)",
+                                    seconds(made),
+                                    name.name
+                                )
+                            } else {
+                                "release the contact after the instant it is made, or remove \
+                                 this release"
+                                    .to_string()
+                            },
                         });
                         continue;
                     }
