@@ -9,6 +9,7 @@ pub mod paths;
 pub mod plan;
 pub mod report;
 pub mod stdlib;
+pub mod walk;
 
 use miette::Diagnostic;
 use sot_lang::ast::Piece;
