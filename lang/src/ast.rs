@@ -244,6 +244,8 @@ pub enum ActionKind {
     End,
     /// `flight`: the robot is meant to have no contact during the entry's `from ... to` window.
     Flight,
+    /// `walk { ... }`: footsteps planned by the walking pattern generator (`docs/walking.md`).
+    Walk(Vec<Property>),
 }
 
 /// Where an inserted or moved task goes in the current stack.

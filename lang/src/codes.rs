@@ -349,6 +349,36 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/E0521.md"),
     },
     Code {
+        code: "E0530",
+        severity: Severity::Error,
+        summary: "walk without both feet in contact",
+        explanation: include_str!("codes/E0530.md"),
+    },
+    Code {
+        code: "E0531",
+        severity: Severity::Error,
+        summary: "footprint beyond the legs' reach",
+        explanation: include_str!("codes/E0531.md"),
+    },
+    Code {
+        code: "E0532",
+        severity: Severity::Error,
+        summary: "feet that overlap",
+        explanation: include_str!("codes/E0532.md"),
+    },
+    Code {
+        code: "E0533",
+        severity: Severity::Error,
+        summary: "step too short in time",
+        explanation: include_str!("codes/E0533.md"),
+    },
+    Code {
+        code: "E0534",
+        severity: Severity::Error,
+        summary: "walk past the end of the piece",
+        explanation: include_str!("codes/E0534.md"),
+    },
+    Code {
         code: "E0601",
         severity: Severity::Error,
         summary: "SRDF cannot be read",

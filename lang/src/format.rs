@@ -374,6 +374,13 @@ fn action_text(action: &Action) -> String {
         ActionKind::SwitchStack(stack) => format!("stack {stack}"),
         ActionKind::End => "end".to_string(),
         ActionKind::Flight => "flight".to_string(),
+        ActionKind::Walk(properties) => {
+            let texts: Vec<String> = properties
+                .iter()
+                .map(|property| format!("{}: {}", property.key, expr_text(&property.value)))
+                .collect();
+            format!("walk {{ {} }}", texts.join(", "))
+        }
     };
     if let Some(blend) = &action.blend {
         text.push_str(&format!(" over {}", expr_text(blend)));
@@ -381,8 +388,31 @@ fn action_text(action: &Action) -> String {
     text
 }
 
-/// An action, with a long spline reference one key per line at `indent`.
+/// An action, with a long spline reference one key per line at `indent`, and a long walk one
+/// property per line.
 fn action_block(action: &Action, indent: usize, used: usize) -> String {
+    if let ActionKind::Walk(properties) = &action.kind {
+        let inline = action_text(action);
+        if used + inline.chars().count() <= MAX_WIDTH || properties.is_empty() {
+            return inline;
+        }
+        let mut text = "walk {\n".to_string();
+        let inner = (indent + 1) * INDENT.len();
+        for property in properties {
+            for _ in 0..=indent {
+                text.push_str(INDENT);
+            }
+            let key = format!("{}: ", property.key);
+            text.push_str(&key);
+            text.push_str(&block_expr(&property.value, indent + 1, inner + key.len()));
+            text.push_str(",\n");
+        }
+        for _ in 0..indent {
+            text.push_str(INDENT);
+        }
+        text.push('}');
+        return text;
+    }
     let ActionKind::Follow { task, reference } = &action.kind else {
         return action_text(action);
     };

@@ -218,6 +218,7 @@ impl Lowerer {
         let mut names = Vec::new();
         let mut position = None;
         let mut reference = None;
+        let mut properties = Vec::new();
         for part in children(pair) {
             match part.as_rule() {
                 Rule::ident => names.push(self.ident(part)),
@@ -225,7 +226,8 @@ impl Lowerer {
                     blend = Some(self.expr_of_time(children(part).next().expect("time")))
                 }
                 Rule::position => position = Some(self.position(part)),
-                Rule::kw_end | Rule::kw_flight => {}
+                Rule::kw_end | Rule::kw_flight | Rule::kw_walk => {}
+                Rule::properties => properties = self.properties(part),
                 _ => reference = Some(self.expr(part)),
             }
         }
@@ -248,6 +250,7 @@ impl Lowerer {
             },
             Rule::switch_stack => ActionKind::SwitchStack(first()),
             Rule::flight => ActionKind::Flight,
+            Rule::walk => ActionKind::Walk(properties),
             _ => ActionKind::End,
         };
         Action { kind, blend, span }

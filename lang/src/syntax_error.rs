@@ -175,7 +175,8 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
         | Rule::follow
         | Rule::switch_stack
         | Rule::end_piece
-        | Rule::flight => "an action",
+        | Rule::flight
+        | Rule::walk => "an action",
         Rule::position => "a position (`before`, `after`, `with` or `at level`)",
         Rule::blend => "`over` and a duration like `200 ms`",
         Rule::time => "a time like `2 s`",
@@ -219,6 +220,7 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
         Rule::kw_follows => "`follows`",
         Rule::kw_end => "`end`",
         Rule::kw_flight => "`flight`",
+        Rule::kw_walk => "`walk`",
         Rule::kw_within => "`within`",
         Rule::kw_spline => "`spline`",
         Rule::p_eq => "`=`",

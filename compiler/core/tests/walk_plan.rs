@@ -126,7 +126,6 @@ fn the_planned_com_puts_the_cart_table_zmp_on_the_reference() {
                     assert!(error < START_ZMP_TOLERANCE, "{groups:?}: ZMP off by {error} m at the start");
                 } else {
                     worst = worst.max(error);
-            let _ = k;
                 }
             }
         }
@@ -165,7 +164,6 @@ fn the_schedule_spline_of_the_com_keeps_the_zmp_on_the_reference() {
             let jet = spline.eval(axis, t);
             let error = (jet.value - height * jet.d2 - zmp[axis]).abs();
             worst = worst.max(error);
-            let _ = k;
         }
     }
     assert!(worst < SPLINE_ZMP_TOLERANCE, "spline ZMP off by {worst} m");

@@ -247,6 +247,11 @@ impl Index {
                 self.uses.push(task.clone());
                 self.visit_expr(reference);
             }
+            ActionKind::Walk(properties) => {
+                for property in properties {
+                    self.visit_expr(&property.value);
+                }
+            }
             ActionKind::End | ActionKind::Flight => {}
         }
     }

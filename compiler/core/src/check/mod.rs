@@ -8,6 +8,7 @@ pub(crate) mod items;
 pub(crate) mod qualified;
 pub mod scope;
 mod timeline;
+pub mod walk;
 pub mod types;
 
 use std::collections::HashMap;

@@ -157,6 +157,20 @@ impl Checker<'_> {
                     ActionKind::SwitchStack(stack) => {
                         self.expect_decl(stack, "a stack", |k| k == DeclKind::Stack);
                     }
+                    ActionKind::Walk(properties) => {
+                        if stop_expr.is_some() {
+                            self.problems.push(CheckError::WrongType {
+                                expected: "`at TIME: walk { ... }`".to_string(),
+                                found: "a `from ... to` window".to_string(),
+                                span: action.span,
+                                help: Some(
+                                    "start the walk at an instant: its footsteps give its length"
+                                        .to_string(),
+                                ),
+                            });
+                        }
+                        self.walk(properties, action.span);
+                    }
                     ActionKind::Flight => {
                         if stop_expr.is_none() {
                             self.problems

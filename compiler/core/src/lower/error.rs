@@ -168,6 +168,89 @@ pub enum LowerError {
         #[help]
         help: String,
     },
+    /// A walk starts while one of its feet is not in contact.
+    #[error("the walk needs contact `{contact}` active at {time}")]
+    #[diagnostic(
+        code(E0530),
+        help("make both feet's contacts before the walk, and release neither before it starts")
+    )]
+    WalkWithoutSupport {
+        /// The contact.
+        contact: String,
+        /// When the walk starts.
+        time: String,
+        /// The contact's name in the walk.
+        #[label("not in contact when the walk starts")]
+        span: Span,
+    },
+    /// A footprint the leg cannot reach from the other foot.
+    #[error("footstep {step} lands {distance} from the other foot, beyond the legs' reach of {reach}")]
+    #[diagnostic(
+        code(E0531),
+        help("shorten the step, or split it into more steps")
+    )]
+    FootprintOutOfReach {
+        /// The footstep's number in the walk, from 1.
+        step: usize,
+        /// The distance between the footprints.
+        distance: String,
+        /// The reach of the legs from the URDF.
+        reach: String,
+        /// The group of footsteps.
+        #[label("footstep {step} is out of reach")]
+        span: Span,
+    },
+    /// A footprint on the other foot's side, or overlapping it.
+    #[error("footstep {step} puts the {foot} foot {gap} beside the other, closer than {width}")]
+    #[diagnostic(
+        code(E0532),
+        help("keep the feet apart by three quarters of a sole's width or more, each on its own side")
+    )]
+    FeetOverlap {
+        /// The footstep's number in the walk, from 1.
+        step: usize,
+        /// `left` or `right`.
+        foot: &'static str,
+        /// The lateral distance between the feet.
+        gap: String,
+        /// The width of the sole.
+        width: String,
+        /// The group of footsteps.
+        #[label("the feet overlap at footstep {step}")]
+        span: Span,
+    },
+    /// A support phase shorter than the model allows.
+    #[error("`{what}` of {value} is shorter than {minimum}")]
+    #[diagnostic(
+        code(E0533),
+        help("give the step more time")
+    )]
+    StepTooShort {
+        /// `single_support` or `double_support`.
+        what: &'static str,
+        /// The value.
+        value: String,
+        /// The shortest allowed.
+        minimum: String,
+        /// The duration, or the walk.
+        #[label("too short")]
+        span: Span,
+    },
+    /// A walk that ends after the piece.
+    #[error("the walk ends at {end}, after the piece's end at {horizon}")]
+    #[diagnostic(
+        code(E0534),
+        help("move `end` after the walk, or take fewer steps")
+    )]
+    WalkPastEnd {
+        /// When the walk ends.
+        end: String,
+        /// The piece's end.
+        horizon: String,
+        /// The walk.
+        #[label("this walk outlasts the piece")]
+        span: Span,
+    },
     /// `release` of a contact that is not active, or `contact` of one already active.
     #[error("contact `{name}` is {state} at {time}")]
     #[diagnostic(code(E0510))]
@@ -467,6 +550,11 @@ impl LowerError {
             | ReferenceDimension { span, .. }
             | NotPresent { span, .. }
             | ContactState { span, .. }
+            | WalkWithoutSupport { span, .. }
+            | FootprintOutOfReach { span, .. }
+            | FeetOverlap { span, .. }
+            | StepTooShort { span, .. }
+            | WalkPastEnd { span, .. }
             | StaticContact { span, .. }
             | Unsupported { span, .. }
             | NoEnd { span }

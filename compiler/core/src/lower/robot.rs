@@ -201,6 +201,11 @@ impl<'a> Robot<'a> {
         }
     }
 
+    /// `X_WJ` of a joint at the nominal configuration.
+    pub fn joint_placement(&self, joint: JointId) -> Se3 {
+        self.data.oMi[joint.0]
+    }
+
     /// The derived frame of this id, if it is one.
     pub fn derived_frame(&self, frame: FrameId) -> Option<&(String, FrameId, Se3)> {
         let first = self.input.model.frames.len();

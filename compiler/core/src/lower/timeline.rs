@@ -22,6 +22,8 @@ use sot_schedule::{
 use super::error::LowerError;
 use super::{Lowered, Lowerer};
 
+mod walk;
+
 /// Where a task's reference comes from in one stretch of time.
 #[derive(Clone, Copy)]
 enum Source<'p> {
@@ -31,6 +33,8 @@ enum Source<'p> {
     Follows(&'p Expr),
     /// A `follows ... over d` target reached from the current value in `d` seconds.
     Blend(&'p Expr, f64),
+    /// A generator a walk planned, by its index in [`State::planned`].
+    Planned(usize),
 }
 
 /// A stretch of time in which a task or limit keeps its slot, weight and reference.
@@ -76,6 +80,10 @@ struct State<'p> {
     open_damping: Vec<(usize, f64, f64)>,
     /// The declared flights: their windows and `flight` actions.
     flights: Vec<Flight>,
+    /// The generators that walks planned, for [`Source::Planned`].
+    planned: Vec<Generator>,
+    /// The end of the piece (s).
+    horizon: f64,
 }
 
 /// A declared flight: `from start to end: flight`.
@@ -178,7 +186,10 @@ impl<'p> Lowerer<'p, '_> {
             self.report(LowerError::ZeroLength { span: end_span });
             return None;
         }
-        let mut state = State::default();
+        let mut state = State {
+            horizon,
+            ..State::default()
+        };
         for entry in &timeline.entries {
             let Some((start, stop)) = self.entry_times(entry) else {
                 continue;
@@ -231,6 +242,10 @@ impl<'p> Lowerer<'p, '_> {
     ) {
         match &action.kind {
             ActionKind::End => {}
+            ActionKind::Walk(properties) => {
+                let horizon = state.horizon;
+                self.walk(state, properties, action.span, start, horizon);
+            }
             ActionKind::Flight => {
                 // `flight` in an `at` entry is an error of the checks before lowering.
                 if during {
@@ -711,6 +726,7 @@ impl<'p> Lowerer<'p, '_> {
             },
             Source::Follows(expr) => self.generator(&feature, expr, span),
             Source::Blend(expr, duration) => self.blend_generator(&feature, expr, duration, span),
+            Source::Planned(index) => state.planned.get(index).cloned(),
         };
         let Some(generator) = generator else {
             return;
