@@ -1,0 +1,202 @@
+//! Walking in the simulator (issue 17): the example walk and the scenarios of turning, side
+//! steps and a dance walk, compiled, run from their start state and judged on the simulator's
+//! state only. Every footprint is read from the simulator's sole pose at touch-down and compared
+//! with the schedule's target; the ZMP comes from the simulator's force sensors.
+
+mod scenario_support;
+
+use nalgebra::Vector3;
+use scenario_support::{compile, cycle_at, largest_torque_step, run_piece, Piece, Run};
+use sot_control::controller::ControllerOptions;
+use sot_model::dynamics::{forward_kinematics_positions, frame_placement, Data};
+use sot_schedule::{Change, Generator};
+
+/// How far a sole may land from its footprint, horizontally (m): the issue's 1 cm.
+const FOOTPRINT_POSITION_MAX: f64 = 0.01;
+/// How far a sole's yaw may land from its footprint's (rad): the issue's 2°.
+const FOOTPRINT_YAW_MAX: f64 = 2.0 * std::f64::consts::PI / 180.0;
+/// Largest horizontal slip of a sole while it supports (m): the issue's 2 mm.
+const SLIP_MAX: f64 = 2e-3;
+/// How long after a touch-down the sole's pose is read (s): one control period, the first
+/// cycle of the contact.
+const TOUCH_DOWN_READ: f64 = 0.005;
+/// How far outside the support polygon the ZMP may be (m): rounding, the ZMP on its edge.
+const ZMP_EDGE: f64 = 1e-6;
+/// The window around a touch-down or lift-off in which `max |Δτ|` is taken (s).
+const EVENT_WINDOW: f64 = 0.05;
+
+/// One touch-down of the schedule: the foot's task, the time and the target `[x, y, z, rx, ry,
+/// rz]`.
+struct TouchDown {
+    task: String,
+    time: f64,
+    target: Vec<f64>,
+}
+
+/// The touch-downs of a schedule: a foot task holding a constant from the time its contact is
+/// made.
+fn touch_downs(piece: &Piece, tasks: [&str; 2], contacts: [&str; 2]) -> Vec<TouchDown> {
+    let mut out: Vec<TouchDown> = Vec::new();
+    for transition in &piece.schedule.transitions {
+        let Change::MakeContact { contact } = &transition.change else {
+            continue;
+        };
+        let Some(side) = contacts.iter().position(|c| c == contact) else {
+            continue;
+        };
+        let phase = piece
+            .schedule
+            .phases
+            .iter()
+            .find(|p| p.start >= transition.start - 1e-9)
+            .expect("a phase after the touch-down");
+        let task = phase
+            .levels
+            .iter()
+            .flat_map(|level| &level.tasks)
+            .find(|task| task.name == tasks[side])
+            .expect("the foot task");
+        let Generator::Constant { value } = &task.reference.generator else {
+            panic!("the foot holds its footprint after a touch-down");
+        };
+        out.push(TouchDown {
+            task: tasks[side].to_string(),
+            time: transition.start,
+            target: value.clone(),
+        });
+    }
+    out
+}
+
+/// Lift-offs of the schedule: the contact and the end of its release.
+fn lift_offs(piece: &Piece) -> Vec<(String, f64)> {
+    piece
+        .schedule
+        .transitions
+        .iter()
+        .filter_map(|t| match &t.change {
+            Change::ReleaseContact { contact } => Some((contact.clone(), t.end)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The sole pose (position, yaw) of a frame at a cycle, from the simulator's configuration.
+fn sole_pose(piece: &Piece, run: &Run, frame: &str, cycle: usize) -> (Vector3<f64>, f64) {
+    let model = &piece.model;
+    let id = model.frame_id(frame).expect("the sole frame");
+    let mut data = Data::new(model);
+    forward_kinematics_positions(model, &mut data, &run.cycles[cycle].q);
+    let pose = frame_placement(model, &data, id);
+    let yaw = pose.rotation[(1, 0)].atan2(pose.rotation[(0, 0)]);
+    (pose.translation, yaw)
+}
+
+fn wrap(angle: f64) -> f64 {
+    (angle + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
+}
+
+/// Runs a walking piece and judges it; returns a line for the log.
+fn judge(path: &str, expected_steps: usize) {
+    let piece = compile(path);
+    let run = run_piece(&piece, ControllerOptions::default());
+    assert!(!run.summary.fell, "{path}: the robot fell: {:?}", run.summary.fall);
+    let n = run.cycles.len();
+    let horizon = piece.schedule.horizon;
+    assert_eq!(n, cycle_at(&run, horizon), "{path}: the run completes");
+    let downs = touch_downs(&piece, ["lfoot", "rfoot"], ["left_foot", "right_foot"]);
+    assert_eq!(downs.len(), expected_steps, "{path}: one touch-down per footstep");
+    let lifts = lift_offs(&piece);
+    let mut worst_position: f64 = 0.0;
+    let mut worst_yaw: f64 = 0.0;
+    let mut worst_slip: f64 = 0.0;
+    for down in &downs {
+        let frame = if down.task == "lfoot" { "l_sole" } else { "r_sole" };
+        let at = cycle_at(&run, down.time + TOUCH_DOWN_READ);
+        let (p, yaw) = sole_pose(&piece, &run, frame, at);
+        let position = (p.xy() - Vector3::new(down.target[0], down.target[1], 0.0).xy()).norm();
+        let yaw_error = wrap(yaw - down.target[5]).abs();
+        worst_position = worst_position.max(position);
+        worst_yaw = worst_yaw.max(yaw_error);
+        // Slip: while this foot supports, until its next lift-off (or the end).
+        let contact = if down.task == "lfoot" { "left_foot" } else { "right_foot" };
+        let until = lifts
+            .iter()
+            .filter(|(c, t)| c == contact && *t > down.time + 1e-9)
+            .map(|(_, t)| *t)
+            .next()
+            .unwrap_or(horizon);
+        // Up to the start of its release ramp, when the foot still bears weight.
+        let end = cycle_at(&run, until - 0.1).max(at + 1).min(n);
+        for k in at..end {
+            let (q, _) = sole_pose(&piece, &run, frame, k);
+            worst_slip = worst_slip.max((q - p).xy().norm());
+        }
+    }
+    let margin = run
+        .cycles
+        .iter()
+        .map(|c| c.zmp_margin)
+        .fold(f64::INFINITY, f64::min);
+    let events: Vec<f64> = downs
+        .iter()
+        .map(|d| d.time)
+        .chain(lifts.iter().map(|(_, t)| *t))
+        .collect();
+    let mut event_step: f64 = 0.0;
+    for t in &events {
+        let from = cycle_at(&run, t - EVENT_WINDOW);
+        let to = cycle_at(&run, t + EVENT_WINDOW).min(n);
+        event_step = event_step.max(largest_torque_step(&run, from, to));
+    }
+    // The steady value: the largest step while walking, away from every touch-down and
+    // lift-off.
+    let first = events.iter().copied().fold(f64::INFINITY, f64::min);
+    let last = events.iter().copied().fold(0.0, f64::max);
+    let steady = (cycle_at(&run, first)..cycle_at(&run, last).min(n))
+        .filter(|k| {
+            let t = run.cycles[*k].t;
+            events.iter().all(|e| (t - e).abs() > EVENT_WINDOW)
+        })
+        .map(|k| largest_torque_step(&run, k, k + 1))
+        .fold(0.0, f64::max);
+    println!(
+        "{path}: {} footprints, worst {:.2} mm and {:.2} deg from their targets; slip {:.2} mm; \
+         min ZMP margin {:.1} mm; max |Δτ| at touch-down and lift-off {event_step:.2} N m \
+         (walking, away from them, {steady:.2} N m: ratio {:.2})",
+        downs.len(),
+        worst_position * 1e3,
+        worst_yaw.to_degrees(),
+        worst_slip * 1e3,
+        margin * 1e3,
+        event_step / steady
+    );
+    assert!(worst_position < FOOTPRINT_POSITION_MAX, "{path}: footprint off by {worst_position} m");
+    assert!(worst_yaw < FOOTPRINT_YAW_MAX, "{path}: footprint yaw off by {worst_yaw} rad");
+    assert!(worst_slip < SLIP_MAX, "{path}: a support foot slipped {worst_slip} m");
+    assert!(
+        margin > -ZMP_EDGE,
+        "{path}: the ZMP left the support polygon by {} m",
+        -margin
+    );
+}
+
+#[test]
+fn the_example_walks_ten_steps_forward_and_stops_in_double_support() {
+    judge("examples/walk.sot", 10);
+}
+
+#[test]
+fn the_robot_turns_ninety_degrees_in_four_steps() {
+    judge("tests/scenarios/walk_turn.sot", 4);
+}
+
+#[test]
+fn the_robot_side_steps_five_times_ten_centimetres_to_the_left() {
+    judge("tests/scenarios/walk_side.sot", 10);
+}
+
+#[test]
+fn the_robot_walks_six_steps_while_both_arms_wave() {
+    judge("tests/scenarios/walk_dance.sot", 6);
+}
