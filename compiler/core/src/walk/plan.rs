@@ -124,6 +124,12 @@ pub struct WalkPlan {
     pub final_feet: [Footprint; 2],
 }
 
+/// A time rounded to the nanosecond, so that sums of durations print as written (`5.7 s`, not
+/// `5.700000000000001 s`) in the schedule.
+pub fn round_time(t: f64) -> f64 {
+    (t * 1e9).round() / 1e9
+}
+
 /// Places the footsteps from the starting footprints (left, right): the world footprints.
 pub fn place(start: [Footprint; 2], steps: &[Footstep]) -> Vec<(Foot, Footprint, Footprint)> {
     let mut feet = start;
@@ -188,12 +194,13 @@ pub fn plan(
         }];
         moves.push((t, transfer, [support.x, support.y]));
         t += transfer;
+        t = round_time(t);
         planned.push(PlannedStep {
             foot: *foot,
             from: *from,
             to: *to,
             lift: t,
-            land: t + timing.single_support,
+            land: round_time(t + timing.single_support),
         });
         t += timing.single_support;
         feet[match foot {

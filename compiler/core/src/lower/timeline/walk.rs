@@ -353,12 +353,15 @@ impl<'p> Lowerer<'p, '_> {
             let index = usize::from(step.foot == Foot::Right);
             let contact = &input.feet[index].name;
             let task = &input.swing[index].name;
-            let (lift, land) = (start + step.lift, start + step.land);
+            let (lift, land) = (
+                plan::round_time(start + step.lift),
+                plan::round_time(start + step.land),
+            );
             if let Some(from) = state.contacts.remove(contact) {
                 self.close_contact(state, contact, from, lift);
             }
             state.transitions.push(Transition {
-                start: lift - release,
+                start: plan::round_time(lift - release),
                 end: lift,
                 change: Change::ReleaseContact {
                     contact: contact.clone(),
