@@ -228,7 +228,7 @@ impl<'p> Lowerer<'p, '_> {
         let planned = plan::plan(start_feet, [com.x, com.y], &steps, timing, &gains);
         if start + planned.duration > horizon {
             self.report(LowerError::WalkPastEnd {
-                end: seconds(start + planned.duration),
+                end: seconds(plan::round_time(start + planned.duration)),
                 horizon: seconds(horizon),
                 span,
             });
