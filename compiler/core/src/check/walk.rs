@@ -199,7 +199,14 @@ impl Checker<'_> {
                 let found = self.expect_dimension(&argument.value, *dimension);
                 if *dimension == Dimension::NONE {
                     if let Some(number) = found.constant {
-                        if number.fract() != 0.0 || number < 1.0 {
+                        if number.fract() != 0.0 {
+                            self.problems.push(CheckError::WrongType {
+                                expected: "a whole number of steps".to_string(),
+                                found: format!("`{number}`"),
+                                span: argument.value.span,
+                                help: Some("count the steps with a whole number".to_string()),
+                            });
+                        } else if number < 1.0 {
                             self.problems.push(CheckError::NonPositiveParameter {
                                 what: "a step count".to_string(),
                                 span: argument.value.span,
