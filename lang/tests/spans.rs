@@ -180,6 +180,13 @@ impl SpanChecker<'_> {
                     }
                     for action in &entry.actions {
                         self.span(action.span, entry.span, "action");
+                        if let ActionKind::Walk(properties) = &action.kind {
+                            for property in properties {
+                                self.span(property.span, action.span, "walk property");
+                                self.ident(&property.key, property.span);
+                                self.expr(&property.value, property.span);
+                            }
+                        }
                         action
                             .blend
                             .iter()
