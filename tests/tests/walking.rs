@@ -100,18 +100,30 @@ fn wrap(angle: f64) -> f64 {
 fn judge(path: &str, expected_steps: usize) {
     let piece = compile(path);
     let run = run_piece(&piece, ControllerOptions::default());
-    assert!(!run.summary.fell, "{path}: the robot fell: {:?}", run.summary.fall);
+    assert!(
+        !run.summary.fell,
+        "{path}: the robot fell: {:?}",
+        run.summary.fall
+    );
     let n = run.cycles.len();
     let horizon = piece.schedule.horizon;
     assert_eq!(n, cycle_at(&run, horizon), "{path}: the run completes");
     let downs = touch_downs(&piece, ["lfoot", "rfoot"], ["left_foot", "right_foot"]);
-    assert_eq!(downs.len(), expected_steps, "{path}: one touch-down per footstep");
+    assert_eq!(
+        downs.len(),
+        expected_steps,
+        "{path}: one touch-down per footstep"
+    );
     let lifts = lift_offs(&piece);
     let mut worst_position: f64 = 0.0;
     let mut worst_yaw: f64 = 0.0;
     let mut worst_slip: f64 = 0.0;
     for down in &downs {
-        let frame = if down.task == "lfoot" { "l_sole" } else { "r_sole" };
+        let frame = if down.task == "lfoot" {
+            "l_sole"
+        } else {
+            "r_sole"
+        };
         let at = cycle_at(&run, down.time + TOUCH_DOWN_READ);
         let (p, yaw) = sole_pose(&piece, &run, frame, at);
         let position = (p.xy() - Vector3::new(down.target[0], down.target[1], 0.0).xy()).norm();
@@ -119,7 +131,11 @@ fn judge(path: &str, expected_steps: usize) {
         worst_position = worst_position.max(position);
         worst_yaw = worst_yaw.max(yaw_error);
         // Slip: while this foot supports, until its next lift-off (or the end).
-        let contact = if down.task == "lfoot" { "left_foot" } else { "right_foot" };
+        let contact = if down.task == "lfoot" {
+            "left_foot"
+        } else {
+            "right_foot"
+        };
         let until = lifts
             .iter()
             .filter(|(c, t)| c == contact && *t > down.time + 1e-9)
@@ -171,9 +187,18 @@ fn judge(path: &str, expected_steps: usize) {
         margin * 1e3,
         event_step / steady
     );
-    assert!(worst_position < FOOTPRINT_POSITION_MAX, "{path}: footprint off by {worst_position} m");
-    assert!(worst_yaw < FOOTPRINT_YAW_MAX, "{path}: footprint yaw off by {worst_yaw} rad");
-    assert!(worst_slip < SLIP_MAX, "{path}: a support foot slipped {worst_slip} m");
+    assert!(
+        worst_position < FOOTPRINT_POSITION_MAX,
+        "{path}: footprint off by {worst_position} m"
+    );
+    assert!(
+        worst_yaw < FOOTPRINT_YAW_MAX,
+        "{path}: footprint yaw off by {worst_yaw} rad"
+    );
+    assert!(
+        worst_slip < SLIP_MAX,
+        "{path}: a support foot slipped {worst_slip} m"
+    );
     assert!(
         margin > -ZMP_EDGE,
         "{path}: the ZMP left the support polygon by {} m",

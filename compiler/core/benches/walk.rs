@@ -16,8 +16,16 @@ const COM_HEIGHT: f64 = 0.75;
 
 fn start() -> [Footprint; 2] {
     [
-        Footprint { x: 0.0, y: 0.06, yaw: 0.0 },
-        Footprint { x: 0.0, y: -0.06, yaw: 0.0 },
+        Footprint {
+            x: 0.0,
+            y: 0.06,
+            yaw: 0.0,
+        },
+        Footprint {
+            x: 0.0,
+            y: -0.06,
+            yaw: 0.0,
+        },
     ]
 }
 
@@ -40,11 +48,18 @@ fn main() {
 fn plan_20_steps_with_gains() {
     let gains = PreviewGains::new(PreviewParams::kajita(divan::black_box(COM_HEIGHT)))
         .expect("the gains converge");
-    let groups = [StepGroup::Forward { count: STEPS, length: 0.2 }];
+    let groups = [StepGroup::Forward {
+        count: STEPS,
+        length: 0.2,
+    }];
     let steps = expand(&groups, start());
     let planned = plan::plan(start(), [0.0, 0.0], &steps, timing(), &gains);
     let com = swing::com_spline(&planned);
-    let feet: Vec<_> = planned.steps.iter().map(|step| swing::swing(step, 0.0, 0.05)).collect();
+    let feet: Vec<_> = planned
+        .steps
+        .iter()
+        .map(|step| swing::swing(step, 0.0, 0.05))
+        .collect();
     divan::black_box((com, feet));
 }
 
@@ -52,7 +67,10 @@ fn plan_20_steps_with_gains() {
 #[divan::bench]
 fn plan_20_steps(bencher: divan::Bencher) {
     let gains = PreviewGains::new(PreviewParams::kajita(COM_HEIGHT)).expect("the gains converge");
-    let groups = [StepGroup::Forward { count: STEPS, length: 0.2 }];
+    let groups = [StepGroup::Forward {
+        count: STEPS,
+        length: 0.2,
+    }];
     bencher.bench_local(|| {
         let steps = expand(divan::black_box(&groups), start());
         plan::plan(start(), [0.0, 0.0], &steps, timing(), &gains)
@@ -62,6 +80,8 @@ fn plan_20_steps(bencher: divan::Bencher) {
 /// The gains alone: the Riccati recursion and the 320 preview gains.
 #[divan::bench]
 fn preview_gains() {
-    divan::black_box(PreviewGains::new(PreviewParams::kajita(divan::black_box(COM_HEIGHT))))
-        .expect("the gains converge");
+    divan::black_box(PreviewGains::new(PreviewParams::kajita(divan::black_box(
+        COM_HEIGHT,
+    ))))
+    .expect("the gains converge");
 }

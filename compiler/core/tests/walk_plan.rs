@@ -60,7 +60,11 @@ fn preview_gains_match_the_riccati_solution_of_the_symplectic_pencil() {
         );
         for (i, expected) in case["state"].as_array().expect("G_x").iter().enumerate() {
             let expected = expected.as_f64().expect("a number");
-            assert!(close(gains.state[i], expected), "{name}: G_x[{i}] {} against {expected}", gains.state[i]);
+            assert!(
+                close(gains.state[i], expected),
+                "{name}: G_x[{i}] {} against {expected}",
+                gains.state[i]
+            );
         }
         let preview = case["preview"].as_array().expect("G_p");
         assert_eq!(preview.len(), gains.preview.len());
@@ -87,8 +91,16 @@ fn bad_preview_parameters_are_errors() {
 
 fn start() -> [Footprint; 2] {
     [
-        Footprint { x: 0.0, y: 0.095, yaw: 0.0 },
-        Footprint { x: 0.0, y: -0.095, yaw: 0.0 },
+        Footprint {
+            x: 0.0,
+            y: 0.095,
+            yaw: 0.0,
+        },
+        Footprint {
+            x: 0.0,
+            y: -0.095,
+            yaw: 0.0,
+        },
     ]
 }
 
@@ -112,39 +124,64 @@ fn walk(groups: &[StepGroup]) -> (PreviewGains, plan::WalkPlan) {
 #[test]
 fn the_planned_com_puts_the_cart_table_zmp_on_the_reference() {
     for groups in [
-        vec![StepGroup::Forward { count: 10, length: 0.2 }],
-        vec![StepGroup::Turn { angle: std::f64::consts::FRAC_PI_2, count: 4 }],
-        vec![StepGroup::Side { count: 5, distance: 0.1 }],
+        vec![StepGroup::Forward {
+            count: 10,
+            length: 0.2,
+        }],
+        vec![StepGroup::Turn {
+            angle: std::f64::consts::FRAC_PI_2,
+            count: 4,
+        }],
+        vec![StepGroup::Side {
+            count: 5,
+            distance: 0.1,
+        }],
     ] {
         let (gains, planned) = walk(&groups);
         let mut worst: f64 = 0.0;
         for (k, state) in planned.com.iter().enumerate() {
-            for axis in 0..2 {
-                let x = nalgebra::Vector3::from(state[axis]);
+            for (axis, axis_state) in state.iter().enumerate() {
+                let x = nalgebra::Vector3::from(*axis_state);
                 let error = (gains.zmp(&x) - planned.zmp[k][axis]).abs();
                 if k < START_TRANSIENT {
-                    assert!(error < START_ZMP_TOLERANCE, "{groups:?}: ZMP off by {error} m at the start");
+                    assert!(
+                        error < START_ZMP_TOLERANCE,
+                        "{groups:?}: ZMP off by {error} m at the start"
+                    );
                 } else {
                     worst = worst.max(error);
                 }
             }
         }
-        assert!(worst < ZMP_TRACKING_TOLERANCE, "{groups:?}: ZMP off by {worst} m");
+        assert!(
+            worst < ZMP_TRACKING_TOLERANCE,
+            "{groups:?}: ZMP off by {worst} m"
+        );
         // The CoM ends at rest over the feet's midpoint.
         let end = planned.com.last().expect("samples");
         let feet = planned.final_feet;
         let middle = [(feet[0].x + feet[1].x) / 2.0, (feet[0].y + feet[1].y) / 2.0];
         for axis in 0..2 {
             assert!((end[axis][0] - middle[axis]).abs() < ZMP_TRACKING_TOLERANCE);
-            assert!(end[axis][1].abs() < 0.02, "{groups:?}: CoM still moving at the end");
+            assert!(
+                end[axis][1].abs() < 0.02,
+                "{groups:?}: CoM still moving at the end"
+            );
         }
     }
 }
 
 #[test]
 fn the_schedule_spline_of_the_com_keeps_the_zmp_on_the_reference() {
-    let (gains, planned) = walk(&[StepGroup::Forward { count: 10, length: 0.2 }]);
-    let Generator::Spline { interpolation, knots } = swing::com_spline(&planned) else {
+    let (gains, planned) = walk(&[StepGroup::Forward {
+        count: 10,
+        length: 0.2,
+    }]);
+    let Generator::Spline {
+        interpolation,
+        knots,
+    } = swing::com_spline(&planned)
+    else {
         panic!("the CoM is a spline");
     };
     let times: Vec<f64> = knots.iter().map(|knot| knot.t).collect();
@@ -160,9 +197,9 @@ fn the_schedule_spline_of_the_com_keeps_the_zmp_on_the_reference() {
     let mut worst: f64 = 0.0;
     for (k, zmp) in planned.zmp.iter().enumerate().skip(START_TRANSIENT) {
         let t = k as f64 * planned.dt;
-        for axis in 0..2 {
+        for (axis, reference) in zmp.iter().enumerate() {
             let jet = spline.eval(axis, t);
-            let error = (jet.value - height * jet.d2 - zmp[axis]).abs();
+            let error = (jet.value - height * jet.d2 - reference).abs();
             worst = worst.max(error);
         }
     }
@@ -171,7 +208,10 @@ fn the_schedule_spline_of_the_com_keeps_the_zmp_on_the_reference() {
 
 #[test]
 fn forward_steps_alternate_and_land_ahead_of_the_other_foot() {
-    let (_, planned) = walk(&[StepGroup::Forward { count: 4, length: 0.2 }]);
+    let (_, planned) = walk(&[StepGroup::Forward {
+        count: 4,
+        length: 0.2,
+    }]);
     let feet: Vec<Foot> = planned.steps.iter().map(|s| s.foot).collect();
     assert_eq!(feet, [Foot::Right, Foot::Left, Foot::Right, Foot::Left]);
     for (i, step) in planned.steps.iter().enumerate() {
@@ -195,7 +235,10 @@ fn a_turn_in_four_steps_ends_with_both_feet_turned_by_the_angle() {
 
 #[test]
 fn side_steps_move_both_feet_by_the_distance() {
-    let (_, planned) = walk(&[StepGroup::Side { count: 5, distance: 0.1 }]);
+    let (_, planned) = walk(&[StepGroup::Side {
+        count: 5,
+        distance: 0.1,
+    }]);
     let [left, right] = planned.final_feet;
     assert!((left.y - 0.595).abs() < 1e-12, "left at {}", left.y);
     assert!((right.y - 0.405).abs() < 1e-12, "right at {}", right.y);
@@ -203,7 +246,10 @@ fn side_steps_move_both_feet_by_the_distance() {
 
 #[test]
 fn the_swing_starts_and_ends_at_rest_on_its_footprints() {
-    let (_, planned) = walk(&[StepGroup::Forward { count: 2, length: 0.2 }]);
+    let (_, planned) = walk(&[StepGroup::Forward {
+        count: 2,
+        length: 0.2,
+    }]);
     let step = planned.steps[0];
     let Generator::Expression { components } = swing::swing(&step, 0.0, 0.05) else {
         panic!("the swing is an expression");

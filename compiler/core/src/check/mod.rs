@@ -8,8 +8,8 @@ pub(crate) mod items;
 pub(crate) mod qualified;
 pub mod scope;
 mod timeline;
-pub mod walk;
 pub mod types;
+pub mod walk;
 
 use std::collections::HashMap;
 

@@ -24,9 +24,24 @@ pub const WALK_PROPERTIES: &[(&str, bool)] = &[
 /// The footstep groups `steps: [...]` takes: name, argument dimensions, how many are optional
 /// at the end, and the signature for help.
 pub const STEP_GROUPS: &[(&str, &[Dimension], usize, &str)] = &[
-    ("forward", &[Dimension::NONE, Dimension::LENGTH], 0, "forward(count, length)"),
-    ("turn", &[Dimension::ANGLE, Dimension::NONE], 0, "turn(angle, count)"),
-    ("side", &[Dimension::NONE, Dimension::LENGTH], 0, "side(count, distance)"),
+    (
+        "forward",
+        &[Dimension::NONE, Dimension::LENGTH],
+        0,
+        "forward(count, length)",
+    ),
+    (
+        "turn",
+        &[Dimension::ANGLE, Dimension::NONE],
+        0,
+        "turn(angle, count)",
+    ),
+    (
+        "side",
+        &[Dimension::NONE, Dimension::LENGTH],
+        0,
+        "side(count, distance)",
+    ),
     (
         "left",
         &[Dimension::LENGTH, Dimension::LENGTH, Dimension::ANGLE],
@@ -57,7 +72,9 @@ impl Checker<'_> {
             }
             seen.push((key, property.key.span));
             match key {
-                "feet" => self.name_pair(&property.value, "contact", |kind| kind == DeclKind::Contact),
+                "feet" => {
+                    self.name_pair(&property.value, "contact", |kind| kind == DeclKind::Contact)
+                }
                 "swing" => self.name_pair(&property.value, "placement task", |kind| {
                     kind == DeclKind::Task(Some(TaskKind::Placement))
                 }),
@@ -70,8 +87,10 @@ impl Checker<'_> {
                 }
                 "height" => self.walk_positive(&property.value, Dimension::LENGTH, key),
                 _ => {
-                    let known: Vec<String> =
-                        WALK_PROPERTIES.iter().map(|(name, _)| format!("`{name}`")).collect();
+                    let known: Vec<String> = WALK_PROPERTIES
+                        .iter()
+                        .map(|(name, _)| format!("`{name}`"))
+                        .collect();
                     self.problems.push(CheckError::UnknownProperty {
                         key: key.to_string(),
                         owner: "a walk",
@@ -130,7 +149,9 @@ impl Checker<'_> {
                 expected: format!("a pair `(left, right)` of {what}s"),
                 found: "something else".to_string(),
                 span: value.span,
-                help: Some(format!("write the left foot's {what}, then the right foot's")),
+                help: Some(format!(
+                    "write the left foot's {what}, then the right foot's"
+                )),
             }),
         }
     }

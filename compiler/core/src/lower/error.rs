@@ -184,11 +184,10 @@ pub enum LowerError {
         span: Span,
     },
     /// A footprint the leg cannot reach from the other foot.
-    #[error("footstep {step} lands {distance} from the other foot, beyond the legs' reach of {reach}")]
-    #[diagnostic(
-        code(E0531),
-        help("shorten the step, or split it into more steps")
+    #[error(
+        "footstep {step} lands {distance} from the other foot, beyond the legs' reach of {reach}"
     )]
+    #[diagnostic(code(E0531), help("shorten the step, or split it into more steps"))]
     FootprintOutOfReach {
         /// The footstep's number in the walk, from 1.
         step: usize,
@@ -204,7 +203,9 @@ pub enum LowerError {
     #[error("footstep {step} puts the {foot} foot {gap} beside the other, closer than {width}")]
     #[diagnostic(
         code(E0532),
-        help("keep the feet apart by three quarters of a sole's width or more, each on its own side")
+        help(
+            "keep the feet apart by three quarters of a sole's width or more, each on its own side"
+        )
     )]
     FeetOverlap {
         /// The footstep's number in the walk, from 1.
@@ -221,10 +222,7 @@ pub enum LowerError {
     },
     /// A support phase shorter than the model allows.
     #[error("`{what}` of {value} is shorter than {minimum}")]
-    #[diagnostic(
-        code(E0533),
-        help("give the step more time")
-    )]
+    #[diagnostic(code(E0533), help("give the step more time"))]
     StepTooShort {
         /// `single_support` or `double_support`.
         what: &'static str,
@@ -238,10 +236,7 @@ pub enum LowerError {
     },
     /// A walk that ends after the piece.
     #[error("the walk ends at {end}, after the piece's end at {horizon}")]
-    #[diagnostic(
-        code(E0534),
-        help("move `end` after the walk, or take fewer steps")
-    )]
+    #[diagnostic(code(E0534), help("move `end` after the walk, or take fewer steps"))]
     WalkPastEnd {
         /// When the walk ends.
         end: String,

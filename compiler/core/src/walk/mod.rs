@@ -77,7 +77,11 @@ pub fn expand(groups: &[StepGroup], start: [Footprint; 2]) -> Vec<Footstep> {
                 let centre = ((feet[0].x + feet[1].x) / 2.0, (feet[0].y + feet[1].y) / 2.0);
                 let heading = (feet[0].yaw + feet[1].yaw) / 2.0;
                 let pairs = count.div_ceil(2).max(1);
-                let lead = if angle >= 0.0 { Foot::Left } else { Foot::Right };
+                let lead = if angle >= 0.0 {
+                    Foot::Left
+                } else {
+                    Foot::Right
+                };
                 for k in 0..count {
                     let foot = if k % 2 == 0 { lead } else { lead.other() };
                     let yaw = heading + angle * (k / 2 + 1) as f64 / pairs as f64;
@@ -95,7 +99,11 @@ pub fn expand(groups: &[StepGroup], start: [Footprint; 2]) -> Vec<Footstep> {
                 }
             }
             StepGroup::Side { count, distance } => {
-                let lead = if distance >= 0.0 { Foot::Left } else { Foot::Right };
+                let lead = if distance >= 0.0 {
+                    Foot::Left
+                } else {
+                    Foot::Right
+                };
                 for _ in 0..count {
                     for foot in [lead, lead.other()] {
                         // The lead foot lands `width + |d|` from the other, the trail `width`.

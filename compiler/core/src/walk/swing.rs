@@ -88,7 +88,7 @@ pub fn com_spline(plan: &WalkPlan) -> Generator {
         })
         .collect();
     // The last sample ends the spline: it replaces a regular knot closer than half the spacing.
-    if last % every != 0 {
+    if !last.is_multiple_of(every) {
         if last % every < every / 2 {
             knots.pop();
         }

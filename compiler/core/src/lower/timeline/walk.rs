@@ -102,7 +102,11 @@ impl<'p> Lowerer<'p, '_> {
                     distance: at(1),
                 },
                 name => StepGroup::One(Footstep {
-                    foot: if name == "left" { Foot::Left } else { Foot::Right },
+                    foot: if name == "left" {
+                        Foot::Left
+                    } else {
+                        Foot::Right
+                    },
                     landing: Landing::Relative {
                         dx: at(0),
                         dy: at(1),
@@ -326,7 +330,10 @@ impl<'p> Lowerer<'p, '_> {
                 joint = model.joint(joint).parent;
             }
             let hip = *points.last()?;
-            let length: f64 = points.windows(2).map(|pair| (pair[1] - pair[0]).norm()).sum();
+            let length: f64 = points
+                .windows(2)
+                .map(|pair| (pair[1] - pair[0]).norm())
+                .sum();
             let height = hip.z - sole.z;
             if length <= height {
                 return None;
@@ -392,7 +399,10 @@ impl<'p> Lowerer<'p, '_> {
             return;
         };
         if let Some(decl) = self.tasks.get(task) {
-            if !matches!(decl.feature, Some(Feature::Placement { .. } | Feature::Com { .. })) {
+            if !matches!(
+                decl.feature,
+                Some(Feature::Placement { .. } | Feature::Com { .. })
+            ) {
                 return;
             }
         }
