@@ -10,6 +10,7 @@ pub mod scope;
 mod timeline;
 pub(crate) mod tolerance;
 pub mod types;
+pub mod walk;
 
 use std::collections::HashMap;
 
