@@ -308,12 +308,16 @@ impl<'p> Lowerer<'p, '_> {
                 for name in names {
                     // A contact still ramping in, or made at this instant, cannot start ramping
                     // out: the schedule would release a contact it does not hold yet.
-                    let making = state.transitions.iter().rev().find_map(|t| match &t.change {
-                        Change::MakeContact { contact } if *contact == name.name => {
-                            Some((t.start, t.end))
-                        }
-                        _ => None,
-                    });
+                    let making = state
+                        .transitions
+                        .iter()
+                        .rev()
+                        .find_map(|t| match &t.change {
+                            Change::MakeContact { contact } if *contact == name.name => {
+                                Some((t.start, t.end))
+                            }
+                            _ => None,
+                        });
                     if let Some((_, made)) = making.filter(|&(from, made)| {
                         state.contacts.contains_key(&name.name)
                             && (made > start + TIME_EPSILON || from >= start - TIME_EPSILON)
