@@ -1,6 +1,6 @@
 //! The whole chain on loaded inputs, as `sotc retarget` runs it: retarget every frame, measure,
 //! find where the robot stands at the start, write the piece and the report. No IO: the caller
-//! reads the inputs and writes [`Output::files`].
+//! reads the inputs and writes the files of [`Output::written`].
 
 use nalgebra::{DVector, Vector3};
 use serde_json::json;
