@@ -287,6 +287,22 @@ impl<'p> Lowerer<'p, '_> {
             }
             ActionKind::Release(names) => {
                 for name in names {
+                    if state
+                        .contacts
+                        .get(&name.name)
+                        .is_some_and(|&from| from >= start)
+                    {
+                        // Made at this very instant: there is nothing to release yet.
+                        self.report(LowerError::ContactState {
+                            name: name.name.clone(),
+                            state: "only being made",
+                            time: seconds(start),
+                            span: name.span,
+                            help: "release the contact after it is made, or remove this release"
+                                .to_string(),
+                        });
+                        continue;
+                    }
                     let Some(from) = state.contacts.remove(&name.name) else {
                         self.report(LowerError::ContactState {
                             name: name.name.clone(),
