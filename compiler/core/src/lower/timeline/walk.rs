@@ -25,6 +25,10 @@ const STEP_HEIGHT: f64 = 0.05;
 /// The longest release ramp of a lifting foot (s): its force goes to zero over the end of the
 /// double support, at most this long.
 const RELEASE_RAMP: f64 = 0.1;
+/// The longest make ramp of a landing foot (s): its share of the load comes in over the start
+/// of the double support, at most this long, as a `contact … over` does; a foot whose force
+/// bounds switch on at once at touch-down steps the legs' torques.
+const MAKE_RAMP: f64 = 0.1;
 /// The shortest single support (s): a swing faster than this asks the leg for more than
 /// humanoid actuators give (the flying foot's peak acceleration grows as `1/T²`).
 pub(super) const MIN_SINGLE_SUPPORT: f64 = 0.3;
@@ -356,6 +360,7 @@ impl<'p> Lowerer<'p, '_> {
         let com = swing::com_spline(planned);
         self.planned_follow(state, &input.com.name, start, com);
         let release = RELEASE_RAMP.min(input.double.0 / 2.0);
+        let make = MAKE_RAMP.min(input.double.0 / 2.0);
         for step in &planned.steps {
             let index = usize::from(step.foot == Foot::Right);
             let contact = &input.feet[index].name;
@@ -379,7 +384,7 @@ impl<'p> Lowerer<'p, '_> {
             state.contacts.insert(contact.clone(), land);
             state.transitions.push(Transition {
                 start: land,
-                end: land,
+                end: plan::round_time(land + make),
                 change: Change::MakeContact {
                     contact: contact.clone(),
                 },
