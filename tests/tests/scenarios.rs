@@ -360,3 +360,79 @@ fn an_arm_straight_at_the_side_and_stretched_forward_keeps_the_robot_on_its_feet
     println!("reach RMS {:.4} m, max {:.4} m", reach.rms, reach.max);
     assert!(reach.rms < 1e-2, "reach RMS error {} m", reach.rms);
 }
+
+/// The endurance figure's period (s): `period` of `tests/scenarios/endurance.sot`.
+const ENDURANCE_PERIOD: f64 = 2.5;
+/// Largest change of any coordinate of `q` (m or rad) between the first and the last minute of
+/// the endurance run, at the same point of the figure. FIXME(issue 14): measured 4.8e-3 rad, on
+/// `l_ankle_pitch` (`q[11]`), 530 s apart: a linear drift (7.9e-6 rad/s) of a sagittal mode
+/// that only the lowest (posture) level watches, the base pitching back by 2.6 mrad while
+/// `chest_pitch` and both ankles turn the other way, with every task error and the ZMP margin
+/// unchanged. The level's adaptive damping is not its cause (the same rate with the damping
+/// overridden). This bound guards the measured figure; the mechanism is not fixed.
+const ENDURANCE_DRIFT_MAX: f64 = 1e-2;
+/// How much smaller the ZMP margin of the last minute may be than the first's (m).
+const ENDURANCE_MARGIN_LOSS_MAX: f64 = 1e-3;
+
+#[test]
+fn ten_minutes_of_one_figure_end_as_well_as_they_start() {
+    let piece = compile("tests/scenarios/endurance.sot");
+    let run = run_piece(&piece, ControllerOptions::default());
+    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    let n = run.cycles.len();
+    assert_eq!(n, 120_000, "ten minutes of 5 ms cycles");
+    // The first minute after the fade-in, and the last minute, a whole number of figures apart.
+    let (first, last) = (cycle_at(&run, 10.0), cycle_at(&run, 540.0));
+    let shift = last - first;
+    let periods = (shift as f64 * 0.005) / ENDURANCE_PERIOD;
+    assert!(
+        (periods - periods.round()).abs() < 1e-9,
+        "{periods} figures apart"
+    );
+    let minute = cycle_at(&run, 60.0) - first;
+    let (mut drift, mut drift_at) = (0.0_f64, 0);
+    for i in first..first + minute {
+        let (a, b) = (&run.cycles[i].q, &run.cycles[i + shift].q);
+        for (k, (x, y)) in a.iter().zip(b.iter()).enumerate() {
+            if (x - y).abs() > drift {
+                (drift, drift_at) = ((x - y).abs(), k);
+            }
+        }
+    }
+    let margin_first = smallest_margin(&run, first, first + minute);
+    let margin_last = smallest_margin(&run, last, n);
+    let step = largest_torque_step(&run, 1, n);
+    let contact_solver = run
+        .summary
+        .faults
+        .iter()
+        .find(|(kind, _)| kind == "contact_solver")
+        .map_or(0, |(_, n)| *n);
+    println!(
+        "endurance: largest change of q between the first and the last minute {drift:.2e} \
+         (q[{drift_at}]); \
+         ZMP margin {:.1} mm then {:.1} mm; max |Δτ| {step:.3} N m; contact-solver cap hits \
+         {contact_solver}; torque saturations {}",
+        margin_first * 1e3,
+        margin_last * 1e3,
+        run.summary.torque_saturations
+    );
+    assert!(drift < ENDURANCE_DRIFT_MAX, "q drifted by {drift}");
+    assert!(margin_last >= ZMP_MARGIN_MIN, "ZMP margin {margin_last} m");
+    assert!(
+        margin_last >= margin_first - ENDURANCE_MARGIN_LOSS_MAX,
+        "the ZMP margin fell from {margin_first} m to {margin_last} m"
+    );
+    assert!(step < STD_TORQUE_STEP, "max |Δτ| {step} N m");
+    assert_eq!(contact_solver, 0, "contact-solver cap hits");
+    assert_eq!(run.summary.torque_saturations, 0);
+    assert_eq!(run.summary.torque_rate_violations, 0);
+    for task in &run.summary.judged {
+        assert_ne!(
+            task.within_tolerance,
+            Some(false),
+            "`{}` beyond tolerance",
+            task.name
+        );
+    }
+}
