@@ -174,7 +174,7 @@ impl Controller {
         let references = References::new(schedule, trajectories)?;
         let timeline = Timeline::new(schedule);
         let free_flyer = model.base() == BaseKind::FreeFlyer;
-        let phases = schedule
+        let mut phases = schedule
             .phases
             .iter()
             .enumerate()
@@ -189,7 +189,7 @@ impl Controller {
                     (options.task_damping, options.adaptive_damping),
                 )
             })
-            .collect::<Result<Vec<_>, _>>()?;
+            .collect::<Result<Vec<PhaseStack>, _>>()?;
         let actuated_v: Vec<usize> = (1..model.njoints())
             .filter(|&j| model.joints[j].kind != JointKind::FreeFlyer && model.joints[j].nv == 1)
             .map(|j| model.joints[j].idx_v)
@@ -209,6 +209,16 @@ impl Controller {
                     task_tolerances.push(task.tolerance);
                 }
             }
+        }
+        for slot in phases
+            .iter_mut()
+            .flat_map(|p| &mut p.levels)
+            .flat_map(|l| &mut l.tasks)
+        {
+            slot.task = task_names
+                .iter()
+                .position(|n| *n == slot.name)
+                .expect("every slot's task is in the schedule's phases");
         }
         let nv = model.nv;
         Ok(Controller {

@@ -18,11 +18,8 @@ pub(super) fn record(controller: &mut Controller, phase: usize, t: f64) {
         for level in &stack.levels {
             for slot in &level.tasks {
                 if slot.activation > 0.0 {
-                    if let Some(index) = controller.task_names.iter().position(|n| *n == slot.name)
-                    {
-                        controller.task_errors[index] = slot.space.error.norm();
-                        controller.task_measures[index] = slot.kernel.measures(&slot.space.error);
-                    }
+                    controller.task_errors[slot.task] = slot.space.error.norm();
+                    controller.task_measures[slot.task] = slot.kernel.measures(&slot.space.error);
                 }
             }
         }
@@ -97,11 +94,7 @@ pub(super) fn record(controller: &mut Controller, phase: usize, t: f64) {
             if let Some(schedule_level) = stack.schedule_level_of[level] {
                 for slot in &stack.levels[schedule_level].tasks {
                     if slot.activation > 0.0 {
-                        if let Some(index) =
-                            controller.task_names.iter().position(|n| *n == slot.name)
-                        {
-                            controller.task_gave_way[index] = true;
-                        }
+                        controller.task_gave_way[slot.task] = true;
                     }
                 }
             }

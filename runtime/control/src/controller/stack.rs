@@ -22,6 +22,9 @@ pub struct TaskSlot {
     pub name: String,
     /// Its instance index in the phase (for references and activations).
     pub instance: usize,
+    /// Its index in the controller's task list (`Controller::task_names`): where its errors and
+    /// measures go.
+    pub task: usize,
     /// The feature kernel.
     pub kernel: TaskKernel,
     /// The linearised feature.
@@ -146,6 +149,7 @@ impl PhaseStack {
                 tasks.push(TaskSlot {
                     name: task.name.clone(),
                     instance,
+                    task: usize::MAX,
                     space: kernel.new_space(nv),
                     sample: ReferenceSample::new(kernel.reference_dim()),
                     kernel,
