@@ -338,7 +338,7 @@ impl LimitBlock {
                     c[iv] = 1.0;
                     ((self.lower[k] - v[iv]) / dt, (self.upper[k] - v[iv]) / dt)
                 }
-                LimitQuantity::Torque => {
+                LimitQuantity::Torque | LimitQuantity::TorqueRate => {
                     // τ_i = M_i q̈ + b_i − G_i f (seed paper, eq. 1, actuated rows).
                     for j in 0..nv {
                         c[j] = mass[(iv, j)];
@@ -346,24 +346,17 @@ impl LimitBlock {
                     for j in 0..force_map.ncols() {
                         c[nv + j] = -force_map[(iv, j)];
                     }
-                    (self.lower[k] - bias[iv], self.upper[k] - bias[iv])
-                }
-                LimitQuantity::TorqueRate => {
-                    // τ_prev + δt lower ≤ M_i q̈ + b_i − G_i f ≤ τ_prev + δt upper (seed paper,
-                    // eq. 1, actuated rows); unbounded in the first cycle.
-                    for j in 0..nv {
-                        c[j] = mass[(iv, j)];
-                    }
-                    for j in 0..force_map.ncols() {
-                        c[nv + j] = -force_map[(iv, j)];
-                    }
-                    match tau_prev {
-                        Some(tau_prev) => (
-                            tau_prev[iv] + dt * self.lower[k] - bias[iv],
-                            tau_prev[iv] + dt * self.upper[k] - bias[iv],
+                    // A torque within its bounds; a torque rate as τ_prev + δt lower ≤ τ_i ≤
+                    // τ_prev + δt upper, unbounded in the first cycle.
+                    let (lower, upper) = match (&self.quantity, tau_prev) {
+                        (LimitQuantity::Torque, _) => (self.lower[k], self.upper[k]),
+                        (_, Some(tau_prev)) => (
+                            tau_prev[iv] + dt * self.lower[k],
+                            tau_prev[iv] + dt * self.upper[k],
                         ),
-                        None => (f64::NEG_INFINITY, f64::INFINITY),
-                    }
+                        (_, None) => (f64::NEG_INFINITY, f64::INFINITY),
+                    };
+                    (lower - bias[iv], upper - bias[iv])
                 }
                 LimitQuantity::Feature(bound) => {
                     let space = &bound.space;
