@@ -17,6 +17,15 @@ const TILT_MAX: f64 = 1e-2;
 /// Largest ratio of `max |Δτ|` around a transition to its steady-state value (issue 7).
 const TRANSITION_RATIO_MAX: f64 = 3.0;
 
+/// The simulator steps whose contact solver hit its iteration cap (the backend's faults).
+fn contact_solver_cap_hits(run: &Run) -> u64 {
+    run.summary
+        .faults
+        .iter()
+        .find(|(kind, _)| kind == "contact_solver")
+        .map_or(0, |(_, n)| *n)
+}
+
 /// Smallest ZMP margin to the inset support polygon over the cycles in `[from, to)` (m).
 fn smallest_margin(run: &Run, from: usize, to: usize) -> f64 {
     run.cycles[from..to]
@@ -340,12 +349,7 @@ fn an_arm_straight_at_the_side_and_stretched_forward_keeps_the_robot_on_its_feet
     );
     assert!(margin >= ZMP_MARGIN_MIN, "ZMP margin {margin} m");
     assert!(slip < SLIP_MAX, "foot slip {slip} m");
-    let contact_solver = run
-        .summary
-        .faults
-        .iter()
-        .find(|(kind, _)| kind == "contact_solver")
-        .map_or(0, |(_, n)| *n);
+    let contact_solver = contact_solver_cap_hits(&run);
     println!("contact-solver cap hits: {contact_solver}");
     assert!(
         contact_solver <= ARM_EXTREMES_CONTACT_CAP_HITS_MAX,
@@ -402,12 +406,7 @@ fn ten_minutes_of_one_figure_end_as_well_as_they_start() {
     let margin_first = smallest_margin(&run, first, first + minute);
     let margin_last = smallest_margin(&run, last, n);
     let step = largest_torque_step(&run, 1, n);
-    let contact_solver = run
-        .summary
-        .faults
-        .iter()
-        .find(|(kind, _)| kind == "contact_solver")
-        .map_or(0, |(_, n)| *n);
+    let contact_solver = contact_solver_cap_hits(&run);
     println!(
         "endurance: largest change of q between the first and the last minute {drift:.2e} \
          (q[{drift_at}]); \
