@@ -5,6 +5,16 @@
 
 use std::ops::Range;
 
+/// The keys a `[[target]]` of a mapping file may hold.
+const TARGET_KEYS: [&str; 6] = [
+    "frame",
+    "joint",
+    "role",
+    "position",
+    "orientation",
+    "offset",
+];
+
 use nalgebra::Vector3;
 use sot_model::model::{FrameId, Model};
 use toml_edit::{Document, Item, Value};
@@ -195,29 +205,12 @@ impl MappingSpec {
         for table in tables.iter() {
             let line = line_of(text, table.span());
             for (key, item) in table.iter() {
-                if ![
-                    "frame",
-                    "joint",
-                    "role",
-                    "position",
-                    "orientation",
-                    "offset",
-                ]
-                .contains(&key)
-                {
+                if !TARGET_KEYS.contains(&key) {
                     let place = item
                         .span()
                         .or_else(|| table.key(key).and_then(|k| k.span()));
                     let mut help = "a target holds `frame`, `joint` or `role`, `position`, `orientation` and `offset`".to_string();
-                    let known = [
-                        "frame",
-                        "joint",
-                        "role",
-                        "position",
-                        "orientation",
-                        "offset",
-                    ];
-                    if let Some(near) = sot_suggest::did_you_mean(key, known) {
+                    if let Some(near) = sot_suggest::did_you_mean(key, TARGET_KEYS) {
                         help = format!("did you mean `{near}`?");
                     }
                     return Err(error(
