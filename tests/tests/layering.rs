@@ -1,6 +1,7 @@
 //! The crate graph of `ARCHITECTURE.md`, checked against every crate's `Cargo.toml`: each crate
-//! depends on the crates its layer allows and on nothing else of the workspace, and the front
-//! end and the solver keep their short lists of outside dependencies.
+//! depends on the crates its layer allows and on nothing else of the workspace, the front end
+//! and the solver keep their short lists of outside dependencies, and packages that build their
+//! integration tests as one binary name every test file.
 
 use std::collections::BTreeSet;
 
@@ -154,4 +155,55 @@ fn the_urdf_crate_is_used_by_its_one_adapter_only() {
         vec![adapter.to_path_buf()],
         "urdf-rs used outside its adapter"
     );
+}
+
+/// A package that builds its integration tests as one binary (`autotests = false`, one
+/// `[[test]]` at `tests/main.rs`) must name every file of its `tests/` folder as a module there:
+/// Cargo no longer finds them itself, so a forgotten file would never run.
+#[test]
+fn every_test_file_of_a_one_binary_package_is_a_module_of_it() {
+    let root = workspace_root();
+    let mut checked = 0;
+    for manifest in files_ending_with(&root, "Cargo.toml") {
+        let text = std::fs::read_to_string(&manifest).expect("a readable manifest");
+        if !text.lines().any(|line| line.trim() == "autotests = false") {
+            continue;
+        }
+        let tests = manifest.parent().expect("a package folder").join("tests");
+        let main = std::fs::read_to_string(tests.join("main.rs")).unwrap_or_else(|error| {
+            panic!("`{}` has no tests/main.rs: {error}", manifest.display())
+        });
+        assert!(
+            text.contains("path = \"tests/main.rs\""),
+            "`{}` sets `autotests = false` but declares no `[[test]]` at tests/main.rs",
+            manifest.display()
+        );
+        for entry in std::fs::read_dir(&tests).expect("a tests folder") {
+            let path = entry.expect("a directory entry").path();
+            let Some(stem) = path
+                .extension()
+                .filter(|ext| *ext == "rs")
+                .and(path.file_stem())
+                .and_then(|stem| stem.to_str())
+            else {
+                continue;
+            };
+            if stem == "main" {
+                continue;
+            }
+            assert!(
+                main.lines()
+                    .any(|line| line.trim() == format!("mod {stem};")),
+                "`{}` is not a module of `{}`: add `mod {stem};` there, or it never runs",
+                path.strip_prefix(&root).unwrap_or(&path).display(),
+                tests
+                    .join("main.rs")
+                    .strip_prefix(&root)
+                    .unwrap_or(&path)
+                    .display()
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked >= 7, "only {checked} one-binary packages found");
 }

@@ -4,8 +4,8 @@
 //! uses a gaze task, a contact-force task ramped in, and distance, CoM, momentum and force
 //! limits.
 
+use crate::scenario_support;
 use sot_testkit::alloc as alloc_counter;
-mod scenario_support;
 
 use scenario_support::{humanoid, phased, posture, simulator, task};
 use sot_backend::{Backend, Command, RobotState};

@@ -6,8 +6,7 @@
 //! controller from being built or a run from going on.
 #![allow(non_snake_case)]
 
-#[path = "scenario_support/mod.rs"]
-mod scenario_support;
+use crate::scenario_support;
 
 use std::sync::atomic::AtomicBool;
 

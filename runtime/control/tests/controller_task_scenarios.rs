@@ -2,8 +2,7 @@
 //! waist (free-flyer base) orientation held at its initial value, and a right-hand position
 //! moving ±5 cm at 0.5 Hz from a bent-elbow posture.
 
-#[path = "scenario_support/mod.rs"]
-mod scenario_support;
+use crate::scenario_support;
 
 use nalgebra::Vector3;
 use scenario_support::{double_support, humanoid, posture, run_in_sim, task, with_frame};

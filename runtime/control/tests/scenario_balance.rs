@@ -2,7 +2,7 @@
 //! a ±5 cm lateral CoM sway at 0.5 Hz in double support, both from the SRDF's `half_sitting`
 //! posture (the straight-legged neutral posture is singular for the contact constraints).
 
-mod scenario_support;
+use crate::scenario_support;
 
 use nalgebra::Vector3;
 use scenario_support::{double_support, humanoid, posture, run_half_sitting, srdf_state, task};

@@ -2,7 +2,7 @@
 //! the humanoid in double support lifts a point 8 cm beyond its right palm (a derived frame)
 //! by 4 cm from wherever that point is when the task starts (`initial` plus a ramp).
 
-mod scenario_support;
+use crate::scenario_support;
 
 use nalgebra::DVector;
 use scenario_support::{double_support, humanoid, posture, task};

@@ -2,7 +2,7 @@
 //! closed form on a hand-made case, and the strict optimum, bit for bit, away from
 //! singularities (the controller's own stack).
 
-mod hqp_support;
+use crate::hqp_support;
 
 use hqp_support::fixture::controller_stack;
 use nalgebra::{DMatrix, DVector};

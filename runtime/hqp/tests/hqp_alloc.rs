@@ -2,8 +2,8 @@
 //! allocator around cold, warm (repaired ones among them), infeasible, capped and ill-posed
 //! solves.
 
+use crate::hqp_support;
 use sot_testkit::alloc as alloc_counter;
-mod hqp_support;
 
 use hqp_support::random::{humanoid_problem, random_problem, Rng};
 use sot_hqp::{Settings, Solver, Status};

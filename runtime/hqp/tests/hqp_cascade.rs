@@ -2,7 +2,7 @@
 //! thousands of seeded random problems: feasible and infeasible levels, rank-deficient rows,
 //! inequalities at every level, ties, and 1 to 8 levels.
 
-mod hqp_support;
+use crate::hqp_support;
 
 use hqp_support::cascade::{cascade, slack_norms, Reference};
 use hqp_support::random::{random_problem, Rng};

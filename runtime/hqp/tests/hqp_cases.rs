@@ -1,7 +1,7 @@
 //! Hand-made HQP cases with known answers, identities with other algorithms, optimality
 //! conditions, warm-start equivalence, statuses and diagnostics.
 
-mod hqp_support;
+use crate::hqp_support;
 
 use hqp_support::cascade::{cascade, slack_norms};
 use hqp_support::random::{humanoid_problem, random_problem, Rng};

@@ -11,7 +11,7 @@
 //! sign-constrained least-squares problem `min ½‖g + Rᵀν‖²`; the test asserts that the residual
 //! vanishes. (The cascade test checks the slacks, hence the feasibility of the optimal sets.)
 
-mod hqp_support;
+use crate::hqp_support;
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};

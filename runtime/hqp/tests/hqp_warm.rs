@@ -3,7 +3,7 @@
 //! cold optimum within a small iteration budget, using the remembered working sets; warm starts
 //! that need a repair reach it too.
 
-mod hqp_support;
+use crate::hqp_support;
 
 use hqp_support::fixture::controller_stack;
 use hqp_support::random::{humanoid_problem, Rng};

@@ -2,8 +2,8 @@
 //! (resolving `initial`, refitting splines), activation factors, contact force bounds and
 //! reference evaluation, counted by a counting global allocator over a whole piece.
 
+use crate::schedule_support;
 use sot_testkit::alloc as alloc_counter;
-mod schedule_support;
 
 use sot_schedule::eval::{ReferenceSample, References};
 use sot_schedule::sampled::Trajectories;

@@ -3,8 +3,6 @@
 //! spline knots that are such values. Frame values are checked against nalgebra's isometries,
 //! independently of the runtime's `Se3` and `log3`; the `step` law is checked too.
 
-mod schedule_support;
-
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use sot_model::spatial::Se3;
 use sot_schedule::eval::{ReferenceSample, References};

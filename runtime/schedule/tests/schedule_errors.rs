@@ -1,7 +1,7 @@
 //! The loader's typed errors on malformed schedules (each names its place), and the check of a
 //! schedule against the robot model the runtime loads.
 
-mod schedule_support;
+use crate::schedule_support;
 
 use serde_json::{json, Value};
 use sot_schedule::robot::content_hash;

@@ -2,7 +2,7 @@
 //! boundaries on the hand-written fixtures, offsets, moves between levels, and the derivatives of
 //! every generator kind in random schedules against finite differences.
 
-mod schedule_support;
+use crate::schedule_support;
 
 use schedule_support::no_frames;
 use sot_model::spatial::Se3;

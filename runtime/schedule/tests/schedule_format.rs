@@ -1,7 +1,7 @@
 //! The schedule's text form: deterministic serialisation, byte-identical round trips, shortest
 //! floats, and a loader that never panics on mutated text.
 
-mod schedule_support;
+use crate::schedule_support;
 
 use proptest::prelude::*;
 use serde_json::{json, Value};

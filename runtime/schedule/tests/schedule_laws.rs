@@ -2,7 +2,7 @@
 //! interpolation laws (derivatives against finite differences, smoothness at knots) and the CSV
 //! loader's errors.
 
-mod schedule_support;
+use crate::schedule_support;
 
 use sot_schedule::blend::{min_jerk_ramp, min_jerk_unit, Activation};
 use sot_schedule::jet::Jet;

@@ -1,8 +1,8 @@
 //! The simulator does not allocate per step: a counting global allocator watches the humanoid
 //! standing (servo), falling (many contacts, joint limits, events) and being logged.
 
+use crate::sim_support;
 use sot_testkit::alloc as alloc_counter;
-mod sim_support;
 
 use sim_support::humanoid_sim;
 use sot_backend::{Backend, Command, CommandMode, RobotState};

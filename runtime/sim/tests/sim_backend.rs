@@ -2,7 +2,7 @@
 //! position servo, seeded sensor noise, and the IMU and force sensors at rest; and the typed
 //! errors of building a simulator and setting its state.
 
-mod sim_support;
+use crate::sim_support;
 
 use nalgebra::DVector;
 use sim_support::test_model;

@@ -2,7 +2,7 @@
 //! slides with the analytic acceleration, a push accelerates a box against friction, and dry
 //! joint friction holds or releases a pendulum.
 
-mod sim_support;
+use crate::sim_support;
 
 use nalgebra::{DVector, UnitQuaternion, Vector3, Vector6};
 use sim_support::test_model;

@@ -1,7 +1,7 @@
 //! Simulator validation without contact: the free-fall parabola, a double pendulum against its
 //! closed-form equations of motion, and energy conservation to integrator accuracy.
 
-mod sim_support;
+use crate::sim_support;
 
 use nalgebra::{DVector, Matrix2, Vector2};
 use sim_support::test_model;

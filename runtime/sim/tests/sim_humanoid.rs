@@ -1,7 +1,7 @@
 //! The humanoid in the simulator: it falls with zero torque and is reported fallen, and it
 //! stands for 10 s held by a stiff joint servo about its initial posture, feet still.
 
-mod sim_support;
+use crate::sim_support;
 
 use sim_support::humanoid_sim;
 use sot_backend::{Backend, Command, CommandMode, FaultKind};
