@@ -913,6 +913,12 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/urdf_io.md"),
     },
     Code {
+        code: "urdf::lumped_inertia",
+        severity: Severity::Warning,
+        summary: "impossible link inertia inside a real body",
+        explanation: include_str!("codes/urdf_lumped_inertia.md"),
+    },
+    Code {
         code: "urdf::massless_link",
         severity: Severity::Warning,
         summary: "massless moving link",

@@ -1,4 +1,4 @@
-//! The public humanoids as their makers publish them (`models/public/`: Talos and Unitree G1
+//! The public humanoids as their makers publish them (`models/public/`: Talos, Unitree G1 and iCub
 //! from example-robot-data): the examples are compiled as `sotc run` compiles them and run in the
 //! simulator from their start state, and judged on what the simulator measured (its
 //! configuration, the ZMP from its contact forces), never on the controller's belief: no fall,
@@ -10,6 +10,7 @@ use nalgebra::Vector3;
 use scenario_support::{compile, cycle_at, frame_positions, largest_slip, run_piece, Piece, Run};
 use sot_control::controller::ControllerOptions;
 use sot_model::dynamics::{com, Data};
+use sot_tests::workspace_root;
 
 /// Largest horizontal displacement of a sole on the ground (m).
 const SLIP_MAX: f64 = 2e-3;
@@ -103,13 +104,14 @@ fn g1_as_published_stands_10_s_in_a_posture_given_in_the_piece() {
     stands(&piece, "g1 stand");
 }
 
-/// The sway, the squat and the reach of `examples/{robot}_moves.sot`, in the simulator's state.
-fn moves(robot: &str, hand: &str) {
+/// The sway, the squat and the reach of `examples/{robot}_moves.sot`, in the simulator's state:
+/// the piece's amplitudes in metres (Talos's and G1's pieces: ±5 cm, 8 cm and 30 cm).
+fn moves(robot: &str, hand: &str, (sway, squat_depth, reach_length): (f64, f64, f64)) {
     let piece = compile(&format!("examples/{robot}_moves.sot"));
     let run = stands(&piece, &format!("{robot} moves"));
     let c = com_track(&piece, &run);
     let at = |t: f64| cycle_at(&run, t);
-    // The sway: ±5 cm in y over the first 8 s.
+    // The sway in y over the first 8 s.
     let (lo, hi) = c[at(1.0)..at(8.0)]
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
@@ -122,32 +124,69 @@ fn moves(robot: &str, hand: &str) {
         (hi - y0) * 1e2
     );
     assert!(
-        hi - y0 > MOTION_SHARE_MIN * 0.05 && y0 - lo > MOTION_SHARE_MIN * 0.05,
+        hi - y0 > MOTION_SHARE_MIN * sway && y0 - lo > MOTION_SHARE_MIN * sway,
         "{robot}: the CoM swayed from {lo} to {hi} m around {y0} m"
     );
-    // The squat: 8 cm down from 9 s to 11 s, held to 12 s.
+    // The squat: down from 9 s to 11 s, held to 12 s.
     let squat = c[at(9.0)].z - c[at(11.9)].z;
     println!("{robot}: squat {:.1} cm", squat * 1e2);
     assert!(
-        squat > MOTION_SHARE_MIN * 0.08,
+        squat > MOTION_SHARE_MIN * squat_depth,
         "{robot}: squatted {squat} m"
     );
-    // The reach: the hand 30 cm forward from 15 s to 17 s, held to 18 s.
+    // The reach: the hand forward from 15 s to 17 s, held to 18 s.
     let hands = frame_positions(&piece.model, &run, &[hand]);
     let reach = hands[at(17.9)][0].x - hands[at(15.0)][0].x;
     println!("{robot}: hand reach {:.1} cm", reach * 1e2);
     assert!(
-        reach > MOTION_SHARE_MIN * 0.30,
+        reach > MOTION_SHARE_MIN * reach_length,
         "{robot}: the hand reached {reach} m"
     );
 }
 
 #[test]
 fn talos_sways_squats_and_reaches_without_a_fall() {
-    moves("talos", "arm_right_7_link");
+    moves("talos", "arm_right_7_link", (0.05, 0.08, 0.30));
 }
 
 #[test]
 fn g1_sways_squats_and_reaches_without_a_fall() {
-    moves("g1", "right_rubber_hand");
+    moves("g1", "right_rubber_hand", (0.05, 0.08, 0.30));
+}
+
+#[test]
+fn icub_as_published_stands_10_s() {
+    let piece = compile("examples/icub_stand.sot");
+    assert_eq!(piece.model.nv, 38, "iCub, 32 joints");
+    stands(&piece, "icub stand");
+}
+
+#[test]
+fn icub_sways_squats_and_reaches_without_a_fall() {
+    moves("icub", "r_hand", (0.03, 0.04, 0.12));
+}
+
+/// The copies in `models/public/` are byte for byte what their makers publish: each file's
+/// SHA-256 is the one `models/public/NOTICE.md` records from example-robot-data.
+#[test]
+fn the_public_descriptions_are_the_published_bytes() {
+    let public = workspace_root().join("models/public");
+    let notice = std::fs::read_to_string(public.join("NOTICE.md")).expect("NOTICE.md");
+    let mut checked = 0;
+    for line in notice.lines() {
+        let Some((hash, file)) = line.split_once("  ") else {
+            continue;
+        };
+        if hash.len() != 64 || !hash.chars().all(|c| c.is_ascii_hexdigit()) {
+            continue;
+        }
+        let bytes = std::fs::read(public.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert_eq!(
+            sot_schedule::robot::content_hash(&bytes),
+            hash,
+            "models/public/{file} differs from the published file NOTICE.md records"
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 6, "Talos (3 files), G1 and iCub (2 files)");
 }

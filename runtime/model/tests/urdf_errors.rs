@@ -120,21 +120,85 @@ fn non_finite_values_are_rejected() {
 
 #[test]
 fn impossible_inertias_are_rejected() {
-    let negative = robot(
-        r#"<link name="a"><inertial><mass value="1"/><inertia ixx="-1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#,
-    );
-    let e = error_of(&negative);
+    // `b` is moved by `j` and alone in its body, so the dynamics would see its inertia as is.
+    let moved = |inertia: &str| {
+        robot(&format!(
+            "{}\n<link name=\"b\"><inertial><mass value=\"1\"/><inertia {inertia}/></inertial></link>\n{}",
+            link("a"),
+            revolute("j", "a", "b")
+        ))
+    };
+    let e = error_of(&moved(
+        r#"ixx="-1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1""#,
+    ));
     assert!(
         e.to_string().contains("is not positive semi-definite"),
         "{e}"
     );
-    let triangle = robot(
-        r#"<link name="a"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="3"/></inertial></link>"#,
-    );
-    let e = error_of(&triangle);
+    let e = error_of(&moved(r#"ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="3""#));
     assert!(
         e.to_string().contains("breaks the triangle inequality"),
         "{e}"
+    );
+}
+
+/// A token inertia like the `base` links of Go1, B1, HyQ and ANYmal B (principal moments
+/// 3e-6, 0, 0: the triangle inequality fails) on a link welded to a real body.
+const TOKEN: &str = r#"<inertial><mass value="0.001"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="3e-6"/></inertial>"#;
+
+#[test]
+fn an_impossible_link_welded_into_a_real_body_loads_with_a_warning() {
+    let xml = robot(&format!(
+        "<link name=\"base\">{TOKEN}</link>\n{}\n<joint name=\"weld\" type=\"fixed\"><parent link=\"base\"/><child link=\"trunk\"/></joint>\n{}\n{}",
+        link("trunk"),
+        link("leg"),
+        revolute("hip", "trunk", "leg")
+    ));
+    let (model, warnings) =
+        Model::from_urdf_str(&xml, BaseKind::FreeFlyer).expect("loads strictly");
+    assert_eq!(model.nv, 7);
+    assert!(
+        warnings.iter().any(|w| matches!(
+            w,
+            ModelWarning::LumpedInertia { link, body: Some(body), .. } if link == "base" && body == "base"
+        )),
+        "{warnings:?}"
+    );
+    // The same token link moved by a joint of its own is an error: the dynamics would see it.
+    let alone = robot(&format!(
+        "{}\n<link name=\"camera\">{TOKEN}</link>\n{}",
+        link("trunk"),
+        revolute("pan", "trunk", "camera")
+    ));
+    assert!(matches!(
+        error_of(&alone),
+        ModelError::InvalidInertia { .. }
+    ));
+    // Welded to another impossible link, the lumped body is impossible too.
+    let both = robot(&format!(
+        "{}\n<link name=\"head\">{TOKEN}</link>\n<link name=\"camera\">{TOKEN}</link>\n{}\n<joint name=\"weld\" type=\"fixed\"><parent link=\"head\"/><child link=\"camera\"/></joint>",
+        link("trunk"),
+        revolute("pan", "trunk", "head")
+    ));
+    assert!(matches!(error_of(&both), ModelError::InvalidInertia { .. }));
+}
+
+#[test]
+fn an_impossible_link_fixed_to_the_world_loads_with_a_warning() {
+    let xml = robot(&format!(
+        "<link name=\"world\">{TOKEN}</link>\n{}\n{}",
+        link("arm"),
+        revolute("shoulder", "world", "arm")
+    ));
+    let (_, warnings) = Model::from_urdf_str(&xml, BaseKind::Fixed).expect("loads strictly");
+    let message = warnings
+        .iter()
+        .find(|w| matches!(w, ModelWarning::LumpedInertia { body: None, .. }))
+        .map(|w| w.to_string())
+        .expect("a lumped-inertia warning");
+    assert!(
+        message.contains("fixed to the world, so it never enters the dynamics"),
+        "{message}"
     );
 }
 
@@ -328,7 +392,9 @@ fn fixed_joints_are_merged_with_lumped_inertia_and_kept_as_frames() {
 #[test]
 fn lenient_loading_turns_impossible_inertias_and_massless_subtrees_into_warnings() {
     let xml = robot(&format!(
-        "<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"3\"/></inertial></link>\n<link name=\"b\"/>\n{}",
+        "{}\n<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"3\"/></inertial></link>\n<link name=\"b\"/>\n{}\n{}",
+        link("root"),
+        revolute("i", "root", "a"),
         revolute("j", "a", "b")
     ));
     assert!(matches!(error_of(&xml), ModelError::InvalidInertia { .. }));
@@ -337,10 +403,13 @@ fn lenient_loading_turns_impossible_inertias_and_massless_subtrees_into_warnings
         strictness: Strictness::Lenient,
     };
     let (model, warnings) = Model::from_urdf_str_with(&xml, &options).expect("loads leniently");
-    assert_eq!(model.nv, 1);
+    assert_eq!(model.nv, 2);
     let messages: Vec<String> = warnings.iter().map(|w| w.to_string()).collect();
-    assert!(messages[0]
-        .starts_with("accepted in lenient mode: link `a` has a physically impossible inertia"));
+    assert!(
+        messages.iter().any(|m| m
+            .starts_with("accepted in lenient mode: link `a` has a physically impossible inertia")),
+        "{messages:?}"
+    );
     assert!(messages
         .iter()
         .any(|m| m.contains("joint `j` moves a subtree with no inertia")));

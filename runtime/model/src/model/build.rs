@@ -13,6 +13,7 @@ use super::error::{ModelError, ModelWarning, Place};
 use super::frame::{Frame, FrameKind};
 use super::geometry::Geometry;
 use super::joint::{Joint, JointKind};
+use super::urdf::check_inertia;
 use super::{BaseKind, JointId, LoadOptions, Model, Strictness};
 
 /// Relative threshold below which a subtree's mass or inertia counts as absent.
@@ -41,15 +42,6 @@ pub(crate) fn build(
     options: &LoadOptions,
 ) -> Result<(Model, Vec<ModelWarning>), ModelError> {
     let base = options.base;
-    let mut accepted = Vec::new();
-    for link in &description.links {
-        if let Some(e) = &link.inertia_error {
-            match options.strictness {
-                Strictness::Strict => return Err(e.clone()),
-                Strictness::Lenient => accepted.push(ModelWarning::Accepted(Box::new(e.clone()))),
-            }
-        }
-    }
     let mut links = HashMap::new();
     for (i, link) in description.links.iter().enumerate() {
         if links.insert(link.name.as_str(), i).is_some() {
@@ -145,7 +137,7 @@ pub(crate) fn build(
         visuals: Vec::new(),
         limits: vec![None],
         dynamics: vec![(0.0, 0.0)],
-        warnings: accepted,
+        warnings: Vec::new(),
     };
 
     let root_has_floating_child = b
@@ -359,6 +351,53 @@ impl<'a> Builder<'a> {
         }
     }
 
+    /// Judges each link whose own inertia is impossible by the body it belongs to. The
+    /// dynamics sees bodies, the links welded by fixed joints lumped into one inertia: a link
+    /// fixed to the world never enters it, and a dummy link welded to a real one (a `base`
+    /// with a token inertia on a quadruped's trunk, a camera on a head) is harmless when the
+    /// lumped body is a real one. Both load with `ModelWarning::LumpedInertia`. An impossible
+    /// link alone in its body, or in an impossible body, stops a strict load as before.
+    fn check_link_inertias(&mut self, strictness: Strictness) -> Result<(), ModelError> {
+        for link in &self.description.links {
+            let Some(error) = &link.inertia_error else {
+                continue;
+            };
+            let body = self
+                .frames
+                .iter()
+                .find(|f| f.kind == FrameKind::Body && f.name == link.name)
+                .map(|f| f.joint)
+                .expect("every link was visited");
+            let links_in_body = self
+                .frames
+                .iter()
+                .filter(|f| f.kind == FrameKind::Body && f.joint == body)
+                .count();
+            let lumped = &self.joints[body.0].inertia;
+            let lumped_is_real = links_in_body > 1
+                && check_inertia(&link.name, lumped.mass, &lumped.inertia_com, &link.at).is_ok();
+            if body.0 == 0 || lumped_is_real {
+                self.warnings.push(ModelWarning::LumpedInertia {
+                    link: link.name.clone(),
+                    body: if body.0 == 0 {
+                        None
+                    } else {
+                        Some(self.joints[body.0].child_link.clone())
+                    },
+                    at: link.at.clone(),
+                });
+                continue;
+            }
+            match strictness {
+                Strictness::Strict => return Err(error.clone()),
+                Strictness::Lenient => self
+                    .warnings
+                    .push(ModelWarning::Accepted(Box::new(error.clone()))),
+            }
+        }
+        Ok(())
+    }
+
     fn finish(mut self, strictness: Strictness) -> Result<(Model, Vec<ModelWarning>), ModelError> {
         let njoints = self.joints.len();
         let (mut nq, mut nv) = (0, 0);
@@ -381,6 +420,7 @@ impl<'a> Builder<'a> {
         let nv_subtree: Vec<usize> = (0..njoints)
             .map(|i| (i..subtree_end[i]).map(|k| self.joints[k].nv).sum())
             .collect();
+        self.check_link_inertias(strictness)?;
         for e in self.check_subtree_masses(&parents) {
             match strictness {
                 Strictness::Strict => return Err(e),

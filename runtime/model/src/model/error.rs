@@ -303,6 +303,29 @@ pub enum ModelWarning {
         help("fix the URDF: the dynamics of this model may be wrong, and its mass matrix may be singular")
     )]
     Accepted(Box<ModelError>),
+    /// A link's own inertia is impossible, but the dynamics never sees it alone: the link is
+    /// fixed to the world (`body` is `None`), or welded by fixed joints into a body whose lumped
+    /// inertia is a real one (`body` names the link moved by that body's joint).
+    #[error(
+        "link `{link}` has a physically impossible inertia of its own, but it is {}{at}",
+        match body {
+            Some(body) => format!("fixed to `{body}`, and their lumped inertia is a real one"),
+            None => "fixed to the world, so it never enters the dynamics".to_string(),
+        }
+    )]
+    #[diagnostic(
+        code(urdf::lumped_inertia),
+        severity(Warning),
+        help("fix the link's `<inertia>` if it is a real body; a placeholder link can keep it")
+    )]
+    LumpedInertia {
+        /// The link.
+        link: String,
+        /// The link moved by the joint of the body it is welded into, or `None` for the world.
+        body: Option<String>,
+        /// The link element.
+        at: Place,
+    },
     /// A revolute or prismatic joint has no `<limit>`; its range is taken as unbounded.
     #[error(
         "joint `{joint}` has no `<limit>`, so its position, velocity and effort are unbounded{at}"
@@ -376,6 +399,7 @@ impl ModelWarning {
         match &mut self {
             ModelWarning::Accepted(error) => **error = (**error).clone().in_file(file),
             ModelWarning::MissingLimit { at, .. }
+            | ModelWarning::LumpedInertia { at, .. }
             | ModelWarning::ZeroRange { at, .. }
             | ModelWarning::MasslessLink { at, .. }
             | ModelWarning::MimicIndependent { at, .. } => at.file = Some(file.to_string()),

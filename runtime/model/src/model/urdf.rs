@@ -313,7 +313,12 @@ const INERTIA_FLOOR: f64 = 1e-6;
 /// Checks that a rotational inertia is positive semi-definite and meets the triangle
 /// inequality of its principal moments, to [`INERTIA_TOLERANCE`] of its largest moment (or of
 /// `mass · INERTIA_FLOOR` for a point mass).
-fn check_inertia(link: &str, mass: f64, I: &Matrix3<f64>, at: &Place) -> Result<(), ModelError> {
+pub(super) fn check_inertia(
+    link: &str,
+    mass: f64,
+    I: &Matrix3<f64>,
+    at: &Place,
+) -> Result<(), ModelError> {
     let eig = SymmetricEigen::new(*I).eigenvalues;
     let scale = eig
         .abs()
