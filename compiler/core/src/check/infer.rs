@@ -77,7 +77,9 @@ impl Checker<'_> {
                 }
             }
             ExprKind::Size(parts) => {
-                let value = self.tuple(parts);
+                // A size is an extent (a sole's length and width): each part positive, wherever
+                // the size is written (`size:` itself, or a `let` that a stdlib contact uses).
+                let value = self.tuple_checked(parts, true);
                 match value.ty {
                     Ty::Vector(dimension, count) => Value::of(Ty::Size(dimension, count)),
                     other => Value::of(other),
@@ -243,9 +245,17 @@ impl Checker<'_> {
     }
 
     fn tuple(&mut self, items: &[Expr]) -> Value {
+        self.tuple_checked(items, false)
+    }
+
+    /// [`Self::tuple`], reporting each constant item that is not positive when `positive`.
+    fn tuple_checked(&mut self, items: &[Expr], positive: bool) -> Value {
         let mut dimension = None;
         for item in items {
             let value = self.infer(item);
+            if positive {
+                self.positive(&value, item.span, "a size's dimension", "13 cm", false);
+            }
             match value.ty {
                 Ty::Quantity(found) => match dimension {
                     None => dimension = Some((found, item.span)),
