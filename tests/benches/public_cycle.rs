@@ -1,8 +1,9 @@
-//! The full control cycle (dynamics, task evaluation, HQP) on Talos as published, reduced
-//! (nv = 38) and full (nv = 50), beside the project's humanoid (humanoid30, nv = 36), each
-//! standing in double support on the standard balance stack (`examples/talos_stand.sot`,
-//! `tests/scenarios/talos_full_stand.sot`, `examples/sway.sot`), compiled as `sotc run`
-//! compiles them. The states are the simulator's from `t` = 2 s on, reached by running the
+//! The full control cycle (dynamics, task evaluation, HQP) on the public robots as published:
+//! Talos reduced (nv = 38) and full (nv = 50), Unitree G1 (nv = 35) and iCub (nv = 38), beside
+//! the project's humanoid (humanoid30, nv = 36), each standing in double support on the
+//! standard balance stack (`examples/talos_stand.sot`, `tests/scenarios/talos_full_stand.sot`,
+//! `examples/g1_stand.sot`, `examples/icub_stand.sot`, `examples/sway.sot`), compiled as
+//! `sotc run` compiles them. The states are the simulator's from `t` = 2 s on, reached by running the
 //! piece from its start state.
 //!
 //! Prints the median and p99 of 500 cycles for each robot before the benchmarks themselves.
@@ -23,10 +24,12 @@ const FROM: f64 = 2.0;
 const RECORDED: usize = 32;
 
 /// The pieces benchmarked: (label, piece).
-const PIECES: [(&str, &str); 3] = [
+const PIECES: [(&str, &str); 5] = [
     ("humanoid30", "examples/sway.sot"),
     ("talos reduced", "examples/talos_stand.sot"),
     ("talos full", "tests/scenarios/talos_full_stand.sot"),
+    ("g1", "examples/g1_stand.sot"),
+    ("icub", "examples/icub_stand.sot"),
 ];
 
 /// A measured state: time, `q`, `v`.

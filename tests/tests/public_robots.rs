@@ -7,7 +7,9 @@
 mod scenario_support;
 
 use nalgebra::Vector3;
-use scenario_support::{compile, cycle_at, frame_positions, largest_slip, run_piece, Piece, Run};
+use scenario_support::{
+    compile, cycle_at, frame_positions, largest_slip, largest_torque_step, run_piece, Piece, Run,
+};
 use sot_control::controller::ControllerOptions;
 use sot_model::dynamics::{com, Data};
 use sot_tests::workspace_root;
@@ -16,6 +18,11 @@ use sot_tests::workspace_root;
 const SLIP_MAX: f64 = 2e-3;
 /// Fraction of an asked motion (sway, squat, reach) the simulated robot must at least make.
 const MOTION_SHARE_MIN: f64 = 0.8;
+/// The largest torque step between two cycles of a moves piece (N m). Talos's torso met its
+/// pitch limit in one cycle during the squat (162 N m) before the joint limits' velocity
+/// damper; what is left is Talos's 49 N m when `sway_com follows initial over 1 s` switches
+/// its reference in one cycle at 8 s.
+const TORQUE_STEP_MAX: f64 = 60.0;
 
 /// The frames of the first phase's contacts: the soles.
 fn soles(piece: &Piece) -> Vec<String> {
@@ -133,6 +140,12 @@ fn moves(robot: &str, hand: &str, (sway, squat_depth, reach_length): (f64, f64, 
     assert!(
         squat > MOTION_SHARE_MIN * squat_depth,
         "{robot}: squatted {squat} m"
+    );
+    let step = largest_torque_step(&run, 0, run.cycles.len());
+    println!("{robot}: max |Δτ| {step:.2} N m");
+    assert!(
+        step < TORQUE_STEP_MAX,
+        "{robot}: the torques jumped by {step} N m between two cycles"
     );
     // The reach: the hand forward from 15 s to 17 s, held to 18 s.
     let hands = frame_positions(&piece.model, &run, &[hand]);

@@ -22,6 +22,13 @@ const SLIP_MAX: f64 = 2e-3;
 const TOUCH_DOWN_READ: f64 = 0.005;
 /// How far outside the support polygon the ZMP may be (m): rounding, the ZMP on its edge.
 const ZMP_EDGE: f64 = 1e-6;
+/// The smallest ZMP margin a walk keeps inside the soles, in the simulator's state (m). Before
+/// the joint limits' velocity damper, `examples/walk.sot` met its chest-pitch limit in one cycle
+/// and the ZMP touched the edge (0.0 mm); every walk now keeps more than 2 cm.
+const ZMP_MARGIN_MIN: f64 = 0.01;
+/// The largest torque step between two cycles anywhere in a walk (N m); it was 88 N m in
+/// `examples/walk.sot` when the chest pitch hit its limit, and is about 10 N m now.
+const TORQUE_STEP_MAX: f64 = 15.0;
 /// The window around a touch-down or lift-off in which `max |Δτ|` is taken (s).
 const EVENT_WINDOW: f64 = 0.05;
 
@@ -203,6 +210,15 @@ fn judge(path: &str, expected_steps: usize) {
         margin > -ZMP_EDGE,
         "{path}: the ZMP left the support polygon by {} m",
         -margin
+    );
+    assert!(
+        margin > ZMP_MARGIN_MIN,
+        "{path}: the ZMP came within {margin} m of the support polygon's edge"
+    );
+    let overall = largest_torque_step(&run, 0, n);
+    assert!(
+        overall < TORQUE_STEP_MAX,
+        "{path}: the torques jumped by {overall} N m between two cycles"
     );
 }
 

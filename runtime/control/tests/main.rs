@@ -9,6 +9,7 @@ mod controller_alloc;
 mod controller_feature_rows;
 mod controller_features;
 mod controller_task_scenarios;
+mod joint_limits;
 mod scenario_balance;
 mod schedule_sim;
 mod tasks_kinematics;

@@ -1,5 +1,5 @@
 //! Limits as inequality rows: joint positions through the one-step Taylor inequality (seed
-//! paper, eq. 8), velocities over one period, torques and torque rates through the actuated
+//! paper, eq. 8) with a velocity damper near the limit, velocities over one period, torques and torque rates through the actuated
 //! dynamics rows, and features (a task kernel's value) through the same Taylor inequality.
 
 use nalgebra::{DMatrix, DVector, Matrix6xX};
@@ -20,6 +20,34 @@ use super::error::ControllerError;
 /// a violation (N m): the HQP meets an inequality up to its own tolerances, about 1e-9 of the
 /// rows' scale, and the torques of a humanoid reach 1e2 N m, so 1e-6 N m is round-off only.
 pub const TORQUE_RATE_TOLERANCE: f64 = 1e-6;
+
+/// The rate (1/s) at which a joint may close the distance to a position limit: its next
+/// velocity towards the limit is at most this times the distance left (a velocity damper, as
+/// Faverjon and Tournassoud's and Kanoun's). A joint then slows down over about 1/rate = 0.1 s
+/// as it nears its limit instead of stopping within one cycle, which the one-step Taylor
+/// bound alone asks for: a joint reaching its limit at 0.2 rad/s needed about 50 rad/s² for one
+/// cycle, and the torques jumped by 160 N m on Talos's torso (`examples/talos_moves.sot`).
+pub const JOINT_LIMIT_APPROACH_RATE: f64 = 10.0;
+
+/// Bounds on a joint's `q̈` that keep its position within `[lower, upper]`, at position `q`,
+/// velocity `v` and period `dt`: the one-step Taylor inequality `lower ≤ q + δt q̇ + ½ δt² q̈ ≤
+/// upper` (seed paper, eq. 8), tightened by the velocity damper `λ (lower − q) ≤ q̇ + δt q̈ ≤
+/// λ (upper − q)` with `λ` = [`JOINT_LIMIT_APPROACH_RATE`]. Where the two disagree (a joint
+/// rushing at its limit, or already past it) the Taylor bounds alone are kept: they are the
+/// guarantee, the damper only smooths the approach.
+pub fn position_bounds(lower: f64, upper: f64, q: f64, v: f64, dt: f64) -> (f64, f64) {
+    let s = 2.0 / (dt * dt);
+    let predicted = q + dt * v;
+    let taylor = ((lower - predicted) * s, (upper - predicted) * s);
+    let rate = JOINT_LIMIT_APPROACH_RATE;
+    let damper = ((rate * (lower - q) - v) / dt, (rate * (upper - q) - v) / dt);
+    let both = (taylor.0.max(damper.0), taylor.1.min(damper.1));
+    if both.0 <= both.1 {
+        both
+    } else {
+        taylor
+    }
+}
 
 /// The quantity a limit bounds.
 #[derive(Debug, Clone)]
@@ -324,14 +352,8 @@ impl LimitBlock {
             };
             let (lower, upper) = match &self.quantity {
                 LimitQuantity::Position => {
-                    // lower ≤ q + δt q̇ + ½ δt² q̈ ≤ upper (seed paper, eq. 8), scaled by 2/δt².
                     c[iv] = 1.0;
-                    let s = 2.0 / (dt * dt);
-                    let predicted = q[iq] + dt * v[iv];
-                    (
-                        (self.lower[k] - predicted) * s,
-                        (self.upper[k] - predicted) * s,
-                    )
+                    position_bounds(self.lower[k], self.upper[k], q[iq], v[iv], dt)
                 }
                 LimitQuantity::Velocity => {
                     // lower ≤ q̇ + δt q̈ ≤ upper, scaled by 1/δt.
