@@ -37,6 +37,11 @@ pub const INTERRUPTED: u8 = 130;
 /// (1) and usage errors (2), so a script tells "the piece regressed" from "it did not run".
 pub const CHECK_FAILED: u8 = 3;
 
+/// The exit status of a run that the robot ended before the piece's end: the link went silent,
+/// the bridge is gone or the robot stopped itself. The log so far and both summaries are
+/// written, and `stopped_by_backend` says why; a script tells it from a run that completed.
+pub const STOPPED_BY_BACKEND: u8 = 4;
+
 /// Parses a length such as `1cm`, `1 cm`, `10mm` or `0.01m` into metres.
 fn parse_length(text: &str) -> Result<f64, String> {
     let text = text.trim();
@@ -197,6 +202,12 @@ pub fn run(args: Args) -> ExitCode {
                     summary.duration, summary.cycles
                 );
                 ExitCode::from(INTERRUPTED)
+            } else if let Some(reason) = &summary.stopped_by_backend {
+                eprintln!(
+                    "the robot ended the run at {:.3} s ({reason}); the log holds the {} cycles run so far",
+                    summary.duration, summary.cycles
+                );
+                ExitCode::from(STOPPED_BY_BACKEND)
             } else if verdict.is_some_and(|v| !v.passed) {
                 ExitCode::from(CHECK_FAILED)
             } else {

@@ -32,6 +32,9 @@ const PERIOD: f64 = 0.005;
 /// Lockstep wait for a command (s): also the longest a dead controller goes unnoticed.
 const COMMAND_TIMEOUT: f64 = 0.2;
 
+/// The exit status of a run the robot ended early (`STOPPED_BY_BACKEND` in `compiler/cli/src/run.rs`).
+const STOPPED_BY_BACKEND: i32 = 4;
+
 fn python() -> String {
     std::env::var("SOT_PYTHON").unwrap_or_else(|_| "python3".into())
 }
@@ -323,4 +326,73 @@ fn ten_percent_loss_and_5_ms_latency_are_counted_and_survived() {
         link["round_trip_median_us"].as_f64().unwrap() > 5000.0,
         "the 5 ms latency shows in the round trip: {link:#}"
     );
+}
+
+#[test]
+fn a_killed_bridge_ends_the_run_with_its_log_and_both_summaries() {
+    let dir = scratch("bridge-killed");
+    let mut bridge = Bridge::start(&dir, &[]);
+    let out = dir.join("run");
+    let controller = sotc("examples/sway.sot", bridge.port, &out, &[])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("sotc starts");
+    bridge.wait_for("bridge: session started", RUN_TIMEOUT);
+    let deadline = Instant::now() + RUN_TIMEOUT;
+    while std::fs::read_to_string(dir.join("plant.csv"))
+        .map(|t| t.lines().count())
+        .unwrap_or(0)
+        < 200
+    {
+        assert!(Instant::now() < deadline, "the run did not progress");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // The robot side dies without a word, in the middle of the piece.
+    bridge.child.kill().expect("SIGKILL");
+    let _ = bridge.child.wait();
+    let killed_at = Instant::now();
+    let output = controller.wait_with_output().expect("sotc ends");
+    let waited = killed_at.elapsed();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    println!(
+        "sotc ended {waited:?} after the bridge: {:?}\n{stdout}\n{stderr}",
+        output.status
+    );
+    assert_eq!(
+        output.status.code(),
+        Some(STOPPED_BY_BACKEND),
+        "a run the robot ended early is not a success"
+    );
+    assert!(
+        stderr.contains("the robot ended the run at"),
+        "sotc says so: {stderr}"
+    );
+    // The link's state timeout (1 s) bounds how long the controller waits for a dead robot.
+    assert!(
+        waited < Duration::from_secs(5),
+        "sotc noticed the dead robot after {waited:?}"
+    );
+    // Nothing is lost: the log of every cycle run so far and both summaries are on disk, and
+    // they say why the run ended.
+    let log = std::fs::read_to_string(out.join("log.csv")).expect("the run's log");
+    assert!(
+        log.lines().count() > 150,
+        "{} log lines",
+        log.lines().count()
+    );
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("summary.json")).expect("the run's summary"),
+    )
+    .expect("JSON");
+    let reason = summary["stopped_by_backend"]
+        .as_str()
+        .unwrap_or_else(|| panic!("no `stopped_by_backend`: {summary:#}"));
+    assert!(
+        reason.contains("gone") || reason.contains("no state"),
+        "the summary says the robot went away: {reason}"
+    );
+    let text = std::fs::read_to_string(out.join("summary.txt")).expect("the text summary");
+    assert!(text.contains(reason), "{text}");
 }
