@@ -396,3 +396,57 @@ fn a_killed_bridge_ends_the_run_with_its_log_and_both_summaries() {
     let text = std::fs::read_to_string(out.join("summary.txt")).expect("the text summary");
     assert!(text.contains(reason), "{text}");
 }
+
+#[test]
+fn datagrams_from_a_stranger_are_counted_by_the_robot_and_never_applied() {
+    let dir = scratch("stranger");
+    let bridge = Bridge::start(&dir, &[]);
+    let out = dir.join("run");
+    let mut controller = sotc("examples/sway.sot", bridge.port, &out, &["--duration", "2"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("sotc starts");
+    bridge.wait_for("bridge: session started", RUN_TIMEOUT);
+    // Another host's socket sends, mid-session, seeded garbage of every length and datagrams
+    // that look like the protocol's (its magic and version, a command's kind) but belong to
+    // no session of this robot.
+    let stranger = UdpSocket::bind("127.0.0.1:0").expect("a socket");
+    let target = format!("127.0.0.1:{}", bridge.port);
+    let mut seed: u64 = 0x5eed;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    let mut sent = 0u64;
+    for k in 0..120 {
+        let mut datagram: Vec<u8> = (0..(next() % 300) as usize).map(|_| next() as u8).collect();
+        if k % 3 == 0 {
+            let mut header = b"SOTB".to_vec();
+            header.extend_from_slice(&1u16.to_le_bytes());
+            header.push(3);
+            header.push(0);
+            header.extend_from_slice(&next().to_le_bytes());
+            datagram.splice(0..0, header);
+        }
+        stranger.send_to(&datagram, &target).expect("sent");
+        sent += 1;
+        // A burst of ten per millisecond: in lockstep the 2 s piece may take well under 2 s
+        // of wall time, and the robot reads no more once the session has ended.
+        if k % 10 == 9 {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
+    let status = controller.wait().expect("sotc ends");
+    let (plant, output) = bridge.finish();
+    assert!(status.success(), "sotc failed; bridge:\n{output}");
+    assert_eq!(plant["reason"], "clean_stop", "{plant:#}");
+    assert_eq!(plant["fell"], false, "{plant:#}");
+    let foreign = plant["rejected"]["foreign"].as_u64().unwrap_or(0);
+    assert_eq!(
+        foreign, sent,
+        "every stranger's datagram is counted: {plant:#}"
+    );
+}
