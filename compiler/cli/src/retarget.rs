@@ -1,4 +1,4 @@
-//! `sotc retarget`: from a motion capture (BVH) to a piece: reads the capture, the robot and the
+//! `sotc retarget`: from a motion capture (BVH, C3D or marker CSV) to a piece: reads the capture, the robot and the
 //! mapping, retargets every frame through `sot-retarget`, and writes `dance.sot`, its CSV
 //! trajectories and `retarget.json` into the output directory, with a summary on stdout.
 //!
@@ -22,7 +22,7 @@ use crate::progress::Progress;
 /// Arguments of `sotc retarget`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The capture: a BVH file.
+    /// The capture: a BVH file, a C3D file (`.c3d`) or a marker CSV file (`.csv`).
     capture: PathBuf,
     /// The robot's URDF.
     #[arg(long)]
@@ -33,14 +33,15 @@ pub struct Args {
     /// The SRDF state the piece starts in (`half_sitting`).
     #[arg(long, requires = "srdf")]
     start: Option<String>,
-    /// A mapping file (TOML, `docs/retarget.md`); without it the robot's built-in mapping.
+    /// A mapping file (TOML, `docs/retarget.md`); without it the robot's built-in mapping (a
+    /// marker capture needs one).
     #[arg(long, value_name = "FILE.toml")]
     map: Option<PathBuf>,
     /// The output directory.
     #[arg(short = 'o', long = "output", value_name = "DIR")]
     output: PathBuf,
     /// The capture's length unit, instead of detecting it.
-    #[arg(long, value_parser = ["m", "cm", "in"])]
+    #[arg(long, value_parser = ["m", "mm", "cm", "in"])]
     unit: Option<String>,
     /// The capture's up axis, instead of detecting it.
     #[arg(long, value_parser = ["y", "z"])]
@@ -72,19 +73,62 @@ fn input(error: impl std::fmt::Display) -> Failure {
 
 fn retarget(args: &Args) -> Result<(), Failure> {
     let shown = args.capture.display().to_string();
-    let text = std::fs::read(&args.capture)
+    let bytes = std::fs::read(&args.capture)
         .map_err(|e| (2, format!("error: cannot read `{shown}`: {e}")))?;
-    let text = String::from_utf8(text).map_err(|e| {
-        input(format!(
-            "{shown}: the capture is not UTF-8 text (byte {})\nhelp: give a BVH text file",
-            e.utf8_error().valid_up_to()
-        ))
-    })?;
     let options = CaptureOptions {
         unit: args.unit.as_deref().and_then(LengthUnit::parse),
         up: args.up.as_deref().and_then(UpAxis::parse),
     };
-    let mut capture = Capture::from_bvh(&text, &shown, &options).map_err(input)?;
+    let (model, _) = Model::from_urdf_file(&args.robot, BaseKind::FreeFlyer).map_err(input)?;
+    let read_map = |path: &PathBuf| -> Result<MappingSpec, Failure> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| (2, format!("error: cannot read `{file}`: {e}")))?;
+        MappingSpec::parse(&text, &file).map_err(input)
+    };
+    let extension = args
+        .capture
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let marker_file = matches!(extension.as_deref(), Some("c3d") | Some("csv"));
+    let mut filled = Vec::new();
+    let (mut capture, mapping) = if marker_file {
+        let markers = if extension.as_deref() == Some("c3d") {
+            sot_retarget::c3d::read(&bytes, &shown).map_err(input)?
+        } else {
+            let text = String::from_utf8(bytes).map_err(|e| {
+                input(format!(
+                    "{shown}: the marker CSV is not UTF-8 text (byte {})\nhelp: give a CSV text file",
+                    e.utf8_error().valid_up_to()
+                ))
+            })?;
+            sot_retarget::marker_csv::read(&text, &shown).map_err(input)?
+        };
+        let Some(map) = &args.map else {
+            return Err(input(format!(
+                "{shown}: a marker capture needs a mapping of its markers onto the robot\nhelp: pass `--map markers.toml` with `marker = \"...\"` targets (`docs/retarget.md`)"
+            )));
+        };
+        let spec = read_map(map)?;
+        let made =
+            sot_retarget::markers::capture(&spec, &model, &markers, &options).map_err(input)?;
+        filled = made.filled;
+        (made.capture, made.mapping)
+    } else {
+        let text = String::from_utf8(bytes).map_err(|e| {
+            input(format!(
+                "{shown}: the capture is not UTF-8 text (byte {})\nhelp: give a BVH text file, a C3D file or a marker CSV file",
+                e.utf8_error().valid_up_to()
+            ))
+        })?;
+        let capture = Capture::from_bvh(&text, &shown, &options).map_err(input)?;
+        let spec = match &args.map {
+            Some(path) => read_map(path)?,
+            None => MappingSpec::built_in(&model.name).map_err(input)?,
+        };
+        let mapping = spec.resolve(&model, &capture).map_err(input)?;
+        (capture, mapping)
+    };
     if args.from.is_some() || args.to.is_some() {
         capture.window(args.from, args.to).map_err(|reason| {
             input(format!(
@@ -92,17 +136,6 @@ fn retarget(args: &Args) -> Result<(), Failure> {
             ))
         })?;
     }
-    let (model, _) = Model::from_urdf_file(&args.robot, BaseKind::FreeFlyer).map_err(input)?;
-    let spec = match &args.map {
-        Some(path) => {
-            let file = path.display().to_string();
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| (2, format!("error: cannot read `{file}`: {e}")))?;
-            MappingSpec::parse(&text, &file).map_err(input)?
-        }
-        None => MappingSpec::built_in(&model.name).map_err(input)?,
-    };
-    let mapping = spec.resolve(&model, &capture).map_err(input)?;
     let q_start = start_posture(&model, args)?;
 
     let robot = RobotPaths {
@@ -131,6 +164,13 @@ fn retarget(args: &Args) -> Result<(), Failure> {
     progress.finish();
     let fps = nframes as f64 / seconds.max(1e-9);
     output.report["frames_per_second"] = json!(fps);
+    if marker_file {
+        output.report["filled_gaps"] = filled
+            .iter()
+            .map(|(marker, frames)| json!({ "marker": marker, "frames": frames }))
+            .collect::<Vec<_>>()
+            .into();
+    }
 
     std::fs::create_dir_all(&args.output).map_err(|e| {
         (
@@ -176,6 +216,11 @@ fn retarget(args: &Args) -> Result<(), Failure> {
             quality.long_at_limit.join("`, `")
         );
     }
+    for (marker, frames) in &filled {
+        println!(
+            "marker `{marker}` not seen in {frames} frames: filled between the frames that saw it"
+        );
+    }
     for k in &written.kept {
         println!(
             "not as captured, {:.2} s to {:.2} s: {}",
@@ -189,6 +234,7 @@ fn retarget(args: &Args) -> Result<(), Failure> {
 fn unit_name(unit: LengthUnit) -> &'static str {
     match unit {
         LengthUnit::Metre => "m",
+        LengthUnit::Millimetre => "mm",
         LengthUnit::Centimetre => "cm",
         LengthUnit::Inch => "in",
     }

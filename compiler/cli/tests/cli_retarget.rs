@@ -168,3 +168,70 @@ fn bad_inputs_exit_1_with_the_place_and_the_fix() {
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("the window holds no frame"), "{stderr}");
 }
+
+#[test]
+fn retarget_of_a_c3d_marker_capture_writes_a_piece_that_checks_clean() {
+    let dir = scratch("c3d");
+    std::fs::write(dir.join("markers.toml"), support::markers::marker_mapping())
+        .expect("the mapping is written");
+    let root = root();
+    let c3d = root.join("compiler/retarget/tests/fixtures/markers/robot_markers.c3d");
+    let urdf = root.join("models/humanoid30/humanoid30.urdf");
+    let srdf = root.join("models/humanoid30/humanoid30.srdf");
+    let args = [
+        "retarget",
+        c3d.to_str().unwrap(),
+        "--robot",
+        urdf.to_str().unwrap(),
+        "--srdf",
+        srdf.to_str().unwrap(),
+        "--start",
+        "half_sitting",
+        "--map",
+        "markers.toml",
+        "-o",
+        "dance",
+    ];
+    let output = sotc(&args, &dir);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(stdout.contains("retargeted 150 frames"), "{stdout}");
+    assert!(stdout.contains("mm with z up"), "{stdout}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("dance/retarget.json")).unwrap())
+            .expect("retarget.json is JSON");
+    assert_eq!(report["unit"], "millimetre");
+    assert_eq!(report["filled_gaps"], serde_json::json!([]));
+    let error = report["error"]["position_max"].as_f64().expect("a number");
+    assert!(error < POSITION_ERROR_MAX, "position error {error} m");
+    let check = sotc(&["check", "dance/dance.sot"], &dir);
+    assert_eq!(
+        check.status.code(),
+        Some(0),
+        "{}{}",
+        String::from_utf8_lossy(&check.stdout),
+        String::from_utf8_lossy(&check.stderr)
+    );
+    // Without a mapping of its markers, a marker capture is refused with the fix.
+    let unmapped: Vec<&str> = args
+        .iter()
+        .copied()
+        .filter(|a| *a != "--map" && *a != "markers.toml")
+        .collect();
+    let output = sotc(&unmapped, &dir);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("a marker capture needs a mapping of its markers onto the robot"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("help: pass `--map markers.toml`"),
+        "{stderr}"
+    );
+}

@@ -13,6 +13,8 @@ use crate::error::RetargetError;
 pub enum LengthUnit {
     /// Metres.
     Metre,
+    /// Millimetres (most marker systems' C3D files).
+    Millimetre,
     /// Centimetres (most BVH exporters, Mixamo among them).
     Centimetre,
     /// Inches (the CMU database's BVH conversions).
@@ -24,15 +26,17 @@ impl LengthUnit {
     pub fn metres(self) -> f64 {
         match self {
             LengthUnit::Metre => 1.0,
+            LengthUnit::Millimetre => 0.001,
             LengthUnit::Centimetre => 0.01,
             LengthUnit::Inch => 0.0254,
         }
     }
 
-    /// Reads `m`, `cm` or `in`.
+    /// Reads `m`, `mm`, `cm` or `in`.
     pub fn parse(word: &str) -> Option<LengthUnit> {
         match word {
             "m" => Some(LengthUnit::Metre),
+            "mm" => Some(LengthUnit::Millimetre),
             "cm" => Some(LengthUnit::Centimetre),
             "in" => Some(LengthUnit::Inch),
             _ => None,

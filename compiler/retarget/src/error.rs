@@ -19,6 +19,18 @@ pub enum RetargetError {
         /// What to change.
         help: String,
     },
+    /// A binary capture file (C3D) is malformed.
+    #[error("{file}: byte {offset}: {reason}\nhelp: {help}")]
+    Binary {
+        /// The capture file.
+        file: String,
+        /// The byte offset where the problem is.
+        offset: usize,
+        /// What is wrong.
+        reason: String,
+        /// What to change.
+        help: String,
+    },
     /// The mapping file is malformed or names what does not exist.
     #[error("{file}:{line}: {reason}\nhelp: {help}")]
     Mapping {

@@ -1,5 +1,6 @@
 //! From motion capture to a sot piece (seed section III): the capture skeleton's forward
-//! kinematics ([`capture`]), the mapping of capture joints onto robot frames ([`mapping`],
+//! kinematics ([`capture`]), marker captures from C3D ([`c3d`]) and marker CSV ([`marker_csv`])
+//! made into a capture through a mapping ([`markers`]), the mapping of capture joints onto robot frames ([`mapping`],
 //! [`naming`]), the scaling of the capture to the robot ([`scale`]), geometric retargeting by
 //! nonlinear least squares on the project's own frame Jacobians ([`solve`]), contact extraction
 //! ([`contacts`]), the measured quality of the result ([`quality`]) and the written piece
@@ -9,10 +10,13 @@
 // Loops over the two feet and over the joints index several arrays at once.
 #![allow(clippy::needless_range_loop)]
 
+pub mod c3d;
 pub mod capture;
 pub mod contacts;
 pub mod error;
 pub mod mapping;
+pub mod marker_csv;
+pub mod markers;
 pub mod naming;
 pub mod piece;
 pub mod pipeline;
@@ -26,6 +30,7 @@ use sot_model::model::Model;
 pub use capture::{Capture, CaptureOptions, LengthUnit, UpAxis};
 pub use error::RetargetError;
 pub use mapping::{Mapping, MappingSpec};
+pub use markers::{MarkerCapture, Markers};
 
 /// Iterations of the first frame, which starts from the rest pose: enough to converge from a
 /// capture far from it (the arms of a T-pose against arms down take about 20).

@@ -6,10 +6,12 @@
 use std::ops::Range;
 
 /// The keys a `[[target]]` of a mapping file may hold.
-const TARGET_KEYS: [&str; 6] = [
+const TARGET_KEYS: [&str; 8] = [
     "frame",
     "joint",
     "role",
+    "marker",
+    "markers",
     "position",
     "orientation",
     "offset",
@@ -33,6 +35,9 @@ pub enum JointName {
     Joint(String),
     /// A role in the common namings (`left_knee`).
     Role(String),
+    /// Markers of a marker capture (`marker = "LKNE"`, or `markers = ["LASI", "RASI", "SACR"]`
+    /// for a position at their centroid and an orientation from the first three).
+    Markers(Vec<String>),
 }
 
 /// One target as written in the mapping file.
@@ -209,7 +214,7 @@ impl MappingSpec {
                     let place = item
                         .span()
                         .or_else(|| table.key(key).and_then(|k| k.span()));
-                    let mut help = "a target holds `frame`, `joint` or `role`, `position`, `orientation` and `offset`".to_string();
+                    let mut help = "a target holds `frame`, `joint`, `role`, `marker` or `markers`, `position`, `orientation` and `offset`".to_string();
                     if let Some(near) = sot_suggest::did_you_mean(key, TARGET_KEYS) {
                         help = format!("did you mean `{near}`?");
                     }
@@ -222,13 +227,35 @@ impl MappingSpec {
             }
             let item = Item::Table(table.clone());
             let frame = string(&item, "frame", line)?;
-            let joint = match (table.get("joint"), table.get("role")) {
-                (Some(_), None) => JointName::Joint(string(&item, "joint", line)?),
-                (None, Some(_)) => JointName::Role(string(&item, "role", line)?),
+            let given: Vec<&str> = ["joint", "role", "marker", "markers"]
+                .into_iter()
+                .filter(|k| table.contains_key(k))
+                .collect();
+            let joint = match given.as_slice() {
+                ["joint"] => JointName::Joint(string(&item, "joint", line)?),
+                ["role"] => JointName::Role(string(&item, "role", line)?),
+                ["marker"] => JointName::Markers(vec![string(&item, "marker", line)?]),
+                ["markers"] => {
+                    let value = table.get("markers").and_then(Item::as_value);
+                    let place = line_of(text, value.and_then(Value::span)).max(line);
+                    let names: Option<Vec<String>> = value.and_then(Value::as_array).map(|a| {
+                        a.iter()
+                            .map(|v| v.as_str().map(str::to_string))
+                            .collect::<Option<Vec<String>>>()
+                    }).unwrap_or(None);
+                    match names {
+                        Some(names) if !names.is_empty() => JointName::Markers(names),
+                        _ => return Err(error(
+                            place,
+                            "`markers` is not a list of marker names".to_string(),
+                            "write `markers = [\"LASI\", \"RASI\", \"SACR\"]`",
+                        )),
+                    }
+                }
                 _ => return Err(error(
                     line,
-                    format!("the target of `{frame}` needs one of `joint` and `role`"),
-                    "write `joint = \"LeftForeArm\"` (a capture joint) or `role = \"left_elbow\"`",
+                    format!("the target of `{frame}` needs one of `joint`, `role`, `marker` and `markers`"),
+                    "write `joint = \"LeftForeArm\"` (a capture joint), `role = \"left_elbow\"`, or `marker = \"LELB\"` for a marker capture",
                 )),
             };
             let weight = |key: &str| -> Result<f64, RetargetError> {
@@ -313,6 +340,15 @@ impl MappingSpec {
         for spec in &self.targets {
             let frame_id = frame(&spec.frame, spec.line)?;
             let joint = match &spec.joint {
+                JointName::Markers(_) => return Err(error(
+                    spec.line,
+                    format!(
+                        "the target of `{}` names markers, but the capture is a skeleton",
+                        spec.frame
+                    ),
+                    "name a capture joint with `joint = \"...\"` or a role with `role = \"...\"`"
+                        .to_string(),
+                )),
                 JointName::Joint(name) => capture.joint(name).ok_or_else(|| {
                     let help = match sot_suggest::did_you_mean(
                         name,
@@ -359,32 +395,7 @@ impl MappingSpec {
             });
         }
         let feet = [frame(&self.feet[0], 0)?, frame(&self.feet[1], 0)?];
-        // The ankles: the position targets nearest each sole along the robot's tree.
-        let ankle = |sole: FrameId| -> Result<usize, RetargetError> {
-            let mut joint = model.frames[sole.0].joint;
-            loop {
-                if let Some(t) = targets
-                    .iter()
-                    .find(|t| t.position_weight > 0.0 && model.frames[t.frame.0].joint == joint)
-                {
-                    return Ok(t.joint);
-                }
-                if joint.0 == 0 {
-                    break;
-                }
-                joint = model.joints[joint.0].parent;
-            }
-            Err(error(
-                0,
-                format!(
-                    "no position target moves with the sole `{}`",
-                    model.frames[sole.0].name
-                ),
-                "add a `[[target]]` for the ankle or the foot, with a `position` weight"
-                    .to_string(),
-            ))
-        };
-        let ankles = [ankle(feet[0])?, ankle(feet[1])?];
+        let ankles = ankles(model, &self.file, feet, &targets)?;
         Ok(Mapping {
             file: self.file.clone(),
             feet,
@@ -393,6 +404,42 @@ impl MappingSpec {
             targets,
         })
     }
+}
+
+/// The capture joints of the ankles (left, right): the position targets nearest each sole
+/// along the robot's tree.
+pub(crate) fn ankles(
+    model: &Model,
+    file: &str,
+    feet: [FrameId; 2],
+    targets: &[Target],
+) -> Result<[usize; 2], RetargetError> {
+    let ankle = |sole: FrameId| -> Result<usize, RetargetError> {
+        let mut joint = model.frames[sole.0].joint;
+        loop {
+            if let Some(t) = targets
+                .iter()
+                .find(|t| t.position_weight > 0.0 && model.frames[t.frame.0].joint == joint)
+            {
+                return Ok(t.joint);
+            }
+            if joint.0 == 0 {
+                break;
+            }
+            joint = model.joints[joint.0].parent;
+        }
+        Err(RetargetError::Mapping {
+            file: file.to_string(),
+            line: 0,
+            reason: format!(
+                "no position target moves with the sole `{}`",
+                model.frames[sole.0].name
+            ),
+            help: "add a `[[target]]` for the ankle or the foot, with a `position` weight"
+                .to_string(),
+        })
+    };
+    Ok([ankle(feet[0])?, ankle(feet[1])?])
 }
 
 fn number(value: &Value) -> Option<f64> {

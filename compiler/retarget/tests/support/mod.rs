@@ -3,6 +3,8 @@
 
 #![allow(dead_code, non_snake_case, clippy::too_many_arguments)]
 
+pub mod markers;
+
 use std::fmt::Write as _;
 
 use nalgebra::{DVector, Matrix3, Vector3};

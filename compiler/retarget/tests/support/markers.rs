@@ -1,0 +1,238 @@
+//! Known-truth marker captures: markers fixed on humanoid30's bodies (single markers at joint
+//! centres, triads of three on the pelvis, chest, head, feet and hands), moved with the robot
+//! through a known motion that starts in the calibration pose (the neutral configuration), and
+//! written as marker CSV; a human skeleton made by scaling the robot's segments.
+
+use std::fmt::Write as _;
+
+use nalgebra::{DVector, Vector3};
+use sot_model::dynamics::{forward_kinematics_positions, frame_placement, Data};
+use sot_model::model::Model;
+
+use super::known_motion;
+
+/// A triad in a horizontal plane of its body, centred on the body's origin (m).
+const FLAT: [[f64; 3]; 3] = [[0.06, 0.0, 0.0], [-0.03, 0.05, 0.0], [-0.03, -0.05, 0.0]];
+/// A triad in a vertical plane of its body, centred on the body's origin (m).
+const UPRIGHT: [[f64; 3]; 3] = [[0.0, 0.0, 0.06], [0.0, 0.05, -0.03], [0.0, -0.05, -0.03]];
+/// The pelvis triad, off the base's origin: its centroid is at `PELVIS_CENTROID`.
+const PELVIS: [[f64; 3]; 3] = [[0.08, 0.1, 0.05], [0.08, -0.1, 0.05], [-0.1, 0.0, 0.05]];
+/// The centroid of `PELVIS` in the base's frame (the mapping's offset is its opposite).
+pub const PELVIS_CENTROID: [f64; 3] = [0.02, 0.0, 0.05];
+
+/// The marker set: (robot frame, its markers with their places in the frame).
+pub fn marker_set() -> Vec<(&'static str, Vec<(&'static str, [f64; 3])>)> {
+    let triad = |names: [&'static str; 3], shape: [[f64; 3]; 3]| {
+        names.into_iter().zip(shape).collect::<Vec<_>>()
+    };
+    let single = |name: &'static str| vec![(name, [0.0; 3])];
+    vec![
+        ("base_link", triad(["LASI", "RASI", "SACR"], PELVIS)),
+        ("chest_pitch", triad(["CLAV", "LBAK", "RBAK"], UPRIGHT)),
+        ("neck_pitch", triad(["FHD", "LBHD", "RBHD"], FLAT)),
+        ("l_hip_roll", single("LHIP")),
+        ("l_knee", single("LKNE")),
+        ("l_ankle_roll", triad(["LTOE", "LANK", "LHEE"], FLAT)),
+        ("r_hip_roll", single("RHIP")),
+        ("r_knee", single("RKNE")),
+        ("r_ankle_roll", triad(["RTOE", "RANK", "RHEE"], FLAT)),
+        ("l_shoulder_pitch", single("LSHO")),
+        ("l_elbow", single("LELB")),
+        ("l_wrist_pitch", triad(["LFIN", "LWRA", "LWRB"], UPRIGHT)),
+        ("r_shoulder_pitch", single("RSHO")),
+        ("r_elbow", single("RELB")),
+        ("r_wrist_pitch", triad(["RFIN", "RWRA", "RWRB"], UPRIGHT)),
+    ]
+}
+
+/// The mapping of the marker set onto humanoid30, as a user writes it.
+pub fn marker_mapping() -> String {
+    let mut text = String::from(
+        "# humanoid30 from the marker set of the tests\nrobot = \"humanoid30\"\n\n[feet]\nleft = \"l_sole\"\nright = \"r_sole\"\nsize = [0.23, 0.13]\n",
+    );
+    for (frame, markers) in marker_set() {
+        let names: Vec<String> = markers.iter().map(|(n, _)| format!("\"{n}\"")).collect();
+        let _ = write!(text, "\n[[target]]\nframe = \"{frame}\"\n");
+        if names.len() == 1 {
+            let _ = writeln!(text, "marker = {}", names[0]);
+        } else {
+            let _ = writeln!(text, "markers = [{}]", names.join(", "));
+        }
+        let (position, orientation) = match frame {
+            "base_link" => (1.0, 1.0),
+            "chest_pitch" | "neck_pitch" => (0.0, 0.5),
+            f if f.contains("ankle") => (2.0, 0.5),
+            f if f.contains("wrist") => (1.0, 1.0),
+            f if f.contains("shoulder") => (0.5, 0.0),
+            _ => (1.0, 0.0),
+        };
+        if position > 0.0 {
+            let _ = writeln!(text, "position = {position:.1}");
+        }
+        if orientation > 0.0 {
+            let _ = writeln!(text, "orientation = {orientation:.1}");
+        }
+        if frame == "base_link" {
+            let c = PELVIS_CENTROID;
+            let _ = writeln!(text, "offset = [{}, {}, {}]", -c[0], -c[1], -c[2]);
+        }
+    }
+    text
+}
+
+/// `min_jerk(s)` on `[0, 1]`.
+fn smooth(s: f64) -> f64 {
+    let s = s.clamp(0.0, 1.0);
+    s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+}
+
+/// The known motion of a marker capture, (nframes) configurations `dt` apart: the calibration
+/// pose (neutral, soles on the floor) held for 0.2 s, blended over 1 s into [`known_motion`],
+/// with the wrists turning too (the hand triads see them).
+pub fn marker_motion(model: &Model, nframes: usize, dt: f64) -> Vec<DVector<f64>> {
+    let mut neutral = model.neutral();
+    let mut data = Data::new(model);
+    forward_kinematics_positions(model, &mut data, &neutral);
+    let sole = model.frame_id("l_sole").expect("l_sole");
+    neutral[2] = -frame_placement(model, &data, sole).translation.z;
+    let moving = known_motion(model, nframes, dt);
+    let wrists: Vec<usize> = model
+        .joints
+        .iter()
+        .filter(|j| j.nq == 1 && j.name.contains("wrist"))
+        .map(|j| j.idx_q)
+        .collect();
+    moving
+        .into_iter()
+        .enumerate()
+        .map(|(f, mut target)| {
+            let t = f as f64 * dt;
+            for (k, &i) in wrists.iter().enumerate() {
+                target[i] = 0.3 * (1.1 * t + k as f64).sin();
+            }
+            let s = smooth((t - 0.2) / 1.0);
+            let mut q = &neutral + (&target - &neutral) * s;
+            let norm = q.fixed_rows::<4>(3).norm();
+            for k in 3..7 {
+                q[k] /= norm;
+            }
+            q
+        })
+        .collect()
+}
+
+/// The markers of `qs` on `model` (nframes × nmarkers), in metres and the robot's axes.
+pub fn markers_of(model: &Model, qs: &[DVector<f64>]) -> (Vec<String>, Vec<Vec<Vector3<f64>>>) {
+    let set = marker_set();
+    let names = set
+        .iter()
+        .flat_map(|(_, m)| m.iter().map(|(n, _)| n.to_string()))
+        .collect();
+    let mut data = Data::new(model);
+    let frames = qs
+        .iter()
+        .map(|q| {
+            forward_kinematics_positions(model, &mut data, q);
+            set.iter()
+                .flat_map(|(frame, markers)| {
+                    let X = frame_placement(model, &data, model.frame_id(frame).expect("frame"));
+                    markers
+                        .iter()
+                        .map(move |(_, p)| X.translation + X.rotation * Vector3::from(*p))
+                })
+                .collect()
+        })
+        .collect();
+    (names, frames)
+}
+
+/// How a marker CSV is written: the unit's metres and name, and Y up (Z forward, X left)
+/// instead of Z up.
+#[derive(Clone, Copy, Debug)]
+pub struct CsvStyle {
+    /// Metres per unit.
+    pub unit: f64,
+    /// The unit's name in the header, or none.
+    pub unit_name: Option<&'static str>,
+    /// Y up.
+    pub y_up: bool,
+}
+
+/// Writes markers as a marker CSV (`frames` are nframes × nmarkers in the robot's axes).
+pub fn write_csv(
+    names: &[String],
+    frames: &[Vec<Vector3<f64>>],
+    dt: f64,
+    style: CsvStyle,
+) -> String {
+    let unit = style.unit_name.map_or(String::new(), |u| format!(" [{u}]"));
+    let mut text = String::from("# known-truth markers of humanoid30\ntime");
+    for n in names {
+        for a in ["x", "y", "z"] {
+            let _ = write!(text, ",{n}_{a}{unit}");
+        }
+    }
+    text.push('\n');
+    for (f, frame) in frames.iter().enumerate() {
+        let _ = write!(text, "{:.6}", f as f64 * dt);
+        for p in frame {
+            let v = if style.y_up {
+                Vector3::new(p.y, p.z, p.x)
+            } else {
+                *p
+            } / style.unit;
+            let _ = write!(text, ",{:.7},{:.7},{:.7}", v.x, v.y, v.z);
+        }
+        text.push('\n');
+    }
+    text
+}
+
+/// The factor by which the human's segment containing a robot joint's origin is longer than
+/// the robot's: hips, thighs, shins, torso (with neck and shoulders), upper arms, forearms.
+pub fn human_factor(joint: &str) -> f64 {
+    let j = joint.trim_start_matches("l_").trim_start_matches("r_");
+    match j {
+        "hip_yaw" | "hip_roll" => 1.2,
+        "hip_pitch" | "knee" => 1.15,
+        "ankle_pitch" | "ankle_roll" => 1.1,
+        "chest_yaw" | "chest_pitch" | "neck_yaw" | "neck_pitch" | "shoulder_pitch" => 0.9,
+        "shoulder_roll" | "shoulder_yaw" | "elbow" => 1.25,
+        "wrist_yaw" | "wrist_pitch" => 1.05,
+        _ => 1.0,
+    }
+}
+
+/// humanoid30's URDF with every joint's origin scaled by [`human_factor`]: a skeleton of other
+/// proportions with the same joints.
+pub fn human_urdf(urdf: &str) -> String {
+    let mut out = String::new();
+    let mut rest = urdf;
+    while let Some(start) = rest.find("<joint name=\"") {
+        let (before, after) = rest.split_at(start);
+        out.push_str(before);
+        let end = after
+            .find("</joint>")
+            .map_or(after.len(), |e| e + "</joint>".len());
+        let (element, tail) = after.split_at(end);
+        let name = &element["<joint name=\"".len()..];
+        let name = &name[..name.find('"').unwrap_or(0)];
+        let k = human_factor(name);
+        let scaled = match element.find("<origin xyz=\"") {
+            Some(o) => {
+                let from = o + "<origin xyz=\"".len();
+                let to = from + element[from..].find('"').unwrap_or(0);
+                let values: Vec<String> = element[from..to]
+                    .split_whitespace()
+                    .map(|v| format!("{}", v.parse::<f64>().expect("a number") * k))
+                    .collect();
+                format!("{}{}{}", &element[..from], values.join(" "), &element[to..])
+            }
+            None => element.to_string(),
+        };
+        out.push_str(&scaled);
+        rest = tail;
+    }
+    out.push_str(rest);
+    out
+}
