@@ -1,6 +1,7 @@
 //! `sotc retarget`'s chain end to end: a synthetic 33 s dance of humanoid30 (fast arms, a torso
-//! turn, a lift of each foot) written as a Mixamo-style BVH, retargeted into a piece, checked,
-//! formatted and run in the simulator, judged on the simulator's state.
+//! turn, a lift of each foot) written as a Mixamo-style BVH, and a marker take of part of it,
+//! retargeted into pieces, checked, formatted and run in the simulator, judged on the
+//! simulator's state.
 
 #[path = "../../compiler/retarget/tests/support/mod.rs"]
 mod capture_support;
@@ -134,5 +135,92 @@ fn a_retargeted_dance_checks_clean_and_is_danced_without_a_fall() {
         posture.rms < POSTURE_RMS_MAX,
         "posture RMS {} rad",
         posture.rms
+    );
+}
+
+#[test]
+fn a_marker_take_retargeted_through_a_marker_mapping_is_danced_without_a_fall() {
+    use capture_support::markers::{marker_dance, marker_mapping, markers_of, write_csv, CsvStyle};
+    let model = capture_support::humanoid30();
+    let dt = 1.0 / RATE;
+    let truth = marker_dance(&model, dt);
+    let (names, frames) = markers_of(&model, &truth);
+    let style = CsvStyle {
+        unit: 0.001,
+        unit_name: Some("mm"),
+        y_up: false,
+    };
+    let csv = write_csv(&names, &frames, dt, style);
+    let markers = sot_retarget::marker_csv::read(&csv, "take.csv").expect("the take reads");
+    let spec = MappingSpec::parse(&marker_mapping(), "markers.toml").expect("the mapping parses");
+    let made = sot_retarget::markers::capture(&spec, &model, &markers, &CaptureOptions::default())
+        .expect("the mapping finds the markers");
+    let root = workspace_root();
+    let srdf = std::fs::read_to_string(root.join("models/humanoid30/humanoid30.srdf"))
+        .expect("the SRDF reads");
+    let state = Srdf::parse(&srdf).expect("the SRDF parses");
+    let mut q_start = model.neutral();
+    for joint in &state.state("half_sitting").expect("half_sitting").joints {
+        if let Some(id) = model.joint_id(&joint.name) {
+            q_start[model.joint(id).idx_q] = joint.values[0];
+        }
+    }
+    let request = Request {
+        model: &model,
+        capture: &made.capture,
+        mapping: &made.mapping,
+        q_start,
+        robot: RobotPaths {
+            urdf: "../../models/humanoid30/humanoid30.urdf".to_string(),
+            srdf: Some("../../models/humanoid30/humanoid30.srdf".to_string()),
+            start: Some("half_sitting".to_string()),
+        },
+        source: "take.csv".to_string(),
+    };
+    let output = run(&request, &mut |_, _| {});
+    let dir = root.join("target/retarget-markers");
+    std::fs::create_dir_all(&dir).expect("the output directory");
+    for (name, text) in &output.written.files {
+        std::fs::write(dir.join(name), text).expect("a file is written");
+    }
+    let e = output.quality.overall;
+    println!(
+        "marker take: position error max {:.2} mm, orientation max {:.4} rad, sliding {:.2} mm, single supports {:?}",
+        e.position_max * 1e3,
+        e.orientation_max,
+        output.quality.foot_sliding_mm,
+        output.written.lifts.iter().map(|l| l.0.as_str()).collect::<Vec<_>>()
+    );
+    assert!(e.position_max < 1e-3, "position error {} m", e.position_max);
+    let lifts: Vec<&str> = output.written.lifts.iter().map(|l| l.0.as_str()).collect();
+    assert_eq!(lifts, ["right"], "the lift becomes a single support");
+    let (checked, source) = sot_tests::compile_file(&dir.join("dance.sot"));
+    assert!(
+        checked.problems.is_empty(),
+        "the piece checks clean:\n{}",
+        sot_tests::rendered(&checked.problems, "dance.sot", &source)
+    );
+    let piece = compile("target/retarget-markers/dance.sot");
+    let run = run_piece(&piece, ControllerOptions::default());
+    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    let duration = run.cycles.last().map_or(0.0, |c| c.t);
+    assert!(
+        duration > 9.5,
+        "the run lasts the whole take ({duration} s)"
+    );
+    let margin = run
+        .cycles
+        .iter()
+        .map(|c| c.zmp_margin)
+        .fold(f64::INFINITY, f64::min);
+    let inset = ControllerOptions::default().sole_inset;
+    println!(
+        "marker take: ZMP margin {:.1} mm to the soles",
+        (margin + inset) * 1e3
+    );
+    assert!(
+        margin + inset > 0.0,
+        "the ZMP left the support polygon by {} m",
+        -(margin + inset)
     );
 }

@@ -174,7 +174,13 @@ fn parameters(bytes: &Bytes, start: usize) -> Result<Vec<Parameter>, RetargetErr
                 .iter()
                 .map(|&d| usize::from(d))
                 .collect();
-            let count: usize = dims.iter().product();
+            let Some(count) = dims.iter().try_fold(1usize, |n, &d| n.checked_mul(d)) else {
+                return Err(bytes.error(
+                    body + 1,
+                    format!("the dimensions of the parameter `{name}` overflow"),
+                    "the parameter section is damaged: export the capture again",
+                ));
+            };
             let data = body + 2 + ndims;
             let what = "a parameter's data";
             let value = match kind {
@@ -279,7 +285,10 @@ pub fn read(data: &[u8], file: &str) -> Result<Markers, RetargetError> {
 
     let npoints = find("POINT", "USED")
         .and_then(Parameter::number)
-        .map_or(usize::from(header_points), |n| n.max(0.0) as usize);
+        // The count is a 16-bit word in every writer; a larger value is a damaged section.
+        .map_or(usize::from(header_points), |n| {
+            n.clamp(0.0, f64::from(u16::MAX)) as usize
+        });
     let scale = find("POINT", "SCALE")
         .and_then(Parameter::number)
         .unwrap_or(header_scale);

@@ -236,3 +236,46 @@ pub fn human_urdf(urdf: &str) -> String {
     out.push_str(rest);
     out
 }
+
+/// A marker take of the synthetic dance, (nframes) configurations `dt` apart: the calibration
+/// pose held 0.2 s, a 1 s blend into the dance's pose at 13 s with the soles kept where the
+/// dance has them, then the dance from 13 s to 19.5 s (arms swinging, the right foot lifted
+/// from 15 s to 18 s).
+pub fn marker_dance(model: &Model, dt: f64) -> Vec<DVector<f64>> {
+    let dance = super::dance_motion(model, dt);
+    let start = (13.0 / dt).round() as usize;
+    let end = (19.5 / dt).round() as usize;
+    let soles = [
+        model.frame_id("l_sole").expect("l_sole"),
+        model.frame_id("r_sole").expect("r_sole"),
+    ];
+    let mut data = Data::new(model);
+    let middle = |data: &mut Data, q: &DVector<f64>| {
+        forward_kinematics_positions(model, data, q);
+        let [l, r] = soles.map(|s| frame_placement(model, data, s).translation);
+        Vector3::new((l.x + r.x) / 2.0, (l.y + r.y) / 2.0, l.z.min(r.z))
+    };
+    let target = dance[start].clone();
+    let planted = middle(&mut data, &target);
+    let neutral = model.neutral();
+    let blend = (1.2 / dt).round() as usize;
+    let mut out: Vec<DVector<f64>> = (0..blend)
+        .map(|f| {
+            let s = smooth((f as f64 * dt - 0.2) / 1.0);
+            let mut q = &neutral + (&target - &neutral) * s;
+            for k in 0..3 {
+                q[k] = 0.0;
+            }
+            for k in 3..7 {
+                q[k] = neutral[k];
+            }
+            let at = middle(&mut data, &q);
+            for k in 0..3 {
+                q[k] = planted[k] - at[k];
+            }
+            q
+        })
+        .collect();
+    out.extend(dance[start..=end].iter().cloned());
+    out
+}
