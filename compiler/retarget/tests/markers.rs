@@ -11,6 +11,7 @@ use sot_retarget::{c3d, marker_csv, markers, retarget, Capture, CaptureOptions, 
 use sot_retarget::{Mapping, MappingSpec, UpAxis};
 use support::markers::{
     human_factor, human_urdf, marker_mapping, marker_motion, markers_of, write_csv, CsvStyle,
+    Frames,
 };
 use support::{humanoid30, write_bvh, HUMANOID30, MIXAMO};
 
@@ -74,7 +75,7 @@ fn every_c3d_variant_reads_the_known_trajectory() {
 }
 
 /// The known motion and its markers.
-fn known(model: &Model) -> (Vec<DVector<f64>>, Vec<String>, Vec<Vec<Vector3<f64>>>) {
+fn known(model: &Model) -> (Vec<DVector<f64>>, Vec<String>, Frames) {
     let truth = marker_motion(model, NFRAMES, DT);
     let (names, frames) = markers_of(model, &truth);
     (truth, names, frames)

@@ -20,8 +20,14 @@ const PELVIS: [[f64; 3]; 3] = [[0.08, 0.1, 0.05], [0.08, -0.1, 0.05], [-0.1, 0.0
 /// The centroid of `PELVIS` in the base's frame (the mapping's offset is its opposite).
 pub const PELVIS_CENTROID: [f64; 3] = [0.02, 0.0, 0.05];
 
-/// The marker set: (robot frame, its markers with their places in the frame).
-pub fn marker_set() -> Vec<(&'static str, Vec<(&'static str, [f64; 3])>)> {
+/// Every marker at every frame, (nframes) of (nmarkers), metres in the robot's axes.
+pub type Frames = Vec<Vec<Vector3<f64>>>;
+
+/// Markers on one robot frame: each name with its place in the frame (m).
+pub type FrameMarkers = Vec<(&'static str, [f64; 3])>;
+
+/// The marker set: (robot frame, its markers).
+pub fn marker_set() -> Vec<(&'static str, FrameMarkers)> {
     let triad = |names: [&'static str; 3], shape: [[f64; 3]; 3]| {
         names.into_iter().zip(shape).collect::<Vec<_>>()
     };
@@ -122,7 +128,7 @@ pub fn marker_motion(model: &Model, nframes: usize, dt: f64) -> Vec<DVector<f64>
 }
 
 /// The markers of `qs` on `model` (nframes × nmarkers), in metres and the robot's axes.
-pub fn markers_of(model: &Model, qs: &[DVector<f64>]) -> (Vec<String>, Vec<Vec<Vector3<f64>>>) {
+pub fn markers_of(model: &Model, qs: &[DVector<f64>]) -> (Vec<String>, Frames) {
     let set = marker_set();
     let names = set
         .iter()
