@@ -14,19 +14,11 @@ use code_sources::{code_sites, contains_word, test_texts, workspace_root};
 
 /// Runtime codes that no test raises, each with the reason. The test below fails when one of
 /// them gains a raising test, so the list only shrinks.
-const RUNTIME_CODES_WITHOUT_A_RAISING_TEST: &[(&str, &str)] = &[
-    (
-        "sot::controller::unsupported_feature",
-        "every feature kind of the schedule format has a task kernel: `TaskKernel::new` never \
+const RUNTIME_CODES_WITHOUT_A_RAISING_TEST: &[(&str, &str)] = &[(
+    "sot::controller::unsupported_feature",
+    "every feature kind of the schedule format has a task kernel: `TaskKernel::new` never \
          returns `KernelError::Unsupported`, so no schedule the loader accepts raises it",
-    ),
-    // Not yet raised by a test (a gap, listed so that it shows): the MCAP writer's error needs
-    // the `mcap` feature and a full disk.
-    (
-        "sot::report::mcap",
-        "no test yet: the MCAP writer failing (feature `mcap`)",
-    ),
-];
+)];
 
 #[test]
 fn every_code_has_an_explanation_with_an_example() {

@@ -315,27 +315,18 @@ fn relative_path(from: &Path, target: &Path) -> Option<PathBuf> {
     Some(path)
 }
 
-/// Writes `out/log.mcap` from the run directory `out`.
-#[cfg(feature = "mcap")]
-fn write_mcap(out: &Path) -> Result<(), Failure> {
-    let path = out.join("log.mcap");
-    let run_dir = sot_report::load(out).map_err(|e| fail(1, Report::new(e)))?;
-    let file = File::create(&path)
-        .map_err(|e| io_failure("create", &path, e, "choose a writable `--out` directory"))?;
-    sot_report::mcap_log::write(&run_dir, std::io::BufWriter::new(file))
+/// Writes `out/log.mcap` from the run directory `out` (from `log.csv` as written so far, and
+/// without the summary's events when `summary` is false: the run ended in an error).
+fn write_mcap(out: &Path, summary: bool) -> Result<(), Failure> {
+    let run_dir = if summary {
+        sot_report::load(out)
+    } else {
+        sot_report::load_without_summary(out)
+    }
+    .map_err(|e| fail(1, Report::new(e)))?;
+    sot_report::mcap_log::write_file(&run_dir, &out.join("log.mcap"))
         .map_err(|e| fail(2, Report::new(e)))?;
     Ok(())
-}
-
-/// Without the `mcap` feature, `--log mcap` is a usage error that says how to get it.
-#[cfg(not(feature = "mcap"))]
-fn write_mcap(_out: &Path) -> Result<(), Failure> {
-    Err(fail(
-        2,
-        Report::msg(
-            "this `sotc` was built without MCAP support; `log.csv` is written\n  help: rebuild with `cargo build -p sot-cli --features mcap` (docs/logs.md)",
-        ),
-    ))
 }
 
 /// Loads the schedule (compiling it first when given a `.sot` piece) and its robot, runs it,
@@ -459,8 +450,20 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
             eprintln!("{line}");
         }
     }
-    let summary = summary.map_err(|e| fail(2, Report::new(e)))?;
     drop(log);
+    let summary = match summary {
+        Ok(summary) => summary,
+        Err(error) => {
+            // A backend error: the cycles run so far are in `log.csv`, and in `log.mcap` too.
+            let mut failure = fail(2, Report::new(error));
+            if args.log == LogFormat::Mcap {
+                if let Err(mcap) = write_mcap(&args.out, false) {
+                    failure.message.push_str(&mcap.message);
+                }
+            }
+            return Err(failure);
+        }
+    };
     let json_path = args.out.join("summary.json");
     let mut value = serde_json::to_value(&summary).expect("the summary serialises");
     if let (Some(link), Some(map)) = (&link, value.as_object_mut()) {
@@ -498,7 +501,7 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
         )
     })?;
     if args.log == LogFormat::Mcap {
-        write_mcap(&args.out)?;
+        write_mcap(&args.out, true)?;
     }
     if args.report {
         let output = args.out.join("report.html");

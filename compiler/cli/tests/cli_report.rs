@@ -1,7 +1,9 @@
 //! End to end: `sotc run --report --log mcap` on the yoga piece, then the report opened in a real
 //! headless Chromium (no script error; the 3D view and every plot drawn at a given time), the
-//! MCAP file read back by the independent Python `mcap` reader (schemas, timestamps, counts),
-//! and a golden test of the report's data section for a short standing run.
+//! MCAP file read back by the independent Python `mcap` reader (`read_mcap.py`: CRCs, schemas,
+//! timestamps, counts, and every channel's values against `log.csv`), a file whose writing
+//! stopped read back the same way, and a golden test of the report's data section for a short
+//! standing run.
 #![cfg(unix)]
 
 use std::path::{Path, PathBuf};
@@ -39,12 +41,7 @@ fn yoga_run() -> PathBuf {
     let status = sotc()
         .arg("run")
         .arg(repo_path("examples/yoga.sot"))
-        .args(["--duration", YOGA_SECONDS, "--report"])
-        .args(if cfg!(feature = "mcap") {
-            &["--log", "mcap"][..]
-        } else {
-            &[][..]
-        })
+        .args(["--duration", YOGA_SECONDS, "--report", "--log", "mcap"])
         .arg("--out")
         .arg(&out)
         .status()
@@ -94,8 +91,8 @@ fn a_run_s_report_opens_in_chromium_and_its_mcap_log_reads_back_in_python() {
     }
 
     // The browser: the page reports script errors and what it drew into its body's attributes.
-    let scratch = scratch("chromium");
-    let output = chromium(&scratch.join("profile"))
+    let profile = scratch("chromium");
+    let output = chromium(&profile.join("profile"))
         .arg("--dump-dom")
         .arg(format!("file://{}#t={SHOWN_TIME}", report.display()))
         .output()
@@ -139,27 +136,91 @@ fn a_run_s_report_opens_in_chromium_and_its_mcap_log_reads_back_in_python() {
         "a plot is blank: {plots:?}"
     );
 
-    // The MCAP file, read by the Python `mcap` package (requirements.txt).
-    if !cfg!(feature = "mcap") {
-        return;
+    // The MCAP file, read by the Python `mcap` package (requirements.txt), against the CSV.
+    read_mcap(&run, &[]);
+
+    // The same run's MCAP written again to a sink that fails past `CUT_BYTES`, as a full disk
+    // or a stop would: the error names the file, and the messages written so far read back.
+    let cut = scratch("cut");
+    for file in ["log.csv", "schedule.json"] {
+        std::fs::copy(run.join(file), cut.join(file)).expect("the run's files are copied");
     }
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
-    let cycles = summary["cycles"]
-        .as_u64()
-        .expect("the summary counts the cycles");
+    let run_dir = sot_report::load(&run).expect("the run directory reads back");
+    let path = cut.join("log.mcap");
+    let sink = FailingWriter {
+        file: std::fs::File::create(&path).expect("a scratch file"),
+        room: CUT_BYTES,
+    };
+    match sot_report::mcap_log::write(&run_dir, sink, &path) {
+        Err(error @ sot_report::ReportError::Mcap { .. }) => {
+            assert!(error.to_string().contains("log.mcap"), "{error}");
+        }
+        other => panic!("expected an MCAP write error, got {other:?}"),
+    }
+    read_mcap(&cut, &["--cut"]);
+}
+
+/// Bytes a cut MCAP file keeps: more than one chunk (`mcap_writer::CHUNK_BYTES`) of the yoga
+/// run's log, less than the whole.
+const CUT_BYTES: usize = sot_report::mcap_writer::CHUNK_BYTES * 3 / 2;
+
+/// A file that takes `room` bytes and then fails as a full disk does, after a partial write.
+struct FailingWriter {
+    file: std::fs::File,
+    room: usize,
+}
+
+impl std::io::Write for FailingWriter {
+    fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
+        if self.room == 0 {
+            return Err(std::io::Error::other("no space left on device"));
+        }
+        let n = bytes.len().min(self.room);
+        self.room -= n;
+        self.file.write(&bytes[..n])
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+/// Runs `read_mcap.py` on the run directory `run` (its `log.mcap`, `log.csv`, `schedule.json`).
+fn read_mcap(run: &Path, flags: &[&str]) {
     let output = Command::new("python3")
         .arg(repo_path("compiler/cli/tests/read_mcap.py"))
-        .arg(run.join("log.mcap"))
-        .arg(cycles.to_string())
+        .arg(run)
+        .args(flags)
         .output()
         .expect("python3 runs");
     assert!(
         output.status.success(),
-        "the Python reader rejects the MCAP file:\n{}{}",
+        "the Python reader rejects the MCAP file {flags:?}:\n{}{}",
         String::from_utf8_lossy(&output.stdout),
         String::from_utf8_lossy(&output.stderr)
     );
+}
+
+#[test]
+fn an_unwritable_mcap_log_is_an_error_that_names_the_file() {
+    let out = scratch("unwritable").join("run");
+    // A folder where the file should go: the file cannot be created.
+    std::fs::create_dir_all(out.join("log.mcap")).expect("a scratch folder");
+    let output = sotc()
+        .arg("run")
+        .arg(repo_path(
+            "runtime/control/tests/scenario_support/stand.schedule.json",
+        ))
+        .args(["--duration", "0.02", "--log", "mcap", "--out"])
+        .arg(&out)
+        .output()
+        .expect("sotc runs");
+    assert_eq!(output.status.code(), Some(2), "an IO error");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("sot::report::mcap"), "{stderr}");
+    assert!(stderr.contains("log.mcap"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(out.join("log.csv").is_file(), "the CSV log is written");
 }
 
 /// Replaces the wall-clock numbers (solve and cycle times, the real-time factor) that differ

@@ -450,6 +450,9 @@ try {
   // plot has drawn.
   setTimeout(() => {
     try {
+      // Milliseconds from the start of navigation to every view drawn (this timeout's 50 ms
+      // included): how long the page takes to open, as the report's benchmark reads it.
+      document.body.dataset.drawnMs = performance.now().toFixed(0);
       selfCheck();
       document.body.dataset.ready = "true";
     } catch (e) {

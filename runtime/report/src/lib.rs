@@ -8,8 +8,9 @@
 #![allow(non_snake_case)]
 
 pub mod log;
-#[cfg(feature = "mcap")]
 pub mod mcap_log;
+pub mod mcap_schemas;
+pub mod mcap_writer;
 pub mod plots;
 pub mod scene;
 pub mod series;
@@ -110,12 +111,14 @@ pub enum ReportError {
         problem: String,
     },
     /// The MCAP file cannot be written.
-    #[error("cannot write the MCAP log: {problem}")]
+    #[error("cannot write the MCAP log `{}`: {problem}", path.display())]
     #[diagnostic(
         code(sot::report::mcap),
         help("check that the `--out` directory is writable and the disk has room")
     )]
     Mcap {
+        /// The file.
+        path: PathBuf,
         /// What failed.
         problem: String,
     },
@@ -172,7 +175,7 @@ fn read(path: &Path) -> Result<String, ReportError> {
 }
 
 /// The time a diagnostic sentence names (`… at t = 1.234 s)`), if any.
-fn time_in(text: &str) -> Option<f64> {
+pub(crate) fn time_in(text: &str) -> Option<f64> {
     let rest = &text[text.rfind("at t = ")? + "at t = ".len()..];
     rest.split(' ').next()?.parse().ok()
 }
@@ -191,18 +194,25 @@ pub struct RunDir {
 
 /// Reads the run directory `dir`: its schedule, summary, log and robot.
 pub fn load(dir: &Path) -> Result<RunDir, ReportError> {
+    let mut run_dir = load_without_summary(dir)?;
+    let summary_path = dir.join("summary.json");
+    run_dir.summary =
+        serde_json::from_str(&read(&summary_path)?).map_err(|e| ReportError::Json {
+            path: summary_path.clone(),
+            problem: e.to_string(),
+        })?;
+    Ok(run_dir)
+}
+
+/// Reads the run directory `dir` of a run that ended in an error, before its summary was
+/// written: its schedule, log and robot; `summary` is `null` (a `summary.json` there is older).
+pub fn load_without_summary(dir: &Path) -> Result<RunDir, ReportError> {
     let schedule_path = dir.join("schedule.json");
     let schedule_text = read(&schedule_path)?;
     let schedule = Schedule::from_json_str(&schedule_text).map_err(|e| ReportError::Json {
         path: schedule_path.clone(),
         problem: e.to_string(),
     })?;
-    let summary_path = dir.join("summary.json");
-    let summary: serde_json::Value =
-        serde_json::from_str(&read(&summary_path)?).map_err(|e| ReportError::Json {
-            path: summary_path.clone(),
-            problem: e.to_string(),
-        })?;
     let log_path = dir.join("log.csv");
     let log = Log::parse(&read(&log_path)?, &log_path)?;
     let (mut model, _warnings) =
@@ -215,7 +225,7 @@ pub fn load(dir: &Path) -> Result<RunDir, ReportError> {
         })?;
     Ok(RunDir {
         schedule,
-        summary,
+        summary: serde_json::Value::Null,
         log,
         model,
     })

@@ -10,137 +10,27 @@
 //! - `/com` and `/zmp` (`foxglove.Point3`): the measured CoM and ZMP (the ZMP only with a normal
 //!   force);
 //! - `/task_errors` (`sot.TaskErrors`): each task's error norm, by name, while active;
-//! - `/solver` (`sot.Timing`): the HQP solve and control-cycle times.
+//! - `/solver` (`sot.Timing`): the HQP solve and control-cycle times;
+//! - `/events` (`foxglove.Log`): the start of each phase (info), the diagnostics (warning) and
+//!   the fall (error), each at its time.
 //!
 //! Every message is stamped with the cycle's simulated time, `log_time = publish_time = t` in
-//! nanoseconds.
+//! nanoseconds. The file is written by [`McapWriter`], chunk by chunk.
 
 use std::collections::BTreeMap;
-use std::io::{Seek, Write};
+use std::io::Write;
+use std::path::Path;
 
 use nalgebra::{DVector, Vector3};
 use serde_json::{json, Map, Value};
 use sot_model::dynamics::{forward_kinematics_positions, frame_placement, Data};
 use sot_model::model::FrameId;
 
+use crate::mcap_schemas::schemas;
+use crate::mcap_writer::McapWriter;
 use crate::scene::contact_corners;
 use crate::series::Run;
-use crate::{ReportError, RunDir};
-
-/// The JSON schemas of the file, by name.
-fn schemas() -> Vec<(&'static str, Value)> {
-    let number = json!({ "type": "number" });
-    let maybe_number = json!({ "type": ["number", "null"] });
-    let time = json!({
-        "type": "object",
-        "properties": { "sec": { "type": "integer" }, "nsec": { "type": "integer" } },
-    });
-    let xyz = json!({
-        "type": "object",
-        "properties": { "x": number, "y": number, "z": number },
-    });
-    let quaternion = json!({
-        "type": "object",
-        "properties": { "x": number, "y": number, "z": number, "w": number },
-    });
-    let numbers = json!({ "type": "array", "items": maybe_number });
-    vec![
-        (
-            "sot.JointState",
-            json!({
-                "title": "sot.JointState",
-                "description": "Measured joint positions (rad or m), velocities and torques (N m or N) of the robot's 1-dof joints",
-                "type": "object",
-                "properties": {
-                    "timestamp": time,
-                    "name": { "type": "array", "items": { "type": "string" } },
-                    "position": numbers,
-                    "velocity": numbers,
-                    "effort": numbers,
-                },
-            }),
-        ),
-        (
-            "foxglove.PoseInFrame",
-            json!({
-                "title": "foxglove.PoseInFrame",
-                "description": "A timestamped pose in a named frame",
-                "type": "object",
-                "properties": {
-                    "timestamp": time,
-                    "frame_id": { "type": "string" },
-                    "pose": {
-                        "type": "object",
-                        "properties": { "position": xyz, "orientation": quaternion },
-                    },
-                },
-            }),
-        ),
-        (
-            "foxglove.FrameTransform",
-            json!({
-                "title": "foxglove.FrameTransform",
-                "description": "The transform from a parent frame to a child frame",
-                "type": "object",
-                "properties": {
-                    "timestamp": time,
-                    "parent_frame_id": { "type": "string" },
-                    "child_frame_id": { "type": "string" },
-                    "translation": xyz,
-                    "rotation": quaternion,
-                },
-            }),
-        ),
-        (
-            "sot.ContactWrench",
-            json!({
-                "title": "sot.ContactWrench",
-                "description": "The controller's contact wrench in the world frame (N, N m), about the contact frame's origin `point`",
-                "type": "object",
-                "properties": {
-                    "timestamp": time,
-                    "contact": { "type": "string" },
-                    "frame_id": { "type": "string" },
-                    "point": xyz,
-                    "force": xyz,
-                    "torque": xyz,
-                },
-            }),
-        ),
-        (
-            "foxglove.Point3",
-            json!({
-                "title": "foxglove.Point3",
-                "description": "A point in 3D space (m, world frame)",
-                "type": "object",
-                "properties": { "x": number, "y": number, "z": number },
-            }),
-        ),
-        (
-            "sot.TaskErrors",
-            json!({
-                "title": "sot.TaskErrors",
-                "description": "The error norm of each active task, by task name (m or rad)",
-                "type": "object",
-                "properties": { "timestamp": time },
-                "additionalProperties": number,
-            }),
-        ),
-        (
-            "sot.Timing",
-            json!({
-                "title": "sot.Timing",
-                "description": "Wall-clock time of the HQP solve and of the whole control cycle (µs)",
-                "type": "object",
-                "properties": {
-                    "timestamp": time,
-                    "solve_us": maybe_number,
-                    "cycle_us": maybe_number,
-                },
-            }),
-        ),
-    ]
-}
+use crate::{time_in, ReportError, RunDir};
 
 /// Messages written, per topic.
 #[derive(Debug, Default, PartialEq, Eq)]
@@ -168,61 +58,110 @@ fn xyz(v: &Vector3<f64>) -> Value {
     json!({ "x": v.x, "y": v.y, "z": v.z })
 }
 
-struct Channels<W: Write + Seek> {
-    writer: mcap::Writer<W>,
-    schemas: BTreeMap<&'static str, u16>,
+struct Channels<W: Write> {
+    writer: McapWriter<W>,
+    /// The channel id of each topic.
     channels: BTreeMap<String, u16>,
     counts: McapCounts,
+    /// The message being serialised, reused.
+    data: Vec<u8>,
 }
 
-fn mcap_error(e: impl std::fmt::Display) -> ReportError {
-    ReportError::Mcap {
+fn mcap_error(path: &Path) -> impl Fn(std::io::Error) -> ReportError + '_ {
+    move |e| ReportError::Mcap {
+        path: path.to_path_buf(),
         problem: e.to_string(),
     }
 }
 
-impl<W: Write + Seek> Channels<W> {
-    fn write(
-        &mut self,
-        topic: &str,
-        schema: &'static str,
-        t: f64,
-        message: &Value,
-    ) -> Result<(), ReportError> {
-        let channel = match self.channels.get(topic) {
-            Some(&id) => id,
+/// The time `t` (s) in nanoseconds, as MCAP stamps it.
+fn nanos(t: f64) -> u64 {
+    (t * 1e9).round().max(0.0) as u64
+}
+
+/// The time `t` (s) as a `{sec, nsec}` timestamp.
+fn stamp(t: f64) -> Value {
+    let ns = nanos(t);
+    json!({ "sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000 })
+}
+
+impl<W: Write> Channels<W> {
+    fn write(&mut self, topic: &str, t: f64, message: &Value) -> std::io::Result<()> {
+        let channel = self.channels[topic];
+        self.data.clear();
+        serde_json::to_writer(&mut self.data, message).expect("a JSON value serialises");
+        self.writer.write_message(channel, nanos(t), &self.data)?;
+        match self.counts.topics.get_mut(topic) {
+            Some(count) => *count += 1,
             None => {
-                let schema_id = self.schemas[schema];
-                let id = self
-                    .writer
-                    .add_channel(schema_id, topic, "json", &BTreeMap::new())
-                    .map_err(mcap_error)?;
-                self.channels.insert(topic.to_string(), id);
-                id
+                self.counts.topics.insert(topic.to_string(), 1);
             }
-        };
-        let count = self.counts.topics.entry(topic.to_string()).or_insert(0);
-        let nanos = (t * 1e9).round().max(0.0) as u64;
-        let data = serde_json::to_vec(message).expect("a JSON value serialises");
-        self.writer
-            .write_to_known_channel(
-                &mcap::records::MessageHeader {
-                    channel_id: channel,
-                    sequence: *count as u32,
-                    log_time: nanos,
-                    publish_time: nanos,
-                },
-                &data,
-            )
-            .map_err(mcap_error)?;
-        *count += 1;
+        }
         Ok(())
     }
 }
 
+/// An event of `/events`: a phase's start, a diagnostic or the fall.
+struct Event {
+    t: f64,
+    level: u8,
+    name: &'static str,
+    message: String,
+}
+
+/// The events of the run, in time order: the phases' starts from the schedule, the fall and
+/// the diagnostics from `summary.json` (absent when the run ended in an error).
+fn events(run_dir: &RunDir) -> Vec<Event> {
+    let mut events: Vec<Event> = run_dir
+        .schedule
+        .phases
+        .iter()
+        .enumerate()
+        .map(|(k, phase)| Event {
+            t: phase.start,
+            level: 2,
+            name: "phase",
+            message: if phase.contacts.is_empty() {
+                format!("phase {k}: flight")
+            } else {
+                let names: Vec<&str> = phase.contacts.iter().map(|c| c.name.as_str()).collect();
+                format!("phase {k}: {}", names.join(" + "))
+            },
+        })
+        .collect();
+    let summary = &run_dir.summary;
+    for line in summary["diagnostics"].as_array().into_iter().flatten() {
+        let text = line.as_str().unwrap_or("").to_string();
+        events.push(Event {
+            t: time_in(&text).unwrap_or(0.0),
+            level: 3,
+            name: "diagnostic",
+            message: text,
+        });
+    }
+    if let Some(fall) = summary.get("fall").filter(|f| !f.is_null()) {
+        events.push(Event {
+            t: fall["t"].as_f64().unwrap_or(0.0),
+            level: 4,
+            name: "fall",
+            message: format!("fell: {}", fall["how"].as_str().unwrap_or("")),
+        });
+    }
+    events.sort_by(|a, b| a.t.total_cmp(&b.t));
+    events
+}
+
+/// Writes the run `run_dir` as MCAP to the file `path`; see [`write`].
+pub fn write_file(run_dir: &RunDir, path: &Path) -> Result<McapCounts, ReportError> {
+    let file = std::fs::File::create(path).map_err(mcap_error(path))?;
+    write(run_dir, std::io::BufWriter::new(file), path)
+}
+
 /// Writes the run `run_dir` as MCAP to `out`, every cycle of the log on every topic that has
-/// a value then; returns the messages written per topic.
-pub fn write<W: Write + Seek>(run_dir: &RunDir, out: W) -> Result<McapCounts, ReportError> {
+/// a value then; returns the messages written per topic. `path` names `out` in errors.
+///
+/// A write that fails leaves the chunks written so far: the file reads without its summary.
+pub fn write<W: Write>(run_dir: &RunDir, out: W, path: &Path) -> Result<McapCounts, ReportError> {
     let RunDir {
         schedule,
         log,
@@ -230,25 +169,68 @@ pub fn write<W: Write + Seek>(run_dir: &RunDir, out: W) -> Result<McapCounts, Re
         ..
     } = run_dir;
     let run = Run::new(log, model, schedule)?;
-    let writer = mcap::WriteOptions::new()
-        .compression(None)
-        .profile("")
-        .create(out)
-        .map_err(mcap_error)?;
-    let mut channels = Channels {
-        writer,
-        schemas: BTreeMap::new(),
-        channels: BTreeMap::new(),
-        counts: McapCounts::default(),
-    };
+    let error = mcap_error(path);
+    let mut writer = McapWriter::new(out, "").map_err(&error)?;
+    let mut schema_ids = BTreeMap::new();
     for (name, schema) in schemas() {
         let text = serde_json::to_vec(&schema).expect("a JSON value serialises");
+        let id = writer
+            .add_schema(name, "jsonschema", &text)
+            .map_err(&error)?;
+        schema_ids.insert(name, id);
+    }
+    // Every topic is declared before the first message, the contacts of every phase included.
+    let mut topics: Vec<(String, &str)> = [
+        ("/joint_states", "sot.JointState"),
+        ("/base_pose", "foxglove.PoseInFrame"),
+        ("/tf", "foxglove.FrameTransform"),
+        ("/com", "foxglove.Point3"),
+        ("/zmp", "foxglove.Point3"),
+        ("/task_errors", "sot.TaskErrors"),
+        ("/solver", "sot.Timing"),
+        ("/events", "foxglove.Log"),
+    ]
+    .into_iter()
+    .map(|(topic, schema)| (topic.to_string(), schema))
+    .collect();
+    for contact in schedule.phases.iter().flat_map(|p| &p.contacts) {
+        let topic = format!("/contacts/{}", contact.name);
+        if !topics.iter().any(|(t, _)| *t == topic) {
+            topics.push((topic, "sot.ContactWrench"));
+        }
+    }
+    let mut channels = Channels {
+        writer,
+        channels: BTreeMap::new(),
+        counts: McapCounts::default(),
+        data: Vec::new(),
+    };
+    for (topic, schema) in &topics {
         let id = channels
             .writer
-            .add_schema(name, "jsonschema", &text)
-            .map_err(mcap_error)?;
-        channels.schemas.insert(name, id);
+            .add_channel(schema_ids[schema], topic, "json")
+            .map_err(&error)?;
+        channels.channels.insert(topic.clone(), id);
     }
+    write_rows(run_dir, &run, &mut channels).map_err(&error)?;
+    channels.writer.finish().map_err(&error)?;
+    Ok(channels.counts)
+}
+
+/// Writes every cycle of the log, and the events as the cycles reach them.
+fn write_rows<W: Write>(
+    run_dir: &RunDir,
+    run: &Run,
+    channels: &mut Channels<W>,
+) -> std::io::Result<()> {
+    let RunDir {
+        schedule,
+        log,
+        model,
+        ..
+    } = run_dir;
+    let events = events(run_dir);
+    let mut next_event = 0;
 
     // The 1-dof joints with their columns.
     let joints: Vec<(&str, &[f64], Option<&[f64]>, Option<&[f64]>)> = model
@@ -272,13 +254,29 @@ pub fn write<W: Write + Seek>(run_dir: &RunDir, out: W) -> Result<McapCounts, Re
 
     let mut data = Data::new(model);
     let mut q = DVector::zeros(model.nq);
+    // Events are written when the first cycle at or past their time is (half a period early,
+    // against rounding); those past the last cycle did not happen.
+    let half_period = 0.5 * schedule.control_period;
     for row in 0..log.rows() {
         let t = run.t[row];
-        let stamp =
-            json!({ "sec": t.floor() as i64, "nsec": ((t - t.floor()) * 1e9).round() as i64 });
+        while let Some(event) = events.get(next_event).filter(|e| e.t <= t + half_period) {
+            channels.write(
+                "/events",
+                event.t.max(0.0),
+                &json!({
+                    "timestamp": stamp(event.t.max(0.0)),
+                    "level": event.level,
+                    "message": event.message,
+                    "name": event.name,
+                    "file": "",
+                    "line": 0,
+                }),
+            )?;
+            next_event += 1;
+        }
+        let stamp = stamp(t);
         channels.write(
             "/joint_states",
-            "sot.JointState",
             t,
             &json!({
                 "timestamp": stamp,
@@ -295,7 +293,6 @@ pub fn write<W: Write + Seek>(run_dir: &RunDir, out: W) -> Result<McapCounts, Re
             let orientation = json!({ "x": q[k + 3], "y": q[k + 4], "z": q[k + 5], "w": q[k + 6] });
             channels.write(
                 "/base_pose",
-                "foxglove.PoseInFrame",
                 t,
                 &json!({
                     "timestamp": stamp,
@@ -305,7 +302,6 @@ pub fn write<W: Write + Seek>(run_dir: &RunDir, out: W) -> Result<McapCounts, Re
             )?;
             channels.write(
                 "/tf",
-                "foxglove.FrameTransform",
                 t,
                 &json!({
                     "timestamp": stamp,
@@ -338,7 +334,6 @@ pub fn write<W: Write + Seek>(run_dir: &RunDir, out: W) -> Result<McapCounts, Re
             }
             channels.write(
                 &format!("/contacts/{}", contact.name),
-                "sot.ContactWrench",
                 t,
                 &json!({
                     "timestamp": stamp,
@@ -353,16 +348,11 @@ pub fn write<W: Write + Seek>(run_dir: &RunDir, out: W) -> Result<McapCounts, Re
 
         let com = Vector3::new(run.com[0][row], run.com[1][row], run.com[2][row]);
         if com.iter().all(|x| x.is_finite()) {
-            channels.write("/com", "foxglove.Point3", t, &xyz(&com))?;
+            channels.write("/com", t, &xyz(&com))?;
         }
         let (zx, zy) = (run.zmp[0][row], run.zmp[1][row]);
         if zx.is_finite() && zy.is_finite() {
-            channels.write(
-                "/zmp",
-                "foxglove.Point3",
-                t,
-                &json!({ "x": zx, "y": zy, "z": 0.0 }),
-            )?;
+            channels.write("/zmp", t, &json!({ "x": zx, "y": zy, "z": 0.0 }))?;
         }
         let mut task_errors = Map::new();
         task_errors.insert("timestamp".into(), stamp.clone());
@@ -371,15 +361,9 @@ pub fn write<W: Write + Seek>(run_dir: &RunDir, out: W) -> Result<McapCounts, Re
                 task_errors.insert(name.to_string(), json!(column[row]));
             }
         }
-        channels.write(
-            "/task_errors",
-            "sot.TaskErrors",
-            t,
-            &Value::Object(task_errors),
-        )?;
+        channels.write("/task_errors", t, &Value::Object(task_errors))?;
         channels.write(
             "/solver",
-            "sot.Timing",
             t,
             &json!({
                 "timestamp": stamp,
@@ -388,6 +372,5 @@ pub fn write<W: Write + Seek>(run_dir: &RunDir, out: W) -> Result<McapCounts, Re
             }),
         )?;
     }
-    channels.writer.finish().map_err(mcap_error)?;
-    Ok(channels.counts)
+    Ok(())
 }
