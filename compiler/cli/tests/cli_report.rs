@@ -118,6 +118,11 @@ fn a_run_s_report_opens_in_chromium_and_its_mcap_log_reads_back_in_python() {
         Some("2.700"),
         "the page seeks `#t=`"
     );
+    // The time to open and draw, for measurements (docs/logs.md); not judged here.
+    assert!(
+        body_attribute(&dom, "drawn-ms").is_some_and(|ms| ms.parse::<u64>().is_ok()),
+        "the page writes the time it took to draw"
+    );
     let view: usize = body_attribute(&dom, "view-pixels")
         .and_then(|v| v.parse().ok())
         .expect("the page counts the 3D view's pixels");

@@ -217,6 +217,16 @@ pub fn write<W: Write>(run_dir: &RunDir, out: W, path: &Path) -> Result<McapCoun
     Ok(channels.counts)
 }
 
+/// A 1-dof joint's columns of the log.
+struct JointColumns<'a> {
+    name: &'a str,
+    /// `q:NAME`, (rows).
+    position: &'a [f64],
+    /// `v:NAME` and `tau:NAME`, when the log has them, (rows).
+    velocity: Option<&'a [f64]>,
+    effort: Option<&'a [f64]>,
+}
+
 /// Writes every cycle of the log, and the events as the cycles reach them.
 fn write_rows<W: Write>(
     run_dir: &RunDir,
@@ -233,18 +243,16 @@ fn write_rows<W: Write>(
     let mut next_event = 0;
 
     // The 1-dof joints with their columns.
-    let joints: Vec<(&str, &[f64], Option<&[f64]>, Option<&[f64]>)> = model
+    let joints: Vec<JointColumns> = model
         .joints
         .iter()
         .skip(1)
         .filter(|j| j.nq == 1 && j.nv == 1)
-        .map(|j| {
-            (
-                j.name.as_str(),
-                run.q[j.idx_q],
-                log.column(&format!("v:{}", j.name)),
-                log.column(&format!("tau:{}", j.name)),
-            )
+        .map(|j| JointColumns {
+            name: j.name.as_str(),
+            position: run.q[j.idx_q],
+            velocity: log.column(&format!("v:{}", j.name)),
+            effort: log.column(&format!("tau:{}", j.name)),
         })
         .collect();
     let base = model.joints.iter().skip(1).find(|j| j.nq == 7);
@@ -280,10 +288,10 @@ fn write_rows<W: Write>(
             t,
             &json!({
                 "timestamp": stamp,
-                "name": joints.iter().map(|j| j.0).collect::<Vec<_>>(),
-                "position": joints.iter().map(|j| finite(j.1[row])).collect::<Vec<_>>(),
-                "velocity": joints.iter().map(|j| j.2.map_or(Value::Null, |c| finite(c[row]))).collect::<Vec<_>>(),
-                "effort": joints.iter().map(|j| j.3.map_or(Value::Null, |c| finite(c[row]))).collect::<Vec<_>>(),
+                "name": joints.iter().map(|j| j.name).collect::<Vec<_>>(),
+                "position": joints.iter().map(|j| finite(j.position[row])).collect::<Vec<_>>(),
+                "velocity": joints.iter().map(|j| j.velocity.map_or(Value::Null, |c| finite(c[row]))).collect::<Vec<_>>(),
+                "effort": joints.iter().map(|j| j.effort.map_or(Value::Null, |c| finite(c[row]))).collect::<Vec<_>>(),
             }),
         )?;
         run.configuration(row, &mut q);
