@@ -151,7 +151,7 @@ fn events(run_dir: &RunDir) -> Vec<Event> {
     events
 }
 
-/// Writes the run `run_dir` as MCAP to the file `path`; see [`write`].
+/// Writes the run `run_dir` as MCAP to the file `path`; see [`write()`].
 pub fn write_file(run_dir: &RunDir, path: &Path) -> Result<McapCounts, ReportError> {
     let file = std::fs::File::create(path).map_err(mcap_error(path))?;
     write(run_dir, std::io::BufWriter::new(file), path)
