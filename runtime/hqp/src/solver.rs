@@ -21,6 +21,7 @@ use super::{
     Status, WarmStartReport,
 };
 
+mod line_search;
 mod report;
 mod warm_start;
 
@@ -127,6 +128,10 @@ pub struct Solver {
     added: Vec<bool>,
     /// `C p` of each inequality row of the levels in the last ratio test, by global index.
     cp: Vec<f64>,
+    /// `A p` of the current level's equality rows in a line search, `(max equality rows)`.
+    eq_ap: Vec<f64>,
+    /// The kinks of a line search, `(2 × max inequality rows)` capacity.
+    kinks: Vec<f64>,
     /// `C x` of each inequality row of the levels up to the one being optimised, by global
     /// index: computed when a search starts or jumps, then updated by `α C p` at each step.
     cx: Vec<f64>,
@@ -190,6 +195,8 @@ impl Solver {
         }
         let total_ineq = *offsets.last().unwrap_or(&0);
         let total_eq: usize = capacities.iter().map(|c| c.equalities).sum();
+        let max_eq = capacities.iter().map(|c| c.equalities).max().unwrap_or(0);
+        let max_ineq = capacities.iter().map(|c| c.inequalities).max().unwrap_or(0);
         let max_rows = capacities
             .iter()
             .map(|c| c.equalities + c.inequalities)
@@ -216,6 +223,8 @@ impl Solver {
             soft_now: Vec::with_capacity(max_rows.max(1)),
             added: vec![false; max_rows.max(1)],
             cp: vec![0.0; total_ineq],
+            eq_ap: vec![0.0; max_eq],
+            kinks: Vec::with_capacity(2 * max_ineq),
             cx: vec![0.0; total_ineq],
             state: vec![RowState::Pending; total_ineq],
             row_norm: vec![0.0; total_ineq],
@@ -474,10 +483,32 @@ impl Solver {
                 }
                 self.iterations += 1;
                 self.direction(problem, objective);
-                let (alpha, block, tested) = self.ratio_test(problem, objective);
+                let (mut alpha, block, tested, hard) = self.ratio_test(problem, objective);
+                let mut reached = None;
+                if let (Some(Block::Soft(..)), Objective::Level(k)) = (block, objective) {
+                    // Past the first row of the level that the step makes violated, the
+                    // objective may still fall: go on to its minimum along `p`, up to the first
+                    // row of a level above. The row that stopped the step joins the objective
+                    // as before, and a row above reached at the end joins the working set.
+                    let hard_alpha = hard.map_or(f64::INFINITY, |(h, _)| h);
+                    let further = self.soft_line_search(problem, k, alpha, hard_alpha);
+                    if further > alpha {
+                        alpha = further;
+                        if further == hard_alpha {
+                            reached = hard.map(|(_, b)| b);
+                        }
+                    }
+                }
                 self.take_step(problem, objective, alpha, tested);
                 let changed = self.update_soft(problem, objective);
                 degenerate = alpha == 0.0;
+                if let Some(Block::Hard(index, bound)) = reached {
+                    let (level, row) = self.owner(index);
+                    let coefficients = problem.levels[level].inequalities.c.row(row);
+                    if self.factor.add(coefficients, Tag::Held { index, bound }) {
+                        self.state[index] = RowState::Hard(Some(bound));
+                    }
+                }
                 match block {
                     Some(Block::Hard(index, bound)) => {
                         let (level, row) = self.owner(index);
@@ -716,17 +747,19 @@ impl Solver {
     }
 
     /// Largest step `α ≤ 1` along `p` that no satisfied row crosses, the row that stops it,
-    /// and whether `C p` was computed.
+    /// whether `C p` was computed, and the step at which a row of a level above blocks, however
+    /// long (infinite when none does).
     fn ratio_test(
         &mut self,
         problem: &Problem,
         objective: Objective,
-    ) -> (f64, Option<Block>, bool) {
+    ) -> (f64, Option<Block>, bool, Option<(f64, Block)>) {
         let pn = norm(&self.p);
         let mut alpha = 1.0;
         let mut block = None;
+        let mut hard = None;
         if pn <= NOISE_STEP * (1.0 + norm_inf(&self.x)) {
-            return (alpha, block, false);
+            return (alpha, block, false, hard);
         }
         let (above, current) = match objective {
             Objective::Level(k) => (k, Some(k)),
@@ -760,6 +793,9 @@ impl Solver {
                     continue;
                 };
                 let a = ((limit - self.cx[index]) / cp).max(0.0);
+                if !soft && hard.is_none_or(|(h, _)| a < h) {
+                    hard = Some((a, Block::Hard(index, bound)));
+                }
                 if a < alpha {
                     alpha = a;
                     block = Some(if soft {
@@ -770,7 +806,7 @@ impl Solver {
                 }
             }
         }
-        (alpha, block, true)
+        (alpha, block, true, hard)
     }
 
     /// Position of the held row to release: the most negative scaled multiplier, or after a
