@@ -15,8 +15,8 @@ const CYCLE_CHANGE: f64 = 1e-3;
 const WARM_X: f64 = 1e-6;
 /// Agreement of slack norms between a warm and a cold solve.
 const WARM_SLACK: f64 = 1e-8;
-/// Iterations a warm cycle of the controller's stack may take; a cold solve takes 180 to 220,
-/// so a budget this small fails when the remembered working sets are not used.
+/// Iterations a warm cycle of the controller's stack may take; a cold solve of the fixture takes
+/// 161, so a budget this small fails when the remembered working sets are not used.
 const WARM_BUDGET: usize = 24;
 
 fn close(a: &[f64], b: &[f64], tol: f64) -> bool {
