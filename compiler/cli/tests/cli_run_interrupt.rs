@@ -1,4 +1,5 @@
-//! End to end: Ctrl-C (SIGINT) stops `sotc run` cleanly, with a complete log and both summaries.
+//! End to end: Ctrl-C (SIGINT) stops `sotc run` cleanly, with a complete log, both summaries and
+//! an MCAP log that the independent Python reader reads back against the CSV.
 #![cfg(unix)]
 
 use std::path::{Path, PathBuf};
@@ -68,9 +69,9 @@ fn whole_rows(text: &str) -> (usize, f64) {
 }
 
 /// Writes the one-minute stand into `dir`, starts `sotc run` on it with its standard output and
-/// error given by `stdio`, and returns once [`ROWS_BEFORE_INTERRUPT`] rows are on disk: the
-/// child and the path of its log.
-fn start_long_run(dir: &Path, stdio: fn() -> Stdio) -> (Child, PathBuf) {
+/// error given by `stdio` and the further arguments `extra`, and returns once
+/// [`ROWS_BEFORE_INTERRUPT`] rows are on disk: the child and the path of its log.
+fn start_long_run(dir: &Path, stdio: fn() -> Stdio, extra: &[&str]) -> (Child, PathBuf) {
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../models/humanoid30/humanoid30.urdf")
         .canonicalize()
@@ -88,6 +89,7 @@ fn start_long_run(dir: &Path, stdio: fn() -> Stdio) -> (Child, PathBuf) {
         .arg(&piece)
         .arg("--out")
         .arg(&out)
+        .args(extra)
         .env("NO_COLOR", "1")
         .stdout(stdio())
         .stderr(stdio())
@@ -112,7 +114,7 @@ fn start_long_run(dir: &Path, stdio: fn() -> Stdio) -> (Child, PathBuf) {
 #[test]
 fn a_killed_run_leaves_whole_rows_on_disk() {
     let dir = std::env::temp_dir().join(format!("sotc-run-kill-{}", std::process::id()));
-    let (mut child, log) = start_long_run(&dir, Stdio::null);
+    let (mut child, log) = start_long_run(&dir, Stdio::null, &[]);
     // SIGKILL cannot be handled: what is on disk is what the writer flushed before.
     child.kill().expect("the child is killed");
     let status = child.wait().expect("sotc is reaped");
@@ -135,7 +137,7 @@ fn a_killed_run_leaves_whole_rows_on_disk() {
 #[test]
 fn sigint_stops_the_run_with_a_complete_log_and_both_summaries() {
     let dir = scratch_dir();
-    let (child, log) = start_long_run(&dir, Stdio::piped);
+    let (child, log) = start_long_run(&dir, Stdio::piped, &["--log", "mcap"]);
     let out = dir.join("out");
     let pid = libc::pid_t::try_from(child.id()).expect("a pid");
     // SAFETY: `kill` has no memory effects; `pid` is our own child, which has not been reaped.
@@ -166,5 +168,18 @@ fn sigint_stops_the_run_with_a_complete_log_and_both_summaries() {
     let summary = std::fs::read_to_string(out.join("summary.txt")).expect("summary.txt");
     assert!(summary.contains("interrupted"), "{summary}");
     assert!(String::from_utf8_lossy(&output.stdout).contains("interrupted"));
+
+    // The MCAP log of the cycles run, read by the Python `mcap` package against `log.csv`.
+    let reader = Command::new("python3")
+        .arg(sot_testkit::repo_path("compiler/cli/tests/read_mcap.py"))
+        .arg(&out)
+        .output()
+        .expect("python3 runs");
+    assert!(
+        reader.status.success(),
+        "the Python reader rejects the interrupted run's MCAP file:\n{}{}",
+        String::from_utf8_lossy(&reader.stdout),
+        String::from_utf8_lossy(&reader.stderr)
+    );
     std::fs::remove_dir_all(&dir).expect("the scratch directory is removed");
 }
