@@ -11,11 +11,12 @@ pub mod format;
 mod lower;
 pub mod parse;
 mod parser;
+mod shift;
 pub mod span;
 pub mod suggest;
 pub mod syntax_error;
 pub mod units;
 
-pub use parse::{parse, Parsed};
+pub use parse::{parse, parse_reusing, ItemCache, Parsed};
 pub use span::{Ident, Span};
 pub use syntax_error::SyntaxError;

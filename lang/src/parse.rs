@@ -1,4 +1,7 @@
-//! Parsing a piece: the whole file at once, or item by item to recover from syntax errors.
+//! Parsing a piece: the whole file at once, or item by item to recover from syntax errors;
+//! and again after an edit, reusing the items whose text did not change.
+
+use std::collections::HashMap;
 
 use pest::Parser;
 
@@ -69,6 +72,65 @@ pub fn parse(source: &str) -> Parsed {
         comments,
         errors,
     }
+}
+
+/// The items of the last parse of a piece, each parsed alone (at offset 0), by their text:
+/// what [`parse_reusing`] keeps from one version of a piece to the next.
+#[derive(Clone, Debug, Default)]
+pub struct ItemCache {
+    items: HashMap<String, Item>,
+}
+
+/// Parses a piece as [`parse`] does, with the same result, reusing from `cache` the items whose
+/// text is unchanged since the last call (an edit re-parses the items it touches only); the
+/// cache is left holding this version's items.
+///
+/// Each top-level item is parsed alone. When one does not parse, or gives a lowering error,
+/// the whole text goes through [`parse`], so that a piece with errors gets exactly its errors.
+pub fn parse_reusing(source: &str, cache: &mut ItemCache) -> Parsed {
+    let mut kept = HashMap::new();
+    let mut items = Vec::new();
+    for (start, end) in item_chunks(source) {
+        let chunk = &source[start..end];
+        let item = match cache.items.remove(chunk).or_else(|| kept.get(chunk).cloned()) {
+            Some(item) => item,
+            None => match parse_alone(chunk) {
+                Some(item) => item,
+                None => {
+                    cache.items = kept;
+                    return parse(source);
+                }
+            },
+        };
+        let mut placed = item.clone();
+        placed.shift(start);
+        items.push(placed);
+        kept.insert(chunk.to_string(), item);
+    }
+    cache.items = kept;
+    let comments = attach_docs(source, &mut items);
+    Parsed {
+        piece: Piece {
+            items,
+            span: Span::new(0, source.len()),
+        },
+        comments,
+        errors: Vec::new(),
+    }
+}
+
+/// The one item `chunk` holds, with spans from the chunk's start; `None` when it does not
+/// parse as one item or its lowering finds an error.
+fn parse_alone(chunk: &str) -> Option<Item> {
+    let mut lowerer = Lowerer {
+        offset: 0,
+        errors: Vec::new(),
+    };
+    let mut pairs = SotParser::parse(Rule::single_item, chunk).ok()?;
+    let single = pairs.next()?;
+    let pair = single.into_inner().find(|p| p.as_rule() != Rule::EOI)?;
+    let item = lowerer.item(pair);
+    lowerer.errors.is_empty().then_some(item)
 }
 
 /// Splits `source` into chunks that each hold one top-level item (or stray text).

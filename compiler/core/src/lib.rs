@@ -74,7 +74,12 @@ impl Checked {
 
 /// Parses and checks the source text of a piece.
 pub fn check_source(source: &str) -> Checked {
-    let mut parsed = sot_lang::parse(source);
+    check_parsed(sot_lang::parse(source))
+}
+
+/// Checks a parsed piece, as [`check_source`] does after its parse (an editor parses with
+/// [`sot_lang::parse_reusing`]).
+pub fn check_parsed(mut parsed: sot_lang::Parsed) -> Checked {
     let problems: Vec<Problem> = if parsed.errors.is_empty() {
         let qualifiers = check::qualified::qualifiers(&parsed.piece);
         let (use_spans, unknown_modules) = stdlib::expand(&mut parsed.piece);
@@ -152,4 +157,19 @@ pub fn compile_checked(checked: Checked, inputs: Inputs<'_>) -> Compiled {
         schedule,
         generated,
     }
+}
+
+/// The problems [`compile_checked`] finds, the same ones in the same order, without building
+/// the schedule: what an editor shows after each edit, in a fraction of the time.
+pub fn check_against_robot(checked: Checked, inputs: Inputs<'_>) -> Checked {
+    let Checked {
+        piece,
+        mut problems,
+    } = checked;
+    if !problems.iter().any(Problem::is_error) {
+        let lowered = lower::lower_problems(&piece, inputs);
+        problems.extend(lowered.into_iter().map(Problem::from));
+        problems.sort_by_key(Problem::span);
+    }
+    Checked { piece, problems }
 }

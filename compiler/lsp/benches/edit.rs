@@ -1,7 +1,8 @@
 //! Latency of the language server on a generated ten-minute piece (over 5,000 lines, 1,200
 //! timeline entries), measured as an editor sees it, over the in-memory connection: the
 //! diagnostics after a one-character edit (time to `publishDiagnostics`, the debounce
-//! subtracted) and a completion (request to response). Targets: 50 ms and 20 ms.
+//! subtracted), with the processor time those edits took (which a busy machine does not
+//! inflate), and a completion (request to response). Targets: 50 ms and 20 ms.
 //!
 //! Run with `cargo bench -p sot-lsp --bench edit`.
 
@@ -19,6 +20,18 @@ use ten_minute::ten_minute_piece;
 
 /// The number of timed edits and completions.
 const SAMPLES: usize = 30;
+
+/// The processor time of this process (the server's thread and the client's), from the
+/// scheduler's per-thread figures: on a busy machine the wall time measures the other
+/// processes too, the processor time only the work. `None` where `/proc` does not say.
+fn cpu_time() -> Option<Duration> {
+    let mut total = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        total += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(Duration::from_nanos(total))
+}
 
 /// Prints the median and maximum of `samples` against `target`.
 fn summary(name: &str, target: Duration, mut samples: Vec<Duration>) {
@@ -56,8 +69,10 @@ fn main() {
     // its diagnostics.
     let digit = position_of(&piece, "kp: 50", 5);
     let mut edits = Vec::new();
+    let mut cpu = Vec::new();
     for sample in 0..SAMPLES {
         let start = Instant::now();
+        let cpu_start = cpu_time();
         client.notify(
             "textDocument/didChange",
             json!({
@@ -70,6 +85,9 @@ fn main() {
         );
         let diagnostics = client.diagnostics(&uri);
         let elapsed = start.elapsed();
+        if let (Some(before), Some(after)) = (cpu_start, cpu_time()) {
+            cpu.push(after.saturating_sub(before));
+        }
         assert_eq!(diagnostics.len(), first.len(), "{diagnostics:?}");
         edits.push(elapsed.saturating_sub(sot_lsp::DEBOUNCE));
     }
@@ -78,6 +96,13 @@ fn main() {
         Duration::from_millis(50),
         edits,
     );
+    if cpu.len() == SAMPLES {
+        summary(
+            "processor time of the same edits (server and client)",
+            Duration::from_millis(50),
+            cpu,
+        );
+    }
 
     // Completion of a level's entry, in the stack.
     let level = position_of(&piece, "    level com\n", 10);

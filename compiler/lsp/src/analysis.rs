@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use sot_compiler::lower::{files_named, robot_request};
 use sot_compiler::{FileInput, Inputs, Problem, RobotInput};
 use sot_lang::ast::Piece;
-use sot_lang::Span;
+use sot_lang::{ItemCache, Span};
 
 use crate::index::Index;
 use crate::robot::{LoadProblem, LoadedRobot};
@@ -30,14 +30,17 @@ pub struct Analysis {
 
 /// Analyses `source`, the text of the piece at `path` (`None` for a piece not on disk, whose
 /// robot paths are relative to the current directory). `read` reads a file, from the editor
-/// when it is open; `cached` is the previous robot, reused when unchanged.
+/// when it is open; `cached` is the previous robot, reused when unchanged; `items` holds the
+/// items of the previous version, reused when their text is unchanged. The problems are those
+/// of `sotc check`, found without building the schedule.
 pub fn analyze(
     source: &str,
     path: Option<&Path>,
     read: &dyn Fn(&Path) -> std::io::Result<String>,
     cached: Option<LoadedRobot>,
+    items: &mut ItemCache,
 ) -> Analysis {
-    let checked = sot_compiler::check_source(source);
+    let checked = sot_compiler::check_parsed(sot_lang::parse_reusing(source, items));
     let index = Index::new(&checked.piece, source);
     let piece_dir = path.and_then(Path::parent).map_or_else(
         || std::env::current_dir().unwrap_or_default(),
@@ -91,9 +94,9 @@ pub fn analyze(
                 },
                 &named,
             );
-            let compiled = sot_compiler::compile_checked(checked, inputs);
-            analysis.piece = compiled.piece;
-            compiled.problems
+            let checked = sot_compiler::check_against_robot(checked, inputs);
+            analysis.piece = checked.piece;
+            checked.problems
         }
         _ => {
             analysis.piece = checked.piece;

@@ -1,6 +1,8 @@
-//! An open document: its text, its line index, and its latest analysis.
+//! An open document: its text, its line index, its latest analysis and the items of its last
+//! parse.
 
 use lsp_types::{TextDocumentContentChangeEvent, Uri};
+use sot_lang::ItemCache;
 
 use crate::analysis::Analysis;
 use crate::text::{uri_to_path, LineIndex};
@@ -19,6 +21,8 @@ pub struct Document {
     pub analysis: Option<Analysis>,
     /// Whether the text changed since the analysis.
     pub dirty: bool,
+    /// The items of the last parse, which the next one reuses where the text is unchanged.
+    pub items: ItemCache,
 }
 
 /// Why a change could not be applied.
@@ -35,6 +39,7 @@ impl Document {
             version,
             analysis: None,
             dirty: true,
+            items: ItemCache::default(),
         }
     }
 

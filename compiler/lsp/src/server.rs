@@ -26,7 +26,7 @@ use lsp_types::{
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 
-use crate::analysis::analyze;
+use crate::analysis::{analyze, Analysis};
 use crate::document::Document;
 use crate::text::uri_to_path;
 use crate::{capabilities, features};
@@ -365,12 +365,17 @@ impl Server {
 
     /// Analyses the document `key` if it is a piece.
     fn analyze(&mut self, key: &str) {
-        let Some(document) = self.documents.get_mut(key) else {
-            return;
-        };
+        drop(self.analyze_keeping_old(key));
+    }
+
+    /// Analyses the document `key` if it is a piece, and returns its previous analysis: the
+    /// caller drops it after publishing, as freeing a large piece's tree takes a few
+    /// milliseconds that the diagnostics need not wait for.
+    fn analyze_keeping_old(&mut self, key: &str) -> Option<Analysis> {
+        let document = self.documents.get_mut(key)?;
         if !document.is_piece() {
             document.dirty = false;
-            return;
+            return None;
         }
         let cached = document
             .analysis
@@ -378,6 +383,7 @@ impl Server {
             .and_then(|analysis| analysis.robot.take());
         let path = document.path();
         let text = std::mem::take(&mut document.text);
+        let mut items = std::mem::take(&mut document.items);
         let documents = &self.documents;
         let read = |file: &Path| -> std::io::Result<String> {
             let open = documents.values().find(|open| {
@@ -389,11 +395,12 @@ impl Server {
                 None => std::fs::read_to_string(file),
             }
         };
-        let analysis = analyze(&text, path.as_deref(), &read, cached);
+        let analysis = analyze(&text, path.as_deref(), &read, cached, &mut items);
         let document = self.documents.get_mut(key).expect("the document analysed");
         document.text = text;
-        document.analysis = Some(analysis);
+        document.items = items;
         document.dirty = false;
+        document.analysis.replace(analysis)
     }
 
     /// Analyses every dirty piece and publishes its diagnostics.
@@ -406,8 +413,9 @@ impl Server {
             .map(|(key, _)| key.clone())
             .collect();
         for key in dirty {
-            self.analyze(&key);
+            let old = self.analyze_keeping_old(&key);
             self.publish(&key);
+            drop(old);
         }
     }
 

@@ -175,6 +175,8 @@ pub(crate) struct TaskDecl<'p> {
 
 /// The state of the lowering of one piece.
 pub(crate) struct Lowerer<'p, 'r> {
+    /// Whether the lowering builds the schedule (and not only its problems).
+    pub schedule: bool,
     /// The piece.
     pub piece: &'p Piece,
     /// The robot.
@@ -223,7 +225,23 @@ pub fn lower_with_generated(
     piece: &Piece,
     inputs: Inputs<'_>,
 ) -> (Option<Schedule>, Vec<LowerError>, BTreeMap<String, Vec<u8>>) {
+    lower_inner(piece, inputs, true)
+}
+
+/// The problems of [`lower_with_generated`], the same ones, without building the schedule:
+/// the checks against the robot, for editors.
+pub fn lower_problems(piece: &Piece, inputs: Inputs<'_>) -> Vec<LowerError> {
+    lower_inner(piece, inputs, false).1
+}
+
+/// The lowering, building the schedule when `schedule` is set.
+fn lower_inner(
+    piece: &Piece,
+    inputs: Inputs<'_>,
+    schedule: bool,
+) -> (Option<Schedule>, Vec<LowerError>, BTreeMap<String, Vec<u8>>) {
     let mut lowerer = Lowerer {
+        schedule,
         piece,
         robot: Robot::new(inputs.robot),
         files: inputs.files,
@@ -253,7 +271,7 @@ pub fn lower_with_generated(
         )
     });
     let schedule = match plan {
-        Some(plan) if !has_errors => {
+        Some(plan) if schedule && !has_errors => {
             let base = inputs.robot.model.base();
             Some(Schedule {
                 schema_version: SCHEMA_VERSION,

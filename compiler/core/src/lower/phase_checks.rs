@@ -4,7 +4,9 @@
 
 use sot_lang::ast::ItemKind;
 use sot_lang::Span;
-use sot_schedule::{Change, Feature, Phase, Task, Transition};
+use sot_schedule::{Change, Feature, Task, Transition};
+
+use crate::plan::PhaseView;
 
 use super::error::LowerError;
 use super::timeline::Flight;
@@ -19,7 +21,7 @@ impl Lowerer<'_, '_> {
     /// contact on a free-flyer robot that no declared flight covers.
     pub(super) fn support(
         &mut self,
-        phases: &[Phase],
+        phases: &[PhaseView<'_>],
         releases: &[(f64, Span)],
         flights: &[Flight],
         horizon: f64,
@@ -95,7 +97,7 @@ impl Lowerer<'_, '_> {
     /// Warns about a level that the contacts and the levels above leave no freedom.
     /// Contacts being released, and tasks being removed or moved out of a level, do not count
     /// in a phase: they ramp out while what replaces them takes over.
-    pub(super) fn budget(&mut self, phases: &[Phase], spans: &[Span], transitions: &[Transition]) {
+    pub(super) fn budget(&mut self, phases: &[PhaseView<'_>], spans: &[Span], transitions: &[Transition]) {
         let nv = self.robot.input.model.nv;
         let mut warned = vec![false; spans.len()];
         for phase in phases {
@@ -128,6 +130,7 @@ impl Lowerer<'_, '_> {
                 let motion: Vec<&Task> = level
                     .tasks
                     .iter()
+                    .copied()
                     .filter(|task| !matches!(task.feature, Feature::ContactForce { .. }))
                     .filter(|task| !removing(&task.name))
                     .collect();

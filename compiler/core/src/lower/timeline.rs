@@ -961,7 +961,7 @@ impl<'p> Lowerer<'p, '_> {
             boundaries: transitions.iter().flat_map(|t| [t.start, t.end]).collect(),
         };
         let base = self.robot.input.model.base();
-        let phases = plan.phases(horizon, base);
+        let views = plan.views(horizon);
         if base == BaseKind::Fixed {
             for flight in &state.flights {
                 self.report(LowerError::FlightOnFixedBase { span: flight.span });
@@ -977,11 +977,18 @@ impl<'p> Lowerer<'p, '_> {
         });
         if !errors {
             if base == BaseKind::FreeFlyer {
-                self.support(&phases, &state.releases, &state.flights, horizon);
+                self.support(&views, &state.releases, &state.flights, horizon);
             }
             let spans: Vec<Span> = levels.iter().map(|slot| state.slot_spans[*slot]).collect();
-            self.budget(&phases, &spans, &transitions);
+            self.budget(&views, &spans, &transitions);
         }
+        // Copying every task into every phase is most of the lowering's time: only a schedule
+        // needs it, not the checks.
+        let phases = if self.schedule {
+            views.iter().map(|view| view.to_phase(base)).collect()
+        } else {
+            Vec::new()
+        };
         Lowered {
             horizon,
             phases,

@@ -55,7 +55,10 @@ pub fn hover(document: &Document, position: Position) -> Result<Option<Hover>, R
 /// The hover of a declared name: the declaration's first line, its docs and what it is.
 fn name_hover(document: &Document, offset: usize) -> Option<(Span, String)> {
     let analysis = document.analysis.as_ref()?;
-    let ident = analysis.index.name_at(offset)?;
+    let ident = match analysis.index.name_at(offset) {
+        Some(ident) => ident.clone(),
+        None => unparsed_name_at(document, offset)?,
+    };
     let declaration = analysis.index.declaration(&ident.name)?;
     let (item, source) = if declaration.imported {
         let (module, item) = crate::stdlib::declaration(&ident.name)?;
@@ -233,6 +236,30 @@ pub fn urdf_element(robot: &LoadedRobot, method: &str, name: &str) -> String {
 
 /// The hover of a token the index does not know: a unit or a quantity's SI value, a task kind,
 /// a stdlib module.
+/// The declared name under the cursor in text that no parsed item covers (an item being
+/// typed, which does not parse yet): the word of the token scan, when the piece declares it.
+fn unparsed_name_at(document: &Document, offset: usize) -> Option<sot_lang::Ident> {
+    let analysis = document.analysis.as_ref()?;
+    let parsed = analysis
+        .piece
+        .items
+        .iter()
+        .any(|item| item.span.start <= offset && offset <= item.span.end);
+    if parsed {
+        return None;
+    }
+    let source = document.text.as_str();
+    let token = tokenize(source).into_iter().find(|token| {
+        token.kind == TokenKind::Ident && token.span.start <= offset && offset <= token.span.end
+    })?;
+    let name = token.text(source);
+    analysis.index.declaration(name)?;
+    Some(sot_lang::Ident {
+        name: name.to_string(),
+        span: token.span,
+    })
+}
+
 fn token_hover(document: &Document, offset: usize) -> Option<(Span, String)> {
     let source = document.text.as_str();
     let tokens = tokenize(source);
