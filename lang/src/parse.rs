@@ -92,7 +92,11 @@ pub fn parse_reusing(source: &str, cache: &mut ItemCache) -> Parsed {
     let mut items = Vec::new();
     for (start, end) in item_chunks(source) {
         let chunk = &source[start..end];
-        let item = match cache.items.remove(chunk).or_else(|| kept.get(chunk).cloned()) {
+        let item = match cache
+            .items
+            .remove(chunk)
+            .or_else(|| kept.get(chunk).cloned())
+        {
             Some(item) => item,
             None => match parse_alone(chunk) {
                 Some(item) => item,

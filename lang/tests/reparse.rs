@@ -10,7 +10,10 @@ use sot_lang::{parse, parse_reusing, ItemCache, Parsed};
 fn assert_same(source: &str, reused: &Parsed, what: &str) {
     let whole = parse(source);
     assert_eq!(reused.piece, whole.piece, "the items differ: {what}");
-    assert_eq!(reused.comments, whole.comments, "the comments differ: {what}");
+    assert_eq!(
+        reused.comments, whole.comments,
+        "the comments differ: {what}"
+    );
     assert_eq!(reused.errors, whole.errors, "the errors differ: {what}");
 }
 
@@ -20,9 +23,11 @@ fn item_starts(source: &str) -> Vec<usize> {
     let mut starts = Vec::new();
     let mut offset = 0;
     for line in source.split_inclusive('\n') {
-        let keyword = ["task ", "let ", "frame ", "contact ", "limit ", "stack ", "timeline"]
-            .iter()
-            .any(|keyword| line.starts_with(keyword));
+        let keyword = [
+            "task ", "let ", "frame ", "contact ", "limit ", "stack ", "timeline",
+        ]
+        .iter()
+        .any(|keyword| line.starts_with(keyword));
         if keyword && offset > 0 {
             starts.push(offset);
         }
@@ -49,7 +54,11 @@ fn edits(source: &str) -> Vec<(String, String)> {
     }
     if let Some(digit) = source.find(|c: char| c.is_ascii_digit()) {
         let mut changed = source.to_string();
-        let replacement = if &source[digit..=digit] == "7" { "8" } else { "7" };
+        let replacement = if &source[digit..=digit] == "7" {
+            "8"
+        } else {
+            "7"
+        };
         changed.replace_range(digit..=digit, replacement);
         out.push(("a digit changed".to_string(), changed));
     }

@@ -79,7 +79,9 @@ impl Plan {
                 return 0..0;
             }
             let first = times.partition_point(|&time| time < from);
-            let last = times.partition_point(|&time| time <= until).saturating_sub(1);
+            let last = times
+                .partition_point(|&time| time <= until)
+                .saturating_sub(1);
             first..last.max(first)
         };
         for contact in &self.contacts {

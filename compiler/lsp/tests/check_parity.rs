@@ -18,14 +18,19 @@ use support::{repo, uri, Client};
 
 /// What `sotc check` reports on `source`, the text of the piece at `path`, as the server words
 /// it: `(line, UTF-16 column, end line, end column, severity, code, message and help, URDF
-/// line)`, positions from 0. `None` when the robot does not load (the server then reports the
-/// load failure itself, where `sotc check` stops with an IO error).
+/// line)`, positions from 0. `None` when the robot's URDF is missing or does not load (the
+/// server then reports the failure as a diagnostic, where `sotc check` stops with an IO
+/// error).
 fn sotc_check(path: &Path, source: &str) -> Option<Vec<String>> {
     let checked = sot_compiler::check_source(source);
+    let dir = path.parent().expect("a piece in a folder");
+    if let Some(request) = robot_request(&checked.piece) {
+        // The server reports a URDF it cannot read even beside check errors.
+        std::fs::metadata(dir.join(&request.urdf)).ok()?;
+    }
     let problems = if checked.has_errors() {
         checked.problems
     } else {
-        let dir = path.parent().expect("a piece in a folder");
         match robot_request(&checked.piece) {
             None => checked.problems,
             Some(request) => {
@@ -133,7 +138,10 @@ fn pieces(folder: &str) -> Vec<std::path::PathBuf> {
 fn diagnostics_are_those_of_sotc_check_on_open_and_after_an_edit() {
     let mut client = Client::start();
     let mut compared = 0;
-    for path in pieces("tests/ui/robot").into_iter().chain(pieces("tests/ui/err")) {
+    for path in pieces("tests/ui/robot")
+        .into_iter()
+        .chain(pieces("tests/ui/err"))
+    {
         let source = std::fs::read_to_string(&path).expect("a piece");
         let Some(expected) = sotc_check(&path, &source) else {
             continue;

@@ -97,7 +97,12 @@ impl Lowerer<'_, '_> {
     /// Warns about a level that the contacts and the levels above leave no freedom.
     /// Contacts being released, and tasks being removed or moved out of a level, do not count
     /// in a phase: they ramp out while what replaces them takes over.
-    pub(super) fn budget(&mut self, phases: &[PhaseView<'_>], spans: &[Span], transitions: &[Transition]) {
+    pub(super) fn budget(
+        &mut self,
+        phases: &[PhaseView<'_>],
+        spans: &[Span],
+        transitions: &[Transition],
+    ) {
         let nv = self.robot.input.model.nv;
         let mut warned = vec![false; spans.len()];
         for phase in phases {
