@@ -68,6 +68,25 @@ fn fast_arms_keep_the_feet_flat_and_the_cop_inside_the_soles() {
     assert!(arms.rms < 1e-2, "arms RMS error {} rad", arms.rms);
 }
 
+/// `examples/sway.sot` stops its sway at 12 s with `follows initial over 1 s` while the CoM moves
+/// at 9.4 cm/s: the blend leaves the sine with its velocity, so the torques around the stop move
+/// no more than `TRANSITION_RATIO_MAX` times their steady-state step (the reference stopping in
+/// one cycle made `l_ankle_roll` jump by 21 N m).
+#[test]
+fn the_sway_stops_without_a_torque_jump() {
+    let piece = compile("examples/sway.sot");
+    let run = run_piece(&piece, ControllerOptions::default());
+    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    let steady = largest_torque_step(&run, cycle_at(&run, 1.5), cycle_at(&run, 11.5));
+    let stop = largest_torque_step(&run, cycle_at(&run, 11.5), cycle_at(&run, 13.5));
+    println!("sway: max |Δτ| steady {steady:.3} N m, around the stop at 12 s {stop:.3} N m");
+    assert!(
+        stop <= TRANSITION_RATIO_MAX * steady,
+        "the stop makes the torques jump by {stop} N m, {} times the steady {steady} N m",
+        stop / steady
+    );
+}
+
 #[test]
 fn an_unreachable_hand_target_yields_and_is_reported_while_the_robot_balances() {
     let piece = compile("tests/scenarios/unreachable.sot");

@@ -1,4 +1,5 @@
-//! The blend laws of the format: the minimum-jerk ramp and the activation of tasks and contacts.
+//! The blend laws of the format: the minimum-jerk ramp, the activation of tasks and contacts, and
+//! the decay that carries a reference's value, velocity and acceleration into a new one.
 
 use super::contact::ForceBounds;
 use super::jet::Jet;
@@ -32,6 +33,31 @@ pub fn min_jerk_ramp(start: f64, duration: f64, t: f64) -> Jet {
         value: unit.value,
         d1: unit.d1 / duration,
         d2: unit.d2 / (duration * duration),
+    }
+}
+
+/// The quintic `h(τ)` on `[0, duration]` that starts with the value, velocity and acceleration of
+/// `start` and comes to rest at zero with zero velocity and acceleration at `τ = duration`; zero
+/// after, `start` itself before. Added to a new reference, it makes the switch from the previous
+/// one continuous in position, velocity and acceleration (the quintic boundary-value problem of
+/// Craig, *Introduction to Robotics*, 3rd ed. 2005, eqs. 7.18–7.19, with the end state at rest).
+pub fn quintic_to_rest(start: Jet, duration: f64, tau: f64) -> Jet {
+    if duration <= 0.0 || tau >= duration {
+        return Jet::constant(0.0);
+    }
+    if tau <= 0.0 {
+        return start;
+    }
+    let (p, v, a, d) = (start.value, start.d1, start.d2, duration);
+    let c3 = (-20.0 * p - 12.0 * v * d - 3.0 * a * d * d) / (2.0 * d.powi(3));
+    let c4 = (30.0 * p + 16.0 * v * d + 3.0 * a * d * d) / (2.0 * d.powi(4));
+    let c5 = (-12.0 * p - 6.0 * v * d - a * d * d) / (2.0 * d.powi(5));
+    let c2 = a / 2.0;
+    let t = tau;
+    Jet {
+        value: p + t * (v + t * (c2 + t * (c3 + t * (c4 + t * c5)))),
+        d1: v + t * (2.0 * c2 + t * (3.0 * c3 + t * (4.0 * c4 + t * 5.0 * c5))),
+        d2: 2.0 * c2 + t * (6.0 * c3 + t * (12.0 * c4 + t * 20.0 * c5)),
     }
 }
 

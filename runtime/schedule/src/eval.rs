@@ -6,6 +6,7 @@
 //! each task; neither allocates.
 
 use super::anchor::{selection, ActivationState, CompiledAnchor};
+use super::blend::quintic_to_rest;
 use super::jet::Jet;
 use super::reference::{Generator, KnotValue, TimeExpr};
 use super::sampled::{Trajectories, TrajectoryError};
@@ -63,6 +64,12 @@ enum Compiled {
     },
     /// Another instance of the same phase plus an offset (never `Initial` nor `Offset`).
     Offset { base: usize, offset: Box<Compiled> },
+    /// A target plus the decay of the instance's `delta` over `duration` (never `Blend` nor
+    /// `Offset` inside).
+    Blend {
+        duration: f64,
+        target: Box<Compiled>,
+    },
 }
 
 /// One task's reference in one phase.
@@ -80,6 +87,8 @@ struct Instance {
     compiled: Compiled,
     /// The same reference in the previous phase, whose resolved state carries over.
     carry_from: Option<usize>,
+    /// For a blend: the same task in the previous phase, whose reference the blend starts from.
+    blend_from: Option<usize>,
     /// The feature's value when the reference took effect, (dim).
     initial: Vec<f64>,
     /// The anchor's value when the reference took effect, and work space for anchored knots,
@@ -87,6 +96,9 @@ struct Instance {
     resolved: Vec<f64>,
     /// The index of each component in the full space of a pose, for frame anchors, (dim).
     selection: Vec<usize>,
+    /// For a blend: the previous reference minus the target when the blend took effect, value
+    /// and two derivatives, (dim).
+    delta: Vec<Jet>,
 }
 
 /// The compiled references of every phase of a schedule.
@@ -108,9 +120,9 @@ pub fn sampled_sources(schedule: &Schedule) -> Vec<(&str, &str, &str)> {
                 time_column,
                 ..
             } => out.push((path, sha256, time_column)),
-            Generator::Offset { offset: inner, .. } | Generator::Anchored { plus: inner, .. } => {
-                visit(inner, out)
-            }
+            Generator::Offset { offset: inner, .. }
+            | Generator::Anchored { plus: inner, .. }
+            | Generator::Blend { target: inner, .. } => visit(inner, out),
             _ => {}
         }
     }
@@ -183,6 +195,10 @@ fn compile(
             }
         }
         Generator::Expression { components } => Compiled::Expression(components.clone()),
+        Generator::Blend { duration, target } => Compiled::Blend {
+            duration: *duration,
+            target: Box::new(compile(target, dim, phase, trajectories)?),
+        },
         Generator::Anchored { anchor, plus } => Compiled::Anchored {
             anchor: CompiledAnchor::new(anchor),
             plus: Box::new(compile(plus, dim, phase, trajectories)?),
@@ -214,7 +230,82 @@ fn eval_compiled(compiled: &Compiled, instance: &Instance, component: usize, tau
         }
         // Validation forbids nested offsets; an offset here contributes nothing further.
         Compiled::Offset { offset, .. } => eval_compiled(offset, instance, component, tau),
+        Compiled::Blend { duration, target } => {
+            eval_compiled(target, instance, component, tau)
+                + quintic_to_rest(instance.delta[component], *duration, tau)
+        }
     }
+}
+
+/// Copies the fitted state of a spline (its resolved knots) from the same reference of the
+/// previous phase.
+fn copy_state(compiled: &mut Compiled, source: &Compiled) {
+    match (compiled, source) {
+        (Compiled::Piecewise { poly, .. }, Compiled::Piecewise { poly: from, .. }) => {
+            poly.copy_state_from(from);
+        }
+        (Compiled::Blend { target, .. }, Compiled::Blend { target: from, .. }) => {
+            copy_state(target, from);
+        }
+        _ => {}
+    }
+}
+
+/// Whether a compiled generator reads the robot's state when it takes effect.
+fn needs_state(compiled: &Compiled) -> bool {
+    match compiled {
+        Compiled::Initial | Compiled::Anchored { .. } | Compiled::Blend { .. } => true,
+        Compiled::Piecewise { resolved_knots, .. } => !resolved_knots.is_empty(),
+        _ => false,
+    }
+}
+
+/// Resolves the anchors and `initial` knots of a compiled generator from `initial` (the
+/// feature's value) and `state`, with `resolved` as work space.
+fn resolve(
+    compiled: &mut Compiled,
+    selection: &[usize],
+    initial: &[f64],
+    state: &mut dyn ActivationState,
+    resolved: &mut [f64],
+) {
+    match compiled {
+        Compiled::Anchored { anchor, .. } => {
+            anchor.resolve(selection, initial, state, resolved);
+        }
+        Compiled::Piecewise {
+            poly,
+            resolved_knots,
+        } => {
+            for (knot, anchor, plus) in resolved_knots.iter() {
+                anchor.resolve(selection, initial, state, resolved);
+                for (value, delta) in resolved.iter_mut().zip(plus) {
+                    *value += delta;
+                }
+                poly.set_knot(*knot, resolved);
+            }
+            poly.refit();
+        }
+        Compiled::Blend { target, .. } => resolve(target, selection, initial, state, resolved),
+        _ => {}
+    }
+}
+
+/// The start of a blend's decay for one component: the previous reference (instance `from` of
+/// the previous phase) minus the blend's target, both when the blend takes effect; zero without
+/// a previous reference.
+fn blend_delta(
+    instance: &Instance,
+    previous: Option<(&[Instance], usize)>,
+    component: usize,
+) -> Jet {
+    let (Compiled::Blend { target, .. }, Some((instances, from))) = (&instance.compiled, previous)
+    else {
+        return Jet::default();
+    };
+    let old = eval_instance(instances, from, component, instance.since);
+    let new = eval_compiled(target, instance, component, 0.0);
+    old + new.scale(-1.0)
 }
 
 fn eval_instance(instances: &[Instance], index: usize, component: usize, t: f64) -> Jet {
@@ -256,6 +347,20 @@ impl References {
                                 })
                         })
                         .filter(|_| task.reference.generator.needs_initial());
+                    let blend_from = phase_index
+                        .checked_sub(1)
+                        .and_then(|previous| {
+                            schedule.phases[previous]
+                                .levels
+                                .iter()
+                                .flat_map(|level| level.tasks.iter())
+                                .position(|other| {
+                                    other.name == task.name
+                                        && other.feature.dim(&schedule.phases[previous].contacts)
+                                            == Some(dim)
+                                })
+                        })
+                        .filter(|_| matches!(task.reference.generator, Generator::Blend { .. }));
                     instances.push(Instance {
                         level: level_index,
                         position,
@@ -263,6 +368,8 @@ impl References {
                         dim,
                         compiled: compile(&task.reference.generator, dim, phase, trajectories)?,
                         carry_from,
+                        blend_from,
+                        delta: vec![Jet::default(); dim],
                         initial: vec![0.0; dim],
                         resolved: vec![0.0; dim],
                         selection: selection(&task.feature, dim),
@@ -316,19 +423,11 @@ impl References {
             if let Some(source) = source {
                 instance.initial.copy_from_slice(&source.initial);
                 instance.resolved.copy_from_slice(&source.resolved);
-                if let (Compiled::Piecewise { poly, .. }, Compiled::Piecewise { poly: from, .. }) =
-                    (&mut instance.compiled, &source.compiled)
-                {
-                    poly.copy_state_from(from);
-                }
+                instance.delta.copy_from_slice(&source.delta);
+                copy_state(&mut instance.compiled, &source.compiled);
                 continue;
             }
-            let needs_initial = match &instance.compiled {
-                Compiled::Initial | Compiled::Anchored { .. } => true,
-                Compiled::Piecewise { resolved_knots, .. } => !resolved_knots.is_empty(),
-                _ => false,
-            };
-            if !needs_initial {
+            if !needs_state(&instance.compiled) {
                 continue;
             }
             state.feature_value(index, &mut instance.initial);
@@ -339,24 +438,14 @@ impl References {
                 selection,
                 ..
             } = instance;
-            match compiled {
-                Compiled::Anchored { anchor, .. } => {
-                    anchor.resolve(selection, initial, state, resolved);
-                }
-                Compiled::Piecewise {
-                    poly,
-                    resolved_knots,
-                } => {
-                    for (knot, anchor, plus) in resolved_knots.iter() {
-                        anchor.resolve(selection, initial, state, resolved);
-                        for (value, delta) in resolved.iter_mut().zip(plus) {
-                            *value += delta;
-                        }
-                        poly.set_knot(*knot, resolved);
-                    }
-                    poly.refit();
-                }
-                _ => {}
+            resolve(compiled, selection, initial, state, resolved);
+            let from = match (continuing, instance.blend_from, previous) {
+                (true, Some(from), Some(previous)) => Some((previous.as_slice(), from)),
+                _ => None,
+            };
+            for component in 0..instance.dim {
+                let delta = blend_delta(instance, from, component);
+                instance.delta[component] = delta;
             }
         }
         self.entered = Some(phase);

@@ -49,7 +49,7 @@ pub use transition::{Change, Transition};
 /// The schema version this runtime reads and writes. A schedule of any other version is refused
 /// with [`ScheduleError::UnknownVersion`]: the version changes whenever a field is added,
 /// removed or changes meaning.
-pub const SCHEMA_VERSION: u32 = 3;
+pub const SCHEMA_VERSION: u32 = 4;
 
 /// The default control period, in seconds (5 ms).
 pub const DEFAULT_CONTROL_PERIOD: f64 = 0.005;

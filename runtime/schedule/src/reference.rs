@@ -64,6 +64,18 @@ pub enum Generator {
         /// without `initial` or anchors.
         plus: Box<Generator>,
     },
+    /// A new reference reached from the previous one without a jump: `target`, plus a quintic
+    /// in local time that starts with the difference between the task's previous reference and
+    /// `target` (value, velocity and acceleration) when this reference takes effect, and comes to
+    /// rest at zero at `duration` (`blend::quintic_to_rest`). The reference is then continuous in
+    /// value, velocity and acceleration across the switch, and equals `target` after `duration`.
+    /// A task without a previous reference (just inserted) follows `target` at once.
+    Blend {
+        /// The length of the blend, in seconds, greater than zero.
+        duration: f64,
+        /// The reference reached; any generator but a blend or an offset.
+        target: Box<Generator>,
+    },
     /// Another task's current reference plus an offset.
     Offset {
         /// The name of a task of the same phase, with a reference of the same dimension.
@@ -256,14 +268,15 @@ impl Generator {
             Generator::Expression { .. } => "expression",
             Generator::Anchored { .. } => "anchored",
             Generator::Offset { .. } => "offset",
+            Generator::Blend { .. } => "blend",
         }
     }
 
-    /// Whether the generator needs values resolved when it takes effect (`initial`, or an
-    /// anchor).
+    /// Whether the generator needs values resolved when it takes effect (`initial`, an anchor,
+    /// or the previous reference of a blend).
     pub fn needs_initial(&self) -> bool {
         match self {
-            Generator::Initial | Generator::Anchored { .. } => true,
+            Generator::Initial | Generator::Anchored { .. } | Generator::Blend { .. } => true,
             Generator::Spline { knots, .. } => knots
                 .iter()
                 .any(|knot| !matches!(knot.value, KnotValue::Value(_))),
@@ -275,6 +288,7 @@ impl Generator {
     pub fn anchors(&self) -> Vec<&Anchor> {
         match self {
             Generator::Anchored { anchor, .. } => vec![anchor],
+            Generator::Blend { target, .. } => target.anchors(),
             Generator::Spline { knots, .. } => knots
                 .iter()
                 .filter_map(|knot| match &knot.value {

@@ -1,10 +1,11 @@
-//! The format's laws: the minimum-jerk blend and activations, time expressions, the spline
+//! The format's laws: the minimum-jerk blend and activations, the quintic decay of blends between
+//! references, time expressions, the spline
 //! interpolation laws (derivatives against finite differences, smoothness at knots) and the CSV
 //! loader's errors.
 
 mod schedule_support;
 
-use sot_schedule::blend::{min_jerk_ramp, min_jerk_unit, Activation};
+use sot_schedule::blend::{min_jerk_ramp, min_jerk_unit, quintic_to_rest, Activation};
 use sot_schedule::jet::Jet;
 use sot_schedule::reference::RampLaw;
 use sot_schedule::sampled::{SampledTable, Trajectories, TrajectoryError};
@@ -43,6 +44,48 @@ fn min_jerk_has_its_boundary_values_and_is_smooth() {
         (min_jerk_ramp(2.0, 0.5, 2.25).d1 - 1.875 / 0.5).abs() < EXACT_TOL,
         "peak speed 15/8 /T"
     );
+}
+
+/// The quintic decay starts with the given value, velocity and acceleration, ends at rest at zero,
+/// has derivatives that match finite differences, and from rest is the minimum-jerk law.
+#[test]
+fn the_quintic_decay_meets_its_boundary_conditions() {
+    let mut rng = Rng::new(41);
+    for _ in 0..200 {
+        let start = Jet {
+            value: rng.range(-1.0, 1.0),
+            d1: rng.range(-2.0, 2.0),
+            d2: rng.range(-5.0, 5.0),
+        };
+        let duration = rng.range(0.05, 3.0);
+        assert_eq!(quintic_to_rest(start, duration, 0.0), start);
+        let end = quintic_to_rest(start, duration, duration * (1.0 - 1e-9));
+        let scale = 1.0 + start.value.abs() + start.d1.abs() + start.d2.abs();
+        assert!(end.value.abs() < 1e-9 * scale, "{end:?}");
+        assert!(end.d1.abs() < 1e-6 * scale / duration, "{end:?}");
+        assert!(
+            end.d2.abs() < 1e-3 * scale / (duration * duration),
+            "{end:?}"
+        );
+        assert_eq!(
+            quintic_to_rest(start, duration, duration),
+            Jet::constant(0.0)
+        );
+        for step in 1..10 {
+            let tau = duration * step as f64 / 10.0;
+            check_derivatives("quintic decay", tau, &|t| {
+                quintic_to_rest(start, duration, t)
+            });
+        }
+        let from_rest = Jet::constant(start.value);
+        let tau = rng.range(0.0, duration);
+        let law = min_jerk_ramp(0.0, duration, tau)
+            .complement()
+            .scale(start.value);
+        let jet = quintic_to_rest(from_rest, duration, tau);
+        assert!((jet.value - law.value).abs() < EXACT_TOL * scale);
+        assert!((jet.d1 - law.d1).abs() < 1e-9 * scale / duration);
+    }
 }
 
 #[test]

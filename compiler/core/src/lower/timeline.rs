@@ -13,11 +13,7 @@ use crate::plan::{Lifetime, Plan};
 use sot_lang::ast::{Action, ActionKind, Entry, Expr, ExprKind, ItemKind, Position, When};
 use sot_lang::Span;
 use sot_model::model::FrameId;
-use sot_schedule::reference::InitialMarker;
-use sot_schedule::{
-    AnchoredKnot, BaseKind, Change, Feature, Generator, Interpolation, Knot, KnotValue, Limit,
-    Reference, Task, Transition,
-};
+use sot_schedule::{BaseKind, Change, Feature, Generator, Limit, Reference, Task, Transition};
 
 use super::error::LowerError;
 use super::{Lowered, Lowerer};
@@ -38,7 +34,7 @@ enum Source<'p> {
     Declared,
     /// A `follows` target.
     Follows(&'p Expr),
-    /// A `follows ... over d` target reached from the current value in `d` seconds.
+    /// A `follows ... over d` target reached from the previous reference in `d` seconds.
     Blend(&'p Expr, f64),
     /// A generator a walk planned, by its index in [`State::planned`].
     Planned(usize),
@@ -438,10 +434,7 @@ impl<'p> Lowerer<'p, '_> {
                     self.not_present(&task.name, task.span, start, "change the reference of");
                     return;
                 };
-                let source = if !during
-                    && blend > 0.0
-                    && !matches!(reference.kind, ExprKind::Initial | ExprKind::Spline { .. })
-                {
+                let source = if !during && blend > 0.0 {
                     Source::Blend(reference, blend)
                 } else {
                     Source::Follows(reference)
@@ -813,7 +806,9 @@ impl<'p> Lowerer<'p, '_> {
         ));
     }
 
-    /// `follows target over d`: a min-jerk spline from the current value to the target.
+    /// `follows target over d`: the target, reached from the task's previous reference with a
+    /// quintic decay of their difference (value, velocity and acceleration) over `d`, which the
+    /// runtime resolves when the reference takes effect ([`Generator::Blend`]).
     fn blend_generator(
         &mut self,
         feature: &Feature,
@@ -821,45 +816,11 @@ impl<'p> Lowerer<'p, '_> {
         duration: f64,
         span: f64,
     ) -> Option<Generator> {
-        match self.generator(feature, expr, span)? {
-            Generator::Constant { value } => Some(Generator::Spline {
-                interpolation: Interpolation::MinJerk,
-                knots: vec![
-                    Knot {
-                        t: 0.0,
-                        value: KnotValue::Initial(InitialMarker::Initial),
-                    },
-                    Knot {
-                        t: duration,
-                        value: KnotValue::Value(value),
-                    },
-                ],
-            }),
-            // A target resolved when the blend starts: reached from the current value too.
-            Generator::Anchored { anchor, plus } => match *plus {
-                Generator::Constant { value } => Some(Generator::Spline {
-                    interpolation: Interpolation::MinJerk,
-                    knots: vec![
-                        Knot {
-                            t: 0.0,
-                            value: KnotValue::Initial(InitialMarker::Initial),
-                        },
-                        Knot {
-                            t: duration,
-                            value: KnotValue::Anchored(AnchoredKnot {
-                                anchor,
-                                plus: value,
-                            }),
-                        },
-                    ],
-                }),
-                plus => Some(Generator::Anchored {
-                    anchor,
-                    plus: Box::new(plus),
-                }),
-            },
-            other => Some(other),
-        }
+        let target = self.generator(feature, expr, span)?;
+        Some(Generator::Blend {
+            duration,
+            target: Box::new(target),
+        })
     }
 
     fn close_contact(&mut self, state: &mut State<'p>, name: &str, from: f64, until: f64) {

@@ -131,7 +131,7 @@ pub fn phased(model: &Model, phases: &[(f64, f64, Vec<String>)], transitions: &s
         })
         .collect();
     let text = format!(
-        r#"{{"schema_version": 3,
+        r#"{{"schema_version": 4,
         "robot": {{"urdf": "../../../../models/humanoid30/humanoid30.urdf", "sha256": "{}", "base": "free_flyer", "start": [{}]}},
         "control_period": 0.005, "horizon": {horizon:?},
         "frames": [{}], "derived_frames": [], "joints": [{}],

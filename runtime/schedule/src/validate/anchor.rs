@@ -18,6 +18,9 @@ pub(super) fn check_anchors(
         Generator::Anchored { anchor, .. } => {
             check_anchor(tables, &format!("{at}.anchor"), anchor, feature)
         }
+        Generator::Blend { target, .. } => {
+            check_anchors(tables, &format!("{at}.target"), target, feature)
+        }
         Generator::Spline { knots, .. } => {
             for (position, knot) in knots.iter().enumerate() {
                 if let KnotValue::Anchored(anchored) = &knot.value {

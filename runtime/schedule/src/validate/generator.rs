@@ -130,6 +130,17 @@ pub(super) fn check_generator(
         Generator::Anchored { plus, .. } => {
             check_generator(&format!("{at}.plus"), plus, dim, true)?;
         }
+        Generator::Blend { duration, target } => {
+            positive(at, "duration", *duration)?;
+            if matches!(**target, Generator::Blend { .. } | Generator::Offset { .. }) {
+                return Err(invalid(
+                    &format!("{at}.target"),
+                    &format!("a blend cannot reach a `{}` reference", target.kind_name()),
+                    "make the target a constant, `initial`, spline, sampled trajectory, expression or anchored reference",
+                ));
+            }
+            check_generator(&format!("{at}.target"), target, dim, false)?;
+        }
     }
     Ok(())
 }
