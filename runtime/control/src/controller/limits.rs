@@ -1,6 +1,7 @@
 //! Limits as inequality rows: joint positions through the one-step Taylor inequality (seed
-//! paper, eq. 8), velocities over one period, torques and torque rates through the actuated
-//! dynamics rows, and features (a task kernel's value) through the same Taylor inequality.
+//! paper, eq. 8) and a braking (viability) bound, velocities over one period, torques and torque
+//! rates through the actuated dynamics rows, and features (a task kernel's value) through the
+//! same Taylor inequality.
 
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 
@@ -20,6 +21,12 @@ use super::error::ControllerError;
 /// a violation (N m): the HQP meets an inequality up to its own tolerances, about 1e-9 of the
 /// rows' scale, and the torques of a humanoid reach 1e2 N m, so 1e-6 N m is round-off only.
 pub const TORQUE_RATE_TOLERANCE: f64 = 1e-6;
+
+/// The deceleration with which a joint-position limit brakes a joint that runs towards its bound
+/// (rad/s², or m/s² for a prismatic joint): a chest pitch drifting at 0.64 rad/s onto its bound
+/// (`examples/walk.sot`, 10.24 s) starts braking 0.01 rad before it instead of stopping in one
+/// 5 ms cycle at 130 rad/s², which made the shoulder's torque jump by 88 N·m.
+pub const JOINT_BRAKING: f64 = 20.0;
 
 /// The quantity a limit bounds.
 #[derive(Debug, Clone)]
@@ -328,9 +335,18 @@ impl LimitBlock {
                     c[iv] = 1.0;
                     let s = 2.0 / (dt * dt);
                     let predicted = q[iq] + dt * v[iv];
+                    // Viability: the next velocity must still let the joint stop before its bound
+                    // with the deceleration `JOINT_BRAKING`, |q̇ + δt q̈| ≤ √(2 a d) (Del Prete,
+                    // "Joint position and velocity bounds in discrete-time acceleration/torque
+                    // control of robot manipulators", RA-L 2018); the one-step row alone stops a
+                    // joint that runs into its bound within one cycle.
+                    let room_lower = (q[iq] - self.lower[k]).max(0.0);
+                    let room_upper = (self.upper[k] - q[iq]).max(0.0);
+                    let v_lower = -(2.0 * JOINT_BRAKING * room_lower).sqrt();
+                    let v_upper = (2.0 * JOINT_BRAKING * room_upper).sqrt();
                     (
-                        (self.lower[k] - predicted) * s,
-                        (self.upper[k] - predicted) * s,
+                        ((self.lower[k] - predicted) * s).max((v_lower - v[iv]) / dt),
+                        ((self.upper[k] - predicted) * s).min((v_upper - v[iv]) / dt),
                     )
                 }
                 LimitQuantity::Velocity => {
