@@ -225,3 +225,75 @@ fn the_robot_side_steps_five_times_ten_centimetres_to_the_left() {
 fn the_robot_walks_six_steps_while_both_arms_wave() {
     judge("tests/scenarios/walk_dance.sot", 6);
 }
+
+/// How far the measured ZMP may be from the planned one, in median over the walk (m): the
+/// measured median of `examples/walk.sot` is 7.4 mm (the simulator's ZMP leads and lags the
+/// cart-table model's at the transfers).
+const PLANNED_ZMP_MEDIAN_MAX: f64 = 0.01;
+
+/// The run log of a walk holds the plan beside the measurements: `plan:com:*` is the CoM task's
+/// reference, and the measured ZMP (the simulator's force sensors) stays close to `plan:zmp:*`.
+#[test]
+fn the_log_holds_the_planned_com_and_zmp_beside_the_measured_ones() {
+    let piece = compile("examples/walk.sot");
+    let mut session = piece.session(ControllerOptions::default());
+    let mut sim = session.simulator().expect("the simulator builds");
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let mut log: Vec<u8> = Vec::new();
+    let summary = session
+        .run(
+            &mut sim,
+            sot_control::run::RunOptions::default(),
+            Some(&mut log),
+            &stop,
+            |_| {},
+        )
+        .expect("the run completes");
+    assert!(!summary.fell, "the robot fell: {:?}", summary.fall);
+    let text = String::from_utf8(log).expect("a UTF-8 log");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let column = |name: &str| {
+        header
+            .iter()
+            .position(|c| *c == name)
+            .unwrap_or_else(|| panic!("no column `{name}`"))
+    };
+    let plan = ["plan:com:x", "plan:com:y", "plan:zmp:x", "plan:zmp:y"].map(column);
+    let (reference, measured) = (
+        [column("ref:com:0"), column("ref:com:1")],
+        [column("zmp:x"), column("zmp:y")],
+    );
+    let mut distances = Vec::new();
+    for line in lines {
+        let fields: Vec<&str> = line.split(',').collect();
+        let number = |i: usize| fields[i].parse::<f64>().ok();
+        for axis in 0..2 {
+            assert_eq!(number(plan[axis]), number(reference[axis]), "{line}");
+        }
+        if let (Some(px), Some(py), Some(zx), Some(zy)) = (
+            number(plan[2]),
+            number(plan[3]),
+            number(measured[0]),
+            number(measured[1]),
+        ) {
+            distances.push(((px - zx).powi(2) + (py - zy).powi(2)).sqrt());
+        }
+    }
+    assert!(
+        distances.len() > 2500,
+        "{} cycles with both ZMPs",
+        distances.len()
+    );
+    distances.sort_by(f64::total_cmp);
+    let median = distances[distances.len() / 2];
+    println!(
+        "walk: measured ZMP from the planned one: median {:.1} mm, p95 {:.1} mm",
+        median * 1e3,
+        distances[distances.len() * 95 / 100] * 1e3
+    );
+    assert!(
+        median < PLANNED_ZMP_MEDIAN_MAX,
+        "the measured ZMP is {median} m from the plan in median"
+    );
+}

@@ -20,6 +20,10 @@ pub struct Row<'a> {
     pub com: Vector3<f64>,
     /// Measured ZMP (m), NaN when there is no normal force.
     pub zmp: Vector3<f64>,
+    /// The plan of the phase's CoM task on `x` and `y` (a walk's pattern generator): its
+    /// reference `c_ref` and the ZMP of the cart-table model `c_ref − (z_c/g) c̈_ref`, as
+    /// `[c_x, c_y, p_x, p_y]` (m), NaN without such a task.
+    pub plan: [f64; 4],
     /// Error norm of each task (NaN when inactive).
     pub task_errors: &'a [f64],
     /// Reference value of each task, its components in order, tasks in the order of
@@ -68,7 +72,10 @@ pub fn write_header(out: &mut dyn Write, columns: &Columns) -> io::Result<()> {
             write!(out, ",f:{point}:{axis}")?;
         }
     }
-    write!(out, ",com:x,com:y,com:z,zmp:x,zmp:y")?;
+    write!(
+        out,
+        ",com:x,com:y,com:z,zmp:x,zmp:y,plan:com:x,plan:com:y,plan:zmp:x,plan:zmp:y"
+    )?;
     for name in &columns.tasks {
         write!(out, ",error:{name}")?;
     }
@@ -102,7 +109,12 @@ pub fn write_row(out: &mut dyn Write, row: &Row) -> io::Result<()> {
             number(out, x)?;
         }
     }
-    for &x in row.com.iter().chain(row.zmp.iter().take(2)) {
+    for &x in row
+        .com
+        .iter()
+        .chain(row.zmp.iter().take(2))
+        .chain(&row.plan)
+    {
         number(out, x)?;
     }
     for &x in row

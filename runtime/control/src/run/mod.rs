@@ -21,7 +21,7 @@ use sot_model::dynamics::{
 };
 use sot_model::model::FrameId;
 use sot_model::spatial::Force;
-use sot_schedule::Schedule;
+use sot_schedule::{Axis, Feature, Schedule};
 
 pub use start::{stance, start_state};
 pub use summary::{FallReport, RunSummary, TaskSummary};
@@ -173,6 +173,7 @@ where
         })
         .collect();
     let mut references = vec![f64::NAN; reference_dims.iter().sum()];
+    let plan_slots = plan_slots(schedule, controller);
     if let Some(out) = log.as_deref_mut() {
         let columns = log::Columns {
             q: q_names(&model),
@@ -268,6 +269,18 @@ where
             let value = &controller.phases()[phase].levels[l].tasks[s].sample.value;
             references[offset..offset + value.len()].copy_from_slice(value);
         }
+        let plan = plan_slots[phase].map_or([f64::NAN; 4], |(l, s, x, y)| {
+            let sample = &controller.phases()[phase].levels[l].tasks[s].sample;
+            // The cart-table model's ZMP, p = c − (z_c/g) c̈ (Kajita et al., ICRA 2003, eq. 4),
+            // at the measured CoM height above the ground.
+            let lever = c.z / STANDARD_GRAVITY;
+            [
+                sample.value[x],
+                sample.value[y],
+                sample.value[x] - lever * sample.d2[x],
+                sample.value[y] - lever * sample.d2[y],
+            ]
+        });
         let output = controller.output();
         summary.jumps.cycle(t, command.tau.as_slice());
         summary.cycle(
@@ -290,6 +303,7 @@ where
                     forces: &output.forces,
                     com: c,
                     zmp: zmp.unwrap_or(Vector3::from_element(f64::NAN)),
+                    plan,
                     task_errors: controller.task_errors(),
                     references: &references,
                     slacks: &slacks,
@@ -411,6 +425,42 @@ pub enum RunError {
         /// The other plane contacts of the start, joined by "`, `".
         others: String,
     },
+}
+
+/// Standard gravity (m/s²), the `g` of the cart-table model for the planned ZMP column.
+const STANDARD_GRAVITY: f64 = 9.80665;
+
+/// For each phase, the CoM task on `x` and `y` whose reference is the plan (a walk drives the
+/// first such task): `(level, slot, index of x, index of y)` in the controller's stack.
+fn plan_slots(
+    schedule: &Schedule,
+    controller: &Controller,
+) -> Vec<Option<(usize, usize, usize, usize)>> {
+    controller
+        .phases()
+        .iter()
+        .enumerate()
+        .map(|(p, stack)| {
+            let (name, x, y) = schedule
+                .phases
+                .get(p)?
+                .levels
+                .iter()
+                .flat_map(|level| &level.tasks)
+                .find_map(|task| match &task.feature {
+                    Feature::Com { axes } => Some((
+                        task.name.as_str(),
+                        axes.iter().position(|a| *a == Axis::X)?,
+                        axes.iter().position(|a| *a == Axis::Y)?,
+                    )),
+                    _ => None,
+                })?;
+            stack.levels.iter().enumerate().find_map(|(l, level)| {
+                let s = level.tasks.iter().position(|slot| slot.name == name)?;
+                Some((l, s, x, y))
+            })
+        })
+        .collect()
 }
 
 fn q_names(model: &sot_model::model::Model) -> Vec<String> {
