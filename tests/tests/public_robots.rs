@@ -20,9 +20,9 @@ const SLIP_MAX: f64 = 2e-3;
 const MOTION_SHARE_MIN: f64 = 0.8;
 /// The largest torque step between two cycles of a moves piece (N m). Talos's torso met its
 /// pitch limit in one cycle during the squat (162 N m) before the joint limits' velocity
-/// damper; what is left is Talos's 49 N m when `sway_com follows initial over 1 s` switches
-/// its reference in one cycle at 8 s.
-const TORQUE_STEP_MAX: f64 = 60.0;
+/// damper, and `sway_com follows initial over 1 s` switched its reference in one cycle at 8 s
+/// (49 N m) before `follows … over` blended; measured now: Talos 8.1, G1 1.9, iCub 1.8 N m.
+const TORQUE_STEP_MAX: f64 = 15.0;
 
 /// The frames of the first phase's contacts: the soles.
 fn soles(piece: &Piece) -> Vec<String> {

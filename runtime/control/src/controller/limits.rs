@@ -1,6 +1,7 @@
 //! Limits as inequality rows: joint positions through the one-step Taylor inequality (seed
-//! paper, eq. 8) with a velocity damper near the limit, velocities over one period, torques and torque rates through the actuated
-//! dynamics rows, and features (a task kernel's value) through the same Taylor inequality.
+//! paper, eq. 8) with a velocity damper near the limit, velocities over one period, torques and
+//! torque rates through the actuated dynamics rows, and features (a task kernel's value) through
+//! the same Taylor inequality.
 
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 
