@@ -160,7 +160,7 @@ fn an_impossible_link_welded_into_a_real_body_loads_with_a_warning() {
     assert!(
         warnings.iter().any(|w| matches!(
             w,
-            ModelWarning::LumpedInertia { link, body: Some(body), .. } if link == "base" && body == "base"
+            ModelWarning::LumpedInertia { link, body: Some(body), .. } if link == "base" && body == "trunk"
         )),
         "{warnings:?}"
     );

@@ -377,13 +377,21 @@ impl<'a> Builder<'a> {
             let lumped_is_real = links_in_body > 1
                 && check_inertia(&link.name, lumped.mass, &lumped.inertia_com, &link.at).is_ok();
             if body.0 == 0 || lumped_is_real {
+                // The body is named by its heaviest other link: the trunk a token `base` is
+                // welded to, the head under a camera.
+                let heaviest = self
+                    .frames
+                    .iter()
+                    .filter(|f| f.kind == FrameKind::Body && f.joint == body && f.name != link.name)
+                    .filter_map(|f| {
+                        let other = &self.description.links[self.links[f.name.as_str()]];
+                        Some((other.inertia.as_ref()?.mass, other.name.clone()))
+                    })
+                    .max_by(|a, b| a.0.total_cmp(&b.0))
+                    .map(|(_, name)| name);
                 self.warnings.push(ModelWarning::LumpedInertia {
                     link: link.name.clone(),
-                    body: if body.0 == 0 {
-                        None
-                    } else {
-                        Some(self.joints[body.0].child_link.clone())
-                    },
+                    body: if body.0 == 0 { None } else { heaviest },
                     at: link.at.clone(),
                 });
                 continue;

@@ -305,7 +305,7 @@ pub enum ModelWarning {
     Accepted(Box<ModelError>),
     /// A link's own inertia is impossible, but the dynamics never sees it alone: the link is
     /// fixed to the world (`body` is `None`), or welded by fixed joints into a body whose lumped
-    /// inertia is a real one (`body` names the link moved by that body's joint).
+    /// inertia is a real one (`body` names the heaviest other link of that body).
     #[error(
         "link `{link}` has a physically impossible inertia of its own, but it is {}{at}",
         match body {
@@ -321,7 +321,7 @@ pub enum ModelWarning {
     LumpedInertia {
         /// The link.
         link: String,
-        /// The link moved by the joint of the body it is welded into, or `None` for the world.
+        /// The heaviest other link of the body it is welded into, or `None` for the world.
         body: Option<String>,
         /// The link element.
         at: Place,
