@@ -365,6 +365,13 @@ fn gaze_follows_a_moving_target_to_second_order() {
             space.singular_evaluations, 0,
             "state {state}: target in view"
         );
+        // In view, the angle off the target is that of the image-plane error, `atan ‖e‖`.
+        assert!(
+            (space.angle - space.error.norm().atan()).abs() < 1e-12,
+            "state {state}: angle {} rad, error {}",
+            space.angle,
+            space.error.norm()
+        );
         let rate = space.error_rate.clone();
         let predicted = &space.jacobian * &a + &space.drift;
         let at = |t: f64| shifted(&model, &q, &(&v * t + &a * (0.5 * t * t)));
@@ -414,6 +421,13 @@ fn gaze_outside_its_cone_saturates_and_counts() {
         assert!(
             (magnitude - GAZE_MAX_ANGLE.tan()).abs() < 1e-12,
             "state {state}: saturated error {magnitude}"
+        );
+        // The measure is the true angle off the target, up to 180°, not the saturated error's.
+        let angle = target.x.hypot(target.y).atan2(target.z);
+        assert!(
+            (space.angle - angle).abs() < 1e-12,
+            "state {state}: angle {} rad, target at {angle} rad",
+            space.angle
         );
         assert!(space.jacobian.iter().all(|x| x.is_finite()));
         assert!(space.drift.iter().all(|x| x.is_finite()));

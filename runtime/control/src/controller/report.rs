@@ -19,7 +19,7 @@ pub(super) fn record(controller: &mut Controller, phase: usize, t: f64) {
             for slot in &level.tasks {
                 if slot.activation > 0.0 {
                     controller.task_errors[slot.task] = slot.space.error.norm();
-                    controller.task_measures[slot.task] = slot.kernel.measures(&slot.space.error);
+                    controller.task_measures[slot.task] = slot.kernel.measures(&slot.space);
                 }
             }
         }

@@ -79,6 +79,7 @@ impl GazeTask {
             space.drift.fill(0.0);
             space.error.fill(0.0);
             space.error_rate.fill(0.0);
+            space.angle = 0.0;
             return;
         }
         // s_i = a_i·r, ṡ_i = a_i·w with w = r × ω + ṙ, ṙ = ṗ − v_o (ȧ_i = ω × a_i);
@@ -91,6 +92,9 @@ impl GazeTask {
         let s_dot = axes.transpose() * w;
         let s_drift = axes.transpose() * curvature;
         let z = s.z;
+        // The angle between the optical axis and the target, the task's measure (`atan2`, which
+        // stays accurate next to 0 and 180°, where `acos` does not).
+        space.angle = s.x.hypot(s.y).atan2(z);
         if z >= distance * GAZE_MAX_ANGLE.cos() {
             // e_k = s_k/z, ė_k = (ṡ_k − e_k ż)/z, ë_k = (s̈_k − e_k z̈ − 2 ė_k ż)/z.
             for k in 0..2 {

@@ -1,9 +1,7 @@
 //! A task's error in the measures a person reads and a piece's `tolerance:` states: a distance
 //! and an angle.
 
-use nalgebra::DVector;
-
-use super::TaskKernel;
+use super::{TaskKernel, TaskSpace};
 
 /// A task's error as a distance (m) and an angle (rad); `NaN` for a measure the feature has
 /// not (a CoM has no angle, a posture no distance, a momentum neither).
@@ -26,8 +24,9 @@ impl Measures {
 
 impl TaskKernel {
     /// The measures of the error `e` of this kernel's feature (the rows of
-    /// [`super::TaskSpace::error`]). Allocates nothing.
-    pub fn measures(&self, error: &DVector<f64>) -> Measures {
+    /// [`TaskSpace::error`], and its [`TaskSpace::angle`] for a gaze). Allocates nothing.
+    pub fn measures(&self, space: &TaskSpace) -> Measures {
+        let error = &space.error;
         match self {
             TaskKernel::Com(_) | TaskKernel::Distance(_) => Measures {
                 distance: error.norm(),
@@ -60,11 +59,16 @@ impl TaskKernel {
                 distance: f64::NAN,
                 angle: error.iter().fold(0.0, |m: f64, e| m.max(e.abs())),
             },
-            // The image-plane error `(s₁/s₃, s₂/s₃)` has the norm `tan θ`, θ the angle between
-            // the optical axis and the target's direction (saturated outside the cone).
+            // The angle θ between the optical axis and the target's direction, which the
+            // evaluation keeps: the image-plane error `(s₁/s₃, s₂/s₃)` has the norm `tan θ`
+            // inside the camera's cone only, and saturates outside it.
             TaskKernel::Gaze(_) => Measures {
                 distance: f64::NAN,
-                angle: error.norm().atan(),
+                angle: if space.angle.is_nan() {
+                    error.norm().atan()
+                } else {
+                    space.angle
+                },
             },
             TaskKernel::AngularMomentum(_) | TaskKernel::ContactForce(_) => Measures::NONE,
         }

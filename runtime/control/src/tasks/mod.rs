@@ -69,6 +69,10 @@ pub struct TaskSpace {
     /// Evaluations at a singular point of the feature (a gaze target outside the camera's
     /// cone or at its origin, two frames at the same place), where the rows are saturated.
     pub singular_evaluations: u64,
+    /// The feature's own angle where its error is not one (rad): a gaze's angle between the
+    /// optical axis and the target, whose error saturates outside the camera's cone. NaN for
+    /// the other features.
+    pub angle: f64,
 }
 
 impl TaskSpace {
@@ -88,6 +92,7 @@ impl TaskSpace {
             feedforward: DVector::zeros(dim),
             force_jacobian: DMatrix::zeros(dim, nf),
             singular_evaluations: 0,
+            angle: f64::NAN,
         }
     }
 
