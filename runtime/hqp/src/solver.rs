@@ -396,6 +396,16 @@ impl Solver {
         (level, index - self.offsets[level])
     }
 
+    /// Adds the global inequality row `index` at `bound` to the working set, and marks it held
+    /// when the factorisation takes it (a row dependent on the held ones is not added).
+    fn hold(&mut self, problem: &Problem, index: usize, bound: Bound) {
+        let (level, row) = self.owner(index);
+        let coefficients = problem.levels[level].inequalities.c.row(row);
+        if self.factor.add(coefficients, Tag::Held { index, bound }) {
+            self.state[index] = RowState::Hard(Some(bound));
+        }
+    }
+
     /// Value of a bound of a global inequality row.
     fn bound_value(problem: &Problem, level: usize, row: usize, bound: Bound) -> f64 {
         let ineq = &problem.levels[level].inequalities;
@@ -503,19 +513,11 @@ impl Solver {
                 let changed = self.update_soft(problem, objective);
                 degenerate = alpha == 0.0;
                 if let Some(Block::Hard(index, bound)) = reached {
-                    let (level, row) = self.owner(index);
-                    let coefficients = problem.levels[level].inequalities.c.row(row);
-                    if self.factor.add(coefficients, Tag::Held { index, bound }) {
-                        self.state[index] = RowState::Hard(Some(bound));
-                    }
+                    self.hold(problem, index, bound);
                 }
                 match block {
                     Some(Block::Hard(index, bound)) => {
-                        let (level, row) = self.owner(index);
-                        let coefficients = problem.levels[level].inequalities.c.row(row);
-                        if self.factor.add(coefficients, Tag::Held { index, bound }) {
-                            self.state[index] = RowState::Hard(Some(bound));
-                        }
+                        self.hold(problem, index, bound);
                         continue;
                     }
                     Some(Block::Soft(index, bound)) => {

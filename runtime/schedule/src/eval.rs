@@ -332,34 +332,24 @@ impl References {
             for (level_index, level) in phase.levels.iter().enumerate() {
                 for (position, task) in level.tasks.iter().enumerate() {
                     let dim = task.feature.dim(&phase.contacts).unwrap_or(0);
-                    let carry_from = phase_index
-                        .checked_sub(1)
-                        .and_then(|previous| {
-                            schedule.phases[previous]
-                                .levels
-                                .iter()
-                                .flat_map(|level| level.tasks.iter())
-                                .position(|other| {
-                                    other.name == task.name
-                                        && other.reference == task.reference
-                                        && other.feature.dim(&schedule.phases[previous].contacts)
-                                            == Some(dim)
-                                })
-                        })
-                        .filter(|_| task.reference.generator.needs_initial());
-                    let blend_from = phase_index
-                        .checked_sub(1)
-                        .and_then(|previous| {
-                            schedule.phases[previous]
-                                .levels
-                                .iter()
-                                .flat_map(|level| level.tasks.iter())
-                                .position(|other| {
-                                    other.name == task.name
-                                        && other.feature.dim(&schedule.phases[previous].contacts)
-                                            == Some(dim)
-                                })
-                        })
+                    // The same task, with the same dimension, in the previous phase, with
+                    // `same_reference` when its reference must also be the same.
+                    let in_previous = |same_reference: bool| {
+                        let previous = phase_index.checked_sub(1)?;
+                        schedule.phases[previous]
+                            .levels
+                            .iter()
+                            .flat_map(|level| level.tasks.iter())
+                            .position(|other| {
+                                other.name == task.name
+                                    && (!same_reference || other.reference == task.reference)
+                                    && other.feature.dim(&schedule.phases[previous].contacts)
+                                        == Some(dim)
+                            })
+                    };
+                    let carry_from =
+                        in_previous(true).filter(|_| task.reference.generator.needs_initial());
+                    let blend_from = in_previous(false)
                         .filter(|_| matches!(task.reference.generator, Generator::Blend { .. }));
                     instances.push(Instance {
                         level: level_index,

@@ -60,15 +60,11 @@ impl TaskKernel {
                 angle: error.iter().fold(0.0, |m: f64, e| m.max(e.abs())),
             },
             // The angle θ between the optical axis and the target's direction, which the
-            // evaluation keeps: the image-plane error `(s₁/s₃, s₂/s₃)` has the norm `tan θ`
-            // inside the camera's cone only, and saturates outside it.
+            // evaluation keeps (NaN before it): the image-plane error `(s₁/s₃, s₂/s₃)` has the
+            // norm `tan θ` inside the camera's cone only, and saturates outside it.
             TaskKernel::Gaze(_) => Measures {
                 distance: f64::NAN,
-                angle: if space.angle.is_nan() {
-                    error.norm().atan()
-                } else {
-                    space.angle
-                },
+                angle: space.angle,
             },
             TaskKernel::AngularMomentum(_) | TaskKernel::ContactForce(_) => Measures::NONE,
         }
