@@ -37,57 +37,10 @@ mod op {
     pub const DATA_END: u8 = 0x0F;
 }
 
-/// The CRC-32 table of the IEEE 802.3 polynomial (reflected, `0xEDB88320`), the CRC the MCAP
-/// format uses (the same as zlib's `crc32`).
-const CRC_TABLE: [u32; 256] = {
-    let mut table = [0u32; 256];
-    let mut n = 0;
-    while n < 256 {
-        let mut c = n as u32;
-        let mut k = 0;
-        while k < 8 {
-            c = if c & 1 != 0 {
-                0xEDB8_8320 ^ (c >> 1)
-            } else {
-                c >> 1
-            };
-            k += 1;
-        }
-        table[n] = c;
-        n += 1;
-    }
-    table
-};
-
-/// A running CRC-32 (IEEE).
-#[derive(Debug, Clone, Copy)]
-pub struct Crc32(u32);
-
-impl Default for Crc32 {
-    fn default() -> Self {
-        Crc32(0xFFFF_FFFF)
-    }
-}
-
-impl Crc32 {
-    /// Adds `bytes` to the checksum.
-    pub fn update(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = CRC_TABLE[((self.0 ^ u32::from(b)) & 0xFF) as usize] ^ (self.0 >> 8);
-        }
-    }
-
-    /// The checksum of the bytes added so far.
-    pub fn value(&self) -> u32 {
-        !self.0
-    }
-
-    /// The checksum of `bytes`.
-    pub fn of(bytes: &[u8]) -> u32 {
-        let mut crc = Crc32::default();
-        crc.update(bytes);
-        crc.value()
-    }
+/// The CRC-32 of `bytes`: the IEEE 802.3 polynomial, as zlib's `crc32`, the CRC the MCAP
+/// format uses.
+fn crc32(bytes: &[u8]) -> u32 {
+    crc32fast::hash(bytes)
 }
 
 /// Appends `s` as an MCAP string: its length in bytes (u32), then its UTF-8.
@@ -139,7 +92,7 @@ pub struct McapWriter<W: Write> {
     /// Bytes written to `out` so far: the offset of the next record.
     position: u64,
     /// The CRC of the data section so far (from the leading magic).
-    data_crc: Crc32,
+    data_crc: crc32fast::Hasher,
     /// Schema and channel records as written, repeated in the summary.
     schema_records: Vec<u8>,
     channel_records: Vec<u8>,
@@ -163,7 +116,7 @@ impl<W: Write> McapWriter<W> {
         let mut writer = McapWriter {
             out,
             position: 0,
-            data_crc: Crc32::default(),
+            data_crc: crc32fast::Hasher::new(),
             schema_records: Vec::new(),
             channel_records: Vec::new(),
             schema_count: 0,
@@ -280,7 +233,7 @@ impl<W: Write> McapWriter<W> {
             b.extend_from_slice(&chunk.start.to_le_bytes());
             b.extend_from_slice(&chunk.end.to_le_bytes());
             b.extend_from_slice(&size.to_le_bytes());
-            b.extend_from_slice(&Crc32::of(&chunk.records).to_le_bytes());
+            b.extend_from_slice(&crc32(&chunk.records).to_le_bytes());
             put_str(b, "");
             b.extend_from_slice(&size.to_le_bytes());
             b.extend_from_slice(&chunk.records);
@@ -329,7 +282,7 @@ impl<W: Write> McapWriter<W> {
         self.close_chunk()?;
         let mut data_end = Vec::new();
         put_record(&mut data_end, op::DATA_END, |b| {
-            b.extend_from_slice(&self.data_crc.value().to_le_bytes());
+            b.extend_from_slice(&self.data_crc.clone().finalize().to_le_bytes());
         });
         self.emit(&data_end)?;
 
@@ -381,7 +334,7 @@ impl<W: Write> McapWriter<W> {
         summary.extend_from_slice(&20u64.to_le_bytes());
         summary.extend_from_slice(&summary_start.to_le_bytes());
         summary.extend_from_slice(&summary_offset_start.to_le_bytes());
-        let crc = Crc32::of(&summary);
+        let crc = crc32(&summary);
         summary.extend_from_slice(&crc.to_le_bytes());
         summary.extend_from_slice(MAGIC);
         self.out.write_all(&summary)?;
@@ -428,8 +381,8 @@ mod tests {
     #[test]
     fn the_crc_is_the_ieee_crc32() {
         // The check value of CRC-32/ISO-HDLC (zlib's crc32) for the nine ASCII digits.
-        assert_eq!(Crc32::of(b"123456789"), 0xCBF4_3926);
-        assert_eq!(Crc32::of(b""), 0);
+        assert_eq!(crc32(b"123456789"), 0xCBF4_3926);
+        assert_eq!(crc32(b""), 0);
     }
 
     #[test]
@@ -456,7 +409,7 @@ mod tests {
         let all = records(&bytes, 8);
         let (data_end, _, content) = all[7];
         let crc = u32::from_le_bytes(content.try_into().unwrap());
-        assert_eq!(crc, Crc32::of(&bytes[..data_end]), "the data section's CRC");
+        assert_eq!(crc, crc32(&bytes[..data_end]), "the data section's CRC");
         let footer = bytes.len() - 8 - 29;
         assert_eq!(all[17].0, footer);
         let summary_start = u64_at(&bytes, footer + 9) as usize;
@@ -467,7 +420,7 @@ mod tests {
         let offsets_start = u64_at(&bytes, footer + 17) as usize;
         assert_eq!(offsets_start, all[13].0);
         let summary_crc = u32::from_le_bytes(bytes[footer + 25..footer + 29].try_into().unwrap());
-        assert_eq!(summary_crc, Crc32::of(&bytes[summary_start..footer + 25]));
+        assert_eq!(summary_crc, crc32(&bytes[summary_start..footer + 25]));
         // The chunk index points at the chunk and its first message index.
         let (chunk_at, _, chunk) = all[4];
         let index = all[12].2;
@@ -480,7 +433,7 @@ mod tests {
         let inner = &chunk[chunk.len() - size..];
         assert_eq!(
             u32::from_le_bytes(chunk[24..28].try_into().unwrap()),
-            Crc32::of(inner)
+            crc32(inner)
         );
         assert_eq!(records(inner, 0).len(), 3);
         // The statistics count the messages of each channel.
