@@ -10,6 +10,7 @@ use scenario_support::{compile, cycle_at, largest_torque_step, run_piece, Piece,
 use sot_control::controller::ControllerOptions;
 use sot_model::dynamics::{forward_kinematics_positions, frame_placement, Data};
 use sot_schedule::{Change, Generator};
+use sot_testkit::alloc as alloc_counter;
 
 /// How far a sole may land from its footprint, horizontally (m): the issue's 1 cm.
 const FOOTPRINT_POSITION_MAX: f64 = 0.01;
@@ -29,51 +30,16 @@ const ZMP_MARGIN_MIN: f64 = 0.01;
 /// The largest torque step between two cycles anywhere in a walk (N m); it was 88 N m in
 /// `examples/walk.sot` when the chest pitch hit its limit, and is about 10 N m now.
 const TORQUE_STEP_MAX: f64 = 15.0;
+/// How closely the run summary's footprints agree with this test's reading of the simulator's
+/// state (m, rad): both read the same configuration, so only rounding differs.
+const SUMMARY_AGREEMENT: f64 = 1e-9;
+/// How much larger the largest `|Δτ|` at a touch-down or lift-off may be than the largest while
+/// walking away from them: the issue's 3×, a touch-down without impact.
+const EVENT_RATIO_MAX: f64 = 3.0;
+/// Rounding of the cycle times against the schedule's (s).
+const TIME_ROUNDING: f64 = 1e-9;
 /// The window around a touch-down or lift-off in which `max |Δτ|` is taken (s).
 const EVENT_WINDOW: f64 = 0.05;
-
-/// One touch-down of the schedule: the foot's task, the time and the target `[x, y, z, rx, ry,
-/// rz]`.
-struct TouchDown {
-    task: String,
-    time: f64,
-    target: Vec<f64>,
-}
-
-/// The touch-downs of a schedule: a foot task holding a constant from the time its contact is
-/// made.
-fn touch_downs(piece: &Piece, tasks: [&str; 2], contacts: [&str; 2]) -> Vec<TouchDown> {
-    let mut out: Vec<TouchDown> = Vec::new();
-    for transition in &piece.schedule.transitions {
-        let Change::MakeContact { contact } = &transition.change else {
-            continue;
-        };
-        let Some(side) = contacts.iter().position(|c| c == contact) else {
-            continue;
-        };
-        let phase = piece
-            .schedule
-            .phases
-            .iter()
-            .find(|p| p.start >= transition.start - 1e-9)
-            .expect("a phase after the touch-down");
-        let task = phase
-            .levels
-            .iter()
-            .flat_map(|level| &level.tasks)
-            .find(|task| task.name == tasks[side])
-            .expect("the foot task");
-        let Generator::Constant { value } = &task.reference.generator else {
-            panic!("the foot holds its footprint after a touch-down");
-        };
-        out.push(TouchDown {
-            task: tasks[side].to_string(),
-            time: transition.start,
-            target: value.clone(),
-        });
-    }
-    out
-}
 
 /// Lift-offs of the schedule: the contact and the end of its release.
 fn lift_offs(piece: &Piece) -> Vec<(String, f64)> {
@@ -115,46 +81,107 @@ fn judge(path: &str, expected_steps: usize) {
     let n = run.cycles.len();
     let horizon = piece.schedule.horizon;
     assert_eq!(n, cycle_at(&run, horizon), "{path}: the run completes");
-    let downs = touch_downs(&piece, ["lfoot", "rfoot"], ["left_foot", "right_foot"]);
+    let downs = &piece.schedule.footprints;
     assert_eq!(
         downs.len(),
         expected_steps,
-        "{path}: one touch-down per footstep"
+        "{path}: one footprint per footstep"
+    );
+    // Each footprint is the touch-down of its contact, and the foot's task then holds it.
+    for down in downs {
+        assert!(
+            piece.schedule.transitions.iter().any(|t| t.start == down.time
+                && matches!(&t.change, Change::MakeContact { contact } if *contact == down.contact)),
+            "{path}: `{}` is made at {} s",
+            down.contact,
+            down.time
+        );
+        let task = if down.contact == "left_foot" {
+            "lfoot"
+        } else {
+            "rfoot"
+        };
+        let phase = piece
+            .schedule
+            .phases
+            .iter()
+            .find(|p| p.start >= down.time - 1e-9)
+            .expect("a phase after the touch-down");
+        let held = phase
+            .levels
+            .iter()
+            .flat_map(|level| &level.tasks)
+            .find(|t| t.name == task)
+            .map(|t| &t.reference.generator);
+        let Some(Generator::Constant { value }) = held else {
+            panic!("{path}: `{task}` holds its footprint after the touch-down");
+        };
+        assert_eq!(
+            (value[0], value[1], value[5]),
+            (down.position[0], down.position[1], down.yaw),
+            "{path}: `{task}` holds the footprint"
+        );
+    }
+    assert_eq!(
+        run.summary.footprints.len(),
+        downs.len(),
+        "{path}: the summary reports every footprint"
     );
     let lifts = lift_offs(&piece);
     let mut worst_position: f64 = 0.0;
     let mut worst_yaw: f64 = 0.0;
     let mut worst_slip: f64 = 0.0;
-    for down in &downs {
-        let frame = if down.task == "lfoot" {
-            "l_sole"
-        } else {
-            "r_sole"
-        };
+    for (down, reported) in downs.iter().zip(&run.summary.footprints) {
+        let frame = down.frame.name.as_str();
         let at = cycle_at(&run, down.time + TOUCH_DOWN_READ);
         let (p, yaw) = sole_pose(&piece, &run, frame, at);
-        let position = (p.xy() - Vector3::new(down.target[0], down.target[1], 0.0).xy()).norm();
-        let yaw_error = wrap(yaw - down.target[5]).abs();
+        let position = (p.xy() - Vector3::from(down.position).xy()).norm();
+        let yaw_error = wrap(yaw - down.yaw).abs();
         worst_position = worst_position.max(position);
         worst_yaw = worst_yaw.max(yaw_error);
-        // Slip: while this foot supports, until its next lift-off (or the end).
-        let contact = if down.task == "lfoot" {
-            "left_foot"
-        } else {
-            "right_foot"
-        };
-        let until = lifts
+        // Slip: while this foot supports, up to the start of its next release ramp (or the
+        // end), while it still bears weight.
+        let until = piece
+            .schedule
+            .transitions
             .iter()
-            .filter(|(c, t)| c == contact && *t > down.time + 1e-9)
-            .map(|(_, t)| *t)
-            .next()
-            .unwrap_or(horizon);
-        // Up to the start of its release ramp, when the foot still bears weight.
-        let end = cycle_at(&run, until - 0.1).max(at + 1).min(n);
+            .filter(|t| t.start > down.time)
+            .find(|t| matches!(&t.change, Change::ReleaseContact { contact } if *contact == down.contact))
+            .map_or(horizon, |t| t.start);
+        let end = cycle_at(&run, until - 0.5 * piece.schedule.control_period)
+            .max(at + 1)
+            .min(n);
+        let mut slip: f64 = 0.0;
         for k in at..end {
             let (q, _) = sole_pose(&piece, &run, frame, k);
-            worst_slip = worst_slip.max((q - p).xy().norm());
+            slip = slip.max((q - p).xy().norm());
         }
+        worst_slip = worst_slip.max(slip);
+        // The summary read the same sole at the same cycle and over the same support.
+        let landed = reported
+            .landed
+            .as_ref()
+            .unwrap_or_else(|| panic!("{path}: the summary has `{}` landed", down.contact));
+        assert_eq!(reported.contact, down.contact);
+        assert!(
+            (landed.t - run.cycles[at].t).abs() < 1e-9,
+            "{path}: the summary reads `{}` at {} s, not {} s",
+            down.contact,
+            landed.t,
+            run.cycles[at].t
+        );
+        assert!(
+            (landed.error - position).abs() < SUMMARY_AGREEMENT
+                && (landed.yaw_error - yaw_error).abs() < SUMMARY_AGREEMENT
+                && (landed.slip - slip).abs() < SUMMARY_AGREEMENT,
+            "{path}: the summary's landing of `{}` at {} s ({} m, {} rad, slip {} m) differs from \
+             the simulator's ({position} m, {yaw_error} rad, slip {slip} m)",
+            down.contact,
+            down.time,
+            landed.error,
+            landed.yaw_error,
+            landed.slip
+        );
     }
     let margin = run
         .cycles
@@ -166,23 +193,25 @@ fn judge(path: &str, expected_steps: usize) {
         .map(|d| d.time)
         .chain(lifts.iter().map(|(_, t)| *t))
         .collect();
-    let mut event_step: f64 = 0.0;
-    for t in &events {
-        let from = cycle_at(&run, t - EVENT_WINDOW);
-        let to = cycle_at(&run, t + EVENT_WINDOW).min(n);
-        event_step = event_step.max(largest_torque_step(&run, from, to));
-    }
-    // The steady value: the largest step while walking, away from every touch-down and
-    // lift-off.
+    // Every cycle of the walk is either at a touch-down or lift-off (within `EVENT_WINDOW` of
+    // one) or away from them, never neither: the largest step of each set.
+    let near_event = |t: f64| {
+        events
+            .iter()
+            .any(|e| (t - e).abs() <= EVENT_WINDOW + TIME_ROUNDING)
+    };
     let first = events.iter().copied().fold(f64::INFINITY, f64::min);
     let last = events.iter().copied().fold(0.0, f64::max);
-    let steady = (cycle_at(&run, first)..cycle_at(&run, last).min(n))
-        .filter(|k| {
-            let t = run.cycles[*k].t;
-            events.iter().all(|e| (t - e).abs() > EVENT_WINDOW)
-        })
-        .map(|k| largest_torque_step(&run, k, k + 1))
-        .fold(0.0, f64::max);
+    let (mut event_step, mut steady): (f64, f64) = (0.0, 0.0);
+    for k in cycle_at(&run, first - EVENT_WINDOW).max(1)..n {
+        let t = run.cycles[k].t;
+        let step = largest_torque_step(&run, k, k + 1);
+        if near_event(t) {
+            event_step = event_step.max(step);
+        } else if t < last {
+            steady = steady.max(step);
+        }
+    }
     println!(
         "{path}: {} footprints, worst {:.2} mm and {:.2} deg from their targets; slip {:.2} mm; \
          min ZMP margin {:.1} mm; max |Δτ| at touch-down and lift-off {event_step:.2} N m \
@@ -214,6 +243,11 @@ fn judge(path: &str, expected_steps: usize) {
     assert!(
         margin > ZMP_MARGIN_MIN,
         "{path}: the ZMP came within {margin} m of the support polygon's edge"
+    );
+    assert!(
+        event_step <= EVENT_RATIO_MAX * steady,
+        "{path}: |Δτ| at touch-down and lift-off {event_step} N m is more than {EVENT_RATIO_MAX} \
+         times the {steady} N m of walking away from them"
     );
     let overall = largest_torque_step(&run, 0, n);
     assert!(
@@ -312,4 +346,39 @@ fn the_log_holds_the_planned_com_and_zmp_beside_the_measured_ones() {
         median < PLANNED_ZMP_MEDIAN_MAX,
         "the measured ZMP is {median} m from the plan in median"
     );
+}
+
+/// The whole run loop of a walk, every cycle after the first: the backend's state read, the
+/// controller's cycle, the command sent, the measurements (ZMP, support, footprints, slip), the
+/// summary's accumulation and the simulator's step. Counted between consecutive calls of the
+/// observer, which only writes into storage reserved before the run.
+#[test]
+fn the_run_loop_of_a_walk_allocates_nothing_per_cycle() {
+    let piece = compile("tests/scenarios/walk_turn.sot");
+    let mut session = piece.session(ControllerOptions::default());
+    let mut sim = session.simulator().expect("the simulator builds");
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let cycles = (piece.schedule.horizon / piece.schedule.control_period).round() as usize;
+    let mut counts: Vec<(f64, usize)> = Vec::with_capacity(cycles + 1);
+    let summary = session
+        .run(
+            &mut sim,
+            sot_control::run::RunOptions::default(),
+            None::<&mut std::io::Sink>,
+            &stop,
+            |sample| counts.push((sample.t, alloc_counter::count())),
+        )
+        .expect("the run completes");
+    assert_eq!(counts.len(), cycles, "every cycle observed");
+    let allocating: Vec<(f64, usize)> = counts
+        .windows(2)
+        .skip(1)
+        .filter(|w| w[1].1 != w[0].1)
+        .map(|w| (w[1].0, w[1].1 - w[0].1))
+        .collect();
+    assert!(
+        allocating.is_empty(),
+        "cycles that allocated (time, allocations): {allocating:?}"
+    );
+    assert_eq!(summary.footprints.len(), 4);
 }

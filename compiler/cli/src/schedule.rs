@@ -132,7 +132,7 @@ mod tests {
         let failure = show(&fixture("err/future_version.json"), 60).unwrap_err();
         assert_eq!(failure.status, 1);
         assert!(
-            failure.message.contains("version `5` is not supported"),
+            failure.message.contains("version `6` is not supported"),
             "{}",
             failure.message
         );

@@ -135,3 +135,78 @@ fn a_zmp_margin_needs_a_unit_and_the_check() {
         assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
 }
+
+/// The names of the checks of a verdict, with whether each passed.
+fn checks(verdict: &serde_json::Value) -> Vec<(String, bool)> {
+    verdict["checks"]
+        .as_array()
+        .expect("checks")
+        .iter()
+        .map(|c| {
+            (
+                c["name"].as_str().expect("a name").to_string(),
+                c["passed"] == true,
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn a_walk_is_judged_on_its_footprints_and_a_missed_one_fails() {
+    let out = out_dir("turn");
+    let output = run_check("tests/scenarios/walk_turn.sot", &out);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "stdout: {}\nstderr: {}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let passed = checks(&verdict_json(&out));
+    assert!(passed.contains(&("footprints".into(), true)), "{passed:?}");
+    assert!(passed.contains(&("slip".into(), true)), "{passed:?}");
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
+    )
+    .expect("JSON");
+    let footprints = summary["footprints"].as_array().expect("footprints");
+    assert_eq!(footprints.len(), 4, "four steps of the turn");
+    for footprint in footprints {
+        let error = footprint["landed"]["error"].as_f64().expect("landed");
+        assert!(error < 0.01, "{footprint}");
+    }
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(stdout.contains("footprints: 4 of 4 landed"), "{stdout}");
+
+    // The same run against a plan whose last footprint is 5 cm to the side: the robot lands
+    // where the walk takes it, and the check names the miss.
+    let schedule_path = out.join("schedule.json");
+    let mut schedule: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(&schedule_path).expect("the schedule as run"),
+    )
+    .expect("JSON");
+    let y = schedule["footprints"][3]["position"][1]
+        .as_f64()
+        .expect("a position");
+    schedule["footprints"][3]["position"][1] = serde_json::json!(y + 0.05);
+    let moved = out.join("moved.schedule.json");
+    std::fs::write(
+        &moved,
+        serde_json::to_string_pretty(&schedule).expect("JSON"),
+    )
+    .expect("written");
+    let again = out_dir("turn-moved");
+    let output = run_check(moved.to_str().expect("UTF-8"), &again);
+    assert_eq!(output.status.code(), Some(CHECK_FAILED));
+    let failed: Vec<String> = checks(&verdict_json(&again))
+        .into_iter()
+        .filter(|(_, passed)| !passed)
+        .map(|(name, _)| name)
+        .collect();
+    assert_eq!(failed, ["footprints"]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        stdout.contains("FAILED footprints: 4 of 4 landed, worst 50."),
+        "{stdout}"
+    );
+}

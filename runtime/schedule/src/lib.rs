@@ -20,6 +20,7 @@ pub mod blend;
 pub mod contact;
 pub mod error;
 pub mod eval;
+pub mod footprint;
 pub mod jet;
 pub mod limit;
 pub mod reference;
@@ -37,6 +38,7 @@ use serde::{Deserialize, Serialize};
 
 pub use contact::{Contact, ContactShape, ForceBounds};
 pub use error::{ModelMismatch, ScheduleError};
+pub use footprint::Footprint;
 pub use limit::{JointBounds, Limit, LimitKind};
 pub use reference::{
     Anchor, AnchoredKnot, Generator, Interpolation, Knot, KnotValue, Reference, RigidOffset,
@@ -49,7 +51,7 @@ pub use transition::{Change, Transition};
 /// The schema version this runtime reads and writes. A schedule of any other version is refused
 /// with [`ScheduleError::UnknownVersion`]: the version changes whenever a field is added,
 /// removed or changes meaning.
-pub const SCHEMA_VERSION: u32 = 4;
+pub const SCHEMA_VERSION: u32 = 5;
 
 /// The default control period, in seconds (5 ms).
 pub const DEFAULT_CONTROL_PERIOD: f64 = 0.005;
@@ -87,6 +89,9 @@ pub struct Schedule {
     /// Timed changes between phases, sorted by start time; each starts and ends on a phase
     /// boundary.
     pub transitions: Vec<Transition>,
+    /// The footprints the piece's walks plan, sorted by time: each touch-down's contact, time
+    /// and planned sole pose. Always written; empty without a walk.
+    pub footprints: Vec<Footprint>,
 }
 
 /// A time interval `[start, end)` during which the set of contacts and the stack do not change.

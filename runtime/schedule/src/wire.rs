@@ -11,6 +11,7 @@ use serde::de::{self, Deserializer, MapAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
 
 use super::contact::Contact;
+use super::footprint::Footprint;
 use super::limit::Limit;
 use super::robot::{DerivedFrame, FrameRef, JointRef, Robot};
 use super::task::Task;
@@ -117,6 +118,7 @@ pub struct ScheduleWire {
     limits: Vec<Limit>,
     phases: Vec<PhaseWire>,
     transitions: Vec<Transition>,
+    footprints: Vec<Footprint>,
 }
 
 /// A table of distinct items, keyed by their canonical JSON text.
@@ -179,6 +181,7 @@ impl From<Schedule> for ScheduleWire {
             limits: limits.items,
             phases,
             transitions: schedule.transitions,
+            footprints: schedule.footprints,
         }
     }
 }
@@ -240,6 +243,7 @@ impl TryFrom<ScheduleWire> for Schedule {
             joints: wire.joints,
             phases,
             transitions: wire.transitions,
+            footprints: wire.footprints,
         })
     }
 }

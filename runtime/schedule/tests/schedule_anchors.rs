@@ -204,6 +204,7 @@ fn schedule() -> Schedule {
         joints: Vec::new(),
         phases: vec![phase(0.0, 1.0), phase(1.0, 2.0)],
         transitions: Vec::new(),
+        footprints: Vec::new(),
     }
 }
 

@@ -36,7 +36,7 @@ fn schedule(model: &sot_model::model::Model, urdf: &[u8]) -> Schedule {
         "phases": [{{"start": 0.0, "end": 1.0, "flight": false, "contacts": [{{"name": "left_foot",
             "frame": {{"name": "l_sole", "index": {}}}, "shape": {{"kind": "point"}}, "friction": 0.8,
             "normal_force": {{"min": 0.0, "max": 800.0}}, "points": 1}}], "levels": []}}],
-        "transitions": []}}"#,
+        "transitions": [], "footprints": []}}"#,
         content_hash(urdf),
         knee.0,
         model.frame_id("l_sole").expect("l_sole").0,

@@ -487,3 +487,73 @@ fn a_tolerance_states_a_positive_distance_or_angle() {
         other => panic!("unexpected {other:?}"),
     }
 }
+
+/// A footprint is the touch-down of its contact: the yoga figure puts its right foot back at
+/// 8.7 s, on `r_sole`.
+fn yoga_with_footprint() -> Value {
+    let mut value = yoga();
+    value["footprints"] = json!([{
+        "contact": "right_foot",
+        "frame": {"name": "r_sole", "index": 34},
+        "time": 8.7,
+        "position": [0.0, -0.06, 0.0],
+        "yaw": 0.0
+    }]);
+    value
+}
+
+#[test]
+fn a_footprint_loads_and_reads_back() {
+    let schedule = load(&yoga_with_footprint()).expect("a footprint on a make_contact loads");
+    assert_eq!(schedule.footprints.len(), 1);
+    assert_eq!(schedule.footprints[0].position, [0.0, -0.06, 0.0]);
+    let again = Schedule::from_json_str(&schedule.to_json_string()).expect("reads back");
+    assert_eq!(again, schedule);
+}
+
+#[test]
+fn a_footprint_without_its_touch_down_on_another_frame_or_out_of_order_is_refused() {
+    let invalid_at = |value: &Value| match error_of(value) {
+        ScheduleError::Invalid { at, reason, .. } => (at, reason),
+        other => panic!("expected an invalid footprint, got {other:?}"),
+    };
+    let mut early = yoga_with_footprint();
+    early["footprints"][0]["time"] = json!(8.6);
+    let (at, reason) = invalid_at(&early);
+    assert_eq!(at, "footprints[0]");
+    assert!(
+        reason.contains("no `make_contact` of `right_foot` starts at 8.6 s"),
+        "{reason}"
+    );
+
+    let mut other_foot = yoga_with_footprint();
+    other_foot["footprints"][0]["contact"] = json!("left_foot");
+    assert_eq!(invalid_at(&other_foot).0, "footprints[0]");
+
+    let mut wrong_frame = yoga_with_footprint();
+    wrong_frame["footprints"][0]["frame"] = json!({"name": "l_sole", "index": 33});
+    let (at, reason) = invalid_at(&wrong_frame);
+    assert_eq!(at, "footprints[0].frame");
+    assert!(
+        reason.contains("`right_foot` is not on the frame `l_sole`"),
+        "{reason}"
+    );
+
+    let mut unsorted = yoga_with_footprint();
+    let first = unsorted["footprints"][0].clone();
+    let mut later = first.clone();
+    later["time"] = json!(8.8);
+    unsorted["footprints"] = json!([later, first]);
+    let (at, _) = invalid_at(&unsorted);
+    assert!(
+        at.starts_with("footprints[0]") || at.starts_with("footprints[1]"),
+        "{at}"
+    );
+
+    let mut not_finite = load(&yoga_with_footprint()).expect("valid");
+    not_finite.footprints[0].yaw = f64::NAN;
+    match sot_schedule::validate::validate(&not_finite) {
+        Err(ScheduleError::OutOfRange { at, .. }) => assert_eq!(at, "footprints[0].yaw"),
+        other => panic!("expected a yaw out of range, got {other:?}"),
+    }
+}

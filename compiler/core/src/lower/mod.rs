@@ -302,6 +302,7 @@ fn lower_inner(
                     .collect(),
                 phases: plan.phases,
                 transitions: plan.transitions,
+                footprints: plan.footprints,
             })
         }
         _ => None,
@@ -317,6 +318,8 @@ pub(crate) struct Lowered {
     pub phases: Vec<sot_schedule::Phase>,
     /// The transitions, sorted by start.
     pub transitions: Vec<sot_schedule::Transition>,
+    /// The footprints of the walks, sorted by time.
+    pub footprints: Vec<sot_schedule::Footprint>,
 }
 
 impl<'p> Lowerer<'p, '_> {

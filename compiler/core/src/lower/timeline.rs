@@ -85,6 +85,8 @@ struct State<'p> {
     flights: Vec<Flight>,
     /// The generators that walks planned, for [`Source::Planned`].
     planned: Vec<Generator>,
+    /// The footprints that walks planned, in the order written.
+    footprints: Vec<sot_schedule::Footprint>,
     /// The end of the piece (s).
     horizon: f64,
 }
@@ -950,10 +952,13 @@ impl<'p> Lowerer<'p, '_> {
         } else {
             Vec::new()
         };
+        let mut footprints = std::mem::take(&mut state.footprints);
+        footprints.sort_by(|a, b| a.time.total_cmp(&b.time));
         Lowered {
             horizon,
             phases,
             transitions,
+            footprints,
         }
     }
 }

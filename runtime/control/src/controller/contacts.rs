@@ -12,6 +12,7 @@ use sot_model::dynamics::{
     frame_classical_acceleration, frame_jacobian, frame_placement, Data, ReferenceFrame,
 };
 use sot_model::model::{FrameId, Model};
+use sot_schedule::blend::Activation;
 use sot_schedule::contact::{Contact, ContactShape, ForceBounds};
 
 use super::diagnostics::{RowLabel, RowOwner};
@@ -225,4 +226,142 @@ pub fn normal_force(block: &ContactBlock, x: &DVector<f64>) -> f64 {
     (0..block.points.len())
         .map(|k| x[block.offset + 3 * k + 2])
         .sum()
+}
+
+/// The normal force each contact of a schedule carried in the last solved cycle, and the scale
+/// of each release under way: a contact released over a ramp sheds the load it carried when the
+/// release started, `(1 − s) · F₀`, rather than `(1 − s) · max`. With `max` far above the
+/// robot's weight (1200 N on a 60 kg humanoid), the scaled maximum would only meet the load in
+/// the steep part of the ramp and tear it off in a few cycles; from `F₀` the load goes at the
+/// ramp's own pace, which is what keeps the torques from jumping at a lift-off.
+#[derive(Debug, Clone)]
+pub struct ContactLoads {
+    /// For each phase, the index of each of its contacts among the schedule's contacts.
+    ids: Vec<Vec<usize>>,
+    /// The normal force of each contact of the schedule in the last solved cycle (N); zero
+    /// when it was not active.
+    load: Vec<f64>,
+    /// For each contact, `(start, F₀)` of its latest release.
+    release: Vec<(f64, f64)>,
+}
+
+impl ContactLoads {
+    /// For the contacts of `phases`, each phase's contacts by name.
+    pub fn new<'a>(phases: impl Iterator<Item = &'a [ContactBlock]>) -> ContactLoads {
+        let mut names: Vec<&str> = Vec::new();
+        let ids = phases
+            .map(|contacts| {
+                contacts
+                    .iter()
+                    .map(
+                        |contact| match names.iter().position(|n| *n == contact.name) {
+                            Some(id) => id,
+                            None => {
+                                names.push(&contact.name);
+                                names.len() - 1
+                            }
+                        },
+                    )
+                    .collect()
+            })
+            .collect();
+        ContactLoads {
+            ids,
+            load: vec![0.0; names.len()],
+            release: vec![(f64::NAN, 0.0); names.len()],
+        }
+    }
+
+    /// The normal-force bounds at `t` of contact `index` of `phase`, of nominal `bounds`, under
+    /// `activation`: scaled by `α(t)`, the maximum of a release from the load at its start.
+    pub fn bounds(
+        &mut self,
+        phase: usize,
+        index: usize,
+        activation: Activation,
+        bounds: ForceBounds,
+        t: f64,
+    ) -> ForceBounds {
+        let Activation::RampOut { start, .. } = activation else {
+            return activation.force_bounds(bounds, t);
+        };
+        let id = self.ids[phase][index];
+        if self.release[id].0 != start {
+            self.release[id] = (start, self.load[id].clamp(bounds.min, bounds.max));
+        }
+        let alpha = activation.factor(t).value;
+        ForceBounds {
+            min: bounds.min * alpha,
+            max: self.release[id].1 * alpha,
+        }
+    }
+
+    /// Records the normal forces of `phase`'s `contacts` in the solution `x`.
+    pub fn record(&mut self, phase: usize, contacts: &[ContactBlock], x: &[f64]) {
+        self.load.fill(0.0);
+        for (contact, &id) in contacts.iter().zip(&self.ids[phase]) {
+            self.load[id] = (0..contact.points.len())
+                .map(|k| x[contact.offset + 3 * k + 2])
+                .sum();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sot_schedule::robot::FrameRef;
+
+    fn foot(name: &str) -> ContactBlock {
+        let contact = Contact {
+            name: name.into(),
+            frame: FrameRef {
+                name: "sole".into(),
+                index: 0,
+            },
+            shape: ContactShape::Point,
+            friction: 0.8,
+            normal_force: ForceBounds {
+                min: 5.0,
+                max: 1200.0,
+            },
+            points: 1,
+        };
+        ContactBlock::new(&contact, 0, 1, 0.0)
+    }
+
+    #[test]
+    fn a_release_ramps_down_from_the_load_it_carried_and_a_make_from_the_maximum() {
+        let left = foot("left");
+        let mut right = foot("right");
+        right.offset = 3;
+        // Phase 0 has both feet, phase 1 (the release's second half) only the left one.
+        let phases = [vec![left.clone(), right.clone()], vec![left.clone()]];
+        let mut loads = ContactLoads::new(phases.iter().map(|p| &p[..]));
+        loads.record(0, &phases[0], &[0.0, 0.0, 250.0, 0.0, 0.0, 300.0]);
+        let release = Activation::RampOut {
+            start: 1.0,
+            duration: 0.1,
+        };
+        let at_start = loads.bounds(0, 0, release, left.bounds, 1.0);
+        assert_eq!((at_start.min, at_start.max), (5.0, 250.0));
+        // The load read at the start holds for the whole ramp, across phases and cycles.
+        loads.record(1, &phases[1], &[0.0, 0.0, 100.0]);
+        let halfway = loads.bounds(1, 0, release, left.bounds, 1.05);
+        assert!((halfway.max - 125.0).abs() < 1e-9, "{halfway:?}");
+        assert!((halfway.min - 2.5).abs() < 1e-9, "{halfway:?}");
+        // A later release reads the load again; one below the minimum ramps from the minimum.
+        loads.record(0, &phases[0], &[0.0, 0.0, 1.0, 0.0, 0.0, 300.0]);
+        let later = Activation::RampOut {
+            start: 2.0,
+            duration: 0.1,
+        };
+        assert_eq!(loads.bounds(0, 0, later, left.bounds, 2.0).max, 5.0);
+        let make = Activation::RampIn {
+            start: 3.0,
+            duration: 0.2,
+        };
+        let made = loads.bounds(0, 1, make, right.bounds, 3.1);
+        assert!((made.max - 600.0).abs() < 1e-9, "{made:?}");
+    }
 }

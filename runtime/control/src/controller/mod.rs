@@ -19,6 +19,7 @@ use std::time::{Duration, Instant};
 use nalgebra::{DVector, Matrix6xX, Vector3};
 
 use crate::tasks::{FeatureOrder, KinematicsNeed, Measures};
+use contacts::ContactLoads;
 use sot_hqp::{AdaptiveDamping, RowKind, Status};
 use sot_model::dynamics::{crba, forward_kinematics, nle, Data};
 use sot_model::model::BaseKind;
@@ -148,6 +149,8 @@ pub struct Controller {
     task_measures: Vec<Measures>,
     task_tolerances: Vec<Option<Tolerance>>,
     task_gave_way: Vec<bool>,
+    /// The contacts' loads of the last cycle, from which releases ramp down.
+    contact_loads: ContactLoads,
 }
 
 impl Controller {
@@ -221,6 +224,7 @@ impl Controller {
                 .expect("every slot's task is in the schedule's phases");
         }
         let nv = model.nv;
+        let contact_loads = ContactLoads::new(phases.iter().map(|p| &p.contacts[..]));
         Ok(Controller {
             data: Data::new(&model),
             timeline,
@@ -254,6 +258,7 @@ impl Controller {
             task_gave_way: vec![false; task_names.len()],
             task_tolerances,
             task_names,
+            contact_loads,
             model,
         })
     }
@@ -452,6 +457,8 @@ impl Controller {
                 }
             }
             self.output.point_count = point;
+            self.contact_loads
+                .record(phase, &stack.contacts, &solution.x);
             self.ddq_prev.copy_from(&self.output.ddq);
             for slot in stack.levels.iter_mut().flat_map(|l| l.tasks.iter_mut()) {
                 slot.kernel
@@ -557,6 +564,7 @@ fn fill_problem(
         ddq_without,
         tau_prev,
         has_tau_prev,
+        contact_loads,
         ..
     } = controller;
     let nv = model.nv;
@@ -598,9 +606,13 @@ fn fill_problem(
     top.equalities.set_rows(row);
     let mut row = 0;
     for (index, contact) in contacts.iter().enumerate() {
-        let bounds = timeline
-            .contact_activation(phase, index)
-            .force_bounds(contact.bounds, t);
+        let bounds = contact_loads.bounds(
+            phase,
+            index,
+            timeline.contact_activation(phase, index),
+            contact.bounds,
+            t,
+        );
         row = contact.write_force_rows(top, &mut inequality_labels[0], index, bounds, row);
     }
     top.inequalities.set_rows(row);

@@ -131,14 +131,32 @@ struct TaskAccumulator {
     open: Option<Open>,
 }
 
-/// The per-cycle accumulator of the judgements; allocates only when an episode ends.
+/// An episode that ended, its task by index: the names are joined at the end of the run, so
+/// that the cycle never allocates.
+struct Closed {
+    task: usize,
+    kind: EpisodeKind,
+    during: Stretch,
+    cycles: u64,
+    max_distance: Option<f64>,
+    max_angle: Option<f64>,
+}
+
+/// The per-cycle accumulator of the judgements, on storage reserved for the run: an episode
+/// lasts at least a cycle and two of a task are a cycle apart, so a run of `n` cycles has at
+/// most `n / 2 + 1` episodes per task; the storage holds that many for all tasks together
+/// up to [`RESERVED_EPISODES`], beyond which a pathological run grows it.
 pub(super) struct Judge {
     names: Vec<String>,
     tolerances: Vec<Option<Tolerance>>,
     tasks: Vec<TaskAccumulator>,
-    episodes: Vec<Episode>,
+    episodes: Vec<Closed>,
     period: f64,
 }
+
+/// The most episodes reserved before a run: one every other cycle of a five-minute piece at
+/// 5 ms, about 4.3 MB.
+pub const RESERVED_EPISODES: usize = 60_001;
 
 /// Whether measures are beyond a tolerance.
 fn beyond(measures: &Measures, tolerance: &Tolerance) -> bool {
@@ -151,7 +169,12 @@ fn finite(value: f64) -> Option<f64> {
 }
 
 impl Judge {
-    pub(super) fn new(names: &[String], tolerances: &[Option<Tolerance>], period: f64) -> Judge {
+    pub(super) fn new(
+        names: &[String],
+        tolerances: &[Option<Tolerance>],
+        period: f64,
+        cycles: usize,
+    ) -> Judge {
         Judge {
             names: names.to_vec(),
             tolerances: tolerances.to_vec(),
@@ -165,7 +188,7 @@ impl Judge {
                     open: None,
                 })
                 .collect(),
-            episodes: Vec::with_capacity(64),
+            episodes: Vec::with_capacity((cycles / 2 + 1).min(RESERVED_EPISODES)),
             period,
         }
     }
@@ -226,8 +249,8 @@ impl Judge {
                 task.longest_beyond = Some(during);
             }
         }
-        self.episodes.push(Episode {
-            task: self.names[k].clone(),
+        self.episodes.push(Closed {
+            task: k,
             kind: open.kind,
             during,
             cycles: open.cycles,
@@ -246,6 +269,18 @@ impl Judge {
         }
         self.episodes
             .sort_by(|a, b| a.during.start.total_cmp(&b.during.start));
+        let episodes = self
+            .episodes
+            .iter()
+            .map(|closed| Episode {
+                task: self.names[closed.task].clone(),
+                kind: closed.kind,
+                during: closed.during,
+                cycles: closed.cycles,
+                max_distance: closed.max_distance,
+                max_angle: closed.max_angle,
+            })
+            .collect();
         let judgements = self
             .names
             .iter()
@@ -262,7 +297,7 @@ impl Judge {
                 within_tolerance: tolerance.map(|_| task.cycles_beyond == 0),
             })
             .collect();
-        (judgements, self.episodes)
+        (judgements, episodes)
     }
 }
 
@@ -371,7 +406,7 @@ mod tests {
             }),
             None,
         ];
-        let mut judge = Judge::new(&names, &tolerances, PERIOD);
+        let mut judge = Judge::new(&names, &tolerances, PERIOD, 100);
         let hand = [
             0.0, 0.02, 0.03, 0.02, 0.0, 0.0, 0.011, 0.012, 0.05, 0.012, 0.011,
         ];

@@ -1,5 +1,6 @@
 //! The run loop: a schedule executed by the controller on a backend, with its log and summary.
 
+pub mod footprints;
 pub mod judge;
 pub mod log;
 pub mod start;
@@ -131,6 +132,7 @@ where
         controller,
         cycles,
         torque_jumps::JumpTracker::new(&info.actuated_joints, &schedule.transitions),
+        footprints::FootprintTracker::new(schedule, &model, period),
     );
     // Each task's reference columns: its dimension (the first phase holding it decides), and for
     // each phase the (level, slot, first column) of its tasks.
@@ -234,6 +236,7 @@ where
         // Measurements from the backend's state: CoM, ZMP from the force sensors, support.
         let c = *com(&model, &mut data, &state.q);
         forward_kinematics_positions(&model, &mut data, &state.q);
+        summary.footprints.cycle(t, &model, &data);
         wrenches.clear();
         for (frame, w) in sensor_frames.iter().zip(&state.wrenches) {
             if let Some(frame) = frame {

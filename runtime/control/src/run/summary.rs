@@ -5,6 +5,7 @@ use std::time::Duration;
 
 use serde::Serialize;
 
+use super::footprints::{self, FootprintReport, FootprintTracker};
 use super::judge::{Episode, Judge, TaskJudgement, PRINTED_EPISODES};
 use super::torque_jumps::{JumpTracker, TorqueJump, TransitionJumps};
 use crate::controller::Controller;
@@ -100,6 +101,9 @@ pub struct RunSummary {
     /// Torques that moved faster than a torque-rate limit of their phase allows, summed over
     /// cycles and joints.
     pub torque_rate_violations: u64,
+    /// The footprints of the schedule's walks: each planned touch-down, where the sole landed
+    /// in the backend's state, and how far it slipped while it supported.
+    pub footprints: Vec<FootprintReport>,
 }
 
 pub(super) struct Accumulator {
@@ -114,10 +118,16 @@ pub(super) struct Accumulator {
     pub(super) stopped_by_backend: Option<String>,
     judge: Judge,
     pub(super) jumps: JumpTracker,
+    pub(super) footprints: FootprintTracker,
 }
 
 impl Accumulator {
-    pub(super) fn new(controller: &Controller, cycles: usize, jumps: JumpTracker) -> Accumulator {
+    pub(super) fn new(
+        controller: &Controller,
+        cycles: usize,
+        jumps: JumpTracker,
+        footprints: FootprintTracker,
+    ) -> Accumulator {
         let names = controller.task_names();
         Accumulator {
             names: names.to_vec(),
@@ -129,8 +139,14 @@ impl Accumulator {
             solves: Vec::with_capacity(cycles),
             interrupted: false,
             stopped_by_backend: None,
-            judge: Judge::new(names, controller.task_tolerances(), controller.period()),
+            judge: Judge::new(
+                names,
+                controller.task_tolerances(),
+                controller.period(),
+                cycles,
+            ),
             jumps,
+            footprints,
         }
     }
 
@@ -184,6 +200,7 @@ impl Accumulator {
         let counters = controller.counters();
         let (judged, episodes) = self.judge.finish(duration);
         let (max_torque_jump, transition_torque_jumps) = self.jumps.finish();
+        let footprints = self.footprints.finish(duration);
         RunSummary {
             duration,
             cycles: self.times.len() as u64,
@@ -231,6 +248,7 @@ impl Accumulator {
             max_torque_jump,
             transition_torque_jumps,
             torque_rate_violations: counters.torque_rate_violations,
+            footprints,
         }
     }
 }
@@ -261,6 +279,9 @@ impl fmt::Display for RunSummary {
                 "min ZMP margin to the support polygon: {:.1} mm",
                 m * 1e3
             )?;
+        }
+        if !self.footprints.is_empty() {
+            writeln!(f, "footprints: {}", footprints::worst(&self.footprints))?;
         }
         for (task, judged) in self.tasks.iter().zip(&self.judged) {
             if judged.distance.is_some() || judged.angle.is_some() {

@@ -8,8 +8,17 @@ use std::fmt;
 
 use serde::Serialize;
 
-use super::judge::millimetres;
+use super::footprints;
+use super::judge::{degrees, millimetres};
 use super::summary::RunSummary;
+
+/// How far a sole may land from its planned footprint, horizontally (m): 1 cm, what users of
+/// walking pattern generators expect of a position-controlled step on flat ground.
+pub const FOOTPRINT_POSITION_TOLERANCE: f64 = 0.01;
+/// How far a sole's yaw may land from its planned footprint's (rad): 2°.
+pub const FOOTPRINT_YAW_TOLERANCE: f64 = 2.0 * std::f64::consts::PI / 180.0;
+/// How far a sole may slip horizontally while it supports the robot (m): 2 mm.
+pub const SLIP_TOLERANCE: f64 = 2e-3;
 
 /// What `--check` demands beyond the piece's own tolerances.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -35,7 +44,8 @@ pub struct Verdict {
     /// Whether every check passed.
     pub passed: bool,
     /// The checks, in a fixed order: the fall, each task's tolerance in the order of the
-    /// summary's tasks, the torque rate, the ZMP margin.
+    /// summary's tasks, the footprints and the slip (with a walk), the torque rate, the ZMP
+    /// margin.
     pub checks: Vec<Check>,
 }
 
@@ -47,7 +57,9 @@ impl Verdict {
 }
 
 /// Judges `summary`: the robot did not fall (nor did the backend stop the run), each task with a
-/// tolerance stayed within it, no torque moved faster than a torque-rate limit of the piece
+/// tolerance stayed within it, every planned footprint was reached within
+/// [`FOOTPRINT_POSITION_TOLERANCE`] and [`FOOTPRINT_YAW_TOLERANCE`] and no supporting sole
+/// slipped by [`SLIP_TOLERANCE`] (when the piece walks), no torque moved faster than a torque-rate limit of the piece
 /// (listed only when one did), and the ZMP margin stayed at or above `options.min_zmp_margin`.
 pub fn verdict(summary: &RunSummary, options: &CheckOptions) -> Verdict {
     let mut checks = Vec::new();
@@ -86,6 +98,47 @@ pub fn verdict(summary: &RunSummary, options: &CheckOptions) -> Verdict {
             name: format!("tolerance:{}", judged.name),
             passed: within,
             detail,
+        });
+    }
+    if !summary.footprints.is_empty() {
+        let worst = footprints::worst(&summary.footprints);
+        let missed = summary
+            .footprints
+            .iter()
+            .find(|r| r.landed.is_none())
+            .map(|r| format!("; `{}` at {:.3} s not reached", r.contact, r.t))
+            .unwrap_or_default();
+        let error = worst.error.map_or(0.0, |(_, e)| e);
+        let yaw = worst.yaw_error.map_or(0.0, |(_, e)| e);
+        checks.push(Check {
+            name: "footprints".to_string(),
+            passed: worst.landed == worst.planned
+                && error <= FOOTPRINT_POSITION_TOLERANCE
+                && yaw <= FOOTPRINT_YAW_TOLERANCE,
+            detail: format!(
+                "{} of {} landed, worst {} and {} from the plan (at most {} and {}){missed}",
+                worst.landed,
+                worst.planned,
+                millimetres(error),
+                degrees(yaw),
+                millimetres(FOOTPRINT_POSITION_TOLERANCE),
+                degrees(FOOTPRINT_YAW_TOLERANCE)
+            ),
+        });
+        let slip = worst.slip.map_or(0.0, |(_, s)| s);
+        checks.push(Check {
+            name: "slip".to_string(),
+            passed: slip <= SLIP_TOLERANCE,
+            detail: match worst.slip {
+                Some((at, slip)) => format!(
+                    "largest slip in support {} (`{}` from {:.3} s; at most {})",
+                    millimetres(slip),
+                    at.contact,
+                    at.t,
+                    millimetres(SLIP_TOLERANCE)
+                ),
+                None => "no foot landed".to_string(),
+            },
         });
     }
     if summary.torque_rate_violations > 0 {

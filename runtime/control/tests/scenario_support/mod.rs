@@ -131,17 +131,18 @@ pub fn phased(model: &Model, phases: &[(f64, f64, Vec<String>)], transitions: &s
         })
         .collect();
     let text = format!(
-        r#"{{"schema_version": 4,
+        r#"{{"schema_version": {version},
         "robot": {{"urdf": "../../../../models/humanoid30/humanoid30.urdf", "sha256": "{}", "base": "free_flyer", "start": [{}]}},
         "control_period": 0.005, "horizon": {horizon:?},
         "frames": [{}], "derived_frames": [], "joints": [{}],
         "phases": [{}],
-        "transitions": [{transitions}]}}"#,
+        "transitions": [{transitions}], "footprints": []}}"#,
         content_hash(&urdf),
         start.join(", "),
         frames.join(", "),
         joints.join(", "),
-        phase_text.join(", ")
+        phase_text.join(", "),
+        version = sot_schedule::SCHEMA_VERSION,
     );
     // Levels written without a damping take the runtime's default.
     let mut json: serde_json::Value = serde_json::from_str(&text).expect("test schedule is JSON");

@@ -55,6 +55,59 @@ pub fn validate(schedule: &Schedule) -> Result<(), ScheduleError> {
     }
     check_transitions(schedule)?;
     check_changes_explained(schedule)?;
+    check_footprints(schedule, &tables)?;
+    Ok(())
+}
+
+/// The footprints: sorted by time, finite, each the touch-down of a `make_contact` transition
+/// of its contact that starts at its time, on the contact's frame.
+fn check_footprints(schedule: &Schedule, tables: &Tables) -> Result<(), ScheduleError> {
+    for (index, footprint) in schedule.footprints.iter().enumerate() {
+        let at = format!("footprints[{index}]");
+        finite(&at, "time", footprint.time)?;
+        finite(&at, "yaw", footprint.yaw)?;
+        for (k, value) in footprint.position.iter().enumerate() {
+            finite_item(&at, "position", k, *value)?;
+        }
+        tables.frame(&format!("{at}.frame"), &footprint.frame)?;
+        if index > 0 && footprint.time < schedule.footprints[index - 1].time {
+            return Err(invalid(
+                &format!("{at}.time"),
+                "the footprints are not sorted by time",
+                "list the footprints in the order the feet land",
+            ));
+        }
+        let made = schedule.transitions.iter().any(|transition| {
+            transition.start == footprint.time
+                && matches!(&transition.change, super::Change::MakeContact { contact } if *contact == footprint.contact)
+        });
+        if !made {
+            return Err(invalid(
+                &at,
+                &format!(
+                    "no `make_contact` of `{}` starts at {} s",
+                    footprint.contact, footprint.time
+                ),
+                "a footprint is the touch-down of a contact: recompile the piece",
+            ));
+        }
+        let on_frame = schedule
+            .phases
+            .iter()
+            .flat_map(|phase| &phase.contacts)
+            .filter(|contact| contact.name == footprint.contact)
+            .all(|contact| contact.frame == footprint.frame);
+        if !on_frame {
+            return Err(invalid(
+                &format!("{at}.frame"),
+                &format!(
+                    "the contact `{}` is not on the frame `{}`",
+                    footprint.contact, footprint.frame.name
+                ),
+                "a footprint names its contact's frame: recompile the piece",
+            ));
+        }
+    }
     Ok(())
 }
 

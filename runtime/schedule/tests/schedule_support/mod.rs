@@ -454,5 +454,6 @@ fn random_schedule_from(mut rng: Rng) -> Schedule {
         joints,
         phases,
         transitions,
+        footprints: Vec::new(),
     }
 }

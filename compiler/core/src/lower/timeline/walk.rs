@@ -28,7 +28,7 @@ const RELEASE_RAMP: f64 = 0.1;
 /// The longest make ramp of a landing foot (s): its share of the load comes in over the start
 /// of the double support, at most this long, as a `contact … over` does; a foot whose force
 /// bounds switch on at once at touch-down steps the legs' torques.
-const MAKE_RAMP: f64 = 0.1;
+const MAKE_RAMP: f64 = 0.2;
 /// The shortest single support (s): a swing faster than this asks the leg for more than
 /// humanoid actuators give (the flying foot's peak acceleration grows as `1/T²`).
 pub(super) const MIN_SINGLE_SUPPORT: f64 = 0.3;
@@ -360,7 +360,7 @@ impl<'p> Lowerer<'p, '_> {
         let com = swing::com_spline(planned);
         self.planned_follow(state, &input.com.name, start, com);
         let release = RELEASE_RAMP.min(input.double.0 / 2.0);
-        let make = MAKE_RAMP.min(input.double.0 / 2.0);
+        let make = MAKE_RAMP.min(input.double.0);
         for step in &planned.steps {
             let index = usize::from(step.foot == Foot::Right);
             let contact = &input.feet[index].name;
@@ -382,6 +382,15 @@ impl<'p> Lowerer<'p, '_> {
             self.planned_follow(state, task, lift, swing::swing(step, ground, input.height));
             self.planned_follow(state, task, land, swing::hold(&step.to, ground));
             state.contacts.insert(contact.clone(), land);
+            if let Some((made, _, _)) = self.contacts.get(contact.as_str()) {
+                state.footprints.push(sot_schedule::Footprint {
+                    contact: contact.clone(),
+                    frame: made.frame.clone(),
+                    time: land,
+                    position: [step.to.x, step.to.y, ground],
+                    yaw: step.to.yaw,
+                });
+            }
             state.transitions.push(Transition {
                 start: land,
                 end: plan::round_time(land + make),
