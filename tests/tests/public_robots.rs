@@ -11,7 +11,8 @@ use scenario_support::{
     compile, cycle_at, frame_positions, largest_slip, largest_torque_step, run_piece, Piece, Run,
 };
 use sot_control::controller::ControllerOptions;
-use sot_model::dynamics::{com, Data};
+use sot_control::run::start::MAX_SOLE_TILT;
+use sot_model::dynamics::{com, forward_kinematics_positions, frame_placement, Data};
 use sot_tests::workspace_root;
 
 /// Largest horizontal displacement of a sole on the ground (m).
@@ -89,7 +90,39 @@ fn stands(piece: &Piece, name: &str) -> Run {
         "{name}: the ZMP left the soles' support polygon by {} m",
         -(margin + inset)
     );
+    start_tilt_is_the_simulators(piece, &run, name);
     run
+}
+
+/// The residual tilt the summary reports is the most tilted sole in the simulator's first
+/// state, within the start's tolerance: read again here from that state.
+fn start_tilt_is_the_simulators(piece: &Piece, run: &Run, name: &str) -> f64 {
+    let reported = run
+        .summary
+        .start_tilt
+        .as_ref()
+        .unwrap_or_else(|| panic!("{name}: the summary reports no start tilt"));
+    let mut data = Data::new(&piece.model);
+    forward_kinematics_positions(&piece.model, &mut data, &run.cycles[0].q);
+    let (frame, tilt) = soles(piece)
+        .into_iter()
+        .map(|sole| {
+            let id = piece.model.frame_id(&sole).expect("sole frame");
+            let z = frame_placement(&piece.model, &data, id).rotation[(2, 2)];
+            (sole, z.clamp(-1.0, 1.0).acos())
+        })
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("soles");
+    println!("{name}: start tilt {:.3} mrad at `{frame}`", tilt * 1e3);
+    assert_eq!(reported.frame, frame, "{name}: the most tilted sole");
+    assert!(
+        (reported.tilt - tilt).abs() < 1e-12,
+        "{name}: reported {} rad, the simulator's state {tilt} rad",
+        reported.tilt
+    );
+    assert!(tilt <= MAX_SOLE_TILT, "{name}: start tilt {tilt} rad");
+    assert_eq!(reported.tolerance, MAX_SOLE_TILT);
+    tilt
 }
 
 #[test]
@@ -171,7 +204,14 @@ fn g1_sways_squats_and_reaches_without_a_fall() {
 fn icub_as_published_stands_10_s() {
     let piece = compile("examples/icub_stand.sot");
     assert_eq!(piece.model.nv, 38, "iCub, 32 joints");
-    stands(&piece, "icub stand");
+    let run = stands(&piece, "icub stand");
+    // iCub's start posture does not put its two soles in one plane: the levelled base leaves
+    // a residual on them (0.92 mrad measured), which the summary must show.
+    let tilt = run.summary.start_tilt.as_ref().expect("start tilt").tilt;
+    assert!(
+        tilt > 1e-4,
+        "icub: start tilt {tilt} rad: the posture is flat?"
+    );
 }
 
 #[test]

@@ -25,7 +25,7 @@ use sot_model::spatial::Force;
 use sot_schedule::{Axis, Feature, Schedule};
 
 pub use start::{stance, start_state};
-pub use summary::{FallReport, RunSummary, TaskSummary};
+pub use summary::{FallReport, RunSummary, StartTilt, TaskSummary};
 use support::SupportPolygon;
 pub use verdict::{verdict, Check, CheckOptions, Verdict};
 
@@ -237,6 +237,18 @@ where
         let c = *com(&model, &mut data, &state.q);
         forward_kinematics_positions(&model, &mut data, &state.q);
         summary.footprints.cycle(t, &model, &data);
+        if cycle == 0 {
+            // The start's residual tilt: the most tilted plane sole of the first cycle.
+            summary.start_tilt = controller.phases()[phase]
+                .contacts
+                .iter()
+                .filter(|contact| contact.plane)
+                .map(|contact| {
+                    let z = frame_placement(&model, &data, contact.frame).rotation[(2, 2)];
+                    (contact.frame, z.clamp(-1.0, 1.0).acos())
+                })
+                .max_by(|a, b| a.1.total_cmp(&b.1));
+        }
         wrenches.clear();
         for (frame, w) in sensor_frames.iter().zip(&state.wrenches) {
             if let Some(frame) = frame {

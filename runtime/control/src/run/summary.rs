@@ -7,10 +7,12 @@ use serde::Serialize;
 
 use super::footprints::{self, FootprintReport, FootprintTracker};
 use super::judge::{Episode, Judge, TaskJudgement, PRINTED_EPISODES};
+use super::start::MAX_SOLE_TILT;
 use super::torque_jumps::{JumpTracker, TorqueJump, TransitionJumps};
 use crate::controller::Controller;
 use crate::tasks::Measures;
 use sot_backend::FaultKind;
+use sot_model::model::FrameId;
 
 /// How the robot fell.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -104,6 +106,21 @@ pub struct RunSummary {
     /// The footprints of the schedule's walks: each planned touch-down, where the sole landed
     /// in the backend's state, and how far it slipped while it supported.
     pub footprints: Vec<FootprintReport>,
+    /// The largest tilt of a plane contact's sole from the ground plane in the first cycle's
+    /// state, once the start stance has levelled the base (`run::start`): what is left of a
+    /// start posture whose soles are not flat.
+    pub start_tilt: Option<StartTilt>,
+}
+
+/// The residual tilt of the start: the most tilted sole of the first phase's plane contacts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StartTilt {
+    /// The sole's frame.
+    pub frame: String,
+    /// The angle between its `z` axis and the vertical (rad).
+    pub tilt: f64,
+    /// The largest tilt a start accepts (rad, [`super::start::MAX_SOLE_TILT`]).
+    pub tolerance: f64,
 }
 
 pub(super) struct Accumulator {
@@ -119,6 +136,8 @@ pub(super) struct Accumulator {
     judge: Judge,
     pub(super) jumps: JumpTracker,
     pub(super) footprints: FootprintTracker,
+    /// The most tilted sole of the first cycle and its tilt (rad).
+    pub(super) start_tilt: Option<(FrameId, f64)>,
 }
 
 impl Accumulator {
@@ -147,6 +166,7 @@ impl Accumulator {
             ),
             jumps,
             footprints,
+            start_tilt: None,
         }
     }
 
@@ -249,6 +269,11 @@ impl Accumulator {
             transition_torque_jumps,
             torque_rate_violations: counters.torque_rate_violations,
             footprints,
+            start_tilt: self.start_tilt.map(|(frame, tilt)| StartTilt {
+                frame: controller.model().frame(frame).name.clone(),
+                tilt,
+                tolerance: MAX_SOLE_TILT,
+            }),
         }
     }
 }
@@ -278,6 +303,15 @@ impl fmt::Display for RunSummary {
                 f,
                 "min ZMP margin to the support polygon: {:.1} mm",
                 m * 1e3
+            )?;
+        }
+        if let Some(start) = &self.start_tilt {
+            writeln!(
+                f,
+                "start: soles level within {:.2} mrad (`{}`; a start beyond {:.0} mrad is refused)",
+                start.tilt * 1e3,
+                start.frame,
+                start.tolerance * 1e3
             )?;
         }
         if !self.footprints.is_empty() {
