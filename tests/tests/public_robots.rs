@@ -22,7 +22,8 @@ const MOTION_SHARE_MIN: f64 = 0.8;
 /// The largest torque step between two cycles of a moves piece (N m). Talos's torso met its
 /// pitch limit in one cycle during the squat (162 N m) before the joint limits' velocity
 /// damper, and `sway_com follows initial over 1 s` switched its reference in one cycle at 8 s
-/// (49 N m) before `follows … over` blended; measured now: Talos 8.1, G1 1.9, iCub 1.8 N m.
+/// (49 N m) before `follows … over` blended; measured now: Talos 1.3, G1 0.3, iCub 2.6 N m
+/// (8.1, 1.9 and 1.8 with a first-order position damper).
 const TORQUE_STEP_MAX: f64 = 15.0;
 
 /// The frames of the first phase's contacts: the soles.

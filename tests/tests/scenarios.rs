@@ -337,9 +337,11 @@ fn a_stepping_reference_and_a_foot_put_back_keep_torque_steps_under_the_rate_lim
 }
 
 /// The largest |Δτ| the arm scenario keeps (N m): the issue's 5 N m, the standard torque-rate
-/// limit's step. Measured 4.948 N m (`r_hip_pitch`, 3.845 s) with no torque-rate violation
-/// since joint-position limits brake a joint before its bound (`JOINT_LIMIT_APPROACH_RATE`);
-/// before, the arm ran into its bound within one cycle and the torques jumped by 10.43 N m.
+/// limit's step. Measured 0.454 N m (3.795 s) with no torque-rate violation since joint
+/// position and velocity limits come onto their bounds smoothly (`JOINT_LIMIT_APPROACH_RATE`,
+/// `VELOCITY_BOUND_APPROACH_RATE`); with the first-order position damper alone it was 4.948 N m,
+/// and before any damper the arm ran into its bound within one cycle and the torques jumped by
+/// 10.43 N m.
 const ARM_EXTREMES_TORQUE_STEP_MAX: f64 = STD_TORQUE_STEP + TORQUE_STEP_TOLERANCE;
 
 #[test]
@@ -449,16 +451,19 @@ fn a_hand_above_the_head_and_across_the_shoulders_singular_line_keeps_the_torque
 /// The least angle off its target the gaze reports when the target is right behind the head
 /// (rad): the true angle, up to 180°, not the saturated image-plane error's 60°.
 const BEHIND_THE_HEAD_MIN: f64 = 170.0 * std::f64::consts::PI / 180.0;
-/// FIXME(issue 14): the gaze scenario's measured figures, which this test guards while the
-/// mechanism is not fixed. As the target passes 6 cm beside the camera with the neck at its yaw
-/// limit, the gaze level asks the chest and the whole upper body for tens of rad/s²; the
-/// untasked arms and wrists swing onto their velocity limits, the one-step limits of the top
-/// level (velocity, the position brake, the torque rate) conflict, and the top level is
-/// infeasible for 1764 cycles: torque-rate violations, |Δτ| up to 44.6 N m, the CoM 37 mm off,
-/// 190 contact-solver cap hits. The issue asks for none of these.
-const GAZE_TORQUE_RATE_VIOLATIONS_MAX: u64 = 1764;
-/// See [`GAZE_TORQUE_RATE_VIOLATIONS_MAX`].
-const GAZE_CONTACT_CAP_HITS_MAX: u64 = 190;
+/// FIXME(issue 14): the gaze scenario's figures that miss the issue's criteria, which this test
+/// guards while their mechanism is not fixed. With the target behind the head, out of the
+/// neck's and the chest's reach, the gaze level is infeasible for about a second and its least
+/// squares use the whole body, the arms included, to turn the base through the contact forces:
+/// the arms swing near their velocity limits, the ZMP comes to the controller's contact points
+/// (−0.1 mm from them, 9.9 mm inside the soles) and the simulator's contact solver hits its cap
+/// 39 times. Before the velocity bounds approached their limits smoothly
+/// (`VELOCITY_BOUND_APPROACH_RATE`), the top level itself was infeasible in 108 cycles: 1764
+/// torque-rate violations, |Δτ| up to 44.6 N m, the CoM 37 mm off and 190 cap hits.
+const GAZE_CONTACT_CAP_HITS_MAX: u64 = 39;
+/// See [`GAZE_CONTACT_CAP_HITS_MAX`]: the smallest ZMP margin to the controller's contact
+/// points (m); the soles reach 1 cm beyond them.
+const GAZE_ZMP_MARGIN_MIN: f64 = -5e-4;
 
 #[test]
 fn a_gaze_target_past_the_camera_and_behind_the_head_is_reported_while_the_robot_stands() {
@@ -497,11 +502,23 @@ fn a_gaze_target_past_the_camera_and_behind_the_head_is_reported_while_the_robot
         .filter(|episode| episode.task == "look")
         .collect();
     assert_eq!(reported.len(), 1, "reported once: {reported:?}");
+    // The torques never move faster than the standard torque-rate limit allows, and the
+    // balance tasks meet their tolerances while the gaze gives way.
+    assert_eq!(run.summary.torque_rate_violations, 0);
     assert!(
-        run.summary.torque_rate_violations <= GAZE_TORQUE_RATE_VIOLATIONS_MAX,
-        "torque-rate violations {}",
-        run.summary.torque_rate_violations
+        step <= STD_TORQUE_STEP + TORQUE_STEP_TOLERANCE,
+        "max |Δτ| {step} N m at {t} s"
     );
+    for name in ["com", "height"] {
+        let task = run
+            .summary
+            .judged
+            .iter()
+            .find(|task| task.name == name)
+            .expect("a balance task");
+        assert_eq!(task.within_tolerance, Some(true), "`{name}`: {task:?}");
+    }
+    assert!(margin >= GAZE_ZMP_MARGIN_MIN, "ZMP margin {margin} m");
     assert!(
         contact_solver <= GAZE_CONTACT_CAP_HITS_MAX,
         "contact-solver cap hits {contact_solver}"

@@ -1,10 +1,15 @@
-//! The bounds a joint position limit puts on `q̈`: the tighter of the seed paper's one-step
-//! Taylor bounds and the velocity damper, which never binds away from the limit; near it, which leaves the joint a next
-//! velocity proportional to the distance left; and the Taylor bounds alone where the two
-//! disagree. The physical effect (no torque jump when a joint meets its limit) is judged in the
-//! simulator by `tests/tests/walking.rs` and `tests/tests/public_robots.rs`.
+//! The bounds a joint position or velocity limit puts on `q̈`. Position: the tighter of the
+//! seed paper's one-step Taylor bounds and a damper of second order, which leaves a joint in the
+//! middle of its range free, near a limit lets the velocity margin `w = λ (upper − q) − q̇`
+//! shrink by at most `κ δt` of itself per cycle, and gives way to the Taylor bounds where the
+//! two disagree. Velocity: the velocity approaches its limit at the rate `κ`, so the bound on
+//! `q̈` never drops to zero in one cycle. The physical effect (no torque jump when a joint meets
+//! its limit) is judged in the simulator by `tests/tests/walking.rs`, `tests/tests/scenarios.rs`
+//! and `tests/tests/public_robots.rs`.
 
-use sot_control::controller::limits::{position_bounds, JOINT_LIMIT_APPROACH_RATE};
+use sot_control::controller::limits::{
+    position_bounds, velocity_bounds, JOINT_LIMIT_APPROACH_RATE, VELOCITY_BOUND_APPROACH_RATE,
+};
 
 const DT: f64 = 0.005;
 const LOWER: f64 = -0.5;
@@ -19,29 +24,30 @@ fn taylor(q: f64, v: f64) -> (f64, f64) {
     )
 }
 
-/// The velocity damper's bounds on `q̈`, written out independently.
+/// The damper's bounds on `q̈`, written out independently: `ẇ ≥ −κ w` for the velocity margin
+/// `w = λ (upper − q) − q̇` (and `λ (q − lower) + q̇` below).
 fn damper(q: f64, v: f64) -> (f64, f64) {
-    let rate = JOINT_LIMIT_APPROACH_RATE;
-    ((rate * (LOWER - q) - v) / DT, (rate * (UPPER - q) - v) / DT)
+    let (l, k) = (JOINT_LIMIT_APPROACH_RATE, VELOCITY_BOUND_APPROACH_RATE);
+    let w_upper = l * (UPPER - q) - v;
+    let w_lower = l * (q - LOWER) + v;
+    (-k * w_lower - l * v, k * w_upper - l * v)
 }
 
-/// Accelerations a humanoid's controller asks of a joint stay far below this (rad/s²).
-const HUMANOID_ACCELERATION: f64 = 200.0;
+/// What a humanoid's whole-body controller asks of a joint in the middle of its range, at
+/// most (rad/s²): the damper must leave it free there.
+const HUMANOID_ACCELERATION: f64 = 50.0;
 
 #[test]
-fn away_from_the_limits_the_bounds_never_bind() {
+fn in_the_middle_of_the_range_the_bounds_leave_the_joint_free() {
+    // At rest or moving slowly, at least a quarter of a radian from both limits.
     for (q, v) in [
-        (0.0_f64, 0.0_f64),
-        (0.2, 1.0),
-        (0.5, -2.0),
-        (0.7, 0.5),
-        (-0.2, -0.5),
+        (0.25_f64, 0.0_f64),
+        (0.2, 0.1),
+        (0.3, -0.1),
+        (0.5, -0.2),
+        (0.0, 0.2),
     ] {
-        let room = JOINT_LIMIT_APPROACH_RATE * (UPPER - q).min(q - LOWER);
-        assert!(
-            2.0 * v.abs() < room,
-            "the case ({q}, {v}) is away from the limits"
-        );
+        assert!((UPPER - q).min(q - LOWER) >= 0.25 - 1e-12, "({q}, {v})");
         let (lower, upper) = position_bounds(LOWER, UPPER, q, v, DT);
         let (t, d) = (taylor(q, v), damper(q, v));
         assert_eq!((lower, upper), (t.0.max(d.0), t.1.min(d.1)), "q {q}, v {v}");
@@ -53,24 +59,58 @@ fn away_from_the_limits_the_bounds_never_bind() {
 }
 
 #[test]
-fn near_a_limit_the_next_velocity_is_at_most_the_rate_times_the_distance() {
-    // 2 cm from the upper limit at 0.4 rad/s: the Taylor bound lets it go on, the damper
-    // brakes it to 10/s x 0.02 rad = 0.2 rad/s over the next cycle.
-    let (q, v) = (UPPER - 0.02, 0.4);
+fn near_a_limit_the_velocity_margin_shrinks_by_at_most_kappa_dt_per_cycle() {
+    // 2 cm from the upper limit at 0.1 rad/s: the allowed velocity is 10/s x 0.02 rad =
+    // 0.2 rad/s, a margin of 0.1 rad/s; at the damper's bound, the next margin is (1 − κ δt)
+    // of it.
+    let (q, v) = (UPPER - 0.02, 0.1);
     let (lower, upper) = position_bounds(LOWER, UPPER, q, v, DT);
     assert!(upper < taylor(q, v).1, "the damper is the tighter bound");
-    let next_velocity = v + DT * upper;
-    let allowed = JOINT_LIMIT_APPROACH_RATE * (UPPER - q);
+    let margin = |q: f64, v: f64| JOINT_LIMIT_APPROACH_RATE * (UPPER - q) - v;
+    let (q_next, v_next) = (q + DT * v, v + DT * upper);
+    let expected = (1.0 - VELOCITY_BOUND_APPROACH_RATE * DT) * margin(q, v);
     assert!(
-        (next_velocity - allowed).abs() < 1e-12,
-        "{next_velocity} against {allowed}"
+        (margin(q_next, v_next) - expected).abs() < 1e-12,
+        "{} against {expected}",
+        margin(q_next, v_next)
     );
-    // Braking from 0.4 to 0.2 rad/s in one cycle is 40 rad/s²; stopping at the limit in one
-    // cycle from 0.4 rad/s, as the Taylor bound would once the joint is there, is 160 rad/s².
-    assert!(upper > -50.0 && lower < upper);
-    // Moving away from the limit is left free.
-    let (_, upper_away) = position_bounds(LOWER, UPPER, q, -0.4, DT);
-    assert!(-0.4 + DT * upper_away > 0.0);
+    // Faster than the allowance (0.4 rad/s, a margin of −0.2 rad/s): a gentle brake of
+    // 8 rad/s², where stopping at the limit within one cycle would take 160 rad/s².
+    let (_, upper) = position_bounds(LOWER, UPPER, q, 0.4, DT);
+    assert!((-10.0..0.0).contains(&upper) && lower < upper, "{upper}");
+    // Moving away from the limit: speeding away is left free, and turning back towards it
+    // is allowed more than coming on towards it.
+    let (lower_away, upper_away) = position_bounds(LOWER, UPPER, q, -0.4, DT);
+    assert!(lower_away < -HUMANOID_ACCELERATION, "{lower_away}");
+    assert!(upper_away > upper + 10.0, "{upper_away}");
+}
+
+#[test]
+fn a_joint_driven_onto_its_velocity_limit_slows_its_acceleration_without_a_jump() {
+    // A joint asked for 30 rad/s² from rest, with a velocity limit of 2 rad/s: the bound takes
+    // the acceleration down by at most κ δt of it per cycle, and the velocity never passes
+    // the limit. The one-step bound `(upper − q̇)/δt` would let it accelerate at 30 rad/s² to
+    // 1.95 rad/s, then cut it to 10 rad/s², then to zero in the next cycle. From rest the
+    // bound allows κ times the limit, 40 rad/s² here.
+    let (limit, demand) = (2.0, 30.0);
+    assert!(velocity_bounds(-limit, limit, 0.0).1 > demand);
+    let (mut v, mut previous): (f64, f64) = (0.0, demand);
+    let mut largest_step: f64 = 0.0;
+    for _ in 0..400 {
+        let (lower, upper) = velocity_bounds(-limit, limit, v);
+        assert!(lower < upper);
+        let a = demand.min(upper);
+        largest_step = largest_step.max((a - previous).abs());
+        previous = a;
+        v += DT * a;
+        assert!(v <= limit, "passed the limit: {v}");
+    }
+    assert!(limit - v < 1e-3, "it reached the limit: {v}");
+    let bound = VELOCITY_BOUND_APPROACH_RATE * DT * demand;
+    assert!(
+        largest_step <= bound + 1e-9,
+        "the acceleration stepped by {largest_step} rad/s² (at most {bound})"
+    );
 }
 
 #[test]

@@ -30,24 +30,48 @@ pub const TORQUE_RATE_TOLERANCE: f64 = 1e-6;
 /// cycle, and the torques jumped by 160 N m on Talos's torso (`examples/talos_moves.sot`).
 pub const JOINT_LIMIT_APPROACH_RATE: f64 = 10.0;
 
+/// The rate (1/s) at which a joint's velocity may close the distance to the velocity it is
+/// allowed (its velocity limit, or the position damper's `λ (upper − q)`): its acceleration
+/// towards that bound is at most this times the velocity margin left. The bound on `q̈` then
+/// moves by `κ δt` = 1/10 of itself per cycle as the joint approaches, so a joint comes onto
+/// its velocity bound smoothly instead of stopping its acceleration within one cycle, which the
+/// one-step bound `q̇ + δt q̈ ≤ upper` asks for and which no torque-rate limit allows.
+pub const VELOCITY_BOUND_APPROACH_RATE: f64 = 20.0;
+
 /// Bounds on a joint's `q̈` that keep its position within `[lower, upper]`, at position `q`,
 /// velocity `v` and period `dt`: the one-step Taylor inequality `lower ≤ q + δt q̇ + ½ δt² q̈ ≤
-/// upper` (seed paper, eq. 8), tightened by the velocity damper `λ (lower − q) ≤ q̇ + δt q̈ ≤
-/// λ (upper − q)` with `λ` = [`JOINT_LIMIT_APPROACH_RATE`]. Where the two disagree (a joint
+/// upper` (seed paper, eq. 8), tightened by a damper of second order: the velocity the joint is
+/// allowed towards a limit is `λ` times the distance left (`λ` =
+/// [`JOINT_LIMIT_APPROACH_RATE`]), and the joint's velocity approaches that allowance at the
+/// rate `κ` = [`VELOCITY_BOUND_APPROACH_RATE`]: with `w = λ (upper − q) − q̇`, `ẇ ≥ −κ w`, i.e.
+/// `q̈ ≤ κ (λ (upper − q) − q̇) − λ q̇` (and alike below). Where the two disagree (a joint
 /// rushing at its limit, or already past it) the Taylor bounds alone are kept: they are the
 /// guarantee, the damper only smooths the approach.
 pub fn position_bounds(lower: f64, upper: f64, q: f64, v: f64, dt: f64) -> (f64, f64) {
     let s = 2.0 / (dt * dt);
     let predicted = q + dt * v;
     let taylor = ((lower - predicted) * s, (upper - predicted) * s);
-    let rate = JOINT_LIMIT_APPROACH_RATE;
-    let damper = ((rate * (lower - q) - v) / dt, (rate * (upper - q) - v) / dt);
+    let (rate, kappa) = (JOINT_LIMIT_APPROACH_RATE, VELOCITY_BOUND_APPROACH_RATE);
+    let damper = (
+        kappa * (rate * (lower - q) - v) - rate * v,
+        kappa * (rate * (upper - q) - v) - rate * v,
+    );
     let both = (taylor.0.max(damper.0), taylor.1.min(damper.1));
     if both.0 <= both.1 {
         both
     } else {
         taylor
     }
+}
+
+/// Bounds on a joint's `q̈` that keep its velocity `v` within `[lower, upper]`: the velocity
+/// approaches a limit at the rate `κ` = [`VELOCITY_BOUND_APPROACH_RATE`], `κ (lower − q̇) ≤ q̈ ≤
+/// κ (upper − q̇)`. With `κ δt < 1` the next velocity `q̇ + δt q̈` stays within the limits
+/// whenever this one is, as the one-step bound `(upper − q̇)/δt` guarantees, but the bound on
+/// `q̈` never jumps from a large value to zero in one cycle.
+pub fn velocity_bounds(lower: f64, upper: f64, v: f64) -> (f64, f64) {
+    let kappa = VELOCITY_BOUND_APPROACH_RATE;
+    (kappa * (lower - v), kappa * (upper - v))
 }
 
 /// The quantity a limit bounds.
@@ -357,9 +381,8 @@ impl LimitBlock {
                     position_bounds(self.lower[k], self.upper[k], q[iq], v[iv], dt)
                 }
                 LimitQuantity::Velocity => {
-                    // lower ≤ q̇ + δt q̈ ≤ upper, scaled by 1/δt.
                     c[iv] = 1.0;
-                    ((self.lower[k] - v[iv]) / dt, (self.upper[k] - v[iv]) / dt)
+                    velocity_bounds(self.lower[k], self.upper[k], v[iv])
                 }
                 LimitQuantity::Torque | LimitQuantity::TorqueRate => {
                     // τ_i = M_i q̈ + b_i − G_i f (seed paper, eq. 1, actuated rows).
