@@ -309,3 +309,150 @@ fn references_and_rename_cover_every_use_of_a_name() {
     assert_eq!(edits.len(), 2, "{rename}");
     client.shutdown();
 }
+
+/// A piece that takes its limits from `std::limits` and names URDF links and joints.
+const WITH_STDLIB: &str = r#"use std::limits
+
+robot rb = urdf "../models/humanoid30/humanoid30.urdf" { base: free_flyer }
+
+frame lsole = rb.frame("l_sole")
+frame rsole = rb.frame("r_sole")
+frame chest = rb.link("chest_pitch_link")
+contact left_foot = plane(lsole) { size: 23 cm x 13 cm, friction: 0.8 }
+contact right_foot = plane(rsole) { size: 23 cm x 13 cm, friction: 0.8 }
+task com = com(axes: xy) { kp: 30 }
+task upright = orientation(chest) { kp: 20, ref: initial }
+task knees = posture(rb.joints("l_knee", "r_knee")) { kp: 8, ref: initial }
+
+stack main {
+    level joints, speed
+    level com
+    level upright, knees
+}
+
+timeline {
+    at 0 s: contact left_foot, right_foot; stack main
+    at 2 s: end
+}
+"#;
+
+#[test]
+fn stdlib_items_hover_with_their_docs_and_go_to_their_read_only_module() {
+    let mut client = Client::start();
+    let uri = piece_uri("lsp_stdlib.sot");
+    assert!(client.open(&uri, WITH_STDLIB).is_empty());
+    // Hover on a stdlib limit used in a level: its declaration, its module and its docs.
+    let hover = client.request(
+        "textDocument/hover",
+        at(&uri, WITH_STDLIB, "joints, speed", 8),
+    );
+    let text = hover["contents"]["value"].as_str().unwrap_or("");
+    assert!(
+        text.contains("limit speed = joint_velocity within urdf"),
+        "{text}"
+    );
+    assert!(text.contains("from `std::limits`"), "{text}");
+    assert!(
+        text.contains("Joint velocities within the URDF's `velocity` limits."),
+        "{text}"
+    );
+    // Go to definition opens the module's read-only copy at the item.
+    let definition = client.request(
+        "textDocument/definition",
+        at(&uri, WITH_STDLIB, "joints, speed", 8),
+    );
+    let target = definition["uri"].as_str().expect("a location");
+    assert!(target.ends_with("limits.sot"), "{definition}");
+    let path = std::path::PathBuf::from(target.trim_start_matches("file://"));
+    let module = std::fs::read_to_string(&path).expect("the module's copy");
+    assert_eq!(
+        module,
+        std::fs::read_to_string(support::repo("stdlib/limits.sot")).expect("the stdlib source")
+    );
+    assert!(
+        std::fs::metadata(&path)
+            .expect("metadata")
+            .permissions()
+            .readonly(),
+        "the copy is read-only"
+    );
+    let line = definition["range"]["start"]["line"]
+        .as_u64()
+        .expect("a line") as usize;
+    assert!(
+        module
+            .lines()
+            .nth(line)
+            .is_some_and(|text| text.starts_with("limit speed")),
+        "line {line} of the module"
+    );
+    // `use std::limits` goes to the module itself.
+    let module_definition = client.request(
+        "textDocument/definition",
+        at(&uri, WITH_STDLIB, "std::limits", 6),
+    );
+    assert_eq!(module_definition["uri"], definition["uri"]);
+    assert_eq!(module_definition["range"]["start"]["line"], 0);
+    client.shutdown();
+}
+
+#[test]
+fn link_and_joint_names_go_to_their_urdf_elements() {
+    let mut client = Client::start();
+    let uri = piece_uri("lsp_urdf_elements.sot");
+    assert!(client.open(&uri, WITH_STDLIB).is_empty());
+    let text = std::fs::read_to_string(support::repo("models/humanoid30/humanoid30.urdf"))
+        .expect("the URDF");
+    for (needle, element) in [
+        ("\"chest_pitch_link\"", "<link name=\"chest_pitch_link\""),
+        ("\"l_knee\"", "<joint name=\"l_knee\""),
+        ("\"r_knee\"", "<joint name=\"r_knee\""),
+    ] {
+        let definition =
+            client.request("textDocument/definition", at(&uri, WITH_STDLIB, needle, 2));
+        let target = definition["uri"].as_str().expect("a location");
+        assert!(
+            target.ends_with("models/humanoid30/humanoid30.urdf"),
+            "{definition}"
+        );
+        let line = definition["range"]["start"]["line"]
+            .as_u64()
+            .expect("a line") as usize;
+        assert!(
+            text.lines()
+                .nth(line)
+                .is_some_and(|line| line.contains(element)),
+            "{needle}: line {line} of the URDF is not `{element}`"
+        );
+    }
+    client.shutdown();
+}
+
+#[test]
+fn completion_after_a_number_offers_units_with_their_dimensions() {
+    let mut client = Client::start();
+    let uri = piece_uri("lsp_units.sot");
+    assert!(client.open(&uri, CLEAN).is_empty());
+    let typing = CLEAN.replacen("size: 23 cm x 13 cm", "size: 23 ", 1);
+    client.change(&uri, 2, &typing);
+    let completion = client.request("textDocument/completion", at(&uri, &typing, "23 ", 3));
+    let items = completion
+        .as_array()
+        .or_else(|| completion["items"].as_array())
+        .cloned()
+        .unwrap_or_default();
+    let detail = |label: &str| {
+        items
+            .iter()
+            .find(|item| item["label"] == label)
+            .and_then(|item| item["detail"].as_str())
+            .unwrap_or_else(|| panic!("no unit `{label}` in {items:?}"))
+            .to_string()
+    };
+    assert!(detail("cm").contains("0.01"), "{}", detail("cm"));
+    assert!(detail("mm").contains("0.001"), "{}", detail("mm"));
+    assert!(detail("deg").contains("angle"), "{}", detail("deg"));
+    // Not the names of the piece: a number takes a unit.
+    assert!(!items.iter().any(|item| item["label"] == "lsole"));
+    client.shutdown();
+}

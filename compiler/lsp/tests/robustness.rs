@@ -174,6 +174,51 @@ fn a_urdf_that_disappears_gives_a_diagnostic_not_a_crash() {
     let _ = std::fs::remove_dir_all(&directory);
 }
 
+#[test]
+fn a_changed_srdf_rechecks_the_pieces_that_read_it() {
+    let directory = std::env::temp_dir().join(format!("sot-lsp-srdf-{}", std::process::id()));
+    std::fs::create_dir_all(&directory).expect("a temporary directory");
+    let srdf = directory.join("robot.srdf");
+    let published = std::fs::read_to_string(support::repo("models/humanoid30/humanoid30.srdf"))
+        .expect("the SRDF");
+    std::fs::write(&srdf, &published).expect("a copy");
+    let urdf = support::repo("models/humanoid30/humanoid30.urdf");
+    let piece = PIECE.replace(
+        "urdf \"../models/humanoid30/humanoid30.urdf\" { base: free_flyer }",
+        &format!(
+            "urdf \"{}\" {{ base: free_flyer, srdf: \"robot.srdf\", start: \"half_sitting\" }}",
+            urdf.display()
+        ),
+    );
+    assert!(piece.contains("half_sitting"), "{piece}");
+    let uri = support::uri(&directory.join("piece.sot"));
+    let mut client = Client::start();
+    assert!(client.open(&uri, &piece).is_empty());
+    // The state the piece starts in is renamed on disk: the piece is checked again.
+    std::fs::write(
+        &srdf,
+        published.replace("name=\"half_sitting\"", "name=\"crouch\""),
+    )
+    .expect("the edit");
+    client.notify(
+        "workspace/didChangeWatchedFiles",
+        json!({ "changes": [{ "uri": support::uri(&srdf), "type": 2 }] }),
+    );
+    let diagnostics = client.diagnostics(&uri);
+    assert_eq!(diagnostics.len(), 1, "{diagnostics:?}");
+    let message = diagnostics[0]["message"].as_str().unwrap_or("");
+    assert!(message.contains("half_sitting"), "{message}");
+    // Put back: the diagnostic clears.
+    std::fs::write(&srdf, &published).expect("the copy back");
+    client.notify(
+        "workspace/didChangeWatchedFiles",
+        json!({ "changes": [{ "uri": support::uri(&srdf), "type": 2 }] }),
+    );
+    assert!(client.diagnostics(&uri).is_empty());
+    client.shutdown();
+    let _ = std::fs::remove_dir_all(&directory);
+}
+
 /// A small seeded generator (64-bit LCG, Knuth's MMIX constants), so the fuzz is reproducible.
 struct Lcg(u64);
 
