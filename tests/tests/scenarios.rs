@@ -451,18 +451,17 @@ fn a_hand_above_the_head_and_across_the_shoulders_singular_line_keeps_the_torque
 /// The least angle off its target the gaze reports when the target is right behind the head
 /// (rad): the true angle, up to 180°, not the saturated image-plane error's 60°.
 const BEHIND_THE_HEAD_MIN: f64 = 170.0 * std::f64::consts::PI / 180.0;
-/// FIXME(issue 14): the gaze scenario's figures that miss the issue's criteria, which this test
-/// guards while their mechanism is not fixed. With the target behind the head, out of the
+/// FIXME(issue 14): the gaze scenario's figure that misses the issue's criteria, which this test
+/// guards while its mechanism is not fixed: the smallest ZMP margin to the controller's contact
+/// points (m; the soles reach 1 cm beyond them). With the target behind the head, out of the
 /// neck's and the chest's reach, the gaze level is infeasible for about a second and its least
-/// squares use the whole body, the arms included, to turn the base through the contact forces:
-/// the arms swing near their velocity limits, the ZMP comes to the controller's contact points
-/// (−0.1 mm from them, 9.9 mm inside the soles) and the simulator's contact solver hits its cap
-/// 39 times. Before the velocity bounds approached their limits smoothly
-/// (`VELOCITY_BOUND_APPROACH_RATE`), the top level itself was infeasible in 108 cycles: 1764
-/// torque-rate violations, |Δτ| up to 44.6 N m, the CoM 37 mm off and 190 cap hits.
-const GAZE_CONTACT_CAP_HITS_MAX: u64 = 39;
-/// See [`GAZE_CONTACT_CAP_HITS_MAX`]: the smallest ZMP margin to the controller's contact
-/// points (m); the soles reach 1 cm beyond them.
+/// squares use the whole body to turn the camera: at 4.0 s the hips pitch at 3.7 rad/s and the
+/// arms swing near their velocity limits, and the ZMP comes to the front contact points
+/// (−0.1 mm from them, 9.9 mm inside the soles) for 0.14 s. Before the velocity bounds
+/// approached their limits smoothly (`VELOCITY_BOUND_APPROACH_RATE`), the top level itself was
+/// infeasible in 108 cycles: 1764 torque-rate violations, |Δτ| up to 44.6 N m, the CoM 37 mm
+/// off and 190 contact-solver cap hits; before the saturated error faded at the back axis
+/// (`GAZE_BACK_FADE`), 39 cap hits remained.
 const GAZE_ZMP_MARGIN_MIN: f64 = -5e-4;
 
 #[test]
@@ -519,10 +518,7 @@ fn a_gaze_target_past_the_camera_and_behind_the_head_is_reported_while_the_robot
         assert_eq!(task.within_tolerance, Some(true), "`{name}`: {task:?}");
     }
     assert!(margin >= GAZE_ZMP_MARGIN_MIN, "ZMP margin {margin} m");
-    assert!(
-        contact_solver <= GAZE_CONTACT_CAP_HITS_MAX,
-        "contact-solver cap hits {contact_solver}"
-    );
+    assert_eq!(contact_solver, 0, "contact-solver cap hits");
 }
 
 /// The endurance figure's period (s): `period` of `tests/scenarios/endurance.sot`.

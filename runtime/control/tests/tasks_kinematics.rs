@@ -5,7 +5,7 @@
 use sot_testkit as common_models;
 
 use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
-use sot_control::tasks::{FeatureOrder, TaskKernel, TaskSpace, GAZE_MAX_ANGLE};
+use sot_control::tasks::{FeatureOrder, TaskKernel, TaskSpace, GAZE_BACK_FADE, GAZE_MAX_ANGLE};
 use sot_model::dynamics::{forward_kinematics, forward_kinematics_positions, integrate, Data};
 use sot_model::model::Model;
 use sot_schedule::eval::ReferenceSample;
@@ -393,7 +393,7 @@ fn gaze_follows_a_moving_target_to_second_order() {
 }
 
 /// Outside the cone (beside or behind the camera) the error saturates at the cone's
-/// magnitude, with no NaN, the evaluation is counted, and the rows are turning rates whose
+/// magnitude, faded to zero at the back axis so that it is continuous across it, with no NaN, the evaluation is counted, and the rows are turning rates whose
 /// drift is consistent: `J a + drift` is the time derivative of the error rate.
 #[test]
 fn gaze_outside_its_cone_saturates_and_counts() {
@@ -417,13 +417,17 @@ fn gaze_outside_its_cone_saturates_and_counts() {
             before + 1,
             "state {state}: counted"
         );
-        let magnitude = space.error.norm();
-        assert!(
-            (magnitude - GAZE_MAX_ANGLE.tan()).abs() < 1e-12,
-            "state {state}: saturated error {magnitude}"
-        );
         // The measure is the true angle off the target, up to 180°, not the saturated error's.
         let angle = target.x.hypot(target.y).atan2(target.z);
+        // The cone's magnitude, fading to zero over the last GAZE_BACK_FADE before the back
+        // axis, where the direction on the image plane is undefined.
+        let expected =
+            GAZE_MAX_ANGLE.tan() * ((std::f64::consts::PI - angle) / GAZE_BACK_FADE).min(1.0);
+        let magnitude = space.error.norm();
+        assert!(
+            (magnitude - expected).abs() < 1e-12,
+            "state {state}: saturated error {magnitude}, expected {expected}"
+        );
         assert!(
             (space.angle - angle).abs() < 1e-12,
             "state {state}: angle {} rad, target at {angle} rad",
@@ -443,6 +447,27 @@ fn gaze_outside_its_cone_saturates_and_counts() {
             "state {state}: J a + drift = {predicted:?}, finite difference {fd:?}"
         );
     }
+    // Across the back axis the saturated error's direction flips; its magnitude has faded to
+    // zero there, so the error is continuous: two targets 0.1° off the axis on either side
+    // give errors `2 tan 60° · 0.1°/30°` = 0.0115 apart, where the full cone's magnitude would
+    // flip by 2 tan 60° = 3.46.
+    let (q, v) = random_state(&model, &mut rng);
+    let side = (0.1_f64).to_radians().tan();
+    let mut errors = Vec::new();
+    for target in [
+        Vector3::new(side, 0.0, -1.0),
+        Vector3::new(-side, 0.0, -1.0),
+    ] {
+        probe.hold(&q, &v, target);
+        errors.push(probe.evaluate(&q, &v).error.clone());
+    }
+    let bound = 2.0 * GAZE_MAX_ANGLE.tan() * (0.1_f64).to_radians() / GAZE_BACK_FADE;
+    assert!(
+        (&errors[0] - &errors[1]).norm() <= bound + 1e-12,
+        "across the back axis: {:?} and {:?}",
+        errors[0],
+        errors[1]
+    );
     // A target at the camera's origin: zero rows, counted, no NaN.
     let (q, v) = random_state(&model, &mut rng);
     probe.hold(&q, &v, Vector3::zeros());

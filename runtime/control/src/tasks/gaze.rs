@@ -10,8 +10,18 @@ use super::TaskSpace;
 
 /// Half-angle (rad) of the cone about the optical axis inside which the error is the exact
 /// image-plane projection; outside it (a target beside or behind the camera) the error is
-/// saturated at `tan` of this angle and the rows turn the camera towards the target.
+/// saturated at `tan` of this angle (fading to zero over [`GAZE_BACK_FADE`] before the back
+/// axis) and the rows turn the camera towards the target.
 pub const GAZE_MAX_ANGLE: f64 = std::f64::consts::FRAC_PI_3;
+
+/// The angle (rad) before the back axis over which the saturated error fades to zero. Right
+/// behind the camera the error's direction on the image plane is undefined, and a target
+/// crossing the back axis flips it: at the cone's full magnitude the task's command would flip
+/// from turning one way at `kp tan 60°` to the other within one cycle, and a whole body turns
+/// with it (`tests/scenarios/gaze_past_the_camera.sot`: 39 contact-solver cap hits with the
+/// full magnitude, none with the fade). Faded, the error is continuous across the axis; the
+/// task's measure stays the true angle.
+pub const GAZE_BACK_FADE: f64 = std::f64::consts::FRAC_PI_6;
 
 /// Below this distance (m) between the camera and its target the direction is undefined: the
 /// rows are zero and the evaluation is counted singular.
@@ -114,7 +124,7 @@ impl GazeTask {
             }
         } else {
             // Outside the cone: the error keeps its direction on the image plane at the cone's
-            // magnitude, and the rows are the camera's turning rates (−a₂·ω, a₁·ω), which
+            // magnitude (faded to zero at the back axis), and the rows are the camera's turning rates (−a₂·ω, a₁·ω), which
             // move the image point like ė near the axis; their drift is (−a₂·α_ω, a₁·α_ω).
             space.singular_evaluations += 1;
             let rho = s.x.hypot(s.y);
@@ -123,7 +133,8 @@ impl GazeTask {
             } else {
                 (1.0, 0.0)
             };
-            let magnitude = GAZE_MAX_ANGLE.tan();
+            let magnitude = GAZE_MAX_ANGLE.tan()
+                * ((std::f64::consts::PI - space.angle) / GAZE_BACK_FADE).clamp(0.0, 1.0);
             space.error[0] = magnitude * direction.0;
             space.error[1] = magnitude * direction.1;
             let c = [-axes.column(1).into_owned(), axes.column(0).into_owned()];

@@ -28,7 +28,7 @@ use sot_schedule::task::{Axis, Feature};
 pub use com::ComTask;
 pub use distance::{DistanceTask, DISTANCE_MIN};
 pub use force::ContactForceTask;
-pub use gaze::{GazeTask, GAZE_MAX_ANGLE, GAZE_TARGET_MIN};
+pub use gaze::{GazeTask, GAZE_BACK_FADE, GAZE_MAX_ANGLE, GAZE_TARGET_MIN};
 pub use measure::Measures;
 pub use momentum::AngularMomentumTask;
 pub use placement::PlacementTask;
