@@ -338,3 +338,128 @@ fn a_log_edited_after_the_run_is_refused_by_what_it_lacks() {
     assert!(stderr.contains("sot::report::model_mismatch"), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+/// A binary STL of the unit cube centred at the origin: 12 triangles.
+fn unit_cube_stl() -> Vec<u8> {
+    let corner = |i: usize| -> [f32; 3] {
+        [
+            if i & 1 == 0 { -0.5 } else { 0.5 },
+            if i & 2 == 0 { -0.5 } else { 0.5 },
+            if i & 4 == 0 { -0.5 } else { 0.5 },
+        ]
+    };
+    let faces = [
+        [0, 1, 3, 2],
+        [4, 6, 7, 5],
+        [0, 4, 5, 1],
+        [2, 3, 7, 6],
+        [0, 2, 6, 4],
+        [1, 5, 7, 3],
+    ];
+    let mut bytes = vec![0u8; 80];
+    bytes.extend(12u32.to_le_bytes());
+    for f in faces {
+        for t in [[f[0], f[1], f[2]], [f[0], f[2], f[3]]] {
+            bytes.extend([0u8; 12]);
+            for i in t {
+                for x in corner(i) {
+                    bytes.extend(x.to_le_bytes());
+                }
+            }
+            bytes.extend([0u8; 2]);
+        }
+    }
+    bytes
+}
+
+#[test]
+fn a_robot_with_stl_meshes_is_replayed_with_them_and_a_missing_mesh_is_a_box() {
+    // The humanoid with its base drawn by an STL cube scaled to the base's box, and its IMU by
+    // a mesh in a package that is nowhere.
+    let dir = scratch("meshes");
+    let urdf = std::fs::read_to_string(repo_path("models/humanoid30/humanoid30.urdf"))
+        .expect("the humanoid's URDF");
+    let urdf = urdf
+        .replacen(
+            r#"<geometry><box size="0.2 0.3 0.15"/></geometry>"#,
+            r#"<geometry><mesh filename="meshes/base.stl" scale="0.2 0.3 0.15"/></geometry>"#,
+            1,
+        )
+        .replacen(
+            r#"<geometry><box size="0.06 0.06 0.06"/></geometry>"#,
+            r#"<geometry><mesh filename="package://nowhere/imu.stl"/></geometry>"#,
+            1,
+        );
+    assert_eq!(urdf.matches("<mesh ").count(), 2, "both visuals replaced");
+    std::fs::create_dir_all(dir.join("robot/meshes")).expect("a scratch folder");
+    std::fs::write(dir.join("robot/robot.urdf"), urdf).expect("the URDF");
+    std::fs::write(dir.join("robot/meshes/base.stl"), unit_cube_stl()).expect("the mesh");
+    std::fs::write(
+        dir.join("stand.sot"),
+        r#"robot rb = urdf "robot/robot.urdf" { base: free_flyer }
+frame lsole = rb.frame("l_sole")
+frame rsole = rb.frame("r_sole")
+contact left_foot = plane(lsole) { size: 23 cm x 13 cm, friction: 0.8 }
+contact right_foot = plane(rsole) { size: 23 cm x 13 cm, friction: 0.8 }
+task com = com(axes: xy) { kp: 30, ref: initial }
+task posture = posture(rb.joints) { kp: 8, ref: initial }
+stack main {
+    level com
+    level posture
+}
+timeline {
+    at 0 s: contact left_foot, right_foot; stack main
+    at 0.1 s: end
+}
+"#,
+    )
+    .expect("the piece");
+    let out = dir.join("run");
+    let status = sotc()
+        .arg("run")
+        .arg(dir.join("stand.sot"))
+        .args(["--report", "--out"])
+        .arg(&out)
+        .status()
+        .expect("sotc runs");
+    assert!(status.success(), "sotc run failed: {status}");
+    let data = sot_report::build(&out, &sot_report::ReportOptions::default())
+        .expect("the run directory reads back");
+    let scene = &data.scene;
+    assert_eq!(scene.meshes.len(), 1, "{:?}", scene.mesh_problems);
+    assert_eq!(scene.meshes[0].indices.len(), 36, "the cube's 12 triangles");
+    assert_eq!(scene.meshes[0].positions.len(), 24, "its 8 corners");
+    let base = scene
+        .shapes
+        .iter()
+        .find(|shape| shape.mesh.as_deref() == Some("meshes/base.stl"))
+        .expect("the base's shape");
+    assert_eq!(base.geometry, Some(0));
+    assert_eq!(base.scale, Some([0.2, 0.3, 0.15]));
+    let imu = scene
+        .shapes
+        .iter()
+        .find(|shape| shape.mesh.as_deref() == Some("package://nowhere/imu.stl"))
+        .expect("the IMU's shape");
+    assert_eq!(imu.geometry, None, "drawn as a box");
+    assert_eq!(scene.mesh_problems.len(), 1);
+    assert!(
+        scene.mesh_problems[0].problem.contains("SOT_PACKAGE_PATH"),
+        "{:?}",
+        scene.mesh_problems
+    );
+    // The browser draws it without a script error.
+    let report = out.join("report.html");
+    let output = chromium(&dir.join("profile"))
+        .arg("--dump-dom")
+        .arg(format!("file://{}#t=0.05", report.display()))
+        .output()
+        .expect("`chromium` is installed (Debian's package; .ci/run installs it)");
+    let dom = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(body_attribute(&dom, "errors"), None, "script errors");
+    assert_eq!(body_attribute(&dom, "ready"), Some("true"));
+    let view: usize = body_attribute(&dom, "view-pixels")
+        .and_then(|v| v.parse().ok())
+        .expect("the page counts the 3D view's pixels");
+    assert!(view >= MIN_VIEW_PIXELS, "the 3D view is blank: {view}");
+}

@@ -58,6 +58,11 @@ function verdict() {
       `RMS error ${task.rms.toExponential(2)}, max ${task.max.toExponential(2)} (${task.cycles} cycles)`]);
   }
   for (const [kind, n] of s.faults) rows.push([`backend fault \`${kind}\``, `${n}`]);
+  const problems = SCENE.mesh_problems || [];
+  if (problems.length > 0) {
+    rows.push(["meshes drawn as boxes",
+      `${problems.length}: \`${problems[0].uri}\`: ${problems[0].problem}`]);
+  }
   for (const [k, v] of rows) {
     const tr = el("tr");
     tr.append(el("td", {}, k), el("td", {}, v));
@@ -100,12 +105,25 @@ grid.position.z = 0.0005;
 scene.add(grid);
 
 const robotMaterial = new THREE.MeshLambertMaterial({ color: 0x3f6fc4 });
+// STL meshes: double-sided, since exporters do not all keep one winding.
+const stlMaterial = new THREE.MeshLambertMaterial({ color: 0x8fa3c4, side: THREE.DoubleSide });
 const meshMaterial = new THREE.MeshLambertMaterial({ color: 0x7f9fd8, transparent: true, opacity: 0.7 });
 const bodies = SCENE.bodies.map(() => { const g = new THREE.Group(); scene.add(g); return g; });
+// The STL meshes, one geometry each (shared by the shapes that draw it).
+const meshGeometries = (SCENE.meshes || []).map((m) => {
+  const g = new THREE.BufferGeometry();
+  g.setAttribute("position", new THREE.Float32BufferAttribute(m.positions, 3));
+  g.setIndex(m.indices);
+  g.computeVertexNormals();
+  return g;
+});
 for (const shape of SCENE.shapes) {
   let geometry;
   const s = shape.size;
-  if (shape.kind === "box" || shape.kind === "mesh") {
+  const drawn = shape.kind === "mesh" && shape.geometry !== undefined;
+  if (drawn) {
+    geometry = meshGeometries[shape.geometry];
+  } else if (shape.kind === "box" || shape.kind === "mesh") {
     geometry = new THREE.BoxGeometry(s[0], s[1], s[2]);
   } else if (shape.kind === "cylinder") {
     geometry = new THREE.CylinderGeometry(s[0], s[0], s[1], 24).rotateX(Math.PI / 2);
@@ -114,10 +132,12 @@ for (const shape of SCENE.shapes) {
   } else {
     geometry = new THREE.SphereGeometry(s[0], 24, 16);
   }
-  const mesh = new THREE.Mesh(geometry, shape.kind === "mesh" ? meshMaterial : robotMaterial);
+  const mesh = new THREE.Mesh(geometry,
+    drawn ? stlMaterial : shape.kind === "mesh" ? meshMaterial : robotMaterial);
   const p = shape.pose;
   mesh.position.set(p[0], p[1], p[2]);
   mesh.quaternion.set(p[3], p[4], p[5], p[6]);
+  if (drawn && shape.scale) mesh.scale.set(shape.scale[0], shape.scale[1], shape.scale[2]);
   bodies[shape.body].add(mesh);
 }
 

@@ -11,6 +11,7 @@ pub mod log;
 pub mod mcap_log;
 pub mod mcap_schemas;
 pub mod mcap_writer;
+pub mod mesh;
 pub mod plots;
 pub mod scene;
 pub mod series;
@@ -190,6 +191,8 @@ pub struct RunDir {
     pub log: Log,
     /// The robot of the schedule, loaded from its URDF.
     pub model: Model,
+    /// The URDF's path, which its meshes are found from.
+    pub urdf: PathBuf,
 }
 
 /// Reads the run directory `dir`: its schedule, summary, log and robot.
@@ -215,8 +218,8 @@ pub fn load_without_summary(dir: &Path) -> Result<RunDir, ReportError> {
     })?;
     let log_path = dir.join("log.csv");
     let log = Log::parse(&read(&log_path)?, &log_path)?;
-    let (mut model, _warnings) =
-        Model::from_urdf_file(dir.join(&schedule.robot.urdf), schedule.robot.base)?;
+    let urdf = dir.join(&schedule.robot.urdf);
+    let (mut model, _warnings) = Model::from_urdf_file(&urdf, schedule.robot.base)?;
     schedule
         .add_derived_frames(&mut model)
         .map_err(|e| ReportError::Json {
@@ -228,6 +231,7 @@ pub fn load_without_summary(dir: &Path) -> Result<RunDir, ReportError> {
         summary: serde_json::Value::Null,
         log,
         model,
+        urdf,
     })
 }
 
@@ -243,6 +247,7 @@ pub fn build_from(run_dir: RunDir, options: &ReportOptions) -> Result<ReportData
         summary,
         log,
         model,
+        urdf,
     } = run_dir;
     let run = Run::new(&log, &model, &schedule)?;
     let rows = log.rows();
@@ -295,7 +300,7 @@ pub fn build_from(run_dir: RunDir, options: &ReportOptions) -> Result<ReportData
                 },
             })
             .collect(),
-        scene: scene::build(&model, &schedule, &run, &shown),
+        scene: scene::build(&model, &schedule, &run, &shown, Some(&urdf)),
         plots: plots::build(&model, &schedule, &log, &run, options.max_points),
         summary,
     })

@@ -8,6 +8,7 @@ use sot_model::dynamics::{com, forward_kinematics_positions, frame_placement, Da
 use sot_model::model::{FrameId, Model, Shape};
 use sot_schedule::{ContactShape, Schedule};
 
+use crate::mesh::{self, MeshData, MeshProblem};
 use crate::series::{Run, FIXED};
 
 /// One visual shape, attached to a body of [`Scene::bodies`].
@@ -21,8 +22,15 @@ pub struct ShapeData {
     pub size: Vec<f64>,
     /// `X_JG`: position then quaternion `x y z w` of the shape in its body frame.
     pub pose: [f64; 7],
-    /// The mesh URI as written, when the shape is a mesh (drawn as a 5 cm box).
+    /// The mesh URI as written, when the shape is a mesh.
     pub mesh: Option<String>,
+    /// A mesh's triangles: index into [`Scene::meshes`]; absent when the mesh did not resolve
+    /// or read, and it is drawn as a 5 cm box.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub geometry: Option<usize>,
+    /// A mesh's scale along x, y and z.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub scale: Option<[f64; 3]>,
 }
 
 /// The replay: shapes, and per displayed frame the state of the scene.
@@ -32,6 +40,12 @@ pub struct Scene {
     pub bodies: Vec<String>,
     /// The shapes.
     pub shapes: Vec<ShapeData>,
+    /// The STL meshes the shapes draw ([`crate::mesh`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub meshes: Vec<MeshData>,
+    /// The meshes drawn as boxes, and why.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub mesh_problems: Vec<MeshProblem>,
     /// Time of each displayed frame (s).
     pub t: Vec<f64>,
     /// Index of each displayed frame's log row.
@@ -85,10 +99,21 @@ pub fn contact_corners(shape: &ContactShape) -> Vec<Vector3<f64>> {
     }
 }
 
-/// Builds the replay at the log rows `rows`.
-pub fn build(model: &Model, schedule: &Schedule, run: &Run, rows: &[usize]) -> Scene {
+/// Builds the replay at the log rows `rows`, with the meshes of the URDF at `urdf` (`None`: every
+/// mesh a box).
+pub fn build(
+    model: &Model,
+    schedule: &Schedule,
+    run: &Run,
+    rows: &[usize],
+    urdf: Option<&std::path::Path>,
+) -> Scene {
     let mut bodies: Vec<usize> = Vec::new();
     let mut shapes = Vec::new();
+    let packages = urdf.map(mesh::package_dirs).unwrap_or_default();
+    let mut meshes: Vec<MeshData> = Vec::new();
+    let mut mesh_problems: Vec<MeshProblem> = Vec::new();
+    let mut loaded: std::collections::HashMap<String, Option<usize>> = Default::default();
     for geometry in &model.visuals {
         let body = match bodies.iter().position(|&b| b == geometry.joint.0) {
             Some(b) => b,
@@ -104,6 +129,28 @@ pub fn build(model: &Model, schedule: &Schedule, run: &Run, rows: &[usize]) -> S
             Shape::Sphere { radius } => ("sphere", vec![*radius], None),
             Shape::Mesh { uri, .. } => ("mesh", vec![0.05, 0.05, 0.05], Some(uri.clone())),
         };
+        let (geometry_index, scale) = match (&geometry.shape, urdf) {
+            (Shape::Mesh { uri, scale }, Some(urdf)) => {
+                let largest = scale.iter().fold(0.0_f64, |m, s| m.max(s.abs()));
+                let index = *loaded.entry(format!("{uri} {largest}")).or_insert_with(|| {
+                    match mesh::load(uri, largest, urdf, &packages) {
+                        Ok(data) => {
+                            meshes.push(data);
+                            Some(meshes.len() - 1)
+                        }
+                        Err(problem) => {
+                            mesh_problems.push(MeshProblem {
+                                uri: uri.clone(),
+                                problem,
+                            });
+                            None
+                        }
+                    }
+                });
+                (index, Some([scale.x, scale.y, scale.z]))
+            }
+            _ => (None, None),
+        };
         shapes.push(ShapeData {
             body,
             kind,
@@ -113,6 +160,8 @@ pub fn build(model: &Model, schedule: &Schedule, run: &Run, rows: &[usize]) -> S
                 &geometry.placement.rotation,
             ),
             mesh,
+            geometry: geometry_index,
+            scale: geometry_index.and(scale),
         });
     }
     let mut data = Data::new(model);
@@ -123,6 +172,8 @@ pub fn build(model: &Model, schedule: &Schedule, run: &Run, rows: &[usize]) -> S
             .map(|&b| model.joints[b].name.clone())
             .collect(),
         shapes,
+        meshes,
+        mesh_problems,
         t: Vec::with_capacity(rows.len()),
         row: rows.to_vec(),
         poses: Vec::with_capacity(rows.len() * bodies.len() * 7),
