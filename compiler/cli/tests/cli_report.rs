@@ -141,8 +141,17 @@ fn a_run_s_report_opens_in_chromium_and_its_mcap_log_reads_back_in_python() {
         "a plot is blank: {plots:?}"
     );
 
-    // The MCAP file, read by the Python `mcap` package (requirements.txt), against the CSV.
-    read_mcap(&run, &[]);
+    // The MCAP file, read by the Python `mcap` package (requirements.txt), against the CSV,
+    // and its `foxglove.*` messages validated against the JSON schemas Foxglove publishes
+    // (`@foxglove/schemas`, installed by `npm ci` in `tests/foxglove/`).
+    let schemas = foxglove_schemas(&profile);
+    read_mcap(
+        &run,
+        &[
+            "--foxglove-schemas",
+            schemas.to_str().expect("a UTF-8 path"),
+        ],
+    );
 
     // The same run's MCAP written again to a sink that fails past `CUT_BYTES`, as a full disk
     // or a stop would: the error names the file, and the messages written so far read back.
@@ -188,6 +197,35 @@ impl std::io::Write for FailingWriter {
     fn flush(&mut self) -> std::io::Result<()> {
         self.file.flush()
     }
+}
+
+/// Foxglove's published JSON schemas, one `foxglove.NAME.json` each, written into `scratch` by
+/// `tests/foxglove/export.js` from the npm package its lock file pins.
+fn foxglove_schemas(scratch: &Path) -> PathBuf {
+    let package = repo_path("compiler/cli/tests/foxglove");
+    let out = scratch.join("foxglove-schemas");
+    for (program, args) in [
+        ("npm", vec!["ci", "--no-audit", "--no-fund", "--silent"]),
+        (
+            "node",
+            vec!["export.js", out.to_str().expect("a UTF-8 path")],
+        ),
+    ] {
+        let output = Command::new(program)
+            .args(&args)
+            .current_dir(&package)
+            .env("NO_UPDATE_NOTIFIER", "1")
+            .output()
+            .unwrap_or_else(|e| panic!("cannot run `{program}`: {e}; install Node.js and npm"));
+        assert!(
+            output.status.success(),
+            "`{program} {}` failed: {}{}",
+            args.join(" "),
+            String::from_utf8_lossy(&output.stdout),
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+    out
 }
 
 /// Runs `read_mcap.py` on the run directory `run` (its `log.mcap`, `log.csv`, `schedule.json`).

@@ -1,13 +1,18 @@
 """Reads a `sotc run --log mcap` file with the independent `mcap` reader and checks it against
 the `log.csv` and `schedule.json` of the same run directory.
 
-Usage: read_mcap.py RUN_DIR [--cut]. Reads RUN_DIR/log.mcap. Exits non-zero, saying why, when a
+Usage: read_mcap.py RUN_DIR [--cut] [--foxglove-schemas DIR]. Reads RUN_DIR/log.mcap. Exits non-zero, saying why, when a
 topic, schema, count, timestamp or value is not what docs/logs.md promises.
 
 Without `--cut` the file must be whole: its chunk CRCs and data-section CRC are validated by the
 `mcap` package, the summary's CRC here (zlib), and the summary's statistics must count the
 messages read. With `--cut` the file is one whose writing stopped: it has no summary, and every
 message up to the torn end must read and agree with the CSV.
+
+With `--foxglove-schemas DIR` (the JSON schemas Foxglove publishes, one `foxglove.NAME.json`
+each, as `foxglove/export.js` writes them from the `@foxglove/schemas` package), every message
+on a channel with a `foxglove.*` schema must validate against Foxglove's own schema of that name
+(with `jsonschema`), so that Foxglove reads it as the type it names.
 """
 
 import csv
@@ -25,7 +30,7 @@ from mcap.stream_reader import StreamReader
 
 # Topic -> schema name, as documented in docs/logs.md (contacts: `/contacts/NAME`).
 SCHEMAS = {
-    "/joint_states": "sot.JointState",
+    "/joint_states": "foxglove.JointStates",
     "/base_pose": "foxglove.PoseInFrame",
     "/tf": "foxglove.FrameTransform",
     "/com": "foxglove.Point3",
@@ -122,9 +127,29 @@ def read_cut(path):
     return messages
 
 
+def foxglove_validators(directory):
+    """A validator per Foxglove schema name, from Foxglove's published JSON schemas."""
+    from jsonschema import Draft7Validator
+
+    validators = {}
+    for name in os.listdir(directory):
+        if name.startswith("foxglove.") and name.endswith(".json"):
+            with open(os.path.join(directory, name)) as stream:
+                schema = json.load(stream)
+            Draft7Validator.check_schema(schema)
+            validators[name[: -len(".json")]] = Draft7Validator(schema)
+    if not validators:
+        fail(f"no Foxglove schema in {directory}")
+    return validators
+
+
 def main():
     run_dir = sys.argv[1]
     cut = "--cut" in sys.argv[2:]
+    foxglove = None
+    if "--foxglove-schemas" in sys.argv[2:]:
+        foxglove = foxglove_validators(sys.argv[sys.argv.index("--foxglove-schemas") + 1])
+    checked = {}
     header, columns, table = read_csv(os.path.join(run_dir, "log.csv"))
     with open(os.path.join(run_dir, "schedule.json")) as stream:
         schedule = json.load(stream)
@@ -153,7 +178,16 @@ def main():
             fail(f"{topic}: publish time differs from log time")
         if topic != "/events" and message.log_time % period_ns != 0:
             fail(f"{topic}: time {message.log_time} ns is not on the control period's grid")
-        by_topic.setdefault(topic, []).append((message.log_time, message.sequence, json.loads(message.data)))
+        data = json.loads(message.data)
+        if foxglove is not None and schema.name.startswith("foxglove."):
+            validator = foxglove.get(schema.name)
+            if validator is None:
+                fail(f"{topic}: Foxglove publishes no schema {schema.name}")
+            error = next(iter(validator.iter_errors(data)), None)
+            if error is not None:
+                fail(f"{topic}: a message is not a {schema.name} by Foxglove's schema: {error.message} at {list(error.absolute_path)}")
+            checked[schema.name] = checked.get(schema.name, 0) + 1
+        by_topic.setdefault(topic, []).append((message.log_time, message.sequence, data))
     for topic, items in by_topic.items():
         for k, (time, sequence, data) in enumerate(items):
             if sequence != k:
@@ -184,13 +218,14 @@ def main():
     q_names = [name for name in header if name.startswith("q:")]
     for time, _, data in by_topic["/joint_states"]:
         row = table[time]
-        n = len(data["name"])
-        if n == 0 or any(len(data[key]) != n for key in ("position", "velocity", "effort")):
-            fail(f"/joint_states arrays disagree: {n} names")
-        for k, joint in enumerate(data["name"]):
+        if len(data["joints"]) == 0:
+            fail("/joint_states has no joint")
+        for state in data["joints"]:
+            joint = state["name"]
             for key, prefix in (("position", "q:"), ("velocity", "v:"), ("effort", "tau:")):
-                if not close(data[key][k], value(row, prefix + joint)):
-                    fail(f"/joint_states {key} of {joint} at {time} ns: {data[key][k]} against the CSV's {value(row, prefix + joint)}")
+                # A field without a value (an unactuated joint's effort) is left out.
+                if not close(state.get(key), value(row, prefix + joint)):
+                    fail(f"/joint_states {key} of {joint} at {time} ns: {state.get(key)} against the CSV's {value(row, prefix + joint)}")
     base = q_names[:7]
     for time, _, data in by_topic.get("/base_pose", []):
         row = table[time]
@@ -280,6 +315,12 @@ def main():
             fail("the summary's chunk count disagrees with its chunk indexes")
         if summary.statistics.message_end_time != times[-1]:
             fail(f"the summary's end time is {summary.statistics.message_end_time} ns")
+    if foxglove is not None:
+        used = {s for s in SCHEMAS.values() if s.startswith("foxglove.")}
+        missing = used - set(checked)
+        if missing and not cut:
+            fail(f"no message checked against Foxglove's {sorted(missing)}")
+        print("Foxglove's schemas: " + ", ".join(f"{n} {name}" for name, n in sorted(checked.items())))
     print(f"ok: {len(messages)} messages on {len(by_topic)} topics, {cycles} cycles")
 
 

@@ -2,7 +2,8 @@
 //! named topics, JSON-encoded with JSON schemas, Foxglove's well-known ones where one fits.
 //!
 //! Topics (documented for users in `docs/logs.md`):
-//! - `/joint_states` (`sot.JointState`): name, position, velocity and effort of each 1-dof joint;
+//! - `/joint_states` (`foxglove.JointStates`): name, position, velocity and (actuated joints)
+//!   effort of each 1-dof joint;
 //! - `/base_pose` (`foxglove.PoseInFrame`) and `/tf` (`foxglove.FrameTransform`, `world` to
 //!   `base`): the free-flyer base, measured;
 //! - `/contacts/NAME` (`sot.ContactWrench`): the controller's contact wrench of each contact in
@@ -181,7 +182,7 @@ pub fn write<W: Write>(run_dir: &RunDir, out: W, path: &Path) -> Result<McapCoun
     }
     // Every topic is declared before the first message, the contacts of every phase included.
     let mut topics: Vec<(String, &str)> = [
-        ("/joint_states", "sot.JointState"),
+        ("/joint_states", "foxglove.JointStates"),
         ("/base_pose", "foxglove.PoseInFrame"),
         ("/tf", "foxglove.FrameTransform"),
         ("/com", "foxglove.Point3"),
@@ -288,10 +289,22 @@ fn write_rows<W: Write>(
             t,
             &json!({
                 "timestamp": stamp,
-                "name": joints.iter().map(|j| j.name).collect::<Vec<_>>(),
-                "position": joints.iter().map(|j| finite(j.position[row])).collect::<Vec<_>>(),
-                "velocity": joints.iter().map(|j| j.velocity.map_or(Value::Null, |c| finite(c[row]))).collect::<Vec<_>>(),
-                "effort": joints.iter().map(|j| j.effort.map_or(Value::Null, |c| finite(c[row]))).collect::<Vec<_>>(),
+                "joints": joints.iter().map(|j| {
+                    let mut state = serde_json::Map::new();
+                    state.insert("name".into(), json!(j.name));
+                    // A field Foxglove's schema types as a number is left out when it has none.
+                    let fields = [
+                        ("position", finite(j.position[row])),
+                        ("velocity", j.velocity.map_or(Value::Null, |c| finite(c[row]))),
+                        ("effort", j.effort.map_or(Value::Null, |c| finite(c[row]))),
+                    ];
+                    for (key, value) in fields {
+                        if !value.is_null() {
+                            state.insert(key.into(), value);
+                        }
+                    }
+                    Value::Object(state)
+                }).collect::<Vec<_>>(),
             }),
         )?;
         run.configuration(row, &mut q);

@@ -19,21 +19,31 @@ pub fn schemas() -> Vec<(&'static str, Value)> {
         "type": "object",
         "properties": { "x": number, "y": number, "z": number, "w": number },
     });
-    let numbers = json!({ "type": "array", "items": maybe_number });
     vec![
         (
-            "sot.JointState",
+            "foxglove.JointStates",
             json!({
-                "title": "sot.JointState",
-                "description": "Measured joint positions (rad or m), velocities and torques (N m or N) of the robot's 1-dof joints",
+                "title": "foxglove.JointStates",
+                "description": "The measured state of the robot's 1-dof joints: position (rad or m), velocity and, for an actuated joint, effort (N m or N)",
                 "type": "object",
                 "properties": {
                     "timestamp": time,
-                    "name": { "type": "array", "items": { "type": "string" } },
-                    "position": numbers,
-                    "velocity": numbers,
-                    "effort": numbers,
+                    "joints": {
+                        "type": "array",
+                        "items": {
+                            "title": "foxglove.JointState",
+                            "type": "object",
+                            "properties": {
+                                "name": { "type": "string" },
+                                "position": number,
+                                "velocity": number,
+                                "effort": number,
+                            },
+                            "required": ["name"],
+                        },
+                    },
                 },
+                "required": ["timestamp", "joints"],
             }),
         ),
         (
