@@ -67,11 +67,16 @@ struct Bridge {
 
 impl Bridge {
     fn start(dir: &Path, extra: &[&str]) -> Bridge {
+        Bridge::start_robot(dir, "models/humanoid30/humanoid30.urdf", extra)
+    }
+
+    /// A bridge for the robot of the URDF `urdf` (a path from the repository's root).
+    fn start_robot(dir: &Path, urdf: &str, extra: &[&str]) -> Bridge {
         let port = free_port();
         let watchdog = format!("{},{},{}", WATCHDOG.0, WATCHDOG.1, WATCHDOG.2);
         let mut child = Command::new(python())
             .arg(repo_path("bridges/mujoco/bridge.py"))
-            .arg(repo_path("models/humanoid30/humanoid30.urdf"))
+            .arg(repo_path(urdf))
             .args(["--port", &port.to_string()])
             .args(["--period", &PERIOD.to_string()])
             .args(["--watchdog", &watchdog])
@@ -237,6 +242,111 @@ fn the_sway_piece_is_performed_in_mujoco_without_a_fall() {
         link["ended"].as_str().unwrap().contains("clean stop"),
         "{link:#}"
     );
+}
+
+/// The examples performed whole in MuJoCo: (piece, URDF, the bridge's sole boxes). G1's soles
+/// are frames the piece derives (`left_ankle_roll_link` + an offset), which the bridge's
+/// `--foot` cannot name, and MuJoCo refuses iCub's published `l_ankle_2` inertia ("inertia must
+/// have positive eigenvalues"), so those two robots are not here.
+const EXAMPLES_IN_MUJOCO: [(&str, &str, &[&str]); 6] = [
+    (
+        "examples/sway.sot",
+        "models/humanoid30/humanoid30.urdf",
+        &[],
+    ),
+    (
+        "examples/yoga.sot",
+        "models/humanoid30/humanoid30.urdf",
+        &[],
+    ),
+    (
+        "examples/fast_arms.sot",
+        "models/humanoid30/humanoid30.urdf",
+        &[],
+    ),
+    (
+        "examples/walk.sot",
+        "models/humanoid30/humanoid30.urdf",
+        &[],
+    ),
+    (
+        "examples/talos_stand.sot",
+        "models/public/talos/talos_reduced.urdf",
+        &[
+            "--foot",
+            "left_sole_link:0.2x0.11",
+            "--foot",
+            "right_sole_link:0.2x0.11",
+        ],
+    ),
+    (
+        "examples/talos_moves.sot",
+        "models/public/talos/talos_reduced.urdf",
+        &[
+            "--foot",
+            "left_sole_link:0.2x0.11",
+            "--foot",
+            "right_sole_link:0.2x0.11",
+        ],
+    ),
+];
+
+/// Commanded periods of a whole example that may come late on a loaded machine (1 %).
+const LATE_SHARE_ALLOWED: f64 = 0.01;
+
+#[test]
+fn every_example_is_performed_whole_in_mujoco_without_a_fall() {
+    for (piece, urdf, feet) in EXAMPLES_IN_MUJOCO {
+        let name = Path::new(piece)
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .expect("a piece name");
+        let dir = scratch(&format!("example-{name}"));
+        let bridge = Bridge::start_robot(&dir, urdf, feet);
+        let out = dir.join("run");
+        let status = sotc(piece, bridge.port, &out, &[])
+            .stdout(Stdio::null())
+            .status()
+            .expect("sotc runs");
+        let (plant, output) = bridge.finish();
+        assert!(status.success(), "{piece}: sotc failed; bridge:\n{output}");
+        assert_eq!(plant["reason"], "clean_stop", "{piece}: {plant:#}");
+        assert_eq!(plant["fell"], false, "{piece}: {plant:#}");
+        let rows = plant_rows(&dir);
+        let summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join("summary.json")).expect("the run's summary"),
+        )
+        .expect("JSON");
+        let cycles = summary["cycles"].as_u64().expect("cycles") as f64;
+        assert!(
+            rows.len() as f64 >= cycles * (1.0 - LATE_SHARE_ALLOWED),
+            "{piece}: {} commanded periods of {cycles}",
+            rows.len()
+        );
+        let start = rows[0].0;
+        let lowest = rows.iter().map(|r| r.0).fold(f64::INFINITY, f64::min);
+        let worst = rows
+            .iter()
+            .map(|r| r.1)
+            .filter(|m| m.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        println!(
+            "{piece} in MuJoCo: {} periods, base {:.1} mm below its start at most, ZMP margin \
+             {:.1} mm (MuJoCo's contact forces, the soles' boxes)",
+            rows.len(),
+            (start - lowest) * 1e3,
+            worst * 1e3
+        );
+        assert!(
+            start - lowest < 0.12,
+            "{piece}: the base sinks from {start} to {lowest} m in MuJoCo"
+        );
+        assert!(
+            worst > 0.0,
+            "{piece}: MuJoCo's ZMP leaves the soles: {worst} m"
+        );
+        assert_eq!(summary["fell"], false, "{piece}");
+    }
 }
 
 #[test]
