@@ -26,6 +26,10 @@ import numpy as np
 import protocol as P
 import safety as S
 
+# The smallest principal moment of inertia a body gets in MuJoCo (kg m²): a published point mass
+# with a zero inertia is raised to it (see Plant), negligible beside any link's.
+INERTIA_FLOOR = 1e-8
+
 
 def parse_args(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -43,8 +47,9 @@ def parse_args(argv):
                    help="REPEAT_PERIODS,HOLD_SECONDS,DAMP_SECONDS of the fallback ladder")
     p.add_argument("--hold-gains", default="300,10", help="KP,KD of the posture hold (per joint)")
     p.add_argument("--damp-gain", type=float, default=10.0, help="KD of the damping (per joint)")
-    p.add_argument("--foot", action="append", default=None, metavar="FRAME:LxW",
-                   help="a sole frame and its box size in metres (default l_sole:0.23x0.13 and r_sole:0.23x0.13)")
+    p.add_argument("--foot", action="append", default=None, metavar="FRAME:LxW[@X,Y,Z]",
+                   help="a sole: a link, its box size in metres and, optionally, the sole's centre in the "
+                        "link's frame (default l_sole:0.23x0.13 and r_sole:0.23x0.13)")
     p.add_argument("--friction", type=float, default=0.8, help="sliding friction of soles and floor")
     p.add_argument("--fall-height", type=float, default=None,
                    help="base height under which the robot has fallen (default: half the start height)")
@@ -80,6 +85,27 @@ class Plant:
         spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
         substeps = max(1, math.ceil(period / 1e-3 - 1e-9))
         spec.option.timestep = period / substeps
+        # MuJoCo needs every body's inertia positive definite; a published point mass with a zero
+        # inertia (iCub's `l_ankle_2`) gets its eigenvalues raised to INERTIA_FLOOR (kg m²).
+        self.inertias_raised = []
+        for body in spec.bodies[1:]:
+            full = np.array(body.fullinertia, dtype=float)
+            if full.size != 6 or not np.all(np.isfinite(full)):
+                # A diagonal inertia (with its own orientation `iquat`).
+                diagonal = np.array(body.inertia, dtype=float)
+                if body.mass > 0 and diagonal.size == 3 and diagonal.min() <= INERTIA_FLOOR:
+                    body.inertia = np.maximum(diagonal, INERTIA_FLOOR)
+                    self.inertias_raised.append(body.name)
+                continue
+            ixx, iyy, izz, ixy, ixz, iyz = full
+            inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+            w, vectors = np.linalg.eigh(inertia)
+            if w.min() > INERTIA_FLOOR:
+                continue
+            w = np.maximum(w, INERTIA_FLOOR)
+            fixed = vectors @ np.diag(w) @ vectors.T
+            body.fullinertia = [fixed[0, 0], fixed[1, 1], fixed[2, 2], fixed[0, 1], fixed[0, 2], fixed[1, 2]]
+            self.inertias_raised.append(body.name)
         for geom in spec.geoms:  # only the soles touch the floor (see docs/bridge.md)
             geom.contype = 0
             geom.conaffinity = 0
@@ -91,7 +117,8 @@ class Plant:
         floor.conaffinity = 1
         floor.friction = [friction, 0.005, 0.0001]
         self.feet = []
-        for frame, (length, width) in feet:
+        self.offsets = []
+        for frame, (length, width), offset in feet:
             body = spec.body(frame)
             if body is None:
                 raise SystemExit(f"error: the URDF has no link `{frame}` for a sole\n  help: name the sole frames with --foot FRAME:LxW")
@@ -99,12 +126,13 @@ class Plant:
             box.name = f"{frame}_box"
             box.type = mujoco.mjtGeom.mjGEOM_BOX
             box.size = [length / 2, width / 2, 0.005]
-            box.pos = [0, 0, 0.005]  # the bottom face on the sole plane
+            box.pos = [offset[0], offset[1], offset[2] + 0.005]  # the bottom face on the sole plane
             box.friction = [friction, 0.005, 0.0001]
             box.mass = 0.0  # a contact surface, not a body: the URDF's masses stay exact
             box.contype = 1  # touches the floor, not the other sole
             box.conaffinity = 0
             self.feet.append((frame, length, width))
+            self.offsets.append(np.array(offset, dtype=float))
         self.model = spec.compile()
         self.data = mujoco.MjData(self.model)
         self.substeps = substeps
@@ -175,7 +203,7 @@ class Plant:
             rot = d.xmat[self.foot_body[k]].reshape(3, 3)
             for sx in (-0.5, 0.5):
                 for sy in (-0.5, 0.5):
-                    corners.append((pos + rot @ [sx * length, sy * width, 0])[:2])
+                    corners.append((pos + rot @ (self.offsets[k] + [sx * length, sy * width, 0]))[:2])
         return corners
 
 
@@ -258,9 +286,17 @@ def main(argv):
     feet_args = args.foot or ["l_sole:0.23x0.13", "r_sole:0.23x0.13"]
     feet = []
     for spec in feet_args:
-        frame, _, size = spec.partition(":")
+        frame, _, rest = spec.partition(":")
+        size, _, at = rest.partition("@")
         length, _, width = size.partition("x")
-        feet.append((frame, (float(length), float(width))))
+        try:
+            offset = [float(x) for x in at.split(",")] if at else [0.0, 0.0, 0.0]
+            if len(offset) != 3:
+                raise ValueError
+            feet.append((frame, (float(length), float(width)), offset))
+        except ValueError:
+            raise SystemExit(f"error: `--foot {spec}` is not FRAME:LxW or FRAME:LxW@X,Y,Z\n"
+                             "  help: e.g. --foot l_sole:0.23x0.13 or --foot left_ankle_roll_link:0.17x0.06@0.035,0,-0.035")
     plant = Plant(args.urdf, args.period, feet, args.friction)
     m, d = plant.model, plant.data
     limits_by_name = urdf_limits(urdf_bytes)
@@ -276,6 +312,9 @@ def main(argv):
     model_hash = hashlib.sha256(urdf_bytes).digest()
 
     link = Link(args.host, args.port, 0.0, 0.0, args.seed)  # the faults begin with the session
+    if plant.inertias_raised:
+        print(f"bridge: inertia raised to {INERTIA_FLOOR:g} kg m² on {', '.join(plant.inertias_raised)} "
+              "(MuJoCo needs it positive)", flush=True)
     print(f"bridge: listening on {args.host}:{args.port} ({n} joints, period {args.period * 1e3:g} ms, "
           f"step {m.opt.timestep * 1e3:g} ms)", flush=True)
     epoch = time.monotonic_ns()
@@ -433,7 +472,8 @@ def main(argv):
             margins.append(margin)
         feet_vals = []
         for k in range(len(plant.feet)):
-            feet_vals += [*d.xpos[plant.foot_body[k]], fz[k]]
+            sole = d.xpos[plant.foot_body[k]] + d.xmat[plant.foot_body[k]].reshape(3, 3) @ plant.offsets[k]
+            feet_vals += [*sole, fz[k]]
         com = d.subtree_com[plant.root_id]
         row = [d.time, tick, safety.rung, *d.qpos[0:7], *feet_vals, *com, *zmp, margin]
         log.write(",".join(f"{x:.6g}" if isinstance(x, float) else str(x) for x in map(_plain, row)) + "\n")

@@ -245,10 +245,11 @@ fn the_sway_piece_is_performed_in_mujoco_without_a_fall() {
 }
 
 /// The examples performed whole in MuJoCo: (piece, URDF, the bridge's sole boxes). G1's soles
-/// are frames the piece derives (`left_ankle_roll_link` + an offset), which the bridge's
-/// `--foot` cannot name, and MuJoCo refuses iCub's published `l_ankle_2` inertia ("inertia must
-/// have positive eigenvalues"), so those two robots are not here.
-const EXAMPLES_IN_MUJOCO: [(&str, &str, &[&str]); 6] = [
+/// are its pieces' frames, `*_ankle_roll_link` moved by (3.5, 0, −3.5) cm. iCub's `icub_moves`
+/// is not here: its URDF gives fourteen links a zero inertia, which the bridge raises to
+/// `INERTIA_FLOOR` for MuJoCo, and with chains of such links MuJoCo's step diverges at 0.136 s
+/// ("Nan, Inf or huge value in QACC"); `docs/bridge.md` says so.
+const EXAMPLES_IN_MUJOCO: [(&str, &str, &[&str]); 9] = [
     (
         "examples/sway.sot",
         "models/humanoid30/humanoid30.urdf",
@@ -272,24 +273,45 @@ const EXAMPLES_IN_MUJOCO: [(&str, &str, &[&str]); 6] = [
     (
         "examples/talos_stand.sot",
         "models/public/talos/talos_reduced.urdf",
-        &[
-            "--foot",
-            "left_sole_link:0.2x0.11",
-            "--foot",
-            "right_sole_link:0.2x0.11",
-        ],
+        TALOS_FEET,
     ),
     (
         "examples/talos_moves.sot",
         "models/public/talos/talos_reduced.urdf",
-        &[
-            "--foot",
-            "left_sole_link:0.2x0.11",
-            "--foot",
-            "right_sole_link:0.2x0.11",
-        ],
+        TALOS_FEET,
+    ),
+    (
+        "examples/g1_stand.sot",
+        "models/public/g1/g1_29dof_rev_1_0.urdf",
+        G1_FEET,
+    ),
+    (
+        "examples/g1_moves.sot",
+        "models/public/g1/g1_29dof_rev_1_0.urdf",
+        G1_FEET,
+    ),
+    (
+        "examples/icub_stand.sot",
+        "models/public/icub/icub.urdf",
+        ICUB_FEET,
     ),
 ];
+/// Talos's soles, as `std::humanoid` takes them in its pieces.
+const TALOS_FEET: &[&str] = &[
+    "--foot",
+    "left_sole_link:0.2x0.11",
+    "--foot",
+    "right_sole_link:0.2x0.11",
+];
+/// G1's soles: the frames its pieces derive.
+const G1_FEET: &[&str] = &[
+    "--foot",
+    "left_ankle_roll_link:0.17x0.06@0.035,0,-0.035",
+    "--foot",
+    "right_ankle_roll_link:0.17x0.06@0.035,0,-0.035",
+];
+/// iCub's soles.
+const ICUB_FEET: &[&str] = &["--foot", "l_sole:0.12x0.05", "--foot", "r_sole:0.12x0.05"];
 
 /// Commanded periods of a whole example that may come late on a loaded machine (1 %).
 const LATE_SHARE_ALLOWED: f64 = 0.01;
