@@ -51,6 +51,8 @@ def parse_args(argv):
                    help="a sole: a link, its box size in metres and, optionally, the sole's centre in the "
                         "link's frame (default l_sole:0.23x0.13 and r_sole:0.23x0.13)")
     p.add_argument("--friction", type=float, default=0.8, help="sliding friction of soles and floor")
+    p.add_argument("--armature", type=float, default=0.0,
+                   help="rotor inertia added to every joint (kg m²; default 0, as a URDF gives none)")
     p.add_argument("--fall-height", type=float, default=None,
                    help="base height under which the robot has fallen (default: half the start height)")
     p.add_argument("--handshake-timeout", type=float, default=60.0)
@@ -77,7 +79,7 @@ def urdf_limits(urdf_text):
 class Plant:
     """The MuJoCo model built from the URDF, and the sizes and indices the protocol needs."""
 
-    def __init__(self, urdf_path, period, feet, friction):
+    def __init__(self, urdf_path, period, feet, friction, armature=0.0):
         spec = mujoco.MjSpec.from_file(urdf_path)
         spec.compiler.fusestatic = False  # keep the sole and sensor frames as bodies
         root = spec.bodies[1]
@@ -106,6 +108,11 @@ class Plant:
             fixed = vectors @ np.diag(w) @ vectors.T
             body.fullinertia = [fixed[0, 0], fixed[1, 1], fixed[2, 2], fixed[0, 1], fixed[0, 2], fixed[1, 2]]
             self.inertias_raised.append(body.name)
+        # A rotor inertia on every joint (`--armature`): the URDF gives none, and a chain of
+        # links without inertia (iCub's legs) needs one for MuJoCo's step to stay stable.
+        if armature > 0:
+            for joint in spec.joints:
+                joint.armature = armature
         for geom in spec.geoms:  # only the soles touch the floor (see docs/bridge.md)
             geom.contype = 0
             geom.conaffinity = 0
@@ -297,7 +304,9 @@ def main(argv):
         except ValueError:
             raise SystemExit(f"error: `--foot {spec}` is not FRAME:LxW or FRAME:LxW@X,Y,Z\n"
                              "  help: e.g. --foot l_sole:0.23x0.13 or --foot left_ankle_roll_link:0.17x0.06@0.035,0,-0.035")
-    plant = Plant(args.urdf, args.period, feet, args.friction)
+    if not (args.armature >= 0 and math.isfinite(args.armature)):
+        raise SystemExit(f"error: `--armature {args.armature}` is not a rotor inertia\n  help: a number >= 0 in kg m²")
+    plant = Plant(args.urdf, args.period, feet, args.friction, args.armature)
     m, d = plant.model, plant.data
     limits_by_name = urdf_limits(urdf_bytes)
     inf = float("inf")

@@ -244,12 +244,12 @@ fn the_sway_piece_is_performed_in_mujoco_without_a_fall() {
     );
 }
 
-/// The examples performed whole in MuJoCo: (piece, URDF, the bridge's sole boxes). G1's soles
-/// are its pieces' frames, `*_ankle_roll_link` moved by (3.5, 0, −3.5) cm. iCub's `icub_moves`
-/// is not here: its URDF gives fourteen links a zero inertia, which the bridge raises to
-/// `INERTIA_FLOOR` for MuJoCo, and with chains of such links MuJoCo's step diverges at 0.136 s
-/// ("Nan, Inf or huge value in QACC"); `docs/bridge.md` says so.
-const EXAMPLES_IN_MUJOCO: [(&str, &str, &[&str]); 9] = [
+/// The examples performed whole in MuJoCo: (piece, URDF, the bridge's sole boxes and options).
+/// G1's soles are its pieces' frames, `*_ankle_roll_link` moved by (3.5, 0, −3.5) cm. iCub's
+/// URDF gives fourteen links a zero inertia, which the bridge raises to `INERTIA_FLOOR` for
+/// MuJoCo; its moves also need a rotor inertia on the joints (`--armature`), without which
+/// MuJoCo's step diverges at 0.136 s (`docs/bridge.md`).
+const EXAMPLES_IN_MUJOCO: [(&str, &str, &[&str]); 10] = [
     (
         "examples/sway.sot",
         "models/humanoid30/humanoid30.urdf",
@@ -295,6 +295,11 @@ const EXAMPLES_IN_MUJOCO: [(&str, &str, &[&str]); 9] = [
         "models/public/icub/icub.urdf",
         ICUB_FEET,
     ),
+    (
+        "examples/icub_moves.sot",
+        "models/public/icub/icub.urdf",
+        ICUB_MOVES,
+    ),
 ];
 /// Talos's soles, as `std::humanoid` takes them in its pieces.
 const TALOS_FEET: &[&str] = &[
@@ -312,6 +317,15 @@ const G1_FEET: &[&str] = &[
 ];
 /// iCub's soles.
 const ICUB_FEET: &[&str] = &["--foot", "l_sole:0.12x0.05", "--foot", "r_sole:0.12x0.05"];
+/// iCub's soles, and a rotor inertia of 1e-4 kg m² on every joint for its moves.
+const ICUB_MOVES: &[&str] = &[
+    "--foot",
+    "l_sole:0.12x0.05",
+    "--foot",
+    "r_sole:0.12x0.05",
+    "--armature",
+    "1e-4",
+];
 
 /// Commanded periods of a whole example that may come late on a loaded machine (1 %).
 const LATE_SHARE_ALLOWED: f64 = 0.01;
