@@ -276,6 +276,37 @@ fn the_robot_walks_six_steps_while_both_arms_wave() {
     judge("tests/scenarios/walk_dance.sot", 6);
 }
 
+/// How far a footprint of the second walk may be from where the first walk left the feet (m):
+/// a quarter turn in place keeps each foot within a sole's half-length of it.
+const SECOND_WALK_REACH: f64 = 0.12;
+
+#[test]
+fn a_second_walk_starts_where_the_first_left_the_feet() {
+    let path = "tests/scenarios/walk_twice.sot";
+    let piece = compile(path);
+    let prints = &piece.schedule.footprints;
+    assert_eq!(prints.len(), 9, "five steps forward, four turning");
+    // The first walk ends with both feet 60 cm ahead of the start; the turn is planned there,
+    // not from the nominal stance the piece started in.
+    let (left, right) = (prints[3].position, prints[4].position);
+    let middle = [(left[0] + right[0]) / 2.0, (left[1] + right[1]) / 2.0];
+    assert!(
+        middle[0] > 0.55,
+        "the first walk ends at x = {} m",
+        middle[0]
+    );
+    for print in &prints[5..] {
+        let d = (print.position[0] - middle[0]).hypot(print.position[1] - middle[1]);
+        assert!(
+            d < SECOND_WALK_REACH,
+            "{} at {} s lands {d} m from where the first walk left the feet",
+            print.contact,
+            print.time
+        );
+    }
+    judge(path, 9);
+}
+
 /// How far the measured ZMP may be from the planned one, in median over the walk (m): the
 /// measured median of `examples/walk.sot` is 7.4 mm (the simulator's ZMP leads and lags the
 /// cart-table model's at the transfers).

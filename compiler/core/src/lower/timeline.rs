@@ -87,6 +87,8 @@ struct State<'p> {
     planned: Vec<Generator>,
     /// The footprints that walks planned, in the order written.
     footprints: Vec<sot_schedule::Footprint>,
+    /// Where the last walk left the feet and the CoM: a later walk of the same feet starts there.
+    walked: Option<walk::WalkEnd>,
     /// The end of the piece (s).
     horizon: f64,
 }

@@ -234,10 +234,18 @@ pub fn plan(
         }
         zmp.push(current);
     }
+    // Planned relative to the starting CoM: the preview sum is truncated at its horizon, so its
+    // gains cancel the state feedback of a CoM at rest over its ZMP only approximately, and the
+    // residual acceleration of the first sample grows with the distance from the origin (a walk
+    // starting 0.64 m out asked 2 m/s² at once; at the origin, none).
     let axes: Vec<Vec<_>> = (0..2)
         .map(|axis| {
-            let reference: Vec<f64> = zmp.iter().map(|p| p[axis]).collect();
-            gains.plan_axis(com[axis], &reference)
+            let reference: Vec<f64> = zmp.iter().map(|p| p[axis] - com[axis]).collect();
+            let mut planned = gains.plan_axis(0.0, &reference);
+            for state in &mut planned {
+                state[0] += com[axis];
+            }
+            planned
         })
         .collect();
     let com = (0..samples)

@@ -50,6 +50,17 @@ struct WalkInput<'p> {
     height: f64,
 }
 
+/// Where a walk left the feet and the CoM.
+#[derive(Debug, Clone)]
+pub(super) struct WalkEnd {
+    /// The feet's contacts, left then right.
+    pub(super) contacts: [String; 2],
+    /// The final footprints, left then right.
+    pub(super) feet: [Footprint; 2],
+    /// The CoM's ground projection at the end, at rest (m, world).
+    pub(super) com: [f64; 2],
+}
+
 fn names(value: &Expr) -> Vec<&sot_lang::Ident> {
     match &value.kind {
         ExprKind::Tuple(items) => items
@@ -183,11 +194,23 @@ impl<'p> Lowerer<'p, '_> {
                 return;
             }
         }
-        let (Some((left, ground, left_frame)), Some((right, _, right_frame))) = (
+        let (Some((nominal_left, ground, left_frame)), Some((nominal_right, _, right_frame))) = (
             self.nominal_footprint(&input.feet[0].name),
             self.nominal_footprint(&input.feet[1].name),
         ) else {
             return;
+        };
+        // The first walk starts from the nominal stance; a later walk of the same feet starts
+        // where the last one left them, with the CoM at rest over them.
+        let feet_names = [input.feet[0].name.clone(), input.feet[1].name.clone()];
+        let previous = state
+            .walked
+            .as_ref()
+            .filter(|end| end.contacts == feet_names)
+            .cloned();
+        let (left, right) = match &previous {
+            Some(end) => (end.feet[0], end.feet[1]),
+            None => (nominal_left, nominal_right),
         };
         for (value, minimum, what) in [
             (input.single, MIN_SINGLE_SUPPORT, "single_support"),
@@ -205,6 +228,7 @@ impl<'p> Lowerer<'p, '_> {
         }
         let com = self.robot.com();
         let com_height = com.z - ground;
+        let com_xy = previous.as_ref().map_or([com.x, com.y], |end| end.com);
         let Ok(gains) = preview::PreviewGains::new(preview::PreviewParams::kajita(com_height))
         else {
             return;
@@ -233,7 +257,7 @@ impl<'p> Lowerer<'p, '_> {
             first_transfer: (2.0 * input.double.0).max(0.5),
             final_transfer: (2.0 * input.double.0).max(0.5),
         };
-        let planned = plan::plan(start_feet, [com.x, com.y], &steps, timing, &gains);
+        let planned = plan::plan(start_feet, com_xy, &steps, timing, &gains);
         if start + planned.duration > horizon {
             self.report(LowerError::WalkPastEnd {
                 end: seconds(plan::round_time(start + planned.duration)),
@@ -243,6 +267,12 @@ impl<'p> Lowerer<'p, '_> {
             return;
         }
         self.write_walk(state, &input, &planned, start, ground);
+        let last = planned.com.last().map_or(com_xy, |c| [c[0][0], c[1][0]]);
+        state.walked = Some(WalkEnd {
+            contacts: feet_names,
+            feet: planned.final_feet,
+            com: last,
+        });
     }
 
     /// Checks each footprint against the other foot's: reach and overlap.
