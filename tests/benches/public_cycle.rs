@@ -14,9 +14,8 @@ mod scenario_support;
 use std::time::{Duration, Instant};
 
 use nalgebra::DVector;
-use scenario_support::compile;
-use sot_backend::{Backend, Command, RobotState};
-use sot_control::controller::{Controller, ControllerOptions};
+use scenario_support::{compile, ClosedLoop};
+use sot_control::controller::Controller;
 
 /// Where the benchmark states are taken (s): standing, the start transient over.
 const FROM: f64 = 2.0;
@@ -40,39 +39,21 @@ type Sample = (f64, DVector<f64>, DVector<f64>);
 fn setup(piece: &str) -> (Controller, usize, Vec<Sample>) {
     let piece = compile(piece);
     let nv = piece.model.nv;
-    let mut session = piece.session(ControllerOptions::default());
-    let mut sim = session.simulator().expect("the simulator builds");
-    let controller = session.controller_mut();
-    let info = sim.info().clone();
-    let backend_to_controller: Vec<Option<usize>> = info
-        .actuated_v_index
-        .iter()
-        .map(|iv| controller.actuated_v_index().iter().position(|c| c == iv))
-        .collect();
-    let mut state = RobotState::new(&info);
-    let mut command = Command::new(&info);
+    let mut closed = ClosedLoop::new(&piece);
     let mut recorded = Vec::with_capacity(2 * RECORDED);
     loop {
-        sim.read_state(&mut state)
-            .expect("the simulator reports its state");
+        let state = closed.read();
         if state.t >= FROM {
             recorded.push((state.t, state.q.clone(), state.v.clone()));
             if recorded.len() == RECORDED {
                 break;
             }
         }
-        let output = controller.step(state.t, &state.q, &state.v);
-        for (k, map) in backend_to_controller.iter().enumerate() {
-            command.tau[k] = map.map(|c| output.tau[c]).unwrap_or(0.0);
-        }
-        command.tick = state.tick;
-        sim.send_command(&command)
-            .expect("the simulator takes the command");
-        sim.advance().expect("the simulator advances");
+        closed.step();
     }
     let back: Vec<Sample> = recorded.iter().rev().skip(1).cloned().collect();
     recorded.extend(back.into_iter().take(RECORDED - 2));
-    (session.into_controller(), nv, recorded)
+    (closed.into_controller(), nv, recorded)
 }
 
 fn main() {

@@ -10,11 +10,9 @@
 #[path = "../tests/scenario_support/mod.rs"]
 mod scenario_support;
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-use scenario_support::compile;
-use sot_backend::{Backend, Command, RobotState};
-use sot_control::controller::ControllerOptions;
+use scenario_support::{compile, ClosedLoop};
 
 /// The piece.
 const PIECE: &str = "tests/benches/tsid/talos_tsid.sot";
@@ -29,34 +27,19 @@ fn quantile(sorted: &[Duration], q: f64) -> f64 {
 fn main() {
     let piece = compile(PIECE);
     let nv = piece.model.nv;
-    let mut session = piece.session(ControllerOptions::default());
-    let mut sim = session.simulator().expect("the simulator builds");
-    let controller = session.controller_mut();
-    let info = sim.info().clone();
-    let backend_to_controller: Vec<Option<usize>> = info
-        .actuated_v_index
-        .iter()
-        .map(|iv| controller.actuated_v_index().iter().position(|c| c == iv))
-        .collect();
-    let mut state = RobotState::new(&info);
-    let mut command = Command::new(&info);
     let horizon = piece.schedule.horizon;
+    let mut closed = ClosedLoop::new(&piece);
     let mut cycles: Vec<Duration> = Vec::new();
     let mut shares = [Duration::ZERO; 4];
     loop {
-        sim.read_state(&mut state)
-            .expect("the simulator reports its state");
+        let state = closed.read();
         if state.t >= horizon - 1e-9 {
             break;
         }
-        let start = Instant::now();
-        let output = controller.step(state.t, &state.q, &state.v);
-        let elapsed = start.elapsed();
-        for (k, map) in backend_to_controller.iter().enumerate() {
-            command.tau[k] = map.map(|c| output.tau[c]).unwrap_or(0.0);
-        }
-        let timing = controller.timing();
-        if state.tick as usize >= WARM_UP {
+        let warm = state.tick as usize >= WARM_UP;
+        let elapsed = closed.step();
+        if warm {
+            let timing = closed.controller().timing();
             cycles.push(elapsed);
             for (share, part) in
                 shares
@@ -66,10 +49,6 @@ fn main() {
                 *share += part;
             }
         }
-        command.tick = state.tick;
-        sim.send_command(&command)
-            .expect("the simulator takes the command");
-        sim.advance().expect("the simulator advances");
     }
     let total: Duration = shares.iter().sum();
     let share = |k: usize| shares[k].as_secs_f64() / total.as_secs_f64();

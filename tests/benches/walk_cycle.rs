@@ -12,9 +12,8 @@ mod scenario_support;
 use std::time::Instant;
 
 use nalgebra::DVector;
-use scenario_support::compile;
-use sot_backend::{Backend, Command, RobotState};
-use sot_control::controller::{Controller, ControllerOptions};
+use scenario_support::{compile, ClosedLoop};
+use sot_control::controller::Controller;
 
 /// The step recorded (s): `examples/walk.sot`'s right foot lifts off at 4.2 s, lands at 4.8 s
 /// after 0.6 s of single support, and the double support lasts until the left foot lifts off
@@ -27,38 +26,19 @@ type Sample = (f64, DVector<f64>, DVector<f64>);
 /// The controller after running the piece to the start of [`STEP`], and the states of the
 /// step's cycles.
 fn setup() -> (Controller, Vec<Sample>) {
-    let piece = compile("examples/walk.sot");
-    let mut session = piece.session(ControllerOptions::default());
-    let mut sim = session.simulator().expect("the simulator builds");
-    let controller = session.controller_mut();
-    let info = sim.info().clone();
-    let backend_to_controller: Vec<Option<usize>> = info
-        .actuated_v_index
-        .iter()
-        .map(|iv| controller.actuated_v_index().iter().position(|c| c == iv))
-        .collect();
-    let mut state = RobotState::new(&info);
-    let mut command = Command::new(&info);
+    let mut closed = ClosedLoop::new(&compile("examples/walk.sot"));
     let mut recorded = Vec::new();
     loop {
-        sim.read_state(&mut state)
-            .expect("the simulator reports its state");
+        let state = closed.read();
         if state.t >= STEP.1 - 1e-9 {
             break;
         }
         if state.t >= STEP.0 - 1e-9 {
             recorded.push((state.t, state.q.clone(), state.v.clone()));
         }
-        let output = controller.step(state.t, &state.q, &state.v);
-        for (k, map) in backend_to_controller.iter().enumerate() {
-            command.tau[k] = map.map(|c| output.tau[c]).unwrap_or(0.0);
-        }
-        command.tick = state.tick;
-        sim.send_command(&command)
-            .expect("the simulator takes the command");
-        sim.advance().expect("the simulator advances");
+        closed.step();
     }
-    (session.into_controller(), recorded)
+    (closed.into_controller(), recorded)
 }
 
 fn main() {

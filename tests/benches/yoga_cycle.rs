@@ -17,9 +17,8 @@ mod scenario_support;
 use std::time::{Duration, Instant};
 
 use nalgebra::DVector;
-use scenario_support::compile;
-use sot_backend::{Backend, Command, RobotState};
-use sot_control::controller::{Controller, ControllerOptions};
+use scenario_support::{compile, ClosedLoop};
+use sot_control::controller::Controller;
 
 /// Where the benchmark states are taken (s): single support, hands joined, foot raised.
 const HOLD_TIME: f64 = 8.0;
@@ -44,60 +43,41 @@ type Sample = (f64, DVector<f64>, DVector<f64>);
 fn setup() -> (Controller, Vec<Sample>) {
     let capture_dir = std::env::var_os("SOT_HQP_STACKS").map(std::path::PathBuf::from);
     let mut captured = 0;
-    let piece = compile("examples/yoga.sot");
-    let mut session = piece.session(ControllerOptions::default());
-    let mut sim = session.simulator().expect("the simulator builds");
-    let controller = session.controller_mut();
-    let info = sim.info().clone();
-    let backend_to_controller: Vec<Option<usize>> = info
-        .actuated_v_index
-        .iter()
-        .map(|iv| controller.actuated_v_index().iter().position(|c| c == iv))
-        .collect();
-    let mut state = RobotState::new(&info);
-    let mut command = Command::new(&info);
+    let mut closed = ClosedLoop::new(&compile("examples/yoga.sot"));
     let mut recorded = Vec::with_capacity(2 * RECORDED);
     loop {
-        sim.read_state(&mut state)
-            .expect("the simulator reports its state");
+        let state = closed.read();
         if state.t >= HOLD_TIME {
             recorded.push((state.t, state.q.clone(), state.v.clone()));
             if recorded.len() == RECORDED {
                 break;
             }
         }
-        let output = controller.step(state.t, &state.q, &state.v);
-        for (k, map) in backend_to_controller.iter().enumerate() {
-            command.tau[k] = map.map(|c| output.tau[c]).unwrap_or(0.0);
-        }
-        let phase = output.phase;
+        let t = state.t;
+        closed.step();
+        let controller = closed.controller();
+        let phase = controller.output().phase;
         if let Some(dir) = &capture_dir {
-            if captured < CAPTURES.len() && state.t >= CAPTURES[captured].0 {
+            if captured < CAPTURES.len() && t >= CAPTURES[captured].0 {
                 let json = controller.phases()[phase]
                     .problem
                     .to_json()
                     .expect("the controller's stack is regularised to least norm");
                 let path = dir.join(format!("{}.json", CAPTURES[captured].1));
                 std::fs::write(&path, json + "\n").expect("the stack file is writable");
-                println!(
-                    "t = {:.3} s: phase {phase} written to {}",
-                    state.t,
-                    path.display()
-                );
+                println!("t = {t:.3} s: phase {phase} written to {}", path.display());
                 captured += 1;
             }
         }
-        command.tick = state.tick;
-        sim.send_command(&command)
-            .expect("the simulator takes the command");
-        sim.advance().expect("the simulator advances");
     }
-    let phase = controller.step(state.t, &state.q, &state.v).phase;
+    let (t, q, v) = recorded.last().cloned().expect("recorded states");
+    let controller = closed.controller();
+    let phase = controller.step(t, &q, &v).phase;
     let contacts = controller.phases()[phase].contacts.len();
     assert_eq!(contacts, 1, "single support at {HOLD_TIME} s");
     let back: Vec<Sample> = recorded.iter().rev().skip(1).cloned().collect();
     recorded.extend(back.into_iter().take(RECORDED - 2));
-    (session.into_controller(), recorded)
+    (closed.into_controller(), recorded)
 }
 
 fn main() {

@@ -6,14 +6,15 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 use nalgebra::{DVector, Vector3};
-use sot_backend::Backend;
-use sot_control::controller::ControllerOptions;
+use sot_backend::{Backend, Command, RobotState};
+use sot_control::controller::{Controller, ControllerOptions};
 use sot_control::run::{RunOptions, RunSummary};
 use sot_control::Session;
 use sot_model::dynamics::{forward_kinematics_positions, frame_placement, Data};
 use sot_model::model::{BaseKind, Model};
 use sot_schedule::sampled::Trajectories;
 use sot_schedule::Schedule;
+use sot_sim::Simulator;
 use sot_tests::{compile_file, rendered, workspace_root};
 
 /// A compiled piece with its model and trajectory files.
@@ -126,6 +127,76 @@ pub fn run_piece(piece: &Piece, options: ControllerOptions) -> Run {
         .expect("the run completes");
     println!("{summary}");
     Run { summary, cycles }
+}
+
+/// A piece's controller driving the built-in simulator one cycle at a time, from the start
+/// state, as the run loop does: for the benchmarks that record states or time single cycles.
+pub struct ClosedLoop {
+    session: Session,
+    sim: Simulator,
+    /// The controller's index of each of the simulator's actuated joints.
+    backend_to_controller: Vec<Option<usize>>,
+    /// The simulator's state of the current cycle, read by [`ClosedLoop::read`].
+    pub state: RobotState,
+    command: Command,
+}
+
+impl ClosedLoop {
+    /// The loop of `piece` with the default controller options.
+    pub fn new(piece: &Piece) -> ClosedLoop {
+        let mut session = piece.session(ControllerOptions::default());
+        let sim = session.simulator().expect("the simulator builds");
+        let info = sim.info().clone();
+        let controller = session.controller_mut();
+        let backend_to_controller = info
+            .actuated_v_index
+            .iter()
+            .map(|iv| controller.actuated_v_index().iter().position(|c| c == iv))
+            .collect();
+        ClosedLoop {
+            session,
+            sim,
+            backend_to_controller,
+            state: RobotState::new(&info),
+            command: Command::new(&info),
+        }
+    }
+
+    /// Reads the simulator's state of the cycle into [`ClosedLoop::state`].
+    pub fn read(&mut self) -> &RobotState {
+        self.sim
+            .read_state(&mut self.state)
+            .expect("the simulator reports its state");
+        &self.state
+    }
+
+    /// Runs the controller on the state read, sends its torques and advances the simulator by
+    /// one period; returns the time `Controller::step` took.
+    pub fn step(&mut self) -> std::time::Duration {
+        let controller = self.session.controller_mut();
+        let start = std::time::Instant::now();
+        let output = controller.step(self.state.t, &self.state.q, &self.state.v);
+        let elapsed = start.elapsed();
+        for (k, map) in self.backend_to_controller.iter().enumerate() {
+            self.command.tau[k] = map.map(|c| output.tau[c]).unwrap_or(0.0);
+        }
+        self.command.tick = self.state.tick;
+        self.sim
+            .send_command(&self.command)
+            .expect("the simulator takes the command");
+        self.sim.advance().expect("the simulator advances");
+        elapsed
+    }
+
+    /// The controller.
+    pub fn controller(&mut self) -> &mut Controller {
+        self.session.controller_mut()
+    }
+
+    /// The controller, as the loop leaves it.
+    pub fn into_controller(self) -> Controller {
+        self.session.into_controller()
+    }
 }
 
 /// Positions of `frames` (by name) at each cycle's measured configuration (m).
