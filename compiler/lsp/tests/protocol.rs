@@ -186,13 +186,17 @@ fn definition_goes_to_the_piece_and_into_the_urdf() {
     client.shutdown();
 }
 
-fn labels(completion: &Value) -> Vec<String> {
-    let items = completion
+/// The items of a completion response, a list or a `CompletionList`.
+fn items(completion: &Value) -> Vec<Value> {
+    completion
         .as_array()
         .or_else(|| completion["items"].as_array())
         .cloned()
-        .unwrap_or_default();
-    items
+        .unwrap_or_default()
+}
+
+fn labels(completion: &Value) -> Vec<String> {
+    items(completion)
         .iter()
         .filter_map(|item| item["label"].as_str().map(str::to_string))
         .collect()
@@ -436,11 +440,7 @@ fn completion_after_a_number_offers_units_with_their_dimensions() {
     let typing = CLEAN.replacen("size: 23 cm x 13 cm", "size: 23 ", 1);
     client.change(&uri, 2, &typing);
     let completion = client.request("textDocument/completion", at(&uri, &typing, "23 ", 3));
-    let items = completion
-        .as_array()
-        .or_else(|| completion["items"].as_array())
-        .cloned()
-        .unwrap_or_default();
+    let items = items(&completion);
     let detail = |label: &str| {
         items
             .iter()

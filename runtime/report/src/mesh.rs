@@ -506,15 +506,21 @@ pub fn load(uri: &str, scale: f64, urdf: &Path, packages: &[PathBuf]) -> Result<
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase)
         .unwrap_or_default();
-    let bytes = std::fs::read(&path).map_err(|e| format!("`{}`: {e}", path.display()))?;
-    let triangles = match extension.as_str() {
-        "stl" => read_stl(&bytes),
-        "dae" => std::str::from_utf8(&bytes)
-            .map_err(|_| "not UTF-8 text".to_string())
-            .and_then(read_collada),
-        _ => Err("only STL and Collada meshes are read; this one is drawn as a box".into()),
+    let named = |e: String| format!("`{}`: {e}", path.display());
+    if extension != "stl" && extension != "dae" {
+        return Err(named(
+            "only STL and Collada meshes are read; this one is drawn as a box".into(),
+        ));
     }
-    .map_err(|e| format!("`{}`: {e}", path.display()))?;
+    let bytes = std::fs::read(&path).map_err(|e| named(e.to_string()))?;
+    let triangles = if extension == "stl" {
+        read_stl(&bytes)
+    } else {
+        std::str::from_utf8(&bytes)
+            .map_err(|_| "not UTF-8 text".to_string())
+            .and_then(read_collada)
+    }
+    .map_err(named)?;
     if triangles.is_empty() {
         return Err(format!("`{}` has no triangle", path.display()));
     }

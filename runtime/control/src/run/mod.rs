@@ -244,8 +244,10 @@ where
                 .iter()
                 .filter(|contact| contact.plane)
                 .map(|contact| {
-                    let z = frame_placement(&model, &data, contact.frame).rotation[(2, 2)];
-                    (contact.frame, z.clamp(-1.0, 1.0).acos())
+                    (
+                        contact.frame,
+                        start::sole_tilt(&model, &data, contact.frame),
+                    )
                 })
                 .max_by(|a, b| a.1.total_cmp(&b.1));
         }

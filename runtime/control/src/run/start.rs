@@ -21,6 +21,14 @@ use sot_schedule::Schedule;
 /// half-sole).
 pub const MAX_SOLE_TILT: f64 = 5e-3;
 
+/// The angle between the `z` axis of the frame `frame` and the vertical (rad), in `data`'s
+/// kinematics.
+pub(crate) fn sole_tilt(model: &Model, data: &Data, frame: FrameId) -> f64 {
+    frame_placement(model, data, frame).rotation[(2, 2)]
+        .clamp(-1.0, 1.0)
+        .acos()
+}
+
 /// The robot at rest in the posture `joints` (joint, value), every other joint at zero, with a
 /// free-flyer base lowered so that the lowest of `soles` is at height zero. `soles` are the
 /// frames of the first phase's contacts; `flat` the subset that are plane contacts, whose z axis
@@ -63,8 +71,7 @@ pub fn stance(
         let mut data = Data::new(model);
         level_base(model, &mut data, &mut q, flat);
         for &frame in flat {
-            let X_WF = frame_placement(model, &data, frame);
-            let tilt = X_WF.rotation.column(2).z.clamp(-1.0, 1.0).acos();
+            let tilt = sole_tilt(model, &data, frame);
             if tilt > MAX_SOLE_TILT {
                 return Err(RunError::StartTilted {
                     frame: model.frame(frame).name.clone(),
