@@ -31,6 +31,12 @@ import safety as S
 INERTIA_FLOOR = 1e-8
 
 
+# The IMU of `--imu-only`: at the base link's origin, aligned with it (position, quaternion x y z w).
+IMU_PLACEMENT = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+
+MODE_NAMES = {P.MODE_TORQUE: "torque", P.MODE_POSITION: "position", P.MODE_MIXED: "mixed"}
+
+
 def parse_args(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("urdf", help="the robot's URDF")
@@ -60,6 +66,9 @@ def parse_args(argv):
                    help="fault injection: drop this share of the datagrams received and of the states sent")
     p.add_argument("--delay", type=float, default=0.0, help="fault injection: extra latency before each state (s)")
     p.add_argument("--seed", type=int, default=1, help="seed of the fault injection")
+    p.add_argument("--imu-only", action="store_true",
+                   help="report an IMU at the base link's origin (orientation, angular velocity, proper "
+                        "acceleration) and no base pose or twist: the controller estimates the base")
     return p.parse_args(argv)
 
 
@@ -175,6 +184,15 @@ class Plant:
         q = [*d.qpos[0:3], x, y, z, w, *d.qpos[self.jq]]
         v = [*(rot.T @ d.qvel[0:3]), *d.qvel[3:6], *d.qvel[self.jv]]
         return q, v
+
+    def imu(self):
+        """An IMU at the base link's origin, aligned with it: orientation x y z w, angular velocity
+        and proper acceleration (the acceleration less gravity), both in the IMU frame."""
+        d = self.data
+        w, x, y, z = d.qpos[3:7]
+        rot = d.xmat[self.root_id].reshape(3, 3)
+        proper = rot.T @ (d.qacc[0:3] - self.model.opt.gravity)
+        return [x, y, z, w, *d.qvel[3:6], *proper]
 
     def contacts(self):
         """Per foot the total normal force, and the ZMP (CoP on the floor) from all sole contacts."""
@@ -338,6 +356,7 @@ def main(argv):
     peer, nonce = None, None
     deadline = time.monotonic() + args.handshake_timeout
     start_q = None
+    session_mode = None
     while start_q is None:
         left = deadline - time.monotonic()
         if left <= 0:
@@ -358,8 +377,9 @@ def main(argv):
                 sealer = P.Sealer(key, secrets.randbits(63) | 1)
                 opener.set_session(sealer.session)
             joints = [(name, *lim) for name, lim in zip(plant.joints, limits)]
+            imu = (False, IMU_PLACEMENT) if args.imu_only else None
             payload = P.announce_payload(nonce, period_ns, model_hash, P.MODE_TORQUE | P.MODE_POSITION | P.MODE_MIXED,
-                                         nq, nv, False, watchdog, joints, [])
+                                         nq, nv, imu, watchdog, joints, [])
             link.send(sealer.seal(P.ANNOUNCE, now(), head[3], payload), frm)
             continue
         if peer is None or frm != peer:
@@ -375,7 +395,7 @@ def main(argv):
         try:
             if kind != P.START:
                 raise P.Reject("malformed")
-            _, start_q = P.read_start(payload, nq)
+            session_mode, start_q = P.read_start(payload, nq)
         except P.Reject:
             opener.rejects["malformed"] += 1
             continue
@@ -387,7 +407,7 @@ def main(argv):
     q, v = plant.state()
     safety.start(q[7:])
     link.loss, link.delay = args.loss, args.delay
-    print("bridge: session started", flush=True)
+    print(f"bridge: session started ({MODE_NAMES[session_mode]} mode)", flush=True)
 
     log = open(args.log, "w")
     foot_cols = ",".join(f"{f}_x,{f}_y,{f}_z,{f}_fz" for f, _, _ in plant.feet)
@@ -395,6 +415,7 @@ def main(argv):
     period = args.period
     tau = [0.0] * n
     damping = [0.0] * n
+    servoed = [False] * n  # the joints some taken command servoed on its references
     tick = 0
     command_arrival = 0
     transitions_wall = []
@@ -419,11 +440,15 @@ def main(argv):
         qj = plant.state()[0][7:]
         try:
             if kind == P.COMMAND:
-                c_tick, _, rows = P.read_command(payload, n)
+                c_tick, c_mode, rows = P.read_command(payload, n)
+                if c_mode != session_mode:
+                    raise P.Reject("malformed")  # every command has the mode the Start chose
                 command_arrival = now()
                 taken = safety.offer(c_tick, rows, tick)
                 if taken:
                     last_taken_wall = time.monotonic()
+                    for i, row in enumerate(rows):
+                        servoed[i] = servoed[i] or row[3] > 0.0 or row[4] > 0.0
                 return taken
             if kind == P.STOP and not payload:
                 safety.stop(tick, qj)
@@ -440,9 +465,16 @@ def main(argv):
         period_start = time.monotonic()
         before = len(safety.transitions)
         q, v = plant.state()
-        payload = P.state_payload(tick, now(), now() - command_arrival if command_arrival else 0, safety.rung, 0,
+        imu = None
+        if args.imu_only:
+            # The robot knows its joints and its IMU only: the base entries are zeros.
+            imu = plant.imu()
+            q = [0.0] * 7 + q[7:]
+            v = [0.0] * 6 + v[6:]
+        payload = P.state_payload(tick, now(), now() - command_arrival if command_arrival else 0, safety.rung,
+                                  P.STATE_IMU if imu is not None else 0,
                                   min(safety.missed_total, 2**32 - 1), min(safety.late, 2**32 - 1),
-                                  q, v, [math.nan] * n, [])
+                                  q, v, [math.nan] * n, [], imu)
         link.send(sealer.seal(P.STATE, now(), peer_t, payload), peer, delayed=True)
         if safety.commanded():
             if args.pace == "wall":
@@ -466,7 +498,7 @@ def main(argv):
                 handle(data, frm)
         safety.settle(tick, q[7:])
         for k in range(plant.substeps):
-            safety.torque(d.qpos[plant.jq], d.qvel[plant.jv], tau, damping)
+            safety.torque(d.qpos[plant.jq], d.qvel[plant.jv], tau, damping, k * m.opt.timestep)
             d.qfrc_applied[plant.jv] = tau
             m.dof_damping[plant.jv] = damping  # integrated implicitly by implicitfast
             mujoco.mj_step(m, d)
@@ -510,6 +542,9 @@ def main(argv):
             rejects[k] = rejects.get(k, 0) + v
     summary = {
         "reason": P.REASON_NAMES[reason],
+        "mode": MODE_NAMES[session_mode],
+        "base_reported": not args.imu_only,
+        "servoed_joints": [name for name, s in zip(plant.joints, servoed) if s],
         "periods": tick,
         "duration": tick * period,
         "fell": fell_at is not None,

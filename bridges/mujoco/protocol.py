@@ -129,16 +129,20 @@ def _name(name):
     return bytes([len(raw)]) + raw
 
 
-def announce_payload(nonce, period_ns, model_hash, modes, nq, nv, has_imu, watchdog, joints, wrench_frames):
-    """`joints`: (name, q_min, q_max, v_max, tau_max); `watchdog`: (repeat, hold, damp) periods."""
+def announce_payload(nonce, period_ns, model_hash, modes, nq, nv, imu, watchdog, joints, wrench_frames):
+    """`joints`: (name, q_min, q_max, v_max, tau_max); `watchdog`: (repeat, hold, damp) periods;
+    `imu`: None, or (base_estimated, the IMU frame's placement in the base link: x y z qx qy qz qw)."""
+    imu_byte = 0 if imu is None else (1 if imu[0] else 2)
     out = struct.pack(
-        "<QQ32sBBHHHHIII", nonce, period_ns, model_hash, modes, int(has_imu), nq, nv,
+        "<QQ32sBBHHHHIII", nonce, period_ns, model_hash, modes, imu_byte, nq, nv,
         len(joints), len(wrench_frames), *watchdog,
     )
     for name, *limits in joints:
         out += _name(name) + struct.pack("<4d", *limits)
     for frame in wrench_frames:
         out += _name(frame)
+    if imu is not None:
+        out += struct.pack("<7d", *imu[1])
     return out
 
 
@@ -159,6 +163,7 @@ def read_start(payload, nq):
 
 
 STATE_HEAD = struct.Struct("<QQQBBHIII")  # 40 bytes
+STATE_IMU = 2  # State flags bit 1: the state carries an IMU reading
 
 
 def state_payload(tick, t_ns, echo_delay_ns, rung, flags, missed, late, q, v, tau_measured, wrenches, imu=None):

@@ -111,8 +111,9 @@ class Safety:
         self.rung = rung
         self.in_rung = 0
 
-    def torque(self, q, v, out, damping):
-        """The joint torques of this servo step, clamped to the limits, split in two: `out`, the
+    def torque(self, q, v, out, damping, elapsed=0.0):
+        """The joint torques of this servo step, `elapsed` s into the period (at most one period:
+        a servoed joint tracks `q_ref + v_ref * elapsed`), clamped to the limits, split in two: `out`, the
         part to apply as a force, and `damping`, a viscous coefficient (N m s/rad) for the
         simulator to integrate implicitly, so that a stiff PD on a light link stays stable. A real
         robot applies `out[i] - damping[i] * v[i]`."""
@@ -122,7 +123,7 @@ class Safety:
                 t, c = 0.0, 0.0
             elif commanded:
                 tau, q_ref, v_ref, kp, kd = self.last[i]
-                t, c = tau + kp * (q_ref - q[i]) + kd * v_ref, kd
+                t, c = tau + kp * (q_ref + v_ref * elapsed - q[i]) + kd * v_ref, kd
             elif self.rung == HOLD:
                 t, c = self.hold_kp[i] * (self.hold_q[i] - q[i]), self.hold_kd[i]
             else:

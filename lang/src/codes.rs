@@ -541,6 +541,12 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/sot_run_log.md"),
     },
     Code {
+        code: "sot::run::no_base_estimate",
+        severity: Severity::Error,
+        summary: "robot reports neither its base nor an IMU to estimate it",
+        explanation: include_str!("codes/sot_run_no_base_estimate.md"),
+    },
+    Code {
         code: "sot::run::period_mismatch",
         severity: Severity::Error,
         summary: "backend and schedule periods differ",
@@ -825,7 +831,7 @@ pub const CODES: &[Code] = &[
     Code {
         code: "sot::udp::mode",
         severity: Severity::Error,
-        summary: "robot accepts no torque commands",
+        summary: "robot does not accept the command mode asked for",
         explanation: include_str!("codes/sot_udp_mode.md"),
     },
     Code {

@@ -7,6 +7,7 @@ mod scenario_support;
 
 use nalgebra::Vector3;
 use scenario_support::{compile, cycle_at, largest_torque_step, run_piece, Piece, Run};
+use sot_backend::Backend as _;
 use sot_control::controller::ControllerOptions;
 use sot_model::dynamics::{forward_kinematics_positions, frame_placement, Data};
 use sot_schedule::{Change, Generator};
@@ -412,4 +413,191 @@ fn the_run_loop_of_a_walk_allocates_nothing_per_cycle() {
         "cycles that allocated (time, allocations): {allocating:?}"
     );
     assert_eq!(summary.footprints.len(), 4);
+}
+
+/// How far the base estimated from the IMU and the legs may be from the simulator's base over
+/// the walk (m).
+const ESTIMATED_BASE_TOLERANCE: f64 = 0.01;
+
+/// How far the estimated orientation may be from the simulator's (rad): it is the IMU's, which
+/// the simulator computes from its own state.
+const ESTIMATED_ORIENTATION_TOLERANCE: f64 = 1e-6;
+
+/// The built-in simulator as a robot that reports its joints and an IMU on its base link, and
+/// no base: the base entries of its states are zeros. It keeps the simulator's true base of each
+/// period, in storage reserved before the run.
+struct ImuOnly {
+    sim: sot_sim::Simulator,
+    info: sot_backend::BackendInfo,
+    truth: Vec<[f64; 7]>,
+}
+
+impl sot_backend::Backend for ImuOnly {
+    fn info(&self) -> &sot_backend::BackendInfo {
+        &self.info
+    }
+    fn read_state(
+        &mut self,
+        state: &mut sot_backend::RobotState,
+    ) -> Result<(), sot_backend::BackendError> {
+        self.sim.read_state(state)?;
+        let mut base = [0.0; 7];
+        for (k, b) in base.iter_mut().enumerate() {
+            *b = state.q[k];
+            state.q[k] = 0.0;
+        }
+        for k in 0..6 {
+            state.v[k] = 0.0;
+        }
+        self.truth.push(base);
+        Ok(())
+    }
+    fn send_command(
+        &mut self,
+        command: &sot_backend::Command,
+    ) -> Result<(), sot_backend::BackendError> {
+        self.sim.send_command(command)
+    }
+    fn advance(&mut self) -> Result<(), sot_backend::BackendError> {
+        self.sim.advance()
+    }
+    fn faults(&self) -> &sot_backend::FaultCounts {
+        self.sim.faults()
+    }
+}
+
+impl sot_backend::FallWatch for ImuOnly {
+    fn first_fall(&self) -> Option<(f64, String)> {
+        self.sim.first_fall()
+    }
+}
+
+/// A robot that leaves its base to the controller walks as one that reports it: the controller's
+/// estimate (the IMU's orientation, leg odometry on the loaded feet) follows the simulator's base
+/// within `ESTIMATED_BASE_TOLERANCE` through every step, the footprints land, and the run loop
+/// with the estimator allocates nothing per cycle.
+#[test]
+fn a_walk_on_a_robot_that_reports_only_an_imu_is_estimated_and_lands_its_steps() {
+    let piece = compile("examples/walk.sot");
+    let mut session = piece.session(ControllerOptions::default());
+    let mut options = session.simulator_options();
+    options.imu = Some("imu".into());
+    let sim = session
+        .simulator_with(options)
+        .expect("the simulator builds");
+    let mut info = sim.info().clone();
+    assert!(
+        info.imu_mount.is_some(),
+        "the humanoid's IMU is on its base link"
+    );
+    info.base_estimated = false;
+    let cycles = (piece.schedule.horizon / piece.schedule.control_period).round() as usize;
+    let mut robot = ImuOnly {
+        sim,
+        info,
+        truth: Vec::with_capacity(cycles + 1),
+    };
+    let mut estimated: Vec<[f64; 7]> = Vec::with_capacity(cycles + 1);
+    let mut counts: Vec<(f64, usize)> = Vec::with_capacity(cycles + 1);
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let summary = session
+        .run(
+            &mut robot,
+            sot_control::run::RunOptions::default(),
+            None::<&mut std::io::Sink>,
+            &stop,
+            |sample| {
+                let mut base = [0.0; 7];
+                for (k, b) in base.iter_mut().enumerate() {
+                    *b = sample.state.q[k];
+                }
+                estimated.push(base);
+                counts.push((sample.t, alloc_counter::count()));
+            },
+        )
+        .expect("the run completes");
+    println!("{summary}");
+    assert!(!summary.fell, "the robot does not fall");
+    assert_eq!(estimated.len(), cycles, "every cycle observed");
+    let mut worst = (0.0f64, 0usize);
+    let mut worst_angle = 0.0f64;
+    for (k, (e, t)) in estimated.iter().zip(&robot.truth).enumerate() {
+        let d = ((e[0] - t[0]).powi(2) + (e[1] - t[1]).powi(2) + (e[2] - t[2]).powi(2)).sqrt();
+        if d > worst.0 {
+            worst = (d, k);
+        }
+        let rotation = |x: &[f64; 7]| {
+            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                x[6], x[3], x[4], x[5],
+            ))
+        };
+        worst_angle = worst_angle.max(rotation(e).angle_to(&rotation(t)));
+    }
+    println!(
+        "estimated base: within {:.2} mm of the simulator's (worst at {:.3} s), orientation within {:.2e} rad",
+        worst.0 * 1e3,
+        worst.1 as f64 * piece.schedule.control_period,
+        worst_angle
+    );
+    assert!(
+        worst.0 < ESTIMATED_BASE_TOLERANCE,
+        "the estimate is {} m from the base at cycle {}",
+        worst.0,
+        worst.1
+    );
+    assert!(
+        worst_angle < ESTIMATED_ORIENTATION_TOLERANCE,
+        "the orientation is the IMU's: {worst_angle} rad"
+    );
+    let landed = summary
+        .footprints
+        .iter()
+        .filter(|f| f.landed.is_some())
+        .count();
+    assert_eq!(landed, summary.footprints.len(), "every footprint lands");
+    let allocating: Vec<(f64, usize)> = counts
+        .windows(2)
+        .skip(1)
+        .filter(|w| w[1].1 != w[0].1)
+        .map(|w| (w[1].0, w[1].1 - w[0].1))
+        .collect();
+    assert!(
+        allocating.is_empty(),
+        "cycles that allocated (time, allocations): {allocating:?}"
+    );
+}
+
+/// A robot that reports no base and no IMU on its base link to estimate it from is refused
+/// before the first command, with the error that says what to send.
+#[test]
+fn a_robot_without_a_base_or_an_imu_on_it_is_refused() {
+    let piece = compile("examples/walk.sot");
+    let mut session = piece.session(ControllerOptions::default());
+    let sim = session.simulator().expect("the simulator builds");
+    let mut info = sim.info().clone();
+    info.base_estimated = false;
+    info.imu_mount = None;
+    let mut robot = ImuOnly {
+        sim,
+        info,
+        truth: Vec::new(),
+    };
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let error = session
+        .run(
+            &mut robot,
+            sot_control::run::RunOptions::default(),
+            None::<&mut std::io::Sink>,
+            &stop,
+            |_| {},
+        )
+        .expect_err("no base to run on");
+    assert!(
+        matches!(
+            error,
+            sot_control::session::SessionError::Run(sot_control::run::RunError::NoBaseEstimate)
+        ),
+        "{error}"
+    );
+    assert!(robot.truth.is_empty(), "no state was read");
 }

@@ -103,8 +103,11 @@ fn parse_backend(text: &str) -> Result<BackendKind, String> {
 pub enum Mode {
     /// Joint torques.
     Torque,
-    /// Joint position and velocity references, from integrating q̈ over one period.
+    /// Joint position and velocity references, from integrating q̈ over one period, with the
+    /// torques as feedforward and the gains of `--servo-bandwidth`.
     Position,
+    /// Position on the joints of `--servo-joints`, torques on the others.
+    Mixed,
 }
 
 /// The log files written besides `log.csv`.
@@ -140,6 +143,14 @@ pub struct Args {
     /// How the joints are commanded.
     #[arg(long, value_enum, default_value = "torque")]
     mode: Mode,
+    /// With `--mode position` or `mixed` on `udp://`: the servo's bandwidth per joint, in Hz
+    /// (kp = M_ii ω², kd = 2 M_ii ω). The built-in simulator's servo keeps its own gains.
+    #[arg(long, value_name = "HZ", default_value_t = sot_control::run::DEFAULT_SERVO_BANDWIDTH)]
+    servo_bandwidth: f64,
+    /// With `--mode mixed`: the servoed joints, comma-separated names where `*` matches any
+    /// text (`'*_arm_*,head_*'`); the other joints take torques.
+    #[arg(long, value_name = "JOINTS", value_delimiter = ',')]
+    servo_joints: Vec<String>,
     /// Also write `report.html`, the self-contained HTML report (as `sotc report OUT`).
     #[arg(long)]
     report: bool,
@@ -378,6 +389,7 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
     })?;
     let (model, _warnings) = Model::from_urdf_file(&urdf_path, schedule.robot.base)
         .map_err(|e| fail(1, Report::new(e)))?;
+    let servo = servo_request(args, &model)?;
     let trajectories = Trajectories::load(&schedule, dir).map_err(|e| fail(1, Report::new(e)))?;
     let mut session = Session::new(
         schedule,
@@ -393,19 +405,12 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
         BackendKind::Sim => Backend::Sim(Box::new(
             session.simulator().map_err(|e| fail(1, Report::new(e)))?,
         )),
-        BackendKind::Udp(_) if matches!(args.mode, Mode::Position) => {
-            return Err(fail(
-                2,
-                Report::msg(
-                    "`--mode position` is not available with `--backend udp://`: the UDP backend sends joint torques\n  help: drop `--mode position`",
-                ),
-            ));
-        }
         BackendKind::Udp(addr) => Backend::Udp(Box::new(connect(
             &session,
             addr,
             args.key_file.as_deref(),
             cycles,
+            command_mode(args.mode),
         )?)),
     };
 
@@ -431,11 +436,9 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
     let options = RunOptions {
         duration: args.duration,
         realtime: args.realtime,
-        mode: match args.mode {
-            Mode::Torque => CommandMode::Torque,
-            Mode::Position => CommandMode::PositionVelocity,
-        },
+        mode: command_mode(args.mode),
         stop_on_fall: true,
+        servo,
     };
     let mut progress = Progress::new(cycles);
     let mut completed = 0;
@@ -522,6 +525,88 @@ pub fn execute(args: &Args, stop: &AtomicBool) -> Result<RunSummary, Failure> {
     Ok(summary)
 }
 
+/// The backend's command mode of `--mode`.
+fn command_mode(mode: Mode) -> CommandMode {
+    match mode {
+        Mode::Torque => CommandMode::Torque,
+        Mode::Position => CommandMode::PositionVelocity,
+        Mode::Mixed => CommandMode::Mixed,
+    }
+}
+
+/// Whether `name` matches `pattern`, where `*` matches any text.
+fn glob_matches(pattern: &str, name: &str) -> bool {
+    let mut parts = pattern.split('*');
+    let first = parts.next().unwrap_or("");
+    let Some(mut rest) = name.strip_prefix(first) else {
+        return false;
+    };
+    let parts: Vec<&str> = parts.collect();
+    let Some((last, middle)) = parts.split_last() else {
+        return rest.is_empty();
+    };
+    for part in middle {
+        match rest.find(part) {
+            Some(at) => rest = &rest[at + part.len()..],
+            None => return false,
+        }
+    }
+    rest.len() >= last.len() && rest.ends_with(last)
+}
+
+/// The servo of `--servo-bandwidth` and `--servo-joints`, checked against the robot's joints.
+fn servo_request(args: &Args, model: &Model) -> Result<sot_control::run::ServoRequest, Failure> {
+    let usage = |message: String| fail(2, Report::msg(message));
+    if !(args.servo_bandwidth.is_finite() && args.servo_bandwidth > 0.0) {
+        return Err(usage(format!(
+            "`--servo-bandwidth {}` is not a bandwidth\n  help: give a frequency in Hz above 0, e.g. `--servo-bandwidth 10`",
+            args.servo_bandwidth
+        )));
+    }
+    let actuated: Vec<&str> = model
+        .joints
+        .iter()
+        .filter(|j| j.nv == 1)
+        .map(|j| j.name.as_str())
+        .collect();
+    let mut joints = Vec::new();
+    for pattern in &args.servo_joints {
+        let pattern = pattern.trim();
+        let matched: Vec<&str> = actuated
+            .iter()
+            .copied()
+            .filter(|name| glob_matches(pattern, name))
+            .collect();
+        if matched.is_empty() {
+            let hint = sot_suggest::did_you_mean(pattern, actuated.iter().copied())
+                .map(|near| format!("did you mean `{near}`? "))
+                .unwrap_or_default();
+            return Err(usage(format!(
+                "`--servo-joints {pattern}` matches none of the robot's {} actuated joints\n  help: {hint}give joint names of the URDF, with `*` for any text (`sotc model info URDF` lists them)",
+                actuated.len()
+            )));
+        }
+        for name in matched {
+            if !joints.iter().any(|j| j == name) {
+                joints.push(name.to_string());
+            }
+        }
+    }
+    match args.mode {
+        Mode::Mixed if joints.is_empty() => Err(usage(
+            "`--mode mixed` needs `--servo-joints`: which joints are servoed\n  help: e.g. `--servo-joints '*_arm_*'` (the others take torques)".to_string(),
+        )),
+        Mode::Torque | Mode::Position if !joints.is_empty() => Err(usage(format!(
+            "`--servo-joints` chooses joints for `--mode mixed`, and the mode is `{}`\n  help: add `--mode mixed`, or drop `--servo-joints`",
+            if matches!(args.mode, Mode::Torque) { "torque" } else { "position" }
+        ))),
+        _ => Ok(sot_control::run::ServoRequest {
+            bandwidth: args.servo_bandwidth,
+            joints,
+        }),
+    }
+}
+
 /// The backend of a run, owned by `execute`.
 enum Backend {
     Sim(Box<sot_sim::Simulator>),
@@ -535,8 +620,10 @@ fn connect(
     addr: SocketAddr,
     key_file: Option<&Path>,
     cycles: u64,
+    mode: CommandMode,
 ) -> Result<sot_udp::UdpBackend, Failure> {
     let mut options = sot_udp::UdpOptions::new(addr, cycles as usize);
+    options.mode = mode;
     match key_file {
         Some(path) => {
             let text = std::fs::read_to_string(path).map_err(|e| {
@@ -598,11 +685,26 @@ mod tests {
             duration: Some(0.1),
             realtime: false,
             mode: Mode::Torque,
+            servo_bandwidth: sot_control::run::DEFAULT_SERVO_BANDWIDTH,
+            servo_joints: Vec::new(),
             report: false,
             log: LogFormat::Csv,
             check: false,
             min_zmp_margin: None,
         }
+    }
+
+    #[test]
+    fn a_servo_joint_pattern_matches_with_stars() {
+        assert!(glob_matches("l_elbow", "l_elbow"));
+        assert!(!glob_matches("l_elbow", "l_elbow_x"));
+        assert!(glob_matches("*_arm_*", "l_arm_shoulder"));
+        assert!(glob_matches("head_*", "head_pan"));
+        assert!(!glob_matches("head_*", "l_head_pan"));
+        assert!(glob_matches("*", "anything"));
+        assert!(glob_matches("l_*_pitch", "l_hip_pitch"));
+        assert!(!glob_matches("l_*_pitch", "l_hip_roll"));
+        assert!(!glob_matches("a*a", "a"));
     }
 
     #[test]

@@ -330,59 +330,133 @@ const ICUB_MOVES: &[&str] = &[
 /// Commanded periods of a whole example that may come late on a loaded machine (1 %).
 const LATE_SHARE_ALLOWED: f64 = 0.01;
 
+/// Performs `piece` whole on MuJoCo behind the bridge (with the bridge's `feet` options and
+/// `sotc run`'s `extra` options) and judges it from the plant's side: a clean stop, no fall,
+/// every period commanded, the base within 12 cm of its start, MuJoCo's ZMP inside the soles.
+/// Returns the plant's summary, the smallest ZMP margin (m) and the directory of the logs.
+fn perform_in_mujoco(
+    piece: &str,
+    urdf: &str,
+    feet: &[&str],
+    extra: &[&str],
+) -> (serde_json::Value, f64, PathBuf) {
+    let mode = extra
+        .iter()
+        .position(|a| *a == "--mode")
+        .map_or("torque", |k| extra[k + 1]);
+    perform_in_mujoco_with(piece, urdf, feet, extra, mode)
+}
+
+/// [`perform_in_mujoco`] in the scratch directory `example-{piece}-{tag}`, with the bridge's
+/// options `bridge_options` (its sole boxes and any other).
+fn perform_in_mujoco_with(
+    piece: &str,
+    urdf: &str,
+    bridge_options: &[&str],
+    extra: &[&str],
+    tag: &str,
+) -> (serde_json::Value, f64, PathBuf) {
+    let name = Path::new(piece)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .expect("a piece name");
+    let mode = extra
+        .iter()
+        .position(|a| *a == "--mode")
+        .map_or("torque", |k| extra[k + 1]);
+    let dir = scratch(&format!("example-{name}-{tag}"));
+    let bridge = Bridge::start_robot(&dir, urdf, bridge_options);
+    let out = dir.join("run");
+    let status = sotc(piece, bridge.port, &out, extra)
+        .stdout(Stdio::null())
+        .status()
+        .expect("sotc runs");
+    let (plant, output) = bridge.finish();
+    assert!(status.success(), "{piece}: sotc failed; bridge:\n{output}");
+    assert_eq!(plant["reason"], "clean_stop", "{piece}: {plant:#}");
+    assert_eq!(plant["fell"], false, "{piece}: {plant:#}");
+    assert_eq!(plant["mode"], mode, "{piece}: {plant:#}");
+    let rows = plant_rows(&dir);
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("summary.json")).expect("the run's summary"),
+    )
+    .expect("JSON");
+    let cycles = summary["cycles"].as_u64().expect("cycles") as f64;
+    assert!(
+        rows.len() as f64 >= cycles * (1.0 - LATE_SHARE_ALLOWED),
+        "{piece}: {} commanded periods of {cycles}",
+        rows.len()
+    );
+    let start = rows[0].0;
+    let lowest = rows.iter().map(|r| r.0).fold(f64::INFINITY, f64::min);
+    let worst = rows
+        .iter()
+        .map(|r| r.1)
+        .filter(|m| m.is_finite())
+        .fold(f64::INFINITY, f64::min);
+    println!(
+        "{piece} in MuJoCo ({mode} mode): {} periods, base {:.1} mm below its start at most, ZMP \
+         margin {:.1} mm (MuJoCo's contact forces, the soles' boxes)",
+        rows.len(),
+        (start - lowest) * 1e3,
+        worst * 1e3
+    );
+    assert!(
+        start - lowest < 0.12,
+        "{piece}: the base sinks from {start} to {lowest} m in MuJoCo"
+    );
+    assert!(
+        worst > 0.0,
+        "{piece}: MuJoCo's ZMP leaves the soles: {worst} m"
+    );
+    assert_eq!(summary["fell"], false, "{piece}");
+    (plant, worst, dir)
+}
+
 #[test]
 fn every_example_is_performed_whole_in_mujoco_without_a_fall() {
     for (piece, urdf, feet) in EXAMPLES_IN_MUJOCO {
-        let name = Path::new(piece)
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .expect("a piece name");
-        let dir = scratch(&format!("example-{name}"));
-        let bridge = Bridge::start_robot(&dir, urdf, feet);
-        let out = dir.join("run");
-        let status = sotc(piece, bridge.port, &out, &[])
-            .stdout(Stdio::null())
-            .status()
-            .expect("sotc runs");
-        let (plant, output) = bridge.finish();
-        assert!(status.success(), "{piece}: sotc failed; bridge:\n{output}");
-        assert_eq!(plant["reason"], "clean_stop", "{piece}: {plant:#}");
-        assert_eq!(plant["fell"], false, "{piece}: {plant:#}");
-        let rows = plant_rows(&dir);
-        let summary: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(out.join("summary.json")).expect("the run's summary"),
-        )
-        .expect("JSON");
-        let cycles = summary["cycles"].as_u64().expect("cycles") as f64;
-        assert!(
-            rows.len() as f64 >= cycles * (1.0 - LATE_SHARE_ALLOWED),
-            "{piece}: {} commanded periods of {cycles}",
-            rows.len()
-        );
-        let start = rows[0].0;
-        let lowest = rows.iter().map(|r| r.0).fold(f64::INFINITY, f64::min);
-        let worst = rows
-            .iter()
-            .map(|r| r.1)
-            .filter(|m| m.is_finite())
-            .fold(f64::INFINITY, f64::min);
-        println!(
-            "{piece} in MuJoCo: {} periods, base {:.1} mm below its start at most, ZMP margin \
-             {:.1} mm (MuJoCo's contact forces, the soles' boxes)",
-            rows.len(),
-            (start - lowest) * 1e3,
-            worst * 1e3
-        );
-        assert!(
-            start - lowest < 0.12,
-            "{piece}: the base sinks from {start} to {lowest} m in MuJoCo"
-        );
-        assert!(
-            worst > 0.0,
-            "{piece}: MuJoCo's ZMP leaves the soles: {worst} m"
-        );
-        assert_eq!(summary["fell"], false, "{piece}");
+        let (plant, _, _) = perform_in_mujoco(piece, urdf, feet, &[]);
+        assert_eq!(plant["servoed_joints"], serde_json::json!([]), "{piece}");
     }
+}
+
+/// The joints `--mode mixed` servoes in the test below: the arms, the grippers and the neck.
+const MIXED_SERVOED: &str = "*_shoulder_*,*_elbow,*_wrist_*,*_gripper,neck_*";
+
+#[test]
+fn the_walk_in_position_mode_and_the_yoga_in_mixed_mode_are_performed_in_mujoco() {
+    let humanoid = "models/humanoid30/humanoid30.urdf";
+    // Position mode: every joint servoed on the references integrated from q̈, with the
+    // controller's torques as feedforward.
+    let (plant, _, _) =
+        perform_in_mujoco("examples/walk.sot", humanoid, &[], &["--mode", "position"]);
+    assert_eq!(
+        plant["servoed_joints"].as_array().expect("a list").len(),
+        30,
+        "{plant:#}"
+    );
+    // Mixed: the upper body servoed, the legs and the chest in torque.
+    let (plant, _, _) = perform_in_mujoco(
+        "examples/yoga.sot",
+        humanoid,
+        &[],
+        &["--mode", "mixed", "--servo-joints", MIXED_SERVOED],
+    );
+    let servoed: Vec<&str> = plant["servoed_joints"]
+        .as_array()
+        .expect("a list")
+        .iter()
+        .map(|j| j.as_str().expect("a name"))
+        .collect();
+    assert_eq!(servoed.len(), 16, "{servoed:?}");
+    assert!(
+        servoed.iter().all(|j| !j.contains("hip")
+            && !j.contains("knee")
+            && !j.contains("ankle")
+            && !j.starts_with("chest")),
+        "{servoed:?}"
+    );
 }
 
 #[test]
@@ -604,5 +678,68 @@ fn datagrams_from_a_stranger_are_counted_by_the_robot_and_never_applied() {
     assert_eq!(
         foreign, sent,
         "every stranger's datagram is counted: {plant:#}"
+    );
+}
+
+/// How far the controller's base estimate may be from MuJoCo's base over the walk (m). MuJoCo's
+/// soft contact lets the soles creep and sink by millimetres, which leg odometry cannot see.
+const MUJOCO_ESTIMATE_TOLERANCE: f64 = 0.02;
+
+/// Per tick, the base position in a CSV log with columns `prefix` + `x`, `y`, `z` and the tick in
+/// `tick` (or the time `t` over the period).
+fn base_positions(path: &Path, prefix: &str) -> std::collections::BTreeMap<u64, [f64; 3]> {
+    let text = std::fs::read_to_string(path).expect("a log");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name);
+    let axes = ["x", "y", "z"].map(|a| col(&format!("{prefix}{a}")).expect("a base column"));
+    let tick = col("tick");
+    let t = col("t").expect("a time column");
+    lines
+        .map(|line| {
+            let f: Vec<&str> = line.split(',').collect();
+            let k = match tick {
+                Some(c) => f[c].parse().expect("a tick"),
+                None => (f[t].parse::<f64>().expect("a time") / PERIOD).round() as u64,
+            };
+            (k, axes.map(|c| f[c].parse().expect("a number")))
+        })
+        .collect()
+}
+
+#[test]
+fn a_walk_on_mujoco_reporting_only_an_imu_is_estimated_and_performed() {
+    let (plant, _, dir) = perform_in_mujoco_with(
+        "examples/walk.sot",
+        "models/humanoid30/humanoid30.urdf",
+        &["--imu-only"],
+        &[],
+        "imu",
+    );
+    assert_eq!(plant["base_reported"], false, "{plant:#}");
+    // The controller's estimate for the state of tick k, against MuJoCo's base at tick k (the
+    // plant's row of tick k holds the state after k periods).
+    let estimate = base_positions(&dir.join("run").join("log.csv"), "q:base_");
+    let truth = base_positions(&dir.join("plant.csv"), "base_");
+    let mut worst = [0.0f64; 3];
+    let mut compared = 0;
+    for (k, e) in &estimate {
+        if let Some(t) = truth.get(k) {
+            for a in 0..3 {
+                worst[a] = worst[a].max((e[a] - t[a]).abs());
+            }
+            compared += 1;
+        }
+    }
+    println!(
+        "the base estimated from the IMU and the legs, against MuJoCo's: within {:.1}, {:.1}, {:.1} mm (x, y, z) over {compared} periods",
+        worst[0] * 1e3,
+        worst[1] * 1e3,
+        worst[2] * 1e3
+    );
+    assert!(compared > 2500, "{compared} periods compared");
+    assert!(
+        worst.iter().all(|w| *w < MUJOCO_ESTIMATE_TOLERANCE),
+        "the estimate strays from MuJoCo's base by {worst:?} m"
     );
 }

@@ -34,6 +34,20 @@ pub struct BackendInfo {
     pub wrench_frames: Vec<String>,
     /// Name of the IMU frame, when the backend reports an IMU.
     pub imu_frame: Option<String>,
+    /// The IMU frame's placement in the base link, when the backend reports an IMU.
+    pub imu_mount: Option<ImuMount>,
+    /// Whether the base entries of [`RobotState::q`] and [`RobotState::v`] are the backend's
+    /// estimate. When false, the backend reports an IMU and the controller estimates the base.
+    pub base_estimated: bool,
+}
+
+/// Where the IMU is mounted on the base link.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImuMount {
+    /// The IMU frame's position in the base link (m).
+    pub position: Vector3<f64>,
+    /// The IMU frame's orientation in the base link, `R_BI`.
+    pub rotation: UnitQuaternion<f64>,
 }
 
 impl BackendInfo {
@@ -106,6 +120,20 @@ pub enum CommandMode {
     /// The backend's joint servo tracks `q_ref` and `v_ref`; `tau` is added as feedforward.
     /// This is how position-controlled robots (HRP-2 is one) are driven.
     PositionVelocity,
+    /// Per joint: a joint with a non-zero gain in [`Command::kp`] or [`Command::kd`] is servoed
+    /// as in [`CommandMode::PositionVelocity`], the others take `tau` alone.
+    Mixed,
+}
+
+impl CommandMode {
+    /// Whether joint `k` of `command` is servoed on its references.
+    pub fn servoed(command: &Command, k: usize) -> bool {
+        match command.mode {
+            CommandMode::Torque => false,
+            CommandMode::PositionVelocity => true,
+            CommandMode::Mixed => command.kp[k] > 0.0 || command.kd[k] > 0.0,
+        }
+    }
 }
 
 /// A command for one period. Vectors have one entry per actuated joint, in the order of
@@ -122,6 +150,13 @@ pub struct Command {
     pub q_ref: DVector<f64>,
     /// Joint velocity references, (n_actuated).
     pub v_ref: DVector<f64>,
+    /// Servo stiffness the controller asks for, N·m/rad, (n_actuated): 0 in torque mode. A
+    /// robot applies `tau + kp (q_ref − q) + kd (v_ref − v)`. A backend whose servo has gains of
+    /// its own (the built-in simulator's `servo` option, a plant property like a motor board's)
+    /// uses those, and reads these only for which joints are servoed in [`CommandMode::Mixed`].
+    pub kp: DVector<f64>,
+    /// Servo damping the controller asks for, N·m·s/rad, (n_actuated).
+    pub kd: DVector<f64>,
 }
 
 impl Command {
@@ -134,6 +169,8 @@ impl Command {
             tau: DVector::zeros(n),
             q_ref: DVector::zeros(n),
             v_ref: DVector::zeros(n),
+            kp: DVector::zeros(n),
+            kd: DVector::zeros(n),
         }
     }
 }

@@ -47,6 +47,8 @@ impl ControllerSide {
             nq: 0,
             nv: 0,
             has_imu: false,
+            base_estimated: true,
+            imu_placement: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
             watchdog: crate::message::Watchdog {
                 repeat: 0,
                 hold: 0,

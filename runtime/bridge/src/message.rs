@@ -101,6 +101,13 @@ pub struct Announce {
     pub nv: u16,
     /// Whether `State` carries an IMU reading.
     pub has_imu: bool,
+    /// Whether the base entries of `State` are the robot's estimate of its base. A robot with an
+    /// IMU may leave the base to the controller (this is false, and it sends zeros there): the
+    /// controller then estimates it from the IMU and the legs' kinematics.
+    pub base_estimated: bool,
+    /// With an IMU: the IMU frame's placement in the base link, position then quaternion
+    /// x y z w.
+    pub imu_placement: [f64; 7],
     /// The watchdog's rungs.
     pub watchdog: Watchdog,
     /// The actuated joints in the order of every per-joint vector.
@@ -116,7 +123,11 @@ impl Announce {
         w.u64(self.period_ns);
         w.put(&self.model_hash);
         w.u8(self.modes);
-        w.u8(u8::from(self.has_imu));
+        w.u8(match (self.has_imu, self.base_estimated) {
+            (false, _) => 0,
+            (true, true) => 1,
+            (true, false) => 2,
+        });
         w.u16(self.nq);
         w.u16(self.nv);
         w.u16(self.joints.len() as u16);
@@ -131,6 +142,9 @@ impl Announce {
         for frame in &self.wrench_frames {
             w.name(frame);
         }
+        if self.has_imu {
+            w.f64s(&self.imu_placement);
+        }
     }
 
     /// Decodes the payload.
@@ -141,9 +155,10 @@ impl Announce {
         let period_ns = r.u64().ok_or(bad)?;
         let model_hash = r.array::<32>().ok_or(bad)?;
         let modes = r.u8().ok_or(bad)?;
-        let has_imu = match r.u8().ok_or(bad)? {
-            0 => false,
-            1 => true,
+        let (has_imu, base_estimated) = match r.u8().ok_or(bad)? {
+            0 => (false, true),
+            1 => (true, true),
+            2 => (true, false),
             _ => return Err(bad),
         };
         let nq = r.u16().ok_or(bad)?;
@@ -180,6 +195,14 @@ impl Announce {
         for _ in 0..nw {
             wrench_frames.push(r.name().ok_or(bad)?.to_string());
         }
+        let mut imu_placement = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+        if has_imu {
+            r.f64s(&mut imu_placement).ok_or(bad)?;
+            let norm = imu_placement[3..].iter().map(|x| x * x).sum::<f64>().sqrt();
+            if !imu_placement.iter().all(|x| x.is_finite()) || (norm - 1.0).abs() > 1e-6 {
+                return Err(bad);
+            }
+        }
         end(&r)?;
         if period_ns == 0 || modes == 0 || modes & !7 != 0 || (nv as usize) < nj {
             return Err(bad);
@@ -192,6 +215,8 @@ impl Announce {
             nq,
             nv,
             has_imu,
+            base_estimated,
+            imu_placement,
             watchdog,
             joints,
             wrench_frames,

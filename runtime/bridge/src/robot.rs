@@ -143,7 +143,8 @@ impl RobotSide {
                 return Received::Refused;
             }
             (Phase::Running, Kind::Command) => match self.command.read_into(payload) {
-                Ok(()) if self.announce.modes & self.command.mode as u8 != 0 => {
+                // Every command has the mode the session's `Start` chose.
+                Ok(()) if self.start.as_ref().map(|s| s.mode) == Some(self.command.mode) => {
                     self.command_arrival_ns = now_ns;
                     let taken = self.safety.offer(&self.command, tick);
                     return Received::Command { taken };
@@ -251,11 +252,12 @@ impl RobotSide {
     }
 
     /// The joint torques of the current rung for the measured joint positions and velocities
-    /// (the last n_joints entries of q and v), written to `tau` (n_joints).
-    pub fn torque(&mut self, q: &[f64], v: &[f64], tau: &mut [f64]) {
+    /// (the last n_joints entries of q and v), `elapsed` s into the period, written to `tau`
+    /// (n_joints). See [`crate::Safety::torque`].
+    pub fn torque(&mut self, q: &[f64], v: &[f64], elapsed: f64, tau: &mut [f64]) {
         let n = self.announce.joints.len();
         self.safety
-            .torque(joint_slice(q, n), joint_slice(v, n), tau);
+            .torque(joint_slice(q, n), joint_slice(v, n), elapsed, tau);
     }
 }
 

@@ -314,14 +314,17 @@ impl Safety {
     }
 
     /// The joint torques of the current rung at the measured joint positions `q` and velocities
-    /// `v`, clamped into the limits, written to `tau` (all n_joints).
-    pub fn torque(&mut self, q: &[f64], v: &[f64], tau: &mut [f64]) {
+    /// `v`, clamped into the limits, written to `tau` (all n_joints). `elapsed` is the time since
+    /// the start of the period (s, at most one period): a servoed joint tracks the position
+    /// reference advanced at its velocity reference, `q_ref + v_ref · elapsed`.
+    pub fn torque(&mut self, q: &[f64], v: &[f64], elapsed: f64, tau: &mut [f64]) {
         for (i, limit) in self.limits.iter().enumerate() {
             let mut t = match self.rung {
                 Rung::Idle | Rung::Disabled => 0.0,
                 Rung::Active | Rung::Repeat => {
                     let c = &self.last;
-                    c.tau[i] + c.kp[i] * (c.q_ref[i] - q[i]) + c.kd[i] * (c.v_ref[i] - v[i])
+                    let q_ref = c.q_ref[i] + c.v_ref[i] * elapsed;
+                    c.tau[i] + c.kp[i] * (q_ref - q[i]) + c.kd[i] * (c.v_ref[i] - v[i])
                 }
                 Rung::Hold => {
                     self.gains.hold_kp[i] * (self.hold_q[i] - q[i]) - self.gains.hold_kd[i] * v[i]

@@ -41,7 +41,7 @@ fn torque_command(tick: u64, tau: [f64; 2]) -> Command {
 
 fn torque(safety: &mut Safety, q: [f64; 2], v: [f64; 2]) -> [f64; 2] {
     let mut tau = [0.0; 2];
-    safety.torque(&q, &v, &mut tau);
+    safety.torque(&q, &v, 0.0, &mut tau);
     tau
 }
 
@@ -67,6 +67,11 @@ fn a_fresh_command_is_applied_as_its_law_says() {
     let tau = torque(&mut s, [0.0, 0.4], [0.0, 0.0]);
     assert_eq!(tau[0], 1.0);
     assert!((tau[1] - (-1.0 + 20.0 * 0.1 + 2.0 * 0.1)).abs() < 1e-12);
+    // Within the period, the position reference moves at the velocity reference.
+    let mut later = [0.0; 2];
+    s.torque(&[0.0, 0.4], &[0.0, 0.0], 0.004, &mut later);
+    assert_eq!(later[0], 1.0);
+    assert!((later[1] - (-1.0 + 20.0 * (0.1 + 0.1 * 0.004) + 2.0 * 0.1)).abs() < 1e-12);
 }
 
 #[test]

@@ -20,6 +20,8 @@ fn announce() -> Announce {
         nq: 9,
         nv: 8,
         has_imu: true,
+        base_estimated: false,
+        imu_placement: [0.1, 0.0, 0.05, 0.0, 0.0, 0.0, 1.0],
         watchdog: Watchdog {
             repeat: 2,
             hold: 3,
@@ -62,6 +64,8 @@ fn running(key: Key) -> (RobotSide, ControllerSide) {
         .expect("announce taken");
     assert_eq!(got.joints[1].name, "r_knee");
     assert_eq!(got.wrench_frames, vec!["l_sole", "r_sole"]);
+    assert!(got.has_imu && !got.base_estimated, "{got:?}");
+    assert_eq!(got.imu_placement, announce().imu_placement);
     let start = Start {
         mode: Mode::Torque,
         q_start: vec![0.0, 0.0, 0.6, 0.0, 0.0, 0.0, 1.0, 0.3, 0.3],
@@ -104,7 +108,7 @@ fn a_state_and_its_command_go_round_with_the_round_trip_time() {
     );
     assert_eq!(robot.settle(), None);
     let mut tau = [0.0; 2];
-    robot.torque(&robot.state.q.clone(), &[0.0; 8], &mut tau);
+    robot.torque(&robot.state.q.clone(), &[0.0; 8], 0.0, &mut tau);
     assert_eq!(tau, [4.0, -4.0]);
     robot.next_period();
     let n = robot.seal_state(2_250, &mut a).unwrap();
@@ -247,4 +251,30 @@ fn hmac_sha256_matches_rfc_4231_test_case_2() {
     let mut mac = <Hmac<Sha256> as Mac>::new_from_slice(b"Jefe").unwrap();
     mac.update(&out[..HEADER_LEN]);
     assert_eq!(&out[HEADER_LEN..n], mac.finalize().into_bytes().as_slice());
+}
+
+#[test]
+fn an_announce_with_an_unknown_imu_kind_or_a_non_unit_imu_quaternion_is_malformed() {
+    let mut bytes = [0u8; 2048];
+    let mut w = sot_bridge::wire::Writer::new(&mut bytes);
+    announce().write(&mut w);
+    let good = w.written().to_vec();
+    assert_eq!(
+        Announce::read(&good).map(|a| a.imu_placement),
+        Ok(announce().imu_placement)
+    );
+    // The IMU byte follows the nonce, the period, the hash and the modes.
+    let mut kind = good.clone();
+    kind[8 + 8 + 32 + 1] = 3;
+    assert_eq!(Announce::read(&kind), Err(Reject::Malformed));
+    // The placement's quaternion w, the last f64, scaled off the unit sphere.
+    let mut quaternion = good.clone();
+    let w_at = quaternion.len() - 8;
+    quaternion[w_at..].copy_from_slice(&2.0f64.to_le_bytes());
+    assert_eq!(Announce::read(&quaternion), Err(Reject::Malformed));
+    // Without its placement, the announce is truncated: malformed.
+    assert_eq!(
+        Announce::read(&good[..good.len() - 8]),
+        Err(Reject::Malformed)
+    );
 }

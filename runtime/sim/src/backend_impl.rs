@@ -29,6 +29,8 @@ impl Simulator {
                 self.pipeline.applied.tau.copy_from(&slot.1.tau);
                 self.pipeline.applied.q_ref.copy_from(&slot.1.q_ref);
                 self.pipeline.applied.v_ref.copy_from(&slot.1.v_ref);
+                self.pipeline.applied.kp.copy_from(&slot.1.kp);
+                self.pipeline.applied.kd.copy_from(&slot.1.kd);
                 slot.0 = None;
             }
             _ if self.tick >= self.options.latency_periods as u64 => {
@@ -160,6 +162,8 @@ impl Backend for Simulator {
             ("tau", &command.tau),
             ("q_ref", &command.q_ref),
             ("v_ref", &command.v_ref),
+            ("kp", &command.kp),
+            ("kd", &command.kd),
         ] {
             if x.len() != n {
                 return Err(BackendError::CommandSize {
@@ -171,7 +175,9 @@ impl Backend for Simulator {
         }
         let finite = command.tau.iter().all(|x| x.is_finite())
             && command.q_ref.iter().all(|x| x.is_finite())
-            && command.v_ref.iter().all(|x| x.is_finite());
+            && command.v_ref.iter().all(|x| x.is_finite())
+            && command.kp.iter().all(|x| x.is_finite())
+            && command.kd.iter().all(|x| x.is_finite());
         if !finite {
             self.faults.record(FaultKind::CommandRejected);
             return Ok(());
@@ -191,6 +197,8 @@ impl Backend for Simulator {
         slot.1.tau.copy_from(&command.tau);
         slot.1.q_ref.copy_from(&command.q_ref);
         slot.1.v_ref.copy_from(&command.v_ref);
+        slot.1.kp.copy_from(&command.kp);
+        slot.1.kd.copy_from(&command.kd);
         Ok(())
     }
 

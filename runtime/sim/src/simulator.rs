@@ -282,6 +282,14 @@ impl Simulator {
             period: options.period,
             wrench_frames: options.force_sensors.clone(),
             imu_frame: options.imu.clone(),
+            // The IMU's placement on the base link, when it is on the base link.
+            imu_mount: imu
+                .filter(|i| i.body != 0 && model_base_body(&robot) == Some(i.body))
+                .map(|i| sot_backend::ImuMount {
+                    position: i.X_BF.translation.vector,
+                    rotation: i.X_BF.rotation,
+                }),
+            base_estimated: true,
         };
         let command = Command::new(&info);
         let latency = options.latency_periods;
@@ -513,4 +521,13 @@ impl Simulator {
         let f = self.feet[foot];
         (self.robot.body_pose(f.body) * f.X_BF).translation.vector
     }
+}
+
+/// The body of the free-flyer base (the child of its joint), if the model has one.
+fn model_base_body(robot: &Robot) -> Option<usize> {
+    robot
+        .model()
+        .joints
+        .iter()
+        .position(|j| j.nq == 7 && j.nv == 6)
 }

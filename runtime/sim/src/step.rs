@@ -83,17 +83,22 @@ impl Simulator {
         ws.force.copy_from(self.robot.nle(&self.q, &self.v));
         ws.force.neg_mut();
         let command = &self.pipeline.applied;
+        let period = self.options.period;
+        let into_period = (self.t + h - self.tick as f64 * period).clamp(0.0, period);
         let m = self.robot.mass_matrix_after_nle();
         for (k, &iv) in self.info.actuated_v_index.iter().enumerate() {
             let p = &self.props[k];
             let mut tau = command.tau[k] - p.damping * self.v[iv];
             let mut diagonal = p.armature + h * p.damping;
-            if command.mode == CommandMode::PositionVelocity {
-                // τ = kp (q_ref − q − h v⁺) + kd (v_ref − v⁺): the implicit servo.
+            if CommandMode::servoed(command, k) {
+                // The simulator's own servo gains (a plant property), on the joints the command
+                // servoes. The position reference moves at the velocity reference through the
+                // period (docs/bridge.md, Command); at the step's end it is q_ref + v_ref t⁺:
+                // τ = kp (q_ref + v_ref t⁺ − q − h v⁺) + kd (v_ref − v⁺), the implicit servo.
                 let g = &self.gains[k];
                 let iq = self.act_q[k];
-                tau += g.kp * (command.q_ref[k] - self.q[iq])
-                    + g.kd * (command.v_ref[k] - self.v[iv])
+                let q_ref = command.q_ref[k] + command.v_ref[k] * into_period;
+                tau += g.kp * (q_ref - self.q[iq]) + g.kd * (command.v_ref[k] - self.v[iv])
                     - h * g.kp * self.v[iv];
                 diagonal += h * (g.kd + h * g.kp);
             }

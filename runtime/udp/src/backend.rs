@@ -10,7 +10,7 @@ use sot_backend::{
     Backend, BackendError, BackendInfo, Command, CommandMode, FaultCounts, FaultKind, RobotState,
 };
 use sot_bridge::envelope::MAX_DATAGRAM;
-use sot_bridge::message::{Mode, Start, MODE_TORQUE};
+use sot_bridge::message::{Mode, Start};
 use sot_bridge::{ControllerSide, Incoming, Key, Reason, Rung};
 use sot_model::model::Model;
 
@@ -30,6 +30,8 @@ pub struct UdpOptions {
     pub state_timeout: Duration,
     /// The expected number of cycles: the capacity of the round-trip samples, allocated once.
     pub cycles: usize,
+    /// The command mode of the session, sent in `Start`: every command must have it.
+    pub mode: CommandMode,
 }
 
 impl UdpOptions {
@@ -41,6 +43,7 @@ impl UdpOptions {
             handshake_timeout: Duration::from_secs(5),
             state_timeout: Duration::from_secs(1),
             cycles,
+            mode: CommandMode::Torque,
         }
     }
 }
@@ -69,6 +72,8 @@ pub struct UdpBackend {
     report: LinkReport,
     fall: Option<(f64, String)>,
     stop_sent: bool,
+    /// The session's command mode.
+    mode: Mode,
 }
 
 /// The most fallback events kept (the report counts them all in `commands_missed`).
@@ -143,7 +148,8 @@ impl UdpBackend {
             }
         }
         let announce = side.announce().expect("announce taken").clone();
-        let mismatch = check_announce(model, model_hash, period, &announce);
+        let mode = wire_mode(options.mode);
+        let mismatch = check_announce(model, model_hash, period, &announce, mode);
         if let Err(error) = mismatch {
             let n = side
                 .refuse(Reason::Mismatch, now(epoch), &mut tx)
@@ -172,7 +178,7 @@ impl UdpBackend {
         }
         q_robot.extend(joint_q.iter().map(|&iq| q_start[iq]));
         let start = Start {
-            mode: Mode::Torque,
+            mode,
             q_start: q_robot,
         };
         let n = side
@@ -190,6 +196,16 @@ impl UdpBackend {
             period,
             wrench_frames: announce.wrench_frames.clone(),
             imu_frame: announce.has_imu.then(|| "imu".to_string()),
+            imu_mount: announce.has_imu.then(|| {
+                let p = &announce.imu_placement;
+                sot_backend::ImuMount {
+                    position: nalgebra::Vector3::new(p[0], p[1], p[2]),
+                    rotation: nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                        p[6], p[3], p[4], p[5],
+                    )),
+                }
+            }),
+            base_estimated: announce.base_estimated || base.is_none(),
         };
         Ok(UdpBackend {
             socket,
@@ -211,6 +227,7 @@ impl UdpBackend {
             report: LinkReport::default(),
             fall: None,
             stop_sent: false,
+            mode,
         })
     }
 
@@ -422,6 +439,8 @@ impl Backend for UdpBackend {
             ("tau", command.tau.len()),
             ("q_ref", command.q_ref.len()),
             ("v_ref", command.v_ref.len()),
+            ("kp", command.kp.len()),
+            ("kd", command.kd.len()),
         ] {
             if len != n {
                 return Err(BackendError::CommandSize {
@@ -431,20 +450,49 @@ impl Backend for UdpBackend {
                 });
             }
         }
-        if command.mode != CommandMode::Torque {
+        let mode = wire_mode(command.mode);
+        if mode != self.mode {
             return Err(BackendError::Stopped {
-                reason: "the UDP backend sends joint torques only".into(),
+                reason: format!(
+                    "a command in {} mode on a session started in {} mode",
+                    mode_name(mode),
+                    mode_name(self.mode)
+                ),
             });
         }
         let out = &mut self.side.command;
         out.tick = command.tick;
-        out.mode = Mode::Torque;
+        out.mode = mode;
         for k in 0..n {
             let tau = command.tau[k];
             out.tau[k] = if tau.is_finite() { tau } else { 0.0 };
             if !tau.is_finite() {
                 self.faults.record(FaultKind::CommandRejected);
             }
+            let (kp, kd) = match mode {
+                Mode::Torque => (0.0, 0.0),
+                _ => (command.kp[k], command.kd[k]),
+            };
+            let servoed = kp > 0.0 || kd > 0.0;
+            let refs_ok = command.q_ref[k].is_finite() && command.v_ref[k].is_finite();
+            let gains_ok = kp.is_finite()
+                && kd.is_finite()
+                && kd >= 0.0
+                && if mode == Mode::Position {
+                    kp > 0.0
+                } else {
+                    kp >= 0.0
+                };
+            if !gains_ok || (servoed && !refs_ok) {
+                // Never a servo on a reference that is not a number: the robot's watchdog
+                // repeats the last command instead.
+                self.faults.record(FaultKind::CommandRejected);
+                return Ok(());
+            }
+            out.kp[k] = kp;
+            out.kd[k] = kd;
+            out.q_ref[k] = if servoed { command.q_ref[k] } else { 0.0 };
+            out.v_ref[k] = if servoed { command.v_ref[k] } else { 0.0 };
         }
         let now = self.now_ns();
         let Some(len) = self.side.seal_command(now, &mut self.tx) else {
@@ -500,12 +548,31 @@ fn nonce(epoch: Instant) -> u64 {
     wall ^ (u64::from(std::process::id()) << 40) ^ (epoch.elapsed().as_nanos() as u64)
 }
 
-/// The handshake's checks: joints by name, sizes, period, model hash, torque mode.
+/// The protocol's mode for a backend command mode.
+fn wire_mode(mode: CommandMode) -> Mode {
+    match mode {
+        CommandMode::Torque => Mode::Torque,
+        CommandMode::PositionVelocity => Mode::Position,
+        CommandMode::Mixed => Mode::Mixed,
+    }
+}
+
+/// The mode's name, as `sotc run --mode` spells it.
+pub(crate) fn mode_name(mode: Mode) -> &'static str {
+    match mode {
+        Mode::Torque => "torque",
+        Mode::Position => "position",
+        Mode::Mixed => "mixed",
+    }
+}
+
+/// The handshake's checks: joints by name, sizes, period, model hash, the session's mode.
 fn check_announce(
     model: &Model,
     model_hash: &str,
     period: f64,
     announce: &sot_bridge::Announce,
+    mode: Mode,
 ) -> Result<(), UdpError> {
     let actuated: Vec<&str> = model
         .joints
@@ -555,9 +622,10 @@ fn check_announce(
             });
         }
     }
-    if announce.modes & MODE_TORQUE == 0 {
+    if announce.modes & (mode as u8) == 0 {
         return Err(UdpError::Mode {
             modes: announce.modes,
+            asked: mode_name(mode),
         });
     }
     Ok(())

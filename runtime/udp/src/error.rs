@@ -86,16 +86,31 @@ pub enum UdpError {
         /// The model's nv.
         nv: usize,
     },
-    /// The robot does not accept torque commands.
-    #[error("the robot does not accept torque commands (its modes are {modes:#05b})")]
+    /// The robot does not accept the command mode asked for.
+    #[error("the robot does not accept {asked} commands (it accepts {})", accepted(*modes))]
     #[diagnostic(
         code(sot::udp::mode),
-        help("the UDP backend sends joint torques; enable torque mode in the robot's bridge")
+        help("run with a `--mode` the robot accepts, or enable the mode in the robot's bridge")
     )]
     Mode {
         /// The announced mode bits.
         modes: u8,
+        /// The mode `sotc run --mode` asked for.
+        asked: &'static str,
     },
+}
+
+fn accepted(modes: u8) -> String {
+    let names: Vec<&str> = [(1, "torque"), (2, "position"), (4, "mixed")]
+        .iter()
+        .filter(|(bit, _)| modes & bit != 0)
+        .map(|(_, name)| *name)
+        .collect();
+    if names.is_empty() {
+        "no mode".to_string()
+    } else {
+        names.join(", ")
+    }
 }
 
 fn describe_joints(missing: &[String], extra: &[String]) -> String {

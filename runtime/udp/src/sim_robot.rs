@@ -128,6 +128,8 @@ pub fn serve(
         nq: info.nq as u16,
         nv: info.nv as u16,
         has_imu: false,
+        base_estimated: true,
+        imu_placement: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
         watchdog: options.watchdog,
         joints: limits,
         wrench_frames: info.wrench_frames.clone(),
@@ -265,7 +267,7 @@ pub fn serve(
             socket.set_nonblocking(false)?;
         }
         transitions.extend(robot.settle());
-        robot.torque(&q_robot, &v_robot, &mut tau);
+        robot.torque(&q_robot, &v_robot, 0.0, &mut tau);
         command.tick = state.tick;
         command.tau.as_mut_slice().copy_from_slice(&tau);
         sim.send_command(&command)

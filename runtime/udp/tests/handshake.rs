@@ -105,6 +105,8 @@ fn position_only_robot() -> (SocketAddr, JoinHandle<bool>) {
             nq: model.nq as u16,
             nv: model.nv as u16,
             has_imu: false,
+            base_estimated: true,
+            imu_placement: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
             watchdog: Watchdog {
                 repeat: 5,
                 hold: 100,
@@ -148,11 +150,40 @@ fn a_robot_without_torque_commands_is_refused() {
     let q = model.neutral();
     let error = UdpBackend::connect(&model, "", PERIOD, &q, &options(addr))
         .expect_err("the robot takes no torques");
-    assert!(matches!(error, UdpError::Mode { modes: 0b010 }), "{error}");
+    assert!(
+        matches!(
+            error,
+            UdpError::Mode {
+                modes: 0b010,
+                asked: "torque"
+            }
+        ),
+        "{error}"
+    );
+    assert_eq!(
+        error.to_string(),
+        "the robot does not accept torque commands (it accepts position)"
+    );
     assert!(
         robot.join().expect("the robot thread"),
         "the robot received the controller's refusal"
     );
+}
+
+#[test]
+fn a_torque_only_robot_refuses_a_mixed_session() {
+    let (addr, robot) = sim_robot([0; 32]);
+    let model = arm(BaseKind::Fixed);
+    let q = model.neutral();
+    let mut options = options(addr);
+    options.mode = sot_backend::CommandMode::Mixed;
+    let error = UdpBackend::connect(&model, "", PERIOD, &q, &options)
+        .expect_err("the robot takes torques only");
+    assert_eq!(
+        error.to_string(),
+        "the robot does not accept mixed commands (it accepts torque)"
+    );
+    robot.join().expect("the robot thread");
 }
 
 #[test]

@@ -1,5 +1,6 @@
 //! The run loop: a schedule executed by the controller on a backend, with its log and summary.
 
+pub mod estimator;
 pub mod footprints;
 pub mod judge;
 pub mod log;
@@ -20,7 +21,7 @@ use sot_backend::{Backend, BackendError, Command, CommandMode, FallWatch, RobotS
 use sot_model::dynamics::{
     center_of_pressure, com, forward_kinematics_positions, frame_placement, ContactWrench, Data,
 };
-use sot_model::model::FrameId;
+use sot_model::model::{FrameId, Model};
 use sot_model::spatial::Force;
 use sot_schedule::{Axis, Feature, Schedule};
 
@@ -29,8 +30,33 @@ pub use summary::{FallReport, RunSummary, StartTilt, TaskSummary};
 use support::SupportPolygon;
 pub use verdict::{verdict, Check, CheckOptions, Verdict};
 
+/// The joint servo the controller asks of the robot in position and mixed modes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ServoRequest {
+    /// Closed-loop bandwidth of each servoed joint (Hz): `kp = M_ii ω²`, `kd = 2 M_ii ω` with
+    /// `ω = 2π · bandwidth` and `M_ii` the joint's diagonal entry of the mass matrix at the first
+    /// state, so that light and heavy joints answer alike (critically damped).
+    pub bandwidth: f64,
+    /// In [`CommandMode::Mixed`], the actuated joints that are servoed; the others take torques.
+    pub joints: Vec<String>,
+}
+
+impl Default for ServoRequest {
+    /// 10 Hz, no joint chosen.
+    fn default() -> Self {
+        ServoRequest {
+            bandwidth: DEFAULT_SERVO_BANDWIDTH,
+            joints: Vec::new(),
+        }
+    }
+}
+
+/// The default [`ServoRequest::bandwidth`] (Hz): stiff enough to hold the integrated references
+/// against model errors, far below a 1 kHz servo's limit.
+pub const DEFAULT_SERVO_BANDWIDTH: f64 = 10.0;
+
 /// Options of a run.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RunOptions {
     /// How long to run (s); the schedule's horizon when `None`.
     pub duration: Option<f64>,
@@ -40,6 +66,8 @@ pub struct RunOptions {
     pub mode: CommandMode,
     /// Stop at the first fall event.
     pub stop_on_fall: bool,
+    /// The servo asked for in position and mixed modes.
+    pub servo: ServoRequest,
 }
 
 impl Default for RunOptions {
@@ -50,6 +78,7 @@ impl Default for RunOptions {
             realtime: false,
             mode: CommandMode::Torque,
             stop_on_fall: true,
+            servo: ServoRequest::default(),
         }
     }
 }
@@ -71,6 +100,31 @@ pub struct CycleSample<'a> {
     pub tau: &'a DVector<f64>,
     /// The controller's phase.
     pub phase: usize,
+}
+
+/// The servo gains of a [`ServoRequest`] at configuration `q`, into `command` (zero for the
+/// joints not servoed).
+fn servo_gains(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    info: &sot_backend::BackendInfo,
+    servoed: &[bool],
+    bandwidth: f64,
+    command: &mut Command,
+) {
+    let omega = 2.0 * std::f64::consts::PI * bandwidth;
+    let m = sot_model::dynamics::crba(model, data, q);
+    for (k, &iv) in info.actuated_v_index.iter().enumerate() {
+        let inertia = m[(iv, iv)].max(0.0);
+        let (kp, kd) = if servoed[k] {
+            (inertia * omega * omega, 2.0 * inertia * omega)
+        } else {
+            (0.0, 0.0)
+        };
+        command.kp[k] = kp;
+        command.kd[k] = kd;
+    }
 }
 
 /// Runs `schedule` with `controller` on `backend`, writing the log to `log` when given, calling
@@ -126,8 +180,41 @@ where
     let mut slacks = vec![f64::NAN; max_levels];
     let mut corners: Vec<Vector3<f64>> = Vec::with_capacity(64);
     let mut wrenches: Vec<ContactWrench> = Vec::with_capacity(sensor_frames.len());
-    let mut q_ref = DVector::zeros(model.nq);
-    let mut v_ref = DVector::zeros(model.nv);
+    // The q index of each actuated joint, and which are servoed.
+    let actuated_q: Vec<usize> = info
+        .actuated_v_index
+        .iter()
+        .map(|&iv| {
+            model
+                .joints
+                .iter()
+                .find(|j| j.idx_v == iv && j.nv == 1)
+                .map_or(0, |j| j.idx_q)
+        })
+        .collect();
+    let servoed: Vec<bool> = info
+        .actuated_joints
+        .iter()
+        .map(|name| match options.mode {
+            CommandMode::Torque => false,
+            CommandMode::PositionVelocity => true,
+            CommandMode::Mixed => options.servo.joints.iter().any(|j| j == name),
+        })
+        .collect();
+    // A robot that leaves its base to the controller: estimate it from the IMU and the contacts.
+    let mut estimator = match (info.base_estimated, info.imu_mount) {
+        (true, _) => None,
+        (false, None) => return Err(RunError::NoBaseEstimate),
+        (false, Some(mount)) => {
+            let frames: Vec<FrameId> = controller
+                .phases()
+                .iter()
+                .flat_map(|p| p.contacts.iter().map(|c| c.frame))
+                .collect();
+            let (q_start, _) = start_state(&model, schedule)?;
+            estimator::BaseEstimator::new(&model, mount, &frames).map(|e| (e, q_start))
+        }
+    };
     let mut summary = summary::Accumulator::new(
         controller,
         cycles,
@@ -207,26 +294,42 @@ where
             Err(error) => return Err(error.into()),
         }
         let t = state.t;
+        if let Some((estimator, q_start)) = estimator.as_mut() {
+            // The robot reports an IMU and no base: leg odometry on the last cycle's contacts.
+            let last = controller.output();
+            estimator.update(
+                &model,
+                &mut state,
+                &controller.phases()[last.phase].contacts,
+                &last.forces[..last.point_count],
+                q_start,
+                period,
+            );
+        }
         let cycle_start = Instant::now();
         let output = controller.step(t, &state.q, &state.v);
         let cycle_time = cycle_start.elapsed();
         for (k, map) in controller_of_backend.iter().enumerate() {
             command.tau[k] = map.map(|c| output.tau[c]).unwrap_or(0.0);
         }
-        if options.mode == CommandMode::PositionVelocity {
-            // Integrate q̈ over one period from the measured state for the servo references.
-            v_ref.copy_from(&state.v);
-            v_ref.axpy(period, &output.ddq, 1.0);
-            sot_model::dynamics::integrate(&model, &state.q, &v_ref, period, &mut q_ref);
-            for (k, &iv) in info.actuated_v_index.iter().enumerate() {
-                let iq = model
-                    .joints
-                    .iter()
-                    .find(|j| j.idx_v == iv && j.nv == 1)
-                    .map(|j| j.idx_q)
-                    .unwrap_or(0);
-                command.q_ref[k] = q_ref[iq];
-                command.v_ref[k] = v_ref[iv];
+        if options.mode != CommandMode::Torque {
+            if cycle == 0 {
+                servo_gains(
+                    &model,
+                    &mut data,
+                    &state.q,
+                    &info,
+                    &servoed,
+                    options.servo.bandwidth,
+                    &mut command,
+                );
+            }
+            // The references from the measured state: the position now, and the mean velocity
+            // over the period under q̈, so that the reference the robot advances at it
+            // (q_ref + v_ref t, docs/bridge.md) ends where integrating q̈ ends.
+            for (k, (&iv, &iq)) in info.actuated_v_index.iter().zip(&actuated_q).enumerate() {
+                command.q_ref[k] = state.q[iq];
+                command.v_ref[k] = state.v[iv] + 0.5 * period * output.ddq[iv];
             }
         }
         command.tick = state.tick;
@@ -395,6 +498,13 @@ pub enum RunError {
         /// The schedule's control period (s).
         schedule: f64,
     },
+    /// The backend reports neither a base estimate nor an IMU on the base link to build one.
+    #[error("the robot reports no base estimate and no IMU on its base link to estimate it from")]
+    #[diagnostic(
+        code(sot::run::no_base_estimate),
+        help("send the base pose and twist in the state, or an IMU reading with the IMU's placement on the base link (docs/bridge.md, Announce)")
+    )]
+    NoBaseEstimate,
     /// The log could not be written.
     #[error("cannot write the run log: {0}")]
     #[diagnostic(
