@@ -27,9 +27,20 @@ const POSTURE_RMS_MAX: f64 = 0.15;
 
 fn write_dance(dir: &Path) -> sot_retarget::pipeline::Output {
     let model = capture_support::humanoid30();
+    let motion = capture_support::dance_motion(&model, 1.0 / RATE);
+    write_motion(dir, &model, &motion)
+}
+
+/// Writes `motion` as a Mixamo-style BVH at [`RATE`], retargets it with the built-in mapping
+/// and writes the piece's files into `dir`.
+fn write_motion(
+    dir: &Path,
+    model: &sot_model::model::Model,
+    motion: &[nalgebra::DVector<f64>],
+) -> sot_retarget::pipeline::Output {
+    let model = model.clone();
     let dt = 1.0 / RATE;
-    let motion = capture_support::dance_motion(&model, dt);
-    let bvh = capture_support::write_bvh(&model, &motion, dt, capture_support::MIXAMO);
+    let bvh = capture_support::write_bvh(&model, motion, dt, capture_support::MIXAMO);
     let capture = Capture::from_bvh(&bvh, "dance.bvh", &CaptureOptions::default())
         .expect("the dance reads back");
     let mapping = MappingSpec::built_in("humanoid30")
@@ -222,5 +233,92 @@ fn a_marker_take_retargeted_through_a_marker_mapping_is_danced_without_a_fall() 
         margin + inset > 0.0,
         "the ZMP left the support polygon by {} m",
         -(margin + inset)
+    );
+}
+
+/// How close to the captured step the robot's right sole lands, in the simulator (m).
+const STEP_LANDING_TOLERANCE: f64 = 0.02;
+
+/// A capture with steps becomes a walk: the right foot steps forward and back, the piece walks
+/// those two footsteps with the pattern generator, checks clean, and in the simulator the right
+/// sole really stands a step ahead while the capture holds it there, then back beside the left.
+#[test]
+fn captured_steps_are_walked_and_land_where_the_capture_put_them() {
+    let dir = workspace_root().join("target/retarget-steps");
+    let model = capture_support::humanoid30();
+    let motion = capture_support::stepping_motion(&model, 1.0 / RATE);
+    let output = write_motion(&dir, &model, &motion);
+    let piece_text = &output.written.files[0].1;
+    assert_eq!(
+        sot_lang::format::format_source(piece_text).as_deref(),
+        Ok(piece_text.as_str()),
+        "the piece is `sotc fmt`-clean"
+    );
+    insta::assert_snapshot!("retargeted_steps_piece", piece_text);
+    assert_eq!(output.written.walks.len(), 1, "{:?}", output.written.kept);
+    let feet: Vec<&str> = output.written.walks[0]
+        .iter()
+        .map(|s| s.0.as_str())
+        .collect();
+    assert_eq!(feet, ["right", "right"], "forward, then back");
+    assert!(output.written.kept.is_empty(), "{:?}", output.written.kept);
+    let (checked, source) = sot_tests::compile_file(&dir.join("dance.sot"));
+    assert!(
+        checked.problems.is_empty(),
+        "the piece checks clean:\n{}",
+        sot_tests::rendered(&checked.problems, "dance.sot", &source)
+    );
+    let piece = compile("target/retarget-steps/dance.sot");
+    let run = run_piece(&piece, ControllerOptions::default());
+    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    let inset = ControllerOptions::default().sole_inset;
+    let margin = run
+        .cycles
+        .iter()
+        .map(|c| c.zmp_margin)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        margin + inset > 0.0,
+        "the ZMP left the soles by {} m",
+        -(margin + inset)
+    );
+    // In the simulator's state: the right sole relative to the left, before, on the step, after.
+    let sim_model = piece.session(ControllerOptions::default()).model().clone();
+    let mut data = sot_model::dynamics::Data::new(&sim_model);
+    let (l, r) = (
+        sim_model.frame_id("l_sole").expect("l_sole"),
+        sim_model.frame_id("r_sole").expect("r_sole"),
+    );
+    let mut ahead_at = |t: f64| {
+        let cycle = run
+            .cycles
+            .iter()
+            .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
+            .expect("cycles");
+        sot_model::dynamics::forward_kinematics_positions(&sim_model, &mut data, &cycle.q);
+        let p = |f| sot_model::dynamics::frame_placement(&sim_model, &data, f).translation;
+        (p(r) - p(l)).x
+    };
+    let (before, on, after) = (
+        ahead_at(1.0),
+        ahead_at(2.0 + 16.0),
+        ahead_at(run.cycles.last().unwrap().t),
+    );
+    println!(
+        "the right sole ahead of the left: {:.1} mm before, {:.1} mm on the step, {:.1} mm after; ZMP margin {:.1} mm to the soles",
+        before * 1e3,
+        on * 1e3,
+        after * 1e3,
+        (margin + inset) * 1e3
+    );
+    assert!(
+        (on - before - capture_support::STEP_LENGTH).abs() < STEP_LANDING_TOLERANCE,
+        "the step lands {} m ahead",
+        on - before
+    );
+    assert!(
+        (after - before).abs() < STEP_LANDING_TOLERANCE,
+        "back {} m off",
+        after - before
     );
 }

@@ -104,14 +104,19 @@ fn retarget(args: &Args) -> Result<(), Failure> {
             })?;
             sot_retarget::marker_csv::read(&text, &shown).map_err(input)?
         };
-        let Some(map) = &args.map else {
-            return Err(input(format!(
-                "{shown}: a marker capture needs a mapping of its markers onto the robot\nhelp: pass `--map markers.toml` with `marker = \"...\"` targets (`docs/retarget.md`)"
-            )));
+        // Without `--map`, the robot's built-in Plug-in Gait mapping.
+        let spec = match &args.map {
+            Some(map) => read_map(map)?,
+            None => MappingSpec::built_in_markers(&model.name).map_err(input)?,
         };
-        let spec = read_map(map)?;
-        let made =
-            sot_retarget::markers::capture(&spec, &model, &markers, &options).map_err(input)?;
+        let made = sot_retarget::markers::capture(&spec, &model, &markers, &options).map_err(
+            |error| match &args.map {
+                Some(_) => input(error),
+                None => input(format!(
+                    "{error}\nhelp: without `--map`, the markers are taken for the Plug-in Gait set; for another marker set pass `--map markers.toml` (`docs/retarget.md`)"
+                )),
+            },
+        )?;
         filled = made.filled;
         (made.capture, made.mapping)
     } else {
@@ -203,12 +208,14 @@ fn retarget(args: &Args) -> Result<(), Failure> {
         e.orientation_max
     );
     println!(
-        "feet: {} left and {} right supports, sliding up to {:.1} mm, penetration {:.1} mm; {} single supports",
+        "feet: {} left and {} right supports, sliding up to {:.1} mm, penetration {:.1} mm; {} single supports, {} walks of {} steps",
         quality.supports[0].len(),
         quality.supports[1].len(),
         quality.foot_sliding_mm,
         quality.ground_penetration_mm,
-        written.lifts.len()
+        written.lifts.len(),
+        written.walks.len(),
+        written.walks.iter().map(Vec::len).sum::<usize>()
     );
     if !quality.long_at_limit.is_empty() {
         println!(

@@ -217,7 +217,8 @@ fn retarget_of_a_c3d_marker_capture_writes_a_piece_that_checks_clean() {
         String::from_utf8_lossy(&check.stdout),
         String::from_utf8_lossy(&check.stderr)
     );
-    // Without a mapping of its markers, a marker capture is refused with the fix.
+    // Without `--map`, the markers are taken for the Plug-in Gait set, which this take's are
+    // not: refused with the marker missing, the nearest one and the fix.
     let unmapped: Vec<&str> = args
         .iter()
         .copied()
@@ -227,11 +228,55 @@ fn retarget_of_a_c3d_marker_capture_writes_a_piece_that_checks_clean() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert!(
-        stderr.contains("a marker capture needs a mapping of its markers onto the robot"),
+        stderr.contains("built-in:humanoid30-plug-in-gait:17: the capture has no marker `LPSI`"),
         "{stderr}"
     );
-    assert!(
-        stderr.contains("help: pass `--map markers.toml`"),
-        "{stderr}"
+    assert!(stderr.contains("did you mean `LASI`?"), "{stderr}");
+    assert!(stderr.contains("pass `--map markers.toml`"), "{stderr}");
+}
+
+#[test]
+fn retarget_of_a_plug_in_gait_take_needs_no_mapping() {
+    let dir = scratch("plug-in-gait");
+    let model = support::humanoid30();
+    let truth = support::markers::marker_motion(&model, 120, 1.0 / 60.0);
+    let (names, frames) =
+        support::markers::markers_of_set(&model, &truth, &support::markers::plug_in_gait_set());
+    let style = support::markers::CsvStyle {
+        unit: 0.001,
+        unit_name: Some("mm"),
+        y_up: false,
+    };
+    std::fs::write(
+        dir.join("take.csv"),
+        support::markers::write_csv(&names, &frames, 1.0 / 60.0, style),
+    )
+    .expect("the take is written");
+    let root = root();
+    let urdf = root.join("models/humanoid30/humanoid30.urdf");
+    let output = sotc(
+        &[
+            "retarget",
+            "take.csv",
+            "--robot",
+            urdf.to_str().unwrap(),
+            "-o",
+            "dance",
+        ],
+        &dir,
     );
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(stdout.contains("retargeted 120 frames"), "{stdout}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("dance/retarget.json")).unwrap())
+            .expect("retarget.json is JSON");
+    assert_eq!(report["mapping"], "built-in:humanoid30-plug-in-gait");
+    let error = report["error"]["position_max"].as_f64().expect("a number");
+    assert!(error < POSITION_ERROR_MAX, "position error {error} m");
 }

@@ -53,6 +53,7 @@ fn cold_started_baseline(bencher: Bencher) {
             frame: t.frame,
             position_weight: t.position_weight,
             orientation_weight: t.orientation_weight,
+            point: t.point,
         })
         .collect();
     let mut solver = Solver::new(&model, targets, &rest);

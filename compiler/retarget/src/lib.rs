@@ -70,6 +70,7 @@ pub fn retarget(
             frame: t.frame,
             position_weight: t.position_weight,
             orientation_weight: t.orientation_weight,
+            point: t.point,
         })
         .collect();
     let mut q0 = q_rest.clone();

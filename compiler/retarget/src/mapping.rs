@@ -28,6 +28,13 @@ use crate::naming::{find_role, Role, ROLE_NAMES};
 /// The built-in mappings: the robot's name (the URDF's `<robot name>`) and the mapping's text.
 pub const BUILT_IN: &[(&str, &str)] = &[("humanoid30", include_str!("mappings/humanoid30.toml"))];
 
+/// The built-in mappings of a marker take in the Plug-in Gait marker set (Vicon's full body),
+/// by robot: used for a marker capture without `--map`.
+pub const BUILT_IN_MARKERS: &[(&str, &str)] = &[(
+    "humanoid30",
+    include_str!("mappings/humanoid30_plug_in_gait.toml"),
+)];
+
 /// How a target names its capture joint, as written.
 #[derive(Clone, Debug, PartialEq)]
 pub enum JointName {
@@ -85,6 +92,10 @@ pub struct Target {
     pub orientation_weight: f64,
     /// `p_JT_J`: the target point in the capture joint's frame.
     pub offset: Vector3<f64>,
+    /// `p_FP_F`: the point of the robot frame, in its axes, that follows the target (zero: the
+    /// frame's origin). A single marker on the skin is such a point: it turns with the robot's
+    /// segment, where an offset on the capture's side could not turn with a single marker.
+    pub point: Vector3<f64>,
 }
 
 /// A mapping resolved against the robot and the capture.
@@ -124,6 +135,23 @@ impl MappingSpec {
             });
         };
         MappingSpec::parse(text, &format!("built-in:{name}"))
+    }
+
+    /// The built-in mapping of a Plug-in Gait marker take onto a robot, by the URDF's robot name.
+    pub fn built_in_markers(robot: &str) -> Result<MappingSpec, RetargetError> {
+        let Some((name, text)) = BUILT_IN_MARKERS.iter().find(|(name, _)| *name == robot) else {
+            let names: Vec<&str> = BUILT_IN_MARKERS.iter().map(|(name, _)| *name).collect();
+            return Err(RetargetError::Mapping {
+                file: "built-in".to_string(),
+                line: 0,
+                reason: format!("no built-in marker mapping for the robot `{robot}`"),
+                help: format!(
+                    "write a mapping of the markers and pass it with `--map` (`docs/retarget.md`); built-in Plug-in Gait mappings exist for `{}`",
+                    names.join("`, `")
+                ),
+            });
+        };
+        MappingSpec::parse(text, &format!("built-in:{name}-plug-in-gait"))
     }
 
     /// Reads a mapping file's text; errors name `file` and the line.
@@ -392,6 +420,7 @@ impl MappingSpec {
                 position_weight: spec.position_weight,
                 orientation_weight: spec.orientation_weight,
                 offset: spec.offset,
+                point: Vector3::zeros(),
             });
         }
         let feet = [frame(&self.feet[0], 0)?, frame(&self.feet[1], 0)?];

@@ -200,6 +200,12 @@ pub fn capture(
             position_weight: t.position_weight,
             orientation_weight: t.orientation_weight,
             offset: Vector3::zeros(),
+            // A single marker sits on the robot's segment at `−offset` from the frame's origin.
+            point: if tracks.last().map_or(0, Vec::len) < 3 {
+                -t.offset
+            } else {
+                Vector3::zeros()
+            },
         });
     }
     let feet = [
@@ -315,7 +321,12 @@ pub fn capture(
                 Matrix3::identity()
             };
             R_last[k] = R;
-            let offset = spec.targets[order[k].0].offset;
+            // A triad's offset turns with its frame; a single marker's is the robot-side point.
+            let offset = if track.len() >= 3 {
+                spec.targets[order[k].0].offset
+            } else {
+                Vector3::zeros()
+            };
             p_WJ.push(A * centroid(k, f) * scale + R * offset);
             R_WJ.push(R);
         }

@@ -103,6 +103,7 @@ pub fn run(request: &Request, progress: &mut dyn FnMut(usize, usize)) -> Output 
         "long_at_limit": quality.long_at_limit,
         "velocity_peaks": quality.velocity_peaks,
         "single_supports": written.lifts,
+        "walks": written.walks,
         "kept_in_double_support": written.kept,
     });
     Output {

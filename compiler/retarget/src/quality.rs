@@ -99,7 +99,7 @@ pub fn measure(
         for (t, goal) in mapping.targets.iter().zip(goals) {
             let X_WF = frame_placement(model, &data, t.frame);
             if t.position_weight > 0.0 {
-                let d = (goal.p_WF - X_WF.translation).norm();
+                let d = (goal.p_WF - (X_WF.translation + X_WF.rotation * t.point)).norm();
                 e.position_mean += d;
                 e.position_max = e.position_max.max(d);
                 np += 1;

@@ -44,6 +44,13 @@ pub fn goals(model: &Model, q_rest: &DVector<f64>, capture: &Capture, mapping: &
         .iter()
         .map(|t| frame_placement(model, &data, t.frame))
         .collect();
+    // The robot's point of each target at rest: the frame's origin, or its point on the segment.
+    let P_rest: Vec<Vector3<f64>> = mapping
+        .targets
+        .iter()
+        .zip(&X_rest)
+        .map(|(t, X)| X.translation + X.rotation * t.point)
+        .collect();
     let n = capture.njoints();
     // The nearest mapped position target above each target, in the capture's tree.
     let parent_target: Vec<Option<usize>> = mapping
@@ -65,7 +72,7 @@ pub fn goals(model: &Model, q_rest: &DVector<f64>, capture: &Capture, mapping: &
         })
         .collect();
     let ratio = |i: usize, p: usize| {
-        let robot = (X_rest[i].translation - X_rest[p].translation).norm();
+        let robot = (P_rest[i] - P_rest[p]).norm();
         let human = (capture.p_rest[mapping.targets[i].joint]
             - capture.p_rest[mapping.targets[p].joint])
             .norm();
@@ -83,7 +90,7 @@ pub fn goals(model: &Model, q_rest: &DVector<f64>, capture: &Capture, mapping: &
                 k = p;
             }
             let hip = k;
-            let robot = (X_rest[i].translation - X_rest[hip].translation).norm();
+            let robot = (P_rest[i] - P_rest[hip]).norm();
             let human = (capture.p_rest[ankle] - capture.p_rest[mapping.targets[hip].joint]).norm();
             if human > SHORTEST_SEGMENT && hip != i {
                 leg.push(robot / human);
@@ -147,7 +154,7 @@ pub fn goals(model: &Model, q_rest: &DVector<f64>, capture: &Capture, mapping: &
                     .targets
                     .iter()
                     .position(|t| t.joint == mapping.ankles[side])
-                    .map_or(sole, |i| X_rest[i].translation.z);
+                    .map_or(sole, |i| P_rest[i].z);
                 ankle - sole
             })
             .collect();
@@ -162,7 +169,7 @@ pub fn goals(model: &Model, q_rest: &DVector<f64>, capture: &Capture, mapping: &
         .targets
         .iter()
         .position(|t| t.joint == root)
-        .map(|i| X_rest[i].translation)
+        .map(|i| P_rest[i])
         .unwrap_or_else(Vector3::zeros);
     let shift = if nframes > 0 {
         let first = scaled[root];

@@ -33,6 +33,8 @@ pub struct FrameTarget {
     pub position_weight: f64,
     /// The weight of the orientation error.
     pub orientation_weight: f64,
+    /// `p_FP_F`: the point of the frame that follows the goal's position (zero: its origin).
+    pub point: Vector3<f64>,
 }
 
 /// The goal of one target at one frame: `p_WF` and `R_WF`.
@@ -116,7 +118,8 @@ impl Solver {
         for (target, goal) in self.targets.iter().zip(goals) {
             let X_WF = frame_placement(&self.model, &self.data, target.frame);
             if target.position_weight > 0.0 {
-                cost += target.position_weight * (goal.p_WF - X_WF.translation).norm_squared();
+                let p = X_WF.translation + X_WF.rotation * target.point;
+                cost += target.position_weight * (goal.p_WF - p).norm_squared();
             }
             if target.orientation_weight > 0.0 {
                 let e_o = log3(&(goal.R_WF * X_WF.rotation.transpose()));
@@ -206,7 +209,18 @@ impl Solver {
                 &mut self.J,
             );
             let X_WF = frame_placement(&self.model, &self.data, target.frame);
-            let e_p = goal.p_WF - X_WF.translation;
+            let r = X_WF.rotation * target.point;
+            if target.point != Vector3::zeros() {
+                // The point's velocity is v + ω × r: its rows are J_v + J_ω × r, column by column.
+                for a in 0..nv {
+                    let w = Vector3::new(self.J[(3, a)], self.J[(4, a)], self.J[(5, a)]);
+                    let add = w.cross(&r);
+                    for k in 0..3 {
+                        self.J[(k, a)] += add[k];
+                    }
+                }
+            }
+            let e_p = goal.p_WF - (X_WF.translation + r);
             let e_o = log3(&(goal.R_WF * X_WF.rotation.transpose()));
             let rows: [(usize, f64, f64); 6] = [
                 (0, target.position_weight, e_p.x),

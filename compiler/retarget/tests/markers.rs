@@ -10,8 +10,8 @@ use sot_model::model::{BaseKind, Model};
 use sot_retarget::{c3d, marker_csv, markers, retarget, Capture, CaptureOptions, LengthUnit};
 use sot_retarget::{Mapping, MappingSpec, UpAxis};
 use support::markers::{
-    human_factor, human_urdf, marker_mapping, marker_motion, markers_of, write_csv, CsvStyle,
-    Frames,
+    human_factor, human_urdf, marker_mapping, marker_motion, markers_of, markers_of_set,
+    plug_in_gait_set, write_csv, CsvStyle, Frames,
 };
 use support::{humanoid30, write_bvh, HUMANOID30, MIXAMO};
 
@@ -329,4 +329,36 @@ fn a_human_proportioned_bvh_skeleton_is_scaled_per_segment_and_round_trips() {
         goals.leg_scale
     );
     check_round_trip("human BVH", &capture, &mapping, &truth, false);
+}
+
+/// A Plug-in Gait take of humanoid30 (its markers placed as the built-in mapping assumes)
+/// retargets through the built-in mapping, with no mapping file, back onto the known motion.
+#[test]
+fn a_plug_in_gait_take_round_trips_through_the_built_in_mapping() {
+    let model = humanoid30();
+    let truth = marker_motion(&model, NFRAMES, DT);
+    let (names, frames) = markers_of_set(&model, &truth, &plug_in_gait_set());
+    let style = CsvStyle {
+        unit: 0.001,
+        unit_name: Some("mm"),
+        y_up: true,
+    };
+    let text = write_csv(&names, &frames, DT, style);
+    let read = marker_csv::read(&text, "plug_in_gait.csv").expect("reads");
+    let spec = MappingSpec::built_in_markers("humanoid30").expect("a built-in marker mapping");
+    let made = markers::capture(&spec, &model, &read, &CaptureOptions::default())
+        .expect("the built-in mapping finds the Plug-in Gait markers");
+    assert_eq!(
+        (made.capture.unit, made.capture.up),
+        (LengthUnit::Millimetre, UpAxis::Y)
+    );
+    check_round_trip("Plug-in Gait", &made.capture, &made.mapping, &truth, true);
+    // A robot without one is told to write a mapping.
+    let error = MappingSpec::built_in_markers("talos").expect_err("no Talos marker mapping");
+    assert!(
+        error
+            .to_string()
+            .contains("no built-in marker mapping for the robot `talos`"),
+        "{error}"
+    );
 }

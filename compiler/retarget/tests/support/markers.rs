@@ -51,6 +51,79 @@ pub fn marker_set() -> Vec<(&'static str, FrameMarkers)> {
     ]
 }
 
+/// The Plug-in Gait markers as the built-in mapping of humanoid30
+/// (`compiler/retarget/src/mappings/humanoid30_plug_in_gait.toml`) places them: (robot frame,
+/// its markers in the frame, m). Its offsets are the opposites of these centroids.
+pub fn plug_in_gait_set() -> Vec<(&'static str, FrameMarkers)> {
+    vec![
+        (
+            "base_link",
+            vec![
+                ("LASI", [0.08, 0.1, 0.05]),
+                ("RASI", [0.08, -0.1, 0.05]),
+                ("LPSI", [-0.07, 0.05, 0.07]),
+                ("RPSI", [-0.07, -0.05, 0.07]),
+            ],
+        ),
+        (
+            "chest_pitch",
+            vec![
+                ("C7", [-0.06, 0.0, 0.26]),
+                ("CLAV", [0.07, 0.0, 0.22]),
+                ("STRN", [0.09, 0.0, 0.08]),
+                ("T10", [-0.09, 0.0, 0.05]),
+            ],
+        ),
+        (
+            "neck_pitch",
+            vec![
+                ("LFHD", [0.09, 0.06, 0.12]),
+                ("RFHD", [0.09, -0.06, 0.12]),
+                ("LBHD", [-0.07, 0.06, 0.14]),
+                ("RBHD", [-0.07, -0.06, 0.14]),
+            ],
+        ),
+        ("l_knee", vec![("LKNE", [0.0, 0.05, 0.0])]),
+        (
+            "l_ankle_roll",
+            vec![
+                ("LANK", [0.0, 0.045, 0.0]),
+                ("LHEE", [-0.07, 0.0, -0.09]),
+                ("LTOE", [0.13, 0.0, -0.09]),
+            ],
+        ),
+        ("l_shoulder_pitch", vec![("LSHO", [0.0, 0.0, 0.05])]),
+        ("l_elbow", vec![("LELB", [0.0, 0.04, 0.0])]),
+        (
+            "l_wrist_pitch",
+            vec![
+                ("LWRA", [0.025, 0.0, 0.0]),
+                ("LWRB", [-0.025, 0.0, 0.0]),
+                ("LFIN", [0.0, 0.01, -0.07]),
+            ],
+        ),
+        ("r_knee", vec![("RKNE", [0.0, -0.05, 0.0])]),
+        (
+            "r_ankle_roll",
+            vec![
+                ("RANK", [0.0, -0.045, 0.0]),
+                ("RHEE", [-0.07, 0.0, -0.09]),
+                ("RTOE", [0.13, 0.0, -0.09]),
+            ],
+        ),
+        ("r_shoulder_pitch", vec![("RSHO", [0.0, 0.0, 0.05])]),
+        ("r_elbow", vec![("RELB", [0.0, -0.04, 0.0])]),
+        (
+            "r_wrist_pitch",
+            vec![
+                ("RWRA", [0.025, 0.0, 0.0]),
+                ("RWRB", [-0.025, 0.0, 0.0]),
+                ("RFIN", [0.0, -0.01, -0.07]),
+            ],
+        ),
+    ]
+}
+
 /// The mapping of the marker set onto humanoid30, as a user writes it.
 pub fn marker_mapping() -> String {
     let mut text = String::from(
@@ -129,7 +202,16 @@ pub fn marker_motion(model: &Model, nframes: usize, dt: f64) -> Vec<DVector<f64>
 
 /// The markers of `qs` on `model` (nframes × nmarkers), in metres and the robot's axes.
 pub fn markers_of(model: &Model, qs: &[DVector<f64>]) -> (Vec<String>, Frames) {
-    let set = marker_set();
+    markers_of_set(model, qs, &marker_set())
+}
+
+/// The markers of `set` on the model moved through `qs`: their names, and every marker at every
+/// frame.
+pub fn markers_of_set(
+    model: &Model,
+    qs: &[DVector<f64>],
+    set: &[(&'static str, FrameMarkers)],
+) -> (Vec<String>, Frames) {
     let names = set
         .iter()
         .flat_map(|(_, m)| m.iter().map(|(n, _)| n.to_string()))

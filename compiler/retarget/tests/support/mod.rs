@@ -363,3 +363,86 @@ pub fn dance_motion(model: &Model, dt: f64) -> Vec<DVector<f64>> {
         })
         .collect()
 }
+
+/// The right leg's hip and knee pitch that put its ankle joint at `target` (world x, z), the
+/// sole kept level by the ankle pitch (hip + knee + ankle = 0): Newton's method on the model's
+/// kinematics, from `q`.
+fn place_right_ankle(model: &Model, q: &mut DVector<f64>, target: [f64; 2]) {
+    let joint = |name: &str| model.joints[model.joint_id(name).expect("a joint").0].idx_q;
+    let (hip, knee, ankle) = (
+        joint("r_hip_pitch"),
+        joint("r_knee"),
+        joint("r_ankle_pitch"),
+    );
+    let ankle_joint = model.joint_id("r_ankle_pitch").expect("r_ankle_pitch");
+    let mut data = Data::new(model);
+    let at = |q: &DVector<f64>, data: &mut Data| {
+        forward_kinematics_positions(model, data, q);
+        let p = data.oMi[ankle_joint.0].translation;
+        [p.x, p.z]
+    };
+    for _ in 0..20 {
+        q[ankle] = -(q[hip] + q[knee]);
+        let p = at(q, &mut data);
+        let error = [target[0] - p[0], target[1] - p[1]];
+        if error[0].hypot(error[1]) < 1e-10 {
+            break;
+        }
+        let mut jacobian = [[0.0; 2]; 2];
+        for (c, &index) in [hip, knee].iter().enumerate() {
+            let mut moved = q.clone();
+            moved[index] += 1e-7;
+            moved[ankle] = -(moved[hip] + moved[knee]);
+            let p1 = at(&moved, &mut data);
+            jacobian[0][c] = (p1[0] - p[0]) / 1e-7;
+            jacobian[1][c] = (p1[1] - p[1]) / 1e-7;
+        }
+        let det = jacobian[0][0] * jacobian[1][1] - jacobian[0][1] * jacobian[1][0];
+        q[hip] += (jacobian[1][1] * error[0] - jacobian[0][1] * error[1]) / det;
+        q[knee] += (-jacobian[1][0] * error[0] + jacobian[0][0] * error[1]) / det;
+    }
+    q[ankle] = -(q[hip] + q[knee]);
+}
+
+/// How far the stepping dance's right foot steps forward, and back (m).
+pub const STEP_LENGTH: f64 = 0.12;
+
+/// A synthetic dance with steps, 26 s at `dt`: the stance of [`dance_motion`], arm swings, and
+/// the right foot stepping [`STEP_LENGTH`] forward (lift-off at 14 s, touch-down at 15 s, 4 cm
+/// up on the way), held there, and stepping back (17 s to 18 s), the base and the left foot
+/// still: two footsteps of one walk.
+pub fn stepping_motion(model: &Model, dt: f64) -> Vec<DVector<f64>> {
+    let mut stance = dance_motion(model, dt)[0].clone();
+    let ankle_joint = model.joint_id("r_ankle_pitch").expect("r_ankle_pitch");
+    let mut data = Data::new(model);
+    forward_kinematics_positions(model, &mut data, &stance);
+    let home = data.oMi[ankle_joint.0].translation;
+    place_right_ankle(model, &mut stance, [home.x, home.z]);
+    let joint =
+        |name: &str| model.joints[model.joint_id(name).expect("a humanoid30 joint").0].idx_q;
+    let nframes = (26.0 / dt).round() as usize + 1;
+    let tau = std::f64::consts::TAU;
+    let mut q = stance.clone();
+    (0..nframes)
+        .map(|f| {
+            let t = f as f64 * dt;
+            let arms = bump(t, 1.0, 8.0, 1.0) + bump(t, 20.0, 25.0, 1.0);
+            let swing = (tau * 0.8 * t).sin();
+            let mut out = stance.clone();
+            out[joint("l_shoulder_pitch")] += 0.5 * arms * swing;
+            out[joint("r_shoulder_pitch")] -= 0.5 * arms * swing;
+            // Forward from 14 s to 15 s, back from 17 s to 18 s.
+            let forward = smooth(t - 14.0) - smooth(t - 17.0);
+            let up = 0.04
+                * ((tau * 0.5 * (t - 14.0)).sin().max(0.0)
+                    * f64::from(u8::from((14.0..15.0).contains(&t)))
+                    + (tau * 0.5 * (t - 17.0)).sin().max(0.0)
+                        * f64::from(u8::from((17.0..18.0).contains(&t))));
+            place_right_ankle(model, &mut q, [home.x + STEP_LENGTH * forward, home.z + up]);
+            for name in ["r_hip_pitch", "r_knee", "r_ankle_pitch"] {
+                out[joint(name)] = q[joint(name)];
+            }
+            out
+        })
+        .collect()
+}
