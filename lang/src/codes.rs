@@ -967,6 +967,12 @@ pub const CODES: &[Code] = &[
         explanation: include_str!("codes/urdf_not_finite.md"),
     },
     Code {
+        code: "urdf::sensor_frame",
+        severity: Severity::Warning,
+        summary: "sensor on a link or joint the URDF lacks",
+        explanation: include_str!("codes/urdf_sensor_frame.md"),
+    },
+    Code {
         code: "urdf::several_parents",
         severity: Severity::Error,
         summary: "link with two parent joints",

@@ -813,4 +813,58 @@
     <origin xyz="0 0 -0.01" rpy="0 0 0"/>
   </joint>
   <link name="r_wrist_ft"/>
+  <!-- The sensors, as Gazebo declares them: the IMUs of the base and the chest, and the
+       force/torque sensors of the ankles and the wrists. -->
+  <gazebo reference="imu">
+    <sensor name="imu" type="imu">
+      <always_on>true</always_on>
+      <update_rate>1000</update_rate>
+    </sensor>
+  </gazebo>
+  <gazebo reference="chest_imu">
+    <sensor name="chest_imu" type="imu">
+      <always_on>true</always_on>
+      <update_rate>1000</update_rate>
+    </sensor>
+  </gazebo>
+  <gazebo reference="l_ankle_ft">
+    <sensor name="l_ankle_ft" type="force_torque">
+      <always_on>true</always_on>
+      <update_rate>1000</update_rate>
+      <force_torque>
+        <frame>child</frame>
+        <measure_direction>child_to_parent</measure_direction>
+      </force_torque>
+    </sensor>
+  </gazebo>
+  <gazebo reference="r_ankle_ft">
+    <sensor name="r_ankle_ft" type="force_torque">
+      <always_on>true</always_on>
+      <update_rate>1000</update_rate>
+      <force_torque>
+        <frame>child</frame>
+        <measure_direction>child_to_parent</measure_direction>
+      </force_torque>
+    </sensor>
+  </gazebo>
+  <gazebo reference="l_wrist_ft">
+    <sensor name="l_wrist_ft" type="force_torque">
+      <always_on>true</always_on>
+      <update_rate>1000</update_rate>
+      <force_torque>
+        <frame>child</frame>
+        <measure_direction>child_to_parent</measure_direction>
+      </force_torque>
+    </sensor>
+  </gazebo>
+  <gazebo reference="r_wrist_ft">
+    <sensor name="r_wrist_ft" type="force_torque">
+      <always_on>true</always_on>
+      <update_rate>1000</update_rate>
+      <force_torque>
+        <frame>child</frame>
+        <measure_direction>child_to_parent</measure_direction>
+      </force_torque>
+    </sensor>
+  </gazebo>
 </robot>

@@ -4,7 +4,7 @@
 //! `#[diagnostic(code(...))]` attribute, anywhere in the workspace, is in the registry, and
 //! every runtime code (`sot::*`) is raised by a test that names its error variant or its code.
 
-mod code_sources;
+use crate::code_sources;
 
 use std::collections::{BTreeMap, BTreeSet};
 

@@ -4,7 +4,7 @@
 //! configuration, the ZMP from its contact forces), never on the controller's belief: no fall,
 //! feet that stay put, the ZMP inside the support polygon, and the motions each piece asks for.
 
-mod scenario_support;
+use crate::scenario_support;
 
 use nalgebra::Vector3;
 use scenario_support::{

@@ -5,7 +5,7 @@
 
 #[path = "../../compiler/retarget/tests/support/mod.rs"]
 mod capture_support;
-mod scenario_support;
+use crate::scenario_support;
 
 use std::path::Path;
 

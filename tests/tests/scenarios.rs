@@ -2,7 +2,7 @@
 //! start state as `sotc run` does, and judged on what the simulator measured (the ZMP from its
 //! force sensors, the feet and the base), never on the controller's belief.
 
-mod scenario_support;
+use crate::scenario_support;
 
 use scenario_support::{
     compile, cycle_at, frame_positions, largest_slip, largest_torque_step,

@@ -3,7 +3,7 @@
 //! state only. Every footprint is read from the simulator's sole pose at touch-down and compared
 //! with the schedule's target; the ZMP comes from the simulator's force sensors.
 
-mod scenario_support;
+use crate::scenario_support;
 
 use nalgebra::Vector3;
 use scenario_support::{compile, cycle_at, largest_torque_step, run_piece, Piece, Run};

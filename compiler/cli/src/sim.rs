@@ -152,7 +152,8 @@ fn simulate(args: &Args) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The options for `model`: the humanoid's feet, sensors and IMU when its frames exist.
+/// The options for `model`: the humanoid's feet when its frames exist, and the sensors the
+/// URDF declares.
 fn options_for(model: &Model, args: &Args) -> SimOptions {
     let has = |name: &str| model.frame_id(name).is_some();
     let mut options = SimOptions {
@@ -164,17 +165,11 @@ fn options_for(model: &Model, args: &Args) -> SimOptions {
         }),
         ..SimOptions::default()
     };
-    let humanoid = SimOptions::humanoid();
+    let humanoid = SimOptions::humanoid(model);
     if humanoid.feet.iter().all(|f| has(&f.frame)) {
         options.feet = humanoid.feet.iter().map(Foot::clone).collect();
     }
-    options.force_sensors = humanoid
-        .force_sensors
-        .into_iter()
-        .filter(|f| has(f))
-        .collect();
-    options.imu = humanoid.imu.filter(|f| has(f));
-    options
+    options.with_sensors_of(model)
 }
 
 fn read_initial(path: &Path) -> Result<InitialState, Failure> {

@@ -23,12 +23,6 @@ use thiserror::Error;
 use crate::controller::{Controller, ControllerError, ControllerOptions};
 use crate::run::{run, start_state, CycleSample, RunError, RunOptions, RunSummary};
 
-/// The force-torque sensor frames the built-in simulator reports when the model has them.
-///
-/// These are the humanoid model's ankle sensors; a model without both gets a sensor on each
-/// plane contact's frame instead, so the run's ZMP is always measured.
-const ANKLE_SENSORS: [&str; 2] = ["l_ankle_ft", "r_ankle_ft"];
-
 /// Why a session could not be built.
 #[derive(Debug, Error, Diagnostic)]
 pub enum SessionError {
@@ -126,8 +120,9 @@ impl Session {
     }
 
     /// The built-in simulator's options for this schedule: the schedule's control period, a
-    /// physics step of at most 1 ms that divides it, the plane contacts as feet, and the ankle
-    /// force sensors where the model has them (else one on each foot's frame).
+    /// physics step of at most 1 ms that divides it, the plane contacts as feet, and the sensors
+    /// the URDF declares (`SimOptions::with_sensors_of`: a force/torque sensor on each foot's
+    /// body, else one on the foot's frame; the first IMU).
     pub fn simulator_options(&self) -> SimOptions {
         let mut feet: Vec<Foot> = Vec::new();
         for contact in self.schedule.phases.iter().flat_map(|p| &p.contacts) {
@@ -141,24 +136,14 @@ impl Session {
                 }
             }
         }
-        let force_sensors: Vec<String> = if ANKLE_SENSORS
-            .iter()
-            .all(|f| self.model.frame_id(f).is_some())
-        {
-            ANKLE_SENSORS.iter().map(|f| f.to_string()).collect()
-        } else {
-            // The simulator's sensor reads the contact forces on its body: on a sole it
-            // measures the foot's ground wrench, which the run's ZMP is computed from.
-            feet.iter().map(|f| f.frame.clone()).collect()
-        };
         let period = self.schedule.control_period;
         SimOptions {
             period,
             dt: period / (period / 1e-3).ceil(),
             feet,
-            force_sensors,
             ..SimOptions::default()
         }
+        .with_sensors_of(&self.model)
     }
 
     /// The built-in simulator with `options`, in the start state.

@@ -11,3 +11,4 @@ mod pinocchio_fixtures;
 mod planar2_closed_form;
 mod spatial_algebra;
 mod urdf_errors;
+mod urdf_sensors;

@@ -7,6 +7,7 @@ use nalgebra::{Vector3, Vector6};
 
 use crate::error::SimError;
 use crate::solver::SolverSettings;
+use sot_model::model::{Model, SensorKind};
 
 /// The ground: the plane `{p : n·p = offset}` with Coulomb friction, solid on the side `n·p < offset`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -253,9 +254,10 @@ impl Default for SimOptions {
 }
 
 impl SimOptions {
-    /// The options for the project's humanoid (`models/humanoid30/humanoid30.urdf`): its two
-    /// 0.23 m × 0.13 m soles, its ankle force/torque sensors and its IMU.
-    pub fn humanoid() -> Self {
+    /// The options for the project's humanoid (`models/humanoid30/humanoid30.urdf`, loaded as
+    /// `model`): its two 0.23 m × 0.13 m soles, and the sensors its URDF declares
+    /// ([`SimOptions::with_sensors_of`]: the ankles' force/torque sensors and the IMU).
+    pub fn humanoid(model: &Model) -> Self {
         Self {
             feet: ["l_sole", "r_sole"]
                 .iter()
@@ -265,10 +267,38 @@ impl SimOptions {
                     width: 0.13,
                 })
                 .collect(),
-            force_sensors: vec!["l_ankle_ft".into(), "r_ankle_ft".into()],
-            imu: Some("imu".into()),
             ..Self::default()
         }
+        .with_sensors_of(model)
+    }
+
+    /// These options with the sensors `model`'s URDF declares (`Model::sensors`): for each
+    /// foot, the force/torque sensor on the foot's body, else the foot's own frame (a sensor
+    /// reads the contact forces on its body, so on a sole it reads the foot's ground wrench and
+    /// the run's ZMP is always measured); and the first IMU, if the URDF declares one.
+    pub fn with_sensors_of(mut self, model: &Model) -> Self {
+        let body = |name: &str| model.frame_id(name).map(|f| model.frames[f.0].joint);
+        self.force_sensors = self
+            .feet
+            .iter()
+            .map(|foot| {
+                model
+                    .sensors
+                    .iter()
+                    .filter(|s| s.kind == SensorKind::ForceTorque)
+                    .find(|s| Some(model.frames[s.frame.0].joint) == body(&foot.frame))
+                    .map_or_else(
+                        || foot.frame.clone(),
+                        |s| model.frames[s.frame.0].name.clone(),
+                    )
+            })
+            .collect();
+        self.imu = model
+            .sensors
+            .iter()
+            .find(|s| s.kind == SensorKind::Imu)
+            .map(|s| model.frames[s.frame.0].name.clone());
+        self
     }
 
     /// Number of integration steps per control period.

@@ -9,7 +9,7 @@ use sot_sim::{FallKind, SimOptions};
 
 #[test]
 fn humanoid_with_zero_torque_falls_and_is_reported_fallen() {
-    let mut sim = humanoid_sim(SimOptions::humanoid());
+    let mut sim = humanoid_sim(SimOptions::humanoid(&sim_support::humanoid()));
     let command = Command::new(sim.info());
     let start_height = sim.base_height().unwrap();
     // The joints stay within their URDF limits (solved as constraints, with erp correction).
@@ -66,7 +66,7 @@ fn humanoid_with_zero_torque_falls_and_is_reported_fallen() {
 #[test]
 fn humanoid_held_by_a_stiff_servo_stands_ten_seconds_with_still_feet() {
     const MAX_FOOT_DRIFT: f64 = 1e-3;
-    let mut sim = humanoid_sim(SimOptions::humanoid());
+    let mut sim = humanoid_sim(SimOptions::humanoid(&sim_support::humanoid()));
     let mut command = Command::new(sim.info());
     command.mode = CommandMode::PositionVelocity;
     for (k, &iq) in sim.actuated_q_index().iter().enumerate() {
@@ -106,7 +106,7 @@ fn a_noisy_falling_run_is_deterministic_for_its_seed() {
                 ..Default::default()
             },
             command_loss: 0.2,
-            ..SimOptions::humanoid()
+            ..SimOptions::humanoid(&sim_support::humanoid())
         };
         let mut sim = humanoid_sim(options);
         let mut log = sot_sim::CsvLog::new(Vec::new(), &sim).unwrap();
@@ -144,7 +144,7 @@ fn pushed(force: f64, mu: f64) -> sot_sim::Simulator {
             duration: 0.1,
             wrench,
         }],
-        ..SimOptions::humanoid()
+        ..SimOptions::humanoid(&sim_support::humanoid())
     };
     let mut sim = humanoid_sim(options);
     let mut command = Command::new(sim.info());
@@ -188,4 +188,19 @@ fn a_push_on_ice_makes_the_feet_slip_and_it_is_reported() {
         .collect();
     assert!(!slips.is_empty(), "{:?}", sim.fall_events());
     assert!(slips.iter().all(|e| e.t > 0.2));
+}
+
+/// The simulator's sensors come from the URDF: humanoid30 declares its ankles' force/torque
+/// sensors and its IMUs, and a model that declares none is measured at its soles.
+#[test]
+fn the_sensors_are_the_ones_the_urdf_declares() {
+    let model = sim_support::humanoid();
+    let options = SimOptions::humanoid(&model);
+    assert_eq!(options.force_sensors, ["l_ankle_ft", "r_ankle_ft"]);
+    assert_eq!(options.imu.as_deref(), Some("imu"));
+    let mut bare = model.clone();
+    bare.sensors.clear();
+    let options = SimOptions::humanoid(&bare);
+    assert_eq!(options.force_sensors, ["l_sole", "r_sole"]);
+    assert_eq!(options.imu, None);
 }

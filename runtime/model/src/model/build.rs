@@ -407,6 +407,28 @@ impl<'a> Builder<'a> {
     }
 
     fn finish(mut self, strictness: Strictness) -> Result<(Model, Vec<ModelWarning>), ModelError> {
+        // Each sensor on its link's frame, else on its joint's.
+        let mut sensors = Vec::with_capacity(self.description.sensors.len());
+        for sensor in &self.description.sensors {
+            let named = |f: &Frame| f.name == sensor.reference;
+            let frame = self
+                .frames
+                .iter()
+                .position(|f| named(f) && f.kind == FrameKind::Body)
+                .or_else(|| self.frames.iter().position(named));
+            match frame {
+                Some(index) => sensors.push(super::Sensor {
+                    name: sensor.name.clone(),
+                    kind: sensor.kind,
+                    frame: super::FrameId(index),
+                }),
+                None => self.warnings.push(ModelWarning::SensorFrame {
+                    sensor: sensor.name.clone(),
+                    reference: sensor.reference.clone(),
+                    at: sensor.at.clone(),
+                }),
+            }
+        }
         let njoints = self.joints.len();
         let (mut nq, mut nv) = (0, 0);
         for joint in self.joints.iter_mut().skip(1) {
@@ -489,6 +511,7 @@ impl<'a> Builder<'a> {
             frames: self.frames,
             collisions: self.collisions,
             visuals: self.visuals,
+            sensors,
             lower_position_limit: lower,
             upper_position_limit: upper,
             velocity_limit: velocity,

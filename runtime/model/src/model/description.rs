@@ -18,6 +18,22 @@ pub(crate) struct Description {
     pub links: Vec<LinkDescription>,
     /// Joints in document order.
     pub joints: Vec<JointDescription>,
+    /// The force/torque sensors and IMUs the URDF declares, in document order.
+    pub sensors: Vec<SensorDescription>,
+}
+
+/// A sensor the URDF declares: Gazebo's `<gazebo reference="…"><sensor type="…">` or the
+/// `<robot>`-level `<sensor type="…"><parent link|joint="…"/>` of iDynTree's URDFs.
+#[derive(Clone, Debug)]
+pub(crate) struct SensorDescription {
+    /// The sensor's name (its `name` attribute, else the reference's).
+    pub name: String,
+    /// What it measures.
+    pub kind: super::SensorKind,
+    /// The link or joint it sits on.
+    pub reference: String,
+    /// Where the sensor element is.
+    pub at: Place,
 }
 
 /// One URDF link.

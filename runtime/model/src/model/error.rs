@@ -376,6 +376,23 @@ pub enum ModelWarning {
         /// The link element.
         at: Place,
     },
+    /// A sensor sits on a link or joint the URDF does not have; it is left out.
+    #[error(
+        "sensor `{sensor}` sits on `{reference}`, which is not a link or joint of the robot{at}"
+    )]
+    #[diagnostic(
+        code(urdf::sensor_frame),
+        severity(Warning),
+        help("name a link or a joint of the URDF in the sensor's `reference` (or `<parent>`)")
+    )]
+    SensorFrame {
+        /// The sensor.
+        sensor: String,
+        /// The link or joint it names.
+        reference: String,
+        /// The sensor element.
+        at: Place,
+    },
     /// A mimic joint is loaded as an independent joint.
     #[error("joint `{joint}` mimics `{mimicked}`; it is loaded as an independent joint{at}")]
     #[diagnostic(
@@ -402,6 +419,7 @@ impl ModelWarning {
             | ModelWarning::LumpedInertia { at, .. }
             | ModelWarning::ZeroRange { at, .. }
             | ModelWarning::MasslessLink { at, .. }
+            | ModelWarning::SensorFrame { at, .. }
             | ModelWarning::MimicIndependent { at, .. } => at.file = Some(file.to_string()),
         }
         self

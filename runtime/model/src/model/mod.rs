@@ -25,6 +25,26 @@ pub use frame::{Frame, FrameKind};
 pub use geometry::{resolve_mesh_uri, Geometry, Shape};
 pub use joint::{Joint, JointKind, Mimic};
 
+/// What a sensor measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SensorKind {
+    /// A six-axis force/torque sensor.
+    ForceTorque,
+    /// An inertial measurement unit.
+    Imu,
+}
+
+/// A sensor of the robot, as its URDF declares it (`<gazebo reference>` or `<sensor>`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sensor {
+    /// Its name in the URDF.
+    pub name: String,
+    /// What it measures.
+    pub kind: SensorKind,
+    /// The frame it sits on: the link's, or the joint's for a sensor on a joint.
+    pub frame: FrameId,
+}
+
 /// Index of a joint in [`Model::joints`]; 0 is the universe.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct JointId(pub usize);
@@ -85,6 +105,8 @@ pub struct Model {
     pub collisions: Vec<Geometry>,
     /// Visual shapes of the bodies.
     pub visuals: Vec<Geometry>,
+    /// The force/torque sensors and IMUs the URDF declares, in document order.
+    pub sensors: Vec<Sensor>,
     /// Lower position limit of each configuration entry, `-inf` when unbounded, (nq).
     pub lower_position_limit: DVector<f64>,
     /// Upper position limit of each configuration entry, `inf` when unbounded, (nq).

@@ -13,10 +13,12 @@ use crate::spatial::{Inertia, Se3};
 
 use super::description::{
     Description, JointDescription, JointDescriptionKind, LimitDescription, LinkDescription,
+    SensorDescription,
 };
 use super::error::{ModelError, Place};
 use super::geometry::Shape;
 use super::joint::Mimic;
+use super::SensorKind;
 
 /// Relative tolerance of the inertia checks (principal moments and triangle inequality).
 const INERTIA_TOLERANCE: f64 = 1e-9;
@@ -66,7 +68,51 @@ pub(crate) fn parse(xml: &str) -> Result<Description, ModelError> {
         name: robot.name,
         links: sorted_by_line(links, |l| l.at.line),
         joints: sorted_by_line(joints, |j| j.at.line),
+        sensors: sensors(&doc),
     })
+}
+
+/// The force/torque sensors and IMUs of the document: `<gazebo reference="R"><sensor
+/// type="force_torque|imu" name="N">` (Gazebo's), and `<sensor type="…" name="N"><parent
+/// link|joint="R"/></sensor>` children of `<robot>` (iDynTree's). Other sensor types (cameras,
+/// lidars) are not the dynamics' business.
+fn sensors(doc: &roxmltree::Document) -> Vec<SensorDescription> {
+    let kind = |node: roxmltree::Node| match node.attribute("type") {
+        Some("force_torque") => Some(SensorKind::ForceTorque),
+        Some("imu") | Some("accelerometer") => Some(SensorKind::Imu),
+        _ => None,
+    };
+    let mut out = Vec::new();
+    for node in doc.root_element().children().filter(|n| n.is_element()) {
+        let found: Vec<(roxmltree::Node, String)> = match node.tag_name().name() {
+            "gazebo" => match node.attribute("reference") {
+                Some(reference) => node
+                    .children()
+                    .filter(|c| c.has_tag_name("sensor"))
+                    .map(|c| (c, reference.to_string()))
+                    .collect(),
+                None => Vec::new(),
+            },
+            "sensor" => node
+                .children()
+                .find(|c| c.has_tag_name("parent"))
+                .and_then(|p| p.attribute("link").or(p.attribute("joint")))
+                .map(|reference| vec![(node, reference.to_string())])
+                .unwrap_or_default(),
+            _ => Vec::new(),
+        };
+        for (sensor, reference) in found {
+            if let Some(kind) = kind(sensor) {
+                out.push(SensorDescription {
+                    name: sensor.attribute("name").unwrap_or(&reference).to_string(),
+                    kind,
+                    reference,
+                    at: Place::line(Some(doc.text_pos_at(sensor.range().start).row)),
+                });
+            }
+        }
+    }
+    out
 }
 
 /// The XML document, refused when it is not well-formed or nested deeper than [`MAX_DEPTH`]
