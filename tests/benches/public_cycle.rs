@@ -38,7 +38,7 @@ type Sample = (f64, DVector<f64>, DVector<f64>);
 /// [`RECORDED`] cycles in ping-pong order (consecutive samples are consecutive cycles).
 fn setup(piece: &str) -> (Controller, usize, Vec<Sample>) {
     let piece = compile(piece);
-    let nv = piece.model.nv;
+    let nv = piece.model.nv();
     let mut closed = ClosedLoop::new(&piece);
     let mut recorded = Vec::with_capacity(2 * RECORDED);
     loop {

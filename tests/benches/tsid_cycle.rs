@@ -26,7 +26,7 @@ fn quantile(sorted: &[Duration], q: f64) -> f64 {
 
 fn main() {
     let piece = compile(PIECE);
-    let nv = piece.model.nv;
+    let nv = piece.model.nv();
     let horizon = piece.schedule.horizon;
     let mut closed = ClosedLoop::new(&piece);
     let mut cycles: Vec<Duration> = Vec::new();

@@ -129,14 +129,14 @@ fn start_tilt_is_the_simulators(piece: &Piece, run: &Run, name: &str) -> f64 {
 #[test]
 fn talos_as_published_stands_10_s() {
     let piece = compile("examples/talos_stand.sot");
-    assert_eq!(piece.model.nv, 38, "Talos reduced");
+    assert_eq!(piece.model.nv(), 38, "Talos reduced");
     stands(&piece, "talos stand");
 }
 
 #[test]
 fn g1_as_published_stands_10_s_in_a_posture_given_in_the_piece() {
     let piece = compile("examples/g1_stand.sot");
-    assert_eq!(piece.model.nv, 35, "G1, 29 joints");
+    assert_eq!(piece.model.nv(), 35, "G1, 29 joints");
     assert_eq!(
         piece.schedule.robot.start.len(),
         10,
@@ -204,7 +204,7 @@ fn g1_sways_squats_and_reaches_without_a_fall() {
 #[test]
 fn icub_as_published_stands_10_s() {
     let piece = compile("examples/icub_stand.sot");
-    assert_eq!(piece.model.nv, 38, "iCub, 32 joints");
+    assert_eq!(piece.model.nv(), 38, "iCub, 32 joints");
     let run = stands(&piece, "icub stand");
     // iCub's start posture does not put its two soles in one plane: the levelled base leaves
     // a residual on them (0.92 mrad measured), which the summary must show.

@@ -184,9 +184,9 @@ fn info(args: &InfoArgs) -> Result<(), Failure> {
     let (model, warnings) = load(&args.model)?;
     let urdf_dir = args.model.urdf.parent().unwrap_or(Path::new("."));
     let unresolved: Vec<&str> = model
-        .visuals
+        .visuals()
         .iter()
-        .chain(&model.collisions)
+        .chain(model.collisions())
         .filter_map(|g| match &g.shape {
             Shape::Mesh { uri, .. } => resolve_mesh_uri(uri, urdf_dir, &args.package_paths)
                 .is_none()
@@ -197,16 +197,16 @@ fn info(args: &InfoArgs) -> Result<(), Failure> {
     match args.format {
         Format::Json => {
             let joints: Vec<Value> = model
-                .joints
+                .joints()
                 .iter()
                 .skip(1)
                 .map(|j| {
                     let limits = (j.nv == 1).then(|| {
                         json!({
-                            "lower": limit(model.lower_position_limit[j.idx_q]),
-                            "upper": limit(model.upper_position_limit[j.idx_q]),
-                            "velocity": limit(model.velocity_limit[j.idx_v]),
-                            "effort": limit(model.effort_limit[j.idx_v]),
+                            "lower": limit(model.lower_position_limit()[j.idx_q]),
+                            "upper": limit(model.upper_position_limit()[j.idx_q]),
+                            "velocity": limit(model.velocity_limit()[j.idx_v]),
+                            "effort": limit(model.effort_limit()[j.idx_v]),
                         })
                     });
                     json!({
@@ -216,22 +216,22 @@ fn info(args: &InfoArgs) -> Result<(), Failure> {
                 })
                 .collect();
             let frames: Vec<Value> = model
-                .frames
+                .frames()
                 .iter()
                 .map(|f| {
                     let X = &f.placement;
                     json!({
                         "name": f.name, "kind": f.kind.name(),
-                        "joint": model.joints[f.joint.0].name,
+                        "joint": model.joints()[f.joint.0].name,
                         "xyz": X.translation.as_slice(),
                         "rpy": rpy(&X.rotation),
                     })
                 })
                 .collect();
             let out = json!({
-                "name": model.name, "nq": model.nq, "nv": model.nv,
+                "name": model.name(), "nq": model.nq(), "nv": model.nv(),
                 "total_mass": model.total_mass(), "joints": joints, "frames": frames,
-                "collisions": model.collisions.len(), "visuals": model.visuals.len(),
+                "collisions": model.collisions().len(), "visuals": model.visuals().len(),
                 "unresolved_meshes": unresolved,
                 "warnings": warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
             });
@@ -243,9 +243,9 @@ fn info(args: &InfoArgs) -> Result<(), Failure> {
         Format::Text => {
             println!(
                 "model `{}`: nq {}, nv {}, total mass {} kg",
-                model.name,
-                model.nq,
-                model.nv,
+                model.name(),
+                model.nq(),
+                model.nv(),
                 model.total_mass()
             );
             println!("\njoints:");
@@ -260,13 +260,13 @@ fn info(args: &InfoArgs) -> Result<(), Failure> {
                     "-".into()
                 }
             };
-            for j in model.joints.iter().skip(1) {
+            for j in model.joints().iter().skip(1) {
                 let (lo, up, vel, eff) = if j.nv == 1 {
                     (
-                        num(model.lower_position_limit[j.idx_q]),
-                        num(model.upper_position_limit[j.idx_q]),
-                        num(model.velocity_limit[j.idx_v]),
-                        num(model.effort_limit[j.idx_v]),
+                        num(model.lower_position_limit()[j.idx_q]),
+                        num(model.upper_position_limit()[j.idx_q]),
+                        num(model.velocity_limit()[j.idx_v]),
+                        num(model.effort_limit()[j.idx_v]),
                     )
                 } else {
                     ("-".into(), "-".into(), "-".into(), "-".into())
@@ -290,14 +290,14 @@ fn info(args: &InfoArgs) -> Result<(), Failure> {
                 "  {:<24} {:<11} {:<24} {:<28} rpy",
                 "name", "kind", "joint", "xyz"
             );
-            for f in &model.frames {
+            for f in model.frames() {
                 let t = &f.placement.translation;
                 let r = rpy(&f.placement.rotation);
                 println!(
                     "  {:<24} {:<11} {:<24} {:<28} {:.4} {:.4} {:.4}",
                     f.name,
                     f.kind.name(),
-                    model.joints[f.joint.0].name,
+                    model.joints()[f.joint.0].name,
                     format!("{:.4} {:.4} {:.4}", t.x, t.y, t.z),
                     r[0],
                     r[1],
@@ -306,8 +306,8 @@ fn info(args: &InfoArgs) -> Result<(), Failure> {
             }
             println!(
                 "\ngeometry: {} collision and {} visual shapes, {} unresolved mesh URIs (not needed for dynamics)",
-                model.collisions.len(),
-                model.visuals.len(),
+                model.collisions().len(),
+                model.visuals().len(),
                 unresolved.len()
             );
         }
@@ -388,12 +388,12 @@ fn read_states(path: &Path, model: &Model) -> Result<Vec<State>, Failure> {
             Ok(DVector::from_vec(numbers))
         };
         let state = State {
-            q: vector("q", model.nq, true)?,
-            v: vector("v", model.nv, false)?,
-            a: vector("a", model.nv, false)?,
-            tau: vector("tau", model.nv, false)?,
+            q: vector("q", model.nq(), true)?,
+            v: vector("v", model.nv(), false)?,
+            a: vector("a", model.nv(), false)?,
+            tau: vector("tau", model.nv(), false)?,
         };
-        for joint in &model.joints {
+        for joint in model.joints() {
             if joint.kind == JointKind::FreeFlyer {
                 let norm = state.q.rows(joint.idx_q + 3, 4).norm();
                 if (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
@@ -425,7 +425,7 @@ fn eval(args: &EvalArgs) -> Result<(), Failure> {
     }
     let states = read_states(&args.states, &model)?;
     let mut data = Data::new(&model);
-    let mut J = Matrix6xX::zeros(model.nv);
+    let mut J = Matrix6xX::zeros(model.nv());
     let mut results = Vec::with_capacity(states.len());
     for s in &states {
         let rnea = dynamics::rnea(&model, &mut data, &s.q, &s.v, &s.a).clone();
@@ -451,15 +451,15 @@ fn eval(args: &EvalArgs) -> Result<(), Failure> {
                 name.clone(),
                 json!({
                     "placement": rows_of(&DMatrix::from_column_slice(4, 4, X.as_slice())),
-                    "jacobian": rows_of(&DMatrix::from_column_slice(6, model.nv, J.as_slice())),
+                    "jacobian": rows_of(&DMatrix::from_column_slice(6, model.nv(), J.as_slice())),
                 }),
             );
         }
         results.push(json!({
             "rnea": rnea.as_slice(), "nle": nle.as_slice(), "gravity": gravity.as_slice(),
             "crba": rows_of(&crba), "aba": aba.as_slice(), "com": com.as_slice(),
-            "com_jacobian": rows_of(&DMatrix::from_column_slice(3, model.nv, Jcom.as_slice())),
-            "centroidal_matrix": rows_of(&DMatrix::from_column_slice(6, model.nv, Ag.as_slice())),
+            "com_jacobian": rows_of(&DMatrix::from_column_slice(3, model.nv(), Jcom.as_slice())),
+            "centroidal_matrix": rows_of(&DMatrix::from_column_slice(6, model.nv(), Ag.as_slice())),
             "frames": frame_results,
         }));
     }
@@ -475,7 +475,7 @@ fn frame_by_name(model: &Model, name: &str) -> Result<FrameId, Failure> {
     model.frame_id(name).ok_or_else(|| {
         let help = match sot_lang::suggest::did_you_mean(
             name,
-            model.frames.iter().map(|f| f.name.as_str()),
+            model.frames().iter().map(|f| f.name.as_str()),
         ) {
             Some(c) => format!("did you mean `{c}`?"),
             None => "list the frames with `sotc model info`".to_string(),
@@ -501,9 +501,9 @@ fn bench(args: &BenchArgs) -> Result<(), Failure> {
             (0..STATES)
                 .map(|_| State {
                     q: sampler.configuration(&model),
-                    v: sampler.vector(model.nv, 1.0),
-                    a: sampler.vector(model.nv, 1.0),
-                    tau: sampler.vector(model.nv, 10.0),
+                    v: sampler.vector(model.nv(), 1.0),
+                    a: sampler.vector(model.nv(), 1.0),
+                    tau: sampler.vector(model.nv(), 10.0),
                 })
                 .collect()
         }
@@ -516,10 +516,10 @@ fn bench(args: &BenchArgs) -> Result<(), Failure> {
     }
     let frame = match &args.frame {
         Some(name) => frame_by_name(&model, name)?,
-        None => FrameId(model.frames.len() - 1),
+        None => FrameId(model.frames().len() - 1),
     };
     let mut data = Data::new(&model);
-    let mut J = Matrix6xX::zeros(model.nv);
+    let mut J = Matrix6xX::zeros(model.nv());
     let mut medians = serde_json::Map::new();
     let mut time = |name: &str, f: &mut dyn FnMut(&State, &mut Data)| {
         let mut per_call: Vec<f64> = (0..args.samples)
@@ -554,7 +554,7 @@ fn bench(args: &BenchArgs) -> Result<(), Failure> {
     time("aba", &mut |s, d| {
         dynamics::aba(&model, d, &s.q, &s.v, &s.tau);
     });
-    let mut x = DVector::zeros(model.nv);
+    let mut x = DVector::zeros(model.nv());
     time("crba_factor_solve", &mut |s, d| {
         dynamics::crba(&model, d, &s.q);
         dynamics::mass_factor(&model, d);
@@ -568,7 +568,7 @@ fn bench(args: &BenchArgs) -> Result<(), Failure> {
         dynamics::centroidal_map(&model, d, &s.q);
     });
     let out = json!({
-        "model": model.name, "nq": model.nq, "nv": model.nv, "samples": args.samples,
+        "model": model.name(), "nq": model.nq(), "nv": model.nv(), "samples": args.samples,
         "calls_per_sample": BATCH, "median_ns": medians,
     });
     println!(

@@ -107,7 +107,7 @@ fn retarget(args: &Args) -> Result<(), Failure> {
         // Without `--map`, the robot's built-in Plug-in Gait mapping.
         let spec = match &args.map {
             Some(map) => read_map(map)?,
-            None => MappingSpec::built_in_markers(&model.name).map_err(input)?,
+            None => MappingSpec::built_in_markers(model.name()).map_err(input)?,
         };
         let made = sot_retarget::markers::capture(&spec, &model, &markers, &options).map_err(
             |error| match &args.map {
@@ -129,7 +129,7 @@ fn retarget(args: &Args) -> Result<(), Failure> {
         let capture = Capture::from_bvh(&text, &shown, &options).map_err(input)?;
         let spec = match &args.map {
             Some(path) => read_map(path)?,
-            None => MappingSpec::built_in(&model.name).map_err(input)?,
+            None => MappingSpec::built_in(model.name()).map_err(input)?,
         };
         let mapping = spec.resolve(&model, &capture).map_err(input)?;
         (capture, mapping)

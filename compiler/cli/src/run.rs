@@ -564,7 +564,7 @@ fn servo_request(args: &Args, model: &Model) -> Result<sot_control::run::ServoRe
         )));
     }
     let actuated: Vec<&str> = model
-        .joints
+        .joints()
         .iter()
         .filter(|j| j.nv == 1)
         .map(|j| j.name.as_str())

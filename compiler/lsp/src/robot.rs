@@ -101,7 +101,7 @@ impl LoadedRobot {
     /// The names of the links, in model order.
     pub fn links(&self) -> Vec<&str> {
         self.model
-            .frames
+            .frames()
             .iter()
             .filter(|frame| frame.kind == sot_model::model::FrameKind::Body)
             .map(|frame| frame.name.as_str())
@@ -111,7 +111,7 @@ impl LoadedRobot {
     /// The names of every frame (links and fixed joints' frames), in model order.
     pub fn frames(&self) -> Vec<&str> {
         self.model
-            .frames
+            .frames()
             .iter()
             .skip(1)
             .map(|frame| frame.name.as_str())
@@ -121,7 +121,7 @@ impl LoadedRobot {
     /// The names of the moving joints (the free flyer excluded), in model order.
     pub fn moving_joints(&self) -> Vec<&str> {
         self.model
-            .joints
+            .joints()
             .iter()
             .skip(1)
             .filter(|joint| joint.nv > 0 && joint.nq != 7)

@@ -79,7 +79,7 @@ pub fn retarget(
         if let Some(i) = mapping
             .targets
             .iter()
-            .position(|t| model.frames[t.frame.0].joint.0 == 1)
+            .position(|t| model.frames()[t.frame.0].joint.0 == 1)
         {
             let p = goals.frame(0)[i].p_WF;
             for k in 0..3 {

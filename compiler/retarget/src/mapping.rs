@@ -354,12 +354,12 @@ impl MappingSpec {
             reason,
             help,
         };
-        let frame_names = || model.frames.iter().map(|f| f.name.as_str());
+        let frame_names = || model.frames().iter().map(|f| f.name.as_str());
         let frame = |name: &str, line: usize| -> Result<FrameId, RetargetError> {
             model.frame_id(name).ok_or_else(|| {
                 let help = match sot_suggest::did_you_mean(name, frame_names()) {
                     Some(near) => format!("did you mean `{near}`?"),
-                    None => format!("name a link or joint of the robot `{}`", model.name),
+                    None => format!("name a link or joint of the robot `{}`", model.name()),
                 };
                 error(line, format!("the robot has no frame `{name}`"), help)
             })
@@ -444,25 +444,25 @@ pub(crate) fn ankles(
     targets: &[Target],
 ) -> Result<[usize; 2], RetargetError> {
     let ankle = |sole: FrameId| -> Result<usize, RetargetError> {
-        let mut joint = model.frames[sole.0].joint;
+        let mut joint = model.frames()[sole.0].joint;
         loop {
             if let Some(t) = targets
                 .iter()
-                .find(|t| t.position_weight > 0.0 && model.frames[t.frame.0].joint == joint)
+                .find(|t| t.position_weight > 0.0 && model.frames()[t.frame.0].joint == joint)
             {
                 return Ok(t.joint);
             }
             if joint.0 == 0 {
                 break;
             }
-            joint = model.joints[joint.0].parent;
+            joint = model.joints()[joint.0].parent;
         }
         Err(RetargetError::Mapping {
             file: file.to_string(),
             line: 0,
             reason: format!(
                 "no position target moves with the sole `{}`",
-                model.frames[sole.0].name
+                model.frames()[sole.0].name
             ),
             help: "add a `[[target]]` for the ankle or the foot, with a `position` weight"
                 .to_string(),

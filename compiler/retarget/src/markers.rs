@@ -93,9 +93,9 @@ fn robot_frame(
 ) -> Result<FrameId, RetargetError> {
     model.frame_id(name).ok_or_else(|| {
         let help =
-            match sot_suggest::did_you_mean(name, model.frames.iter().map(|f| f.name.as_str())) {
+            match sot_suggest::did_you_mean(name, model.frames().iter().map(|f| f.name.as_str())) {
                 Some(near) => format!("did you mean `{near}`?"),
-                None => format!("name a link or joint of the robot `{}`", model.name),
+                None => format!("name a link or joint of the robot `{}`", model.name()),
             };
         RetargetError::Mapping {
             file: file.to_string(),
@@ -133,7 +133,7 @@ pub fn capture(
     for (i, t) in spec.targets.iter().enumerate() {
         order.push((i, robot_frame(model, &spec.file, &t.frame, t.line)?));
     }
-    order.sort_by_key(|&(i, f)| (model.frames[f.0].joint.0, i));
+    order.sort_by_key(|&(i, f)| (model.frames()[f.0].joint.0, i));
     let mut filled = Vec::new();
     let mut tracks: Vec<Vec<Vec<Vector3<f64>>>> = Vec::new();
     let mut targets = Vec::new();
@@ -217,13 +217,12 @@ pub fn capture(
     let parent: Vec<Option<usize>> = targets
         .iter()
         .map(|t| {
-            let mut joint = model.frames[t.frame.0].joint;
+            let mut joint = model.frames()[t.frame.0].joint;
             while joint.0 != 0 {
-                joint = model.joints[joint.0].parent;
-                if let Some(p) = targets
-                    .iter()
-                    .position(|o| o.position_weight > 0.0 && model.frames[o.frame.0].joint == joint)
-                {
+                joint = model.joints()[joint.0].parent;
+                if let Some(p) = targets.iter().position(|o| {
+                    o.position_weight > 0.0 && model.frames()[o.frame.0].joint == joint
+                }) {
                     return Some(p);
                 }
             }

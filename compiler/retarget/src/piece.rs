@@ -357,7 +357,7 @@ pub fn write(
     kept.sort_by(|a, b| a.from.total_cmp(&b.from));
 
     let joints: Vec<&sot_model::model::Joint> = model
-        .joints
+        .joints()
         .iter()
         .skip(1)
         .filter(|j| j.nq == 1 && !matches!(j.kind, JointKind::FreeFlyer))
@@ -372,7 +372,7 @@ pub fn write(
     csv.push('\n');
     let lead_samples = (LEAD_IN / dt).round() as usize;
     let hold_samples = (HOLD / dt).round() as usize;
-    let empty = DVector::zeros(model.nq);
+    let empty = DVector::zeros(model.nq());
     let q0 = q.first().unwrap_or(&empty);
     let q_last = q.last().unwrap_or(&empty);
     let row = |csv: &mut String, t: f64, value: &dyn Fn(usize) -> f64| {
@@ -596,7 +596,7 @@ pub fn write(
     }
     let _ = writeln!(piece, "}}\n");
     for side in 0..2 {
-        let name = &model.frames[mapping.feet[side].0].name;
+        let name = &model.frames()[mapping.feet[side].0].name;
         let _ = writeln!(piece, "frame {} = rb.frame(\"{name}\")", sole_frames[side]);
     }
     piece.push('\n');

@@ -166,12 +166,15 @@ pub fn measure(
     let mut limit_hits = Vec::new();
     let mut long_at_limit = Vec::new();
     let mut velocity_peaks = Vec::new();
-    for joint in model.joints.iter().skip(1) {
+    for joint in model.joints().iter().skip(1) {
         if joint.nq != 1 || matches!(joint.kind, JointKind::FreeFlyer) {
             continue;
         }
         let k = joint.idx_q;
-        let (lo, hi) = (model.lower_position_limit[k], model.upper_position_limit[k]);
+        let (lo, hi) = (
+            model.lower_position_limit()[k],
+            model.upper_position_limit()[k],
+        );
         let (mut hits, mut run, mut longest) = (0usize, 0usize, 0usize);
         for q in &retargeted.q {
             if lo < hi && (q[k] - lo < AT_LIMIT || hi - q[k] < AT_LIMIT) {
@@ -198,7 +201,7 @@ pub fn measure(
             .windows(2)
             .map(|w| (w[1][k] - w[0][k]).abs() / dt)
             .fold(0.0, f64::max);
-        let limit = model.velocity_limit[joint.idx_v];
+        let limit = model.velocity_limit()[joint.idx_v];
         velocity_peaks.push(VelocityPeak {
             joint: joint.name.clone(),
             peak,

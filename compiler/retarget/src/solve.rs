@@ -84,7 +84,7 @@ pub struct Solver {
 impl Solver {
     /// A solver for `targets` on `model`, starting at `q0` (nq).
     pub fn new(model: &Model, targets: Vec<FrameTarget>, q0: &DVector<f64>) -> Solver {
-        let nv = model.nv;
+        let nv = model.nv();
         Solver {
             data: Data::new(model),
             model: model.clone(),
@@ -162,8 +162,8 @@ impl Solver {
             integrate(&self.model, &self.q, &self.dv, 1.0, &mut self.q_try);
             for k in 0..self.q_try.len() {
                 let (lo, hi) = (
-                    self.model.lower_position_limit[k],
-                    self.model.upper_position_limit[k],
+                    self.model.lower_position_limit()[k],
+                    self.model.upper_position_limit()[k],
                 );
                 if lo < hi {
                     self.q_try[k] = self.q_try[k].clamp(lo, hi);
@@ -193,7 +193,7 @@ impl Solver {
 
     /// `H = Jᵀ W J + λ I`, `g = Jᵀ W e + λ (q_prev ⊖ q)` at the kinematics in `data`.
     fn linearise(&mut self, goals: &[Goal]) {
-        let nv = self.model.nv;
+        let nv = self.model.nv();
         self.H.fill(0.0);
         difference(&self.model, &self.q, &self.q_prev, &mut self.dq_prev);
         for k in 0..nv {

@@ -147,7 +147,7 @@ fn check_round_trip(
     );
     let mut worst = (0.0, String::new(), 0);
     for (f, (q, q_true)) in out.q.iter().zip(truth).enumerate() {
-        for joint in model.joints.iter().skip(2) {
+        for joint in model.joints().iter().skip(2) {
             if joint.name.contains("gripper") || (!wrists && joint.name.contains("wrist")) {
                 continue;
             }
@@ -159,7 +159,7 @@ fn check_round_trip(
                 && !joint.name.contains("hip")
             {
                 let elbow =
-                    model.joints[model.joint_id(&format!("{side}elbow")).expect("elbow").0].idx_q;
+                    model.joints()[model.joint_id(&format!("{side}elbow")).expect("elbow").0].idx_q;
                 if q_true[elbow].abs() < STRAIGHT_ELBOW {
                     continue;
                 }
@@ -240,7 +240,7 @@ fn markers_in_millimetres_with_y_up_and_gaps_round_trip() {
         &mut |_, _| {},
     );
     for (f, (q, q_true)) in out.q.iter().zip(&truth).enumerate() {
-        let knee = model.joints[model.joint_id("l_knee").expect("knee").0].idx_q;
+        let knee = model.joints()[model.joint_id("l_knee").expect("knee").0].idx_q;
         let tolerance = if (100..105).contains(&f) {
             FILLED_KNEE_TOLERANCE
         } else {

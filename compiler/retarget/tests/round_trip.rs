@@ -76,7 +76,7 @@ fn round_trip_of(
     );
     let mut worst = (0.0, String::new(), 0);
     for (f, (q, q_true)) in out.q.iter().zip(truth).enumerate() {
-        for joint in model.joints.iter().skip(2) {
+        for joint in model.joints().iter().skip(2) {
             // The wrists and grippers move no target: the mapping cannot see them.
             if joint.name.contains("wrist") || joint.name.contains("gripper") {
                 continue;

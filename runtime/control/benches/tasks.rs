@@ -52,7 +52,7 @@ impl Bench {
             }
             other => TaskKernel::new(&model, &other).expect("kernel"),
         };
-        let nv = model.nv;
+        let nv = model.nv();
         let mut q = model.neutral();
         let q0 = q.clone();
         let offset = DVector::from_fn(nv, |i, _| 0.1 * ((i as f64) * 0.7).sin());

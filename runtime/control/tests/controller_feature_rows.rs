@@ -79,7 +79,7 @@ fn measured(model: &Model, q: &DVector<f64>, which: &str) -> f64 {
             forward_kinematics_positions(model, &mut data, q);
             place(&data, "r_hand").z
         }
-        "knee" => q[model.joints[model.joint_id("l_knee").unwrap().0].idx_q],
+        "knee" => q[model.joints()[model.joint_id("l_knee").unwrap().0].idx_q],
         _ => {
             forward_kinematics_positions(model, &mut data, q);
             (place(&data, "l_hand") - place(&data, "r_hand")).norm()
@@ -90,7 +90,7 @@ fn measured(model: &Model, q: &DVector<f64>, which: &str) -> f64 {
 #[test]
 fn a_feature_limit_row_at_its_bound_lands_the_feature_on_the_bound_after_one_period() {
     let model = common_models::humanoid();
-    let nv = model.nv;
+    let nv = model.nv();
     let mut rng = Rng(0x5eed_0101);
     let knee = format!(
         r#"{{"kind": "posture", "joints": [{{"name": "l_knee", "index": {}}}]}}"#,
@@ -190,7 +190,7 @@ fn a_feature_limit_row_at_its_bound_lands_the_feature_on_the_bound_after_one_per
 #[test]
 fn a_contact_force_kernel_gives_the_wrench_the_force_map_applies() {
     let model = common_models::humanoid();
-    let nv = model.nv;
+    let nv = model.nv();
     let mut rng = Rng(0x5eed_0102);
     for (shape, dim) in [
         (r#"{"kind": "plane", "size": [0.23, 0.13]}"#, 6),

@@ -71,9 +71,9 @@ fn posed_simulator(model: &Model, bends: &[(&str, f64)]) -> Simulator {
     let mut sim = simulator(model);
     let mut q = sim.q().clone();
     for (name, angle) in bends {
-        q[model.joints[model.joint_id(name).expect("joint").0].idx_q] = *angle;
+        q[model.joints()[model.joint_id(name).expect("joint").0].idx_q] = *angle;
     }
-    sim.set_state(&q, &DVector::zeros(model.nv))
+    sim.set_state(&q, &DVector::zeros(model.nv()))
         .expect("state is valid");
     sim.place_on_ground();
     sim
@@ -563,7 +563,7 @@ fn a_controller_refuses_another_base_a_missing_frame_and_unloaded_trajectories()
         })
     ));
     let mut far = schedule.clone();
-    far.phases[0].contacts[0].frame.index = model.frames.len() as u32 + 5;
+    far.phases[0].contacts[0].frame.index = model.frames().len() as u32 + 5;
     match controller_for(&model, &far) {
         Err(ControllerError::BadIndex { item, name }) => {
             assert_eq!((item.as_str(), name.as_str()), ("left_foot", "l_sole"));
@@ -588,11 +588,11 @@ fn a_controller_refuses_another_base_a_missing_frame_and_unloaded_trajectories()
 fn a_start_contact_past_the_model_frames_is_refused() {
     let model = humanoid();
     let mut schedule = double_support(&model, 0.1, &[]);
-    let past = model.frames.len() + 2;
+    let past = model.frames().len() + 2;
     schedule.phases[0].contacts[1].frame.index = past as u32;
     assert!(matches!(
         start_state(&model, &schedule),
-        Err(RunError::StartFrame { index, frames }) if index == past && frames == model.frames.len()
+        Err(RunError::StartFrame { index, frames }) if index == past && frames == model.frames().len()
     ));
 }
 

@@ -106,9 +106,9 @@ fn humanoid_moves_its_right_hand_from_a_bent_elbow_posture() {
     let mut sim = scenario_support::simulator(&model);
     let mut q = sim.q().clone();
     for name in ["r_elbow", "l_elbow"] {
-        q[model.joints[model.joint_id(name).expect("elbow").0].idx_q] = ELBOW_BENT;
+        q[model.joints()[model.joint_id(name).expect("elbow").0].idx_q] = ELBOW_BENT;
     }
-    sim.set_state(&q, &nalgebra::DVector::zeros(model.nv))
+    sim.set_state(&q, &nalgebra::DVector::zeros(model.nv()))
         .expect("state is valid");
     sim.place_on_ground();
     let mut data = Data::new(&model);

@@ -23,9 +23,9 @@ fn an_offset_point_rises_from_where_it_was_when_its_task_started() {
     let mut sim = scenario_support::simulator(&model);
     let mut q = sim.q().clone();
     for name in ["r_elbow", "l_elbow"] {
-        q[model.joints[model.joint_id(name).expect("elbow").0].idx_q] = ELBOW_BENT;
+        q[model.joints()[model.joint_id(name).expect("elbow").0].idx_q] = ELBOW_BENT;
     }
-    sim.set_state(&q, &DVector::zeros(model.nv))
+    sim.set_state(&q, &DVector::zeros(model.nv()))
         .expect("state is valid");
     sim.place_on_ground();
 
@@ -65,7 +65,7 @@ fn an_offset_point_rises_from_where_it_was_when_its_task_started() {
     let hand = model.frame_id("r_hand").expect("the right palm");
     let fingertips = FrameRef {
         name: "fingertips".into(),
-        index: model.frames.len() as u32,
+        index: model.frames().len() as u32,
     };
     schedule.derived_frames.push(DerivedFrame {
         name: fingertips.name.clone(),

@@ -147,9 +147,9 @@ impl<'m> Probe<'m> {
         Probe {
             model,
             data: Data::new(model),
-            space: kernel.new_space(model.nv),
+            space: kernel.new_space(model.nv()),
             kernel,
-            jacobian6: Matrix6xX::zeros(model.nv),
+            jacobian6: Matrix6xX::zeros(model.nv()),
             base: ReferenceSample::new(dim),
             sample: ReferenceSample::new(dim),
         }
@@ -180,7 +180,7 @@ impl<'m> Probe<'m> {
             self.sample.d1[k] = r1 + r2 * t;
             self.sample.d2[k] = r2;
         }
-        let zero = DVector::zeros(self.model.nv);
+        let zero = DVector::zeros(self.model.nv());
         forward_kinematics(self.model, &mut self.data, q, v, &zero);
         self.kernel.evaluate(
             self.model,
@@ -222,13 +222,13 @@ fn target_in_view(rng: &mut Rng) -> Vector3<f64> {
 
 fn random_state(model: &Model, rng: &mut Rng) -> (DVector<f64>, DVector<f64>) {
     let mut q = model.neutral();
-    let mut offset = rng.vector(model.nv, 0.4);
+    let mut offset = rng.vector(model.nv(), 0.4);
     for k in 0..3 {
         offset[k] *= 2.0;
     }
     let q0 = q.clone();
     integrate(model, &q0, &offset, 1.0, &mut q);
-    (q, rng.vector(model.nv, 0.8))
+    (q, rng.vector(model.nv(), 0.8))
 }
 
 fn shifted(model: &Model, q: &DVector<f64>, dq: &DVector<f64>) -> DVector<f64> {
@@ -280,7 +280,7 @@ fn task_acceleration_is_jacobian_times_acceleration_plus_drift() {
         let mut probe = Probe::new(&model, &feature);
         for state in 0..STATES {
             let (q, v) = random_state(&model, &mut rng);
-            let a = rng.vector(model.nv, 2.0);
+            let a = rng.vector(model.nv(), 2.0);
             let target = target_in_view(&mut rng);
             probe.hold(&q, &v, target);
             let space = probe.evaluate(&q, &v);
@@ -314,10 +314,10 @@ fn kinematic_closed_loop_drives_each_error_to_zero() {
     for (name, feature) in features(&model) {
         let mut probe = Probe::new(&model, &feature);
         let (q_target, _) = random_state(&model, &mut rng);
-        let zero = DVector::zeros(model.nv);
+        let zero = DVector::zeros(model.nv());
         probe.hold(&q_target, &zero, Vector3::new(0.0, 0.0, 1.2));
-        let mut q = shifted(&model, &q_target, &rng.vector(model.nv, 0.15));
-        let mut v = rng.vector(model.nv, 0.3);
+        let mut q = shifted(&model, &q_target, &rng.vector(model.nv(), 0.15));
+        let mut v = rng.vector(model.nv(), 0.3);
         let start = probe.error(&q, &v).norm();
         assert!(start > 0.0, "{name}: the perturbation moved nothing");
         let mut q_next = q.clone();
@@ -353,7 +353,7 @@ fn gaze_follows_a_moving_target_to_second_order() {
     let mut probe = Probe::new(&model, &gaze(&model));
     for state in 0..STATES {
         let (q, v) = random_state(&model, &mut rng);
-        let a = rng.vector(model.nv, 2.0);
+        let a = rng.vector(model.nv(), 2.0);
         let target = target_in_view(&mut rng);
         probe.hold(&q, &v, target);
         for k in 0..3 {
@@ -408,7 +408,7 @@ fn gaze_outside_its_cone_saturates_and_counts() {
     ];
     for (state, target) in targets.into_iter().enumerate() {
         let (q, v) = random_state(&model, &mut rng);
-        let a = rng.vector(model.nv, 2.0);
+        let a = rng.vector(model.nv(), 2.0);
         probe.hold(&q, &v, target);
         let before = probe.space.singular_evaluations;
         let space = probe.evaluate(&q, &v);

@@ -33,13 +33,13 @@ impl Fixture {
             Model::from_urdf_file(path, BaseKind::FreeFlyer).expect("the humanoid loads");
         let mut s = StateSampler::new(1);
         let q = (0..STATES).map(|_| s.configuration(&model)).collect();
-        let v = (0..STATES).map(|_| s.vector(model.nv, 1.0)).collect();
-        let a = (0..STATES).map(|_| s.vector(model.nv, 1.0)).collect();
-        let tau = (0..STATES).map(|_| s.vector(model.nv, 10.0)).collect();
+        let v = (0..STATES).map(|_| s.vector(model.nv(), 1.0)).collect();
+        let a = (0..STATES).map(|_| s.vector(model.nv(), 1.0)).collect();
+        let tau = (0..STATES).map(|_| s.vector(model.nv(), 10.0)).collect();
         let frame = model.frame_id("l_sole").expect("the humanoid has `l_sole`");
         Self {
             data: Data::new(&model),
-            J: Matrix6xX::zeros(model.nv),
+            J: Matrix6xX::zeros(model.nv()),
             model,
             q,
             v,

@@ -77,8 +77,8 @@ fn rnea_inverts_aba() {
     for_each_state(|name, model, data, s| {
         let (q, v, tau) = (
             s.configuration(model),
-            s.vector(model.nv, 2.0),
-            s.vector(model.nv, 20.0),
+            s.vector(model.nv(), 2.0),
+            s.vector(model.nv(), 20.0),
         );
         let ddq = dynamics::aba(model, data, &q, &v, &tau).clone();
         let back = dynamics::rnea(model, data, &q, &v, &ddq).clone();
@@ -94,8 +94,8 @@ fn rnea_inverts_aba() {
 #[test]
 fn rnea_at_zero_acceleration_is_nle_and_at_rest_is_gravity() {
     for_each_state(|name, model, data, s| {
-        let (q, v) = (s.configuration(model), s.vector(model.nv, 2.0));
-        let zero = DVector::zeros(model.nv);
+        let (q, v) = (s.configuration(model), s.vector(model.nv(), 2.0));
+        let zero = DVector::zeros(model.nv());
         let r = dynamics::rnea(model, data, &q, &v, &zero).clone();
         let b = dynamics::nle(model, data, &q, &v).clone();
         assert_close(
@@ -120,8 +120,8 @@ fn mass_matrix_is_symmetric_positive_definite_and_consistent_with_rnea() {
     for_each_state(|name, model, data, s| {
         let (q, v, a) = (
             s.configuration(model),
-            s.vector(model.nv, 2.0),
-            s.vector(model.nv, 2.0),
+            s.vector(model.nv(), 2.0),
+            s.vector(model.nv(), 2.0),
         );
         let M = dynamics::crba(model, data, &q).clone();
         assert_close(
@@ -161,9 +161,9 @@ fn mass_matrix_is_symmetric_positive_definite_and_consistent_with_rnea() {
 
 /// Configurations `q ⊕ (±STEP e_k)`.
 fn perturbed(model: &Model, q: &DVector<f64>, k: usize, sign: f64) -> DVector<f64> {
-    let mut dv = DVector::zeros(model.nv);
+    let mut dv = DVector::zeros(model.nv());
     dv[k] = sign * STEP;
-    let mut out = DVector::zeros(model.nq);
+    let mut out = DVector::zeros(model.nq());
     dynamics::integrate(model, q, &dv, 1.0, &mut out);
     out
 }
@@ -177,9 +177,9 @@ fn rotation_delta(a: &Se3, b: &Se3) -> Vector3<f64> {
 fn frame_jacobians_match_finite_differences_of_placements() {
     for_each_state(|name, model, data, s| {
         let q = s.configuration(model);
-        let frame = sot_model::model::FrameId(model.frames.len() - 1);
+        let frame = sot_model::model::FrameId(model.frames().len() - 1);
         dynamics::compute_joint_jacobians(model, data, &q);
-        let mut J = Matrix6xX::zeros(model.nv);
+        let mut J = Matrix6xX::zeros(model.nv());
         dynamics::frame_jacobian(
             model,
             data,
@@ -187,10 +187,10 @@ fn frame_jacobians_match_finite_differences_of_placements() {
             ReferenceFrame::LocalWorldAligned,
             &mut J,
         );
-        let mut J_local = Matrix6xX::zeros(model.nv);
+        let mut J_local = Matrix6xX::zeros(model.nv());
         dynamics::frame_jacobian(model, data, frame, ReferenceFrame::Local, &mut J_local);
         let X = dynamics::frame_placement(model, data, frame);
-        for k in 0..model.nv {
+        for k in 0..model.nv() {
             let mut plus = Data::new(model);
             dynamics::forward_kinematics_positions(model, &mut plus, &perturbed(model, &q, k, 1.0));
             let Xp = dynamics::frame_placement(model, &plus, frame);
@@ -229,7 +229,7 @@ fn com_jacobian_matches_finite_differences() {
     for_each_state(|name, model, data, s| {
         let q = s.configuration(model);
         let Jc = dynamics::com_jacobian(model, data, &q).clone();
-        for k in 0..model.nv {
+        for k in 0..model.nv() {
             let cp = *dynamics::com(model, data, &perturbed(model, &q, k, 1.0));
             let cm = *dynamics::com(model, data, &perturbed(model, &q, k, -1.0));
             let fd = (cp - cm) / (2.0 * STEP);
@@ -247,8 +247,8 @@ fn com_jacobian_matches_finite_differences() {
 #[test]
 fn drifts_match_finite_differences_of_jacobian_times_velocity() {
     for_each_state(|name, model, data, s| {
-        let (q, v) = (s.configuration(model), s.vector(model.nv, 1.0));
-        let frame = sot_model::model::FrameId(model.frames.len() - 1);
+        let (q, v) = (s.configuration(model), s.vector(model.nv(), 1.0));
+        let frame = sot_model::model::FrameId(model.frames().len() - 1);
         let drift = dynamics::frame_drift(
             model,
             data,
@@ -259,9 +259,9 @@ fn drifts_match_finite_differences_of_jacobian_times_velocity() {
         );
         let com_drift = dynamics::com_drift(model, data, &q, &v);
         let h_drift = dynamics::centroidal_drift(model, data, &q, &v);
-        let mut J = Matrix6xX::zeros(model.nv);
+        let mut J = Matrix6xX::zeros(model.nv());
         let mut at = |t: f64, data: &mut Data| {
-            let mut qt = DVector::zeros(model.nq);
+            let mut qt = DVector::zeros(model.nq());
             dynamics::integrate(model, &q, &v, t, &mut qt);
             dynamics::compute_joint_jacobians(model, data, &qt);
             dynamics::frame_jacobian(
@@ -308,13 +308,13 @@ fn mass_matrix_derivative_balances_coriolis_power() {
     // v^T M qdd + v^T Mdot v / 2 = 0 (the skew symmetry of Mdot - 2C along v).
     for_each_state(|name, model, _, s| {
         let mut model = model.clone();
-        model.gravity = Vector3::zeros();
+        model.set_gravity(Vector3::zeros());
         let mut data = Data::new(&model);
-        let (q, v) = (s.configuration(&model), s.vector(model.nv, 1.0));
-        let zero = DVector::zeros(model.nv);
+        let (q, v) = (s.configuration(&model), s.vector(model.nv(), 1.0));
+        let zero = DVector::zeros(model.nv());
         let M = dynamics::crba(&model, &mut data, &q).clone();
         let ddq = dynamics::aba(&model, &mut data, &q, &v, &zero).clone();
-        let mut qt = DVector::zeros(model.nq);
+        let mut qt = DVector::zeros(model.nq());
         dynamics::integrate(&model, &q, &v, STEP, &mut qt);
         let Mp: DMatrix<f64> = dynamics::crba(&model, &mut data, &qt).clone();
         dynamics::integrate(&model, &q, &v, -STEP, &mut qt);
@@ -332,18 +332,18 @@ fn mass_matrix_derivative_balances_coriolis_power() {
 #[test]
 fn energy_is_conserved_without_gravity_or_torque() {
     let mut model = common_models::load("models/arm7/arm7.urdf", BaseKind::Fixed);
-    model.gravity = Vector3::zeros();
+    model.set_gravity(Vector3::zeros());
     let mut data = Data::new(&model);
     let mut s = StateSampler::new(3);
-    let (mut q, mut v) = (s.configuration(&model), s.vector(model.nv, 1.0));
-    let zero = DVector::zeros(model.nv);
+    let (mut q, mut v) = (s.configuration(&model), s.vector(model.nv(), 1.0));
+    let zero = DVector::zeros(model.nv());
     let energy = |data: &mut Data, q: &DVector<f64>, v: &DVector<f64>| {
         0.5 * v.dot(&(dynamics::crba(&model, data, q) * v))
     };
     let e0 = energy(&mut data, &q, &v);
     // Classical RK4 on (q, v) with dt = 1 ms for 0.5 s.
     let dt = 1e-3;
-    let mut tmp = DVector::zeros(model.nq);
+    let mut tmp = DVector::zeros(model.nq());
     for _ in 0..500 {
         let k1v = dynamics::aba(&model, &mut data, &q, &v, &zero).clone();
         let k1q = v.clone();
@@ -371,14 +371,14 @@ fn energy_is_conserved_without_gravity_or_torque() {
 #[test]
 fn centroidal_momentum_is_the_sum_of_body_momenta() {
     for_each_state(|name, model, data, s| {
-        let (q, v) = (s.configuration(model), s.vector(model.nv, 1.0));
-        let zero = DVector::zeros(model.nv);
+        let (q, v) = (s.configuration(model), s.vector(model.nv(), 1.0));
+        let zero = DVector::zeros(model.nv());
         let Ag = dynamics::centroidal_map(model, data, &q).clone();
         let c = data.com;
         let h = dynamics::centroidal_momentum(model, data, &q, &v);
         dynamics::forward_kinematics(model, data, &q, &v, &zero);
         let mut sum = Force::zero();
-        for (i, joint) in model.joints.iter().enumerate().skip(1) {
+        for (i, joint) in model.joints().iter().enumerate().skip(1) {
             sum += joint
                 .inertia
                 .spatial_in(&data.oMi[i])
@@ -412,10 +412,10 @@ fn centroidal_momentum_is_the_sum_of_body_momenta() {
 #[test]
 fn integrate_and_difference_are_inverse() {
     for_each_state(|name, model, _, s| {
-        let (q, v) = (s.configuration(model), s.vector(model.nv, 1.0));
-        let mut q1 = DVector::zeros(model.nq);
+        let (q, v) = (s.configuration(model), s.vector(model.nv(), 1.0));
+        let mut q1 = DVector::zeros(model.nq());
         dynamics::integrate(model, &q, &v, 1.0, &mut q1);
-        let mut back = DVector::zeros(model.nv);
+        let mut back = DVector::zeros(model.nv());
         dynamics::difference(model, &q, &q1, &mut back);
         assert_close(
             &format!("{name}: (q ⊕ v) ⊖ q = v"),
@@ -448,13 +448,13 @@ fn zmp_of_a_static_robot_is_below_its_centre_of_mass_and_moves_against_accelerat
     let mut data = Data::new(&model);
     let mut s = StateSampler::new(9);
     let q = s.configuration(&model);
-    let zero = DVector::zeros(model.nv);
+    let zero = DVector::zeros(model.nv());
     let c = *dynamics::com(&model, &mut data, &q);
     let p = dynamics::zmp(&model, &mut data, &q, &zero, &zero, 0.0).expect("a ZMP");
     assert!((p.x - c.x).abs() < EXACT && (p.y - c.y).abs() < EXACT);
     // Accelerating the whole robot forward along world x at 1 m/s^2 (base frame axes rotated):
     // the ZMP moves back by z_com * 1 / 9.81 (the cart-table model, Kajita et al. 2003).
-    let mut a = DVector::zeros(model.nv);
+    let mut a = DVector::zeros(model.nv());
     let R = dynamics::frame_placement(&model, &data, model.frame_id("base_link").unwrap()).rotation;
     let a_local = R.transpose() * Vector3::new(1.0, 0.0, 0.0);
     a.rows_mut(0, 3).copy_from(&a_local);
@@ -462,7 +462,7 @@ fn zmp_of_a_static_robot_is_below_its_centre_of_mass_and_moves_against_accelerat
     assert!((p.x - (c.x - c.z / 9.81)).abs() < EXACT && (p.y - c.y).abs() < EXACT);
     let fixed = common_models::load("models/arm7/arm7.urdf", BaseKind::Fixed);
     let mut fixed_data = Data::new(&fixed);
-    let z = DVector::zeros(fixed.nv);
+    let z = DVector::zeros(fixed.nv());
     assert!(dynamics::zmp(&fixed, &mut fixed_data, &fixed.neutral(), &z, &z, 0.0).is_none());
 }
 
@@ -471,8 +471,8 @@ fn joint_jacobians_equal_the_jacobians_of_joint_frames() {
     for_each_state(|name, model, data, s| {
         let q = s.configuration(model);
         dynamics::compute_joint_jacobians(model, data, &q);
-        let (mut a, mut b) = (Matrix6xX::zeros(model.nv), Matrix6xX::zeros(model.nv));
-        for (i, joint) in model.joints.iter().enumerate().skip(1) {
+        let (mut a, mut b) = (Matrix6xX::zeros(model.nv()), Matrix6xX::zeros(model.nv()));
+        for (i, joint) in model.joints().iter().enumerate().skip(1) {
             let frame = model
                 .frame_id(&joint.name)
                 .expect("every joint has a frame");
@@ -507,15 +507,15 @@ fn external_wrenches_act_as_jacobian_transpose_torques() {
     for_each_state(|name, model, data, s| {
         let (q, v, tau) = (
             s.configuration(model),
-            s.vector(model.nv, 1.0),
-            s.vector(model.nv, 5.0),
+            s.vector(model.nv(), 1.0),
+            s.vector(model.nv(), 5.0),
         );
         // A wrench on the last frame's body, given in LOCAL_WORLD_ALIGNED at the frame origin.
-        let frame = sot_model::model::FrameId(model.frames.len() - 1);
+        let frame = sot_model::model::FrameId(model.frames().len() - 1);
         let joint = model.frame(frame).joint.0;
         let w = Force::new(Vector3::new(3.0, -2.0, 5.0), Vector3::new(0.4, 0.1, -0.3));
         dynamics::compute_joint_jacobians(model, data, &q);
-        let mut J = Matrix6xX::zeros(model.nv);
+        let mut J = Matrix6xX::zeros(model.nv());
         dynamics::frame_jacobian(
             model,
             data,
@@ -554,6 +554,6 @@ fn a_singular_mass_matrix_is_counted_not_panicked() {
     data.M.fill(0.0);
     assert!(!dynamics::mass_factor(&model, &mut data));
     assert_eq!(data.singular_count, 1);
-    let mut x = DVector::from_element(model.nv, 1.0);
+    let mut x = DVector::from_element(model.nv(), 1.0);
     dynamics::mass_solve(&model, &data, &mut x);
 }

@@ -47,9 +47,9 @@ fn joints_and_frames_have_the_contract_names() {
         assert_eq!(model.joint(id).child_link, format!("{name}_link"));
         assert!(model.frame_id(&format!("{name}_link")).is_some());
     }
-    assert_eq!((model.nq, model.nv), (37, 36));
-    assert_eq!(model.joints[1].name, "root_joint");
-    assert_eq!(model.joints[1].child_link, "base_link");
+    assert_eq!((model.nq(), model.nv()), (37, 36));
+    assert_eq!(model.joints()[1].name, "root_joint");
+    assert_eq!(model.joints()[1].child_link, "base_link");
     for frame in [
         "l_sole",
         "r_sole",
@@ -84,7 +84,7 @@ fn figures_are_those_of_an_hrp2_class_robot() {
     assert!((l_sole.translation.y - r_sole.translation.y - 0.12).abs() < 1e-12);
     // Standing height: sole to the top of the head sphere.
     let head = model
-        .collisions
+        .collisions()
         .iter()
         .find(|g| g.link == "neck_pitch_link")
         .expect("a head shape");
@@ -96,7 +96,7 @@ fn figures_are_those_of_an_hrp2_class_robot() {
     assert!((1.50..1.58).contains(&height), "height {height}");
     // Feet: 0.23 m x 0.13 m boxes.
     let foot = model
-        .collisions
+        .collisions()
         .iter()
         .find(|g| g.link == "l_ankle_roll_link")
         .unwrap();
@@ -111,13 +111,18 @@ fn every_joint_has_finite_limits_and_every_body_a_collision_shape() {
     )
     .unwrap();
     assert!(warnings.is_empty(), "{warnings:?}");
-    for joint in model.joints.iter().skip(2) {
+    for joint in model.joints().iter().skip(2) {
         let (iq, iv) = (joint.idx_q, joint.idx_v);
-        assert!(model.lower_position_limit[iq] < model.upper_position_limit[iq]);
-        assert!(model.upper_position_limit[iq].is_finite() && model.velocity_limit[iv].is_finite());
-        assert!(model.effort_limit[iv] > 0.0 && model.effort_limit[iv].is_finite());
+        assert!(model.lower_position_limit()[iq] < model.upper_position_limit()[iq]);
         assert!(
-            model.collisions.iter().any(|g| g.link == joint.child_link),
+            model.upper_position_limit()[iq].is_finite() && model.velocity_limit()[iv].is_finite()
+        );
+        assert!(model.effort_limit()[iv] > 0.0 && model.effort_limit()[iv].is_finite());
+        assert!(
+            model
+                .collisions()
+                .iter()
+                .any(|g| g.link == joint.child_link),
             "{}",
             joint.name
         );

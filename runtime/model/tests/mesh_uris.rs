@@ -60,6 +60,6 @@ fn unresolvable_meshes_do_not_stop_loading() {
         "/tests/fixtures/pinocchio/robots/solo12/solo12.urdf"
     );
     let (model, _) = Model::from_urdf_file(path, BaseKind::FreeFlyer).expect("solo12 loads");
-    assert_eq!((model.nq, model.nv), (19, 18));
-    assert!(!model.visuals.is_empty());
+    assert_eq!((model.nq(), model.nv()), (19, 18));
+    assert!(!model.visuals().is_empty());
 }

@@ -17,14 +17,14 @@ fn no_algorithm_allocates_on_a_preallocated_data() {
     let mut s = StateSampler::new(1);
     let (q, v, a) = (
         s.configuration(&model),
-        s.vector(model.nv, 1.0),
-        s.vector(model.nv, 1.0),
+        s.vector(model.nv(), 1.0),
+        s.vector(model.nv(), 1.0),
     );
-    let tau = s.vector(model.nv, 10.0);
-    let mut q_out = DVector::zeros(model.nq);
-    let mut v_out = DVector::zeros(model.nv);
-    let mut J = Matrix6xX::zeros(model.nv);
-    let mut x = DVector::zeros(model.nv);
+    let tau = s.vector(model.nv(), 10.0);
+    let mut q_out = DVector::zeros(model.nq());
+    let mut v_out = DVector::zeros(model.nv());
+    let mut J = Matrix6xX::zeros(model.nv());
+    let mut x = DVector::zeros(model.nv());
     let frame = model.frame_id("l_sole").expect("the humanoid has `l_sole`");
     let contacts = [ContactWrench {
         wrench: Force::zero(),

@@ -40,9 +40,9 @@ struct Layout {
 impl Layout {
     fn new(model: &Model, fixture: &Value) -> Self {
         let joints = fixture["joints"].as_array().expect("joints");
-        let mut v_index = vec![0; model.nv];
+        let mut v_index = vec![0; model.nv()];
         let mut q_source = Vec::new();
-        for joint in model.joints.iter().skip(1) {
+        for joint in model.joints().iter().skip(1) {
             let theirs = joints
                 .iter()
                 .find(|j| j["name"] == joint.name.as_str())
@@ -67,8 +67,8 @@ impl Layout {
 
     /// A fixture configuration in sot's layout.
     fn q(&self, model: &Model, theirs: &[f64]) -> DVector<f64> {
-        let mut q = DVector::zeros(model.nq);
-        for (joint, &(iq, nq)) in model.joints.iter().skip(1).zip(&self.q_source) {
+        let mut q = DVector::zeros(model.nq());
+        for (joint, &(iq, nq)) in model.joints().iter().skip(1).zip(&self.q_source) {
             if matches!(joint.kind, JointKind::Continuous { .. }) && nq == 2 {
                 q[joint.idx_q] = theirs[iq + 1].atan2(theirs[iq]);
             } else {
@@ -138,7 +138,7 @@ fn check_fixture(name: &str) -> usize {
     let urdf = repo_root().join(fixture["urdf"].as_str().unwrap());
     let (model, _warnings) = Model::from_urdf_file(&urdf, base).expect("the URDF loads");
     assert_eq!(
-        model.nv,
+        model.nv(),
         fixture["nv"].as_u64().unwrap() as usize,
         "{name}: nv"
     );
@@ -150,7 +150,7 @@ fn check_fixture(name: &str) -> usize {
         &[model.total_mass()],
         &[fixture["total_mass"].as_f64().unwrap()],
     );
-    let mut J = Matrix6xX::zeros(model.nv);
+    let mut J = Matrix6xX::zeros(model.nv());
     for (s, state) in fixture["states"].as_array().unwrap().iter().enumerate() {
         let tag = |what: &str| format!("{name} state {s} {what}");
         let q = layout.q(&model, &floats(&state["q"]));
@@ -158,7 +158,7 @@ fn check_fixture(name: &str) -> usize {
         let v = layout.v(&floats(&state["v"]));
         let a = layout.v(&floats(&state["a"]));
         let tau = layout.v(&floats(&state["tau"]));
-        let zero = DVector::zeros(model.nv);
+        let zero = DVector::zeros(model.nv());
         let vec_of = |key: &str| layout.v(&floats(&state[key]));
 
         let r = dynamics::rnea(&model, &mut data, &q, &v, &a).clone();
@@ -216,11 +216,11 @@ fn check_fixture(name: &str) -> usize {
         );
 
         let dt = state["dt"].as_f64().unwrap();
-        let mut q_next = DVector::zeros(model.nq);
+        let mut q_next = DVector::zeros(model.nq());
         dynamics::integrate(&model, &q, &v, dt, &mut q_next);
         let expected = layout.q(&model, &floats(&state["integrate"]));
         report.close(&tag("integrate"), q_next.as_slice(), expected.as_slice());
-        let mut dq = DVector::zeros(model.nv);
+        let mut dq = DVector::zeros(model.nv());
         dynamics::difference(&model, &q, &q2, &mut dq);
         report.close(
             &tag("difference"),

@@ -156,7 +156,7 @@ fn an_impossible_link_welded_into_a_real_body_loads_with_a_warning() {
     ));
     let (model, warnings) =
         Model::from_urdf_str(&xml, BaseKind::FreeFlyer).expect("loads strictly");
-    assert_eq!(model.nv, 7);
+    assert_eq!(model.nv(), 7);
     assert!(
         warnings.iter().any(|w| matches!(
             w,
@@ -224,7 +224,7 @@ fn a_massless_moving_subtree_is_an_error_but_a_massless_link_in_a_chain_is_not()
         revolute("z", "m2", "b")
     ));
     let (model, warnings) = Model::from_urdf_str(&xml, BaseKind::Fixed).expect("loads");
-    assert_eq!(model.nv, 3);
+    assert_eq!(model.nv(), 3);
     let massless: Vec<_> = warnings
         .iter()
         .filter(|w| matches!(w, ModelWarning::MasslessLink { .. }))
@@ -244,7 +244,7 @@ fn a_missing_limit_is_a_warning_and_absent_inertial_is_not_zero_mass_error() {
         warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
         vec!["joint `j` has no `<limit>`, so its position, velocity and effort are unbounded at line 5"]
     );
-    assert!(model.upper_position_limit[0].is_infinite());
+    assert!(model.upper_position_limit()[0].is_infinite());
 }
 
 #[test]
@@ -315,9 +315,9 @@ fn a_floating_root_joint_is_recognised_as_the_free_flyer() {
     ));
     for base in [BaseKind::Fixed, BaseKind::FreeFlyer] {
         let (model, _) = Model::from_urdf_str(&xml, base).expect("loads");
-        assert_eq!((model.nq, model.nv), (8, 7));
-        assert_eq!(model.joints[1].kind, JointKind::FreeFlyer);
-        assert_eq!(model.joints[1].name, "float");
+        assert_eq!((model.nq(), model.nv()), (8, 7));
+        assert_eq!(model.joints()[1].kind, JointKind::FreeFlyer);
+        assert_eq!(model.joints()[1].name, "float");
     }
 }
 
@@ -345,8 +345,8 @@ fn published_descriptions_with_extra_tags_and_mimic_joints_load() {
         revolute("j1", "a", "b"),
     ));
     let (model, warnings) = Model::from_urdf_str(&xml, BaseKind::FreeFlyer).expect("loads");
-    assert_eq!((model.nq, model.nv), (9, 8));
-    let mimic = model.joints[3]
+    assert_eq!((model.nq(), model.nv()), (9, 8));
+    let mimic = model.joints()[3]
         .mimic
         .as_ref()
         .expect("the mimic coupling is kept");
@@ -359,12 +359,12 @@ fn published_descriptions_with_extra_tags_and_mimic_joints_load() {
         [ModelWarning::MimicIndependent { .. }]
     ));
     assert!(
-        matches!(model.visuals[0].shape, Shape::Mesh { ref uri, .. } if uri.starts_with("package://"))
+        matches!(model.visuals()[0].shape, Shape::Mesh { ref uri, .. } if uri.starts_with("package://"))
     );
     assert!(
-        matches!(model.collisions[0].shape, Shape::Capsule { radius, length } if radius == 0.05 && length == 0.2)
+        matches!(model.collisions()[0].shape, Shape::Capsule { radius, length } if radius == 0.05 && length == 0.2)
     );
-    assert_eq!(model.collisions[0].placement.translation.z, 0.1);
+    assert_eq!(model.collisions()[0].placement.translation.z, 0.1);
 }
 
 #[test]
@@ -378,7 +378,7 @@ fn fixed_joints_are_merged_with_lumped_inertia_and_kept_as_frames() {
     ));
     let (model, _) = Model::from_urdf_str(&xml, BaseKind::Fixed).expect("loads");
     assert_eq!(model.njoints(), 2);
-    let body = &model.joints[1].inertia;
+    let body = &model.joints()[1].inertia;
     assert_eq!(body.mass, 2.0);
     assert!((body.com.x - 0.5).abs() < 1e-15);
     // Each 0.1 kg m^2 plus the parallel-axis term 2 x 1 kg x (0.5 m)^2 about y and z.
@@ -403,7 +403,7 @@ fn lenient_loading_turns_impossible_inertias_and_massless_subtrees_into_warnings
         strictness: Strictness::Lenient,
     };
     let (model, warnings) = Model::from_urdf_str_with(&xml, &options).expect("loads leniently");
-    assert_eq!(model.nv, 2);
+    assert_eq!(model.nv(), 2);
     let messages: Vec<String> = warnings.iter().map(|w| w.to_string()).collect();
     assert!(
         messages.iter().any(|m| m
@@ -442,7 +442,7 @@ fn mangled_urdfs_give_errors_or_models_never_panics() {
                 loaded += 1;
                 let mut data = Data::new(&model);
                 let q = s.configuration(&model);
-                let v = s.vector(model.nv, 1.0);
+                let v = s.vector(model.nv(), 1.0);
                 dynamics::aba(&model, &mut data, &q, &v, &v);
                 dynamics::crba(&model, &mut data, &q);
             }
@@ -483,7 +483,7 @@ fn a_texture_without_a_filename_and_materials_never_stop_a_load() {
          <gazebo><unknown/></gazebo>"
     );
     let (model, _) = Model::from_urdf_str(&robot(&body), BaseKind::Fixed).expect("it loads");
-    assert_eq!(model.visuals.len(), 1);
+    assert_eq!(model.visuals().len(), 1);
 }
 
 #[test]
@@ -528,7 +528,10 @@ fn a_zero_range_is_no_position_limit() {
     );
     let (model, warnings) = Model::from_urdf_str(&robot(&body), BaseKind::Fixed).expect("loads");
     assert!(matches!(warnings[..], [ModelWarning::ZeroRange { .. }]));
-    assert_eq!(model.lower_position_limit[0], f64::NEG_INFINITY);
-    assert_eq!(model.upper_position_limit[0], f64::INFINITY);
-    assert_eq!((model.velocity_limit[0], model.effort_limit[0]), (2.0, 3.0));
+    assert_eq!(model.lower_position_limit()[0], f64::NEG_INFINITY);
+    assert_eq!(model.upper_position_limit()[0], f64::INFINITY);
+    assert_eq!(
+        (model.velocity_limit()[0], model.effort_limit()[0]),
+        (2.0, 3.0)
+    );
 }

@@ -7,9 +7,15 @@ use sot_model::model::{BaseKind, Model, ModelWarning, SensorKind};
 /// The sensors of `model` as (name, kind, frame name).
 fn sensors(model: &Model) -> Vec<(String, SensorKind, String)> {
     model
-        .sensors
+        .sensors()
         .iter()
-        .map(|s| (s.name.clone(), s.kind, model.frames[s.frame.0].name.clone()))
+        .map(|s| {
+            (
+                s.name.clone(),
+                s.kind,
+                model.frames()[s.frame.0].name.clone(),
+            )
+        })
         .collect()
 }
 

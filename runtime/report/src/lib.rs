@@ -280,7 +280,7 @@ pub fn build_from(run_dir: RunDir, options: &ReportOptions) -> Result<ReportData
         });
     }
     Ok(ReportData {
-        robot: model.name.clone(),
+        robot: model.name().to_string(),
         period: schedule.control_period,
         events,
         phases: schedule

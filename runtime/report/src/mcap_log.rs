@@ -245,7 +245,7 @@ fn write_rows<W: Write>(
 
     // The 1-dof joints with their columns.
     let joints: Vec<JointColumns> = model
-        .joints
+        .joints()
         .iter()
         .skip(1)
         .filter(|j| j.nq == 1 && j.nv == 1)
@@ -256,13 +256,13 @@ fn write_rows<W: Write>(
             effort: log.column(&format!("tau:{}", j.name)),
         })
         .collect();
-    let base = model.joints.iter().skip(1).find(|j| j.nq == 7);
+    let base = model.joints().iter().skip(1).find(|j| j.nq == 7);
     let errors: Vec<(&str, &[f64])> = log.with_prefix("error:").collect();
     let solve = log.column("solve_us");
     let cycle = log.column("cycle_us");
 
     let mut data = Data::new(model);
-    let mut q = DVector::zeros(model.nq);
+    let mut q = DVector::zeros(model.nq());
     // Events are written when the first cycle at or past their time is (half a period early,
     // against rounding); those past the last cycle did not happen.
     let half_period = 0.5 * schedule.control_period;

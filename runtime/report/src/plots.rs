@@ -134,7 +134,7 @@ impl Builder<'_> {
 /// soles' corners of the row's phase at the measured configuration.
 fn support_bounds(model: &Model, schedule: &Schedule, run: &Run) -> [Vec<f64>; 4] {
     let mut data = Data::new(model);
-    let mut q = DVector::zeros(model.nq);
+    let mut q = DVector::zeros(model.nq());
     let mut bounds: [Vec<f64>; 4] = Default::default();
     for row in 0..run.t.len() {
         run.configuration(row, &mut q);
@@ -260,7 +260,7 @@ pub fn build(
                     continue;
                 };
                 let Some(measured) = model
-                    .joints
+                    .joints()
                     .get(joint.index as usize)
                     .map(|j| run.q[j.idx_q])
                 else {
@@ -292,8 +292,8 @@ pub fn build(
     let mut torques: Vec<(String, Vec<f64>, f64)> = log
         .with_prefix("tau:")
         .filter_map(|(name, c)| {
-            let joint = model.joints.iter().find(|j| j.name == name)?;
-            let limit = model.effort_limit[joint.idx_v];
+            let joint = model.joints().iter().find(|j| j.name == name)?;
+            let limit = model.effort_limit()[joint.idx_v];
             (limit.is_finite() && limit > 0.0).then(|| {
                 let share: Vec<f64> = c.iter().map(|tau| 100.0 * tau / limit).collect();
                 let peak = share.iter().fold(0.0f64, |m, s| m.max(s.abs()));

@@ -114,7 +114,7 @@ pub fn build(
     let mut meshes: Vec<MeshData> = Vec::new();
     let mut mesh_problems: Vec<MeshProblem> = Vec::new();
     let mut loaded: std::collections::HashMap<String, Option<usize>> = Default::default();
-    for geometry in &model.visuals {
+    for geometry in model.visuals() {
         let body = match bodies.iter().position(|&b| b == geometry.joint.0) {
             Some(b) => b,
             None => {
@@ -165,11 +165,11 @@ pub fn build(
         });
     }
     let mut data = Data::new(model);
-    let mut q = DVector::zeros(model.nq);
+    let mut q = DVector::zeros(model.nq());
     let mut scene = Scene {
         bodies: bodies
             .iter()
-            .map(|&b| model.joints[b].name.clone())
+            .map(|&b| model.joints()[b].name.clone())
             .collect(),
         shapes,
         meshes,

@@ -66,10 +66,10 @@ impl<'a> Run<'a> {
             })
         };
         let q: Vec<&[f64]> = log.with_prefix("q:").map(|(_, c)| c).collect();
-        if q.len() != model.nq {
+        if q.len() != model.nq() {
             return Err(ReportError::ModelMismatch {
                 log: q.len(),
-                model: model.nq,
+                model: model.nq(),
             });
         }
         let mut forces = Vec::new();

@@ -145,21 +145,23 @@ impl Schedule {
         for derived in &self.derived_frames {
             let index = derived.index as usize;
             if model
-                .frames
+                .frames()
                 .get(index)
                 .is_some_and(|f| f.name == derived.name)
             {
                 continue;
             }
-            if model.frames.len() != index || derived.parent.index as usize >= model.frames.len() {
+            if model.frames().len() != index
+                || derived.parent.index as usize >= model.frames().len()
+            {
                 return Err(ModelMismatch::IndexMismatch {
                     what: "derived frame",
                     name: derived.name.clone(),
                     index: derived.index,
                     found: format!(
                         "has {} frames, so it would get index {}",
-                        model.frames.len(),
-                        model.frames.len()
+                        model.frames().len(),
+                        model.frames().len()
                     ),
                 });
             }

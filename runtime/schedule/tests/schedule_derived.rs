@@ -45,7 +45,7 @@ fn schedule(model: &sot_model::model::Model, urdf: &[u8]) -> Schedule {
     let mut schedule = Schedule::from_json_str(&text).expect("a valid schedule");
     schedule.derived_frames = vec![DerivedFrame {
         name: "by_the_knee".into(),
-        index: model.frames.len() as u32,
+        index: model.frames().len() as u32,
         parent,
         offset: KNEE_PAD,
     }];
@@ -66,7 +66,7 @@ fn derived_frames_move_with_their_parent_at_their_offset() {
     ))
     .expect("the URDF");
     let mut model = common_models::humanoid();
-    let count = model.frames.len();
+    let count = model.frames().len();
     let schedule = schedule(&model, &urdf);
     schedule.validate().expect("valid with its derived frame");
     schedule
@@ -80,7 +80,7 @@ fn derived_frames_move_with_their_parent_at_their_offset() {
     schedule
         .add_derived_frames(&mut model)
         .expect("adding again keeps the frame");
-    assert_eq!(model.frames.len(), count + 1);
+    assert_eq!(model.frames().len(), count + 1);
     let pad = model.frame_id("by_the_knee").expect("found by name");
     assert_eq!(pad, FrameId(count));
 

@@ -277,27 +277,27 @@ impl SimOptions {
     /// reads the contact forces on its body, so on a sole it reads the foot's ground wrench and
     /// the run's ZMP is always measured); and the first IMU, if the URDF declares one.
     pub fn with_sensors_of(mut self, model: &Model) -> Self {
-        let body = |name: &str| model.frame_id(name).map(|f| model.frames[f.0].joint);
+        let body = |name: &str| model.frame_id(name).map(|f| model.frames()[f.0].joint);
         self.force_sensors = self
             .feet
             .iter()
             .map(|foot| {
                 model
-                    .sensors
+                    .sensors()
                     .iter()
                     .filter(|s| s.kind == SensorKind::ForceTorque)
-                    .find(|s| Some(model.frames[s.frame.0].joint) == body(&foot.frame))
+                    .find(|s| Some(model.frames()[s.frame.0].joint) == body(&foot.frame))
                     .map_or_else(
                         || foot.frame.clone(),
-                        |s| model.frames[s.frame.0].name.clone(),
+                        |s| model.frames()[s.frame.0].name.clone(),
                     )
             })
             .collect();
         self.imu = model
-            .sensors
+            .sensors()
             .iter()
             .find(|s| s.kind == SensorKind::Imu)
-            .map(|s| model.frames[s.frame.0].name.clone());
+            .map(|s| model.frames()[s.frame.0].name.clone());
         self
     }
 

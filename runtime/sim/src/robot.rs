@@ -55,13 +55,13 @@ fn isometry(X: &Se3) -> Isometry3<f64> {
 impl Robot {
     /// Wraps `model`, with gravity `gravity` (m/s², world frame).
     pub fn new(mut model: Model, gravity: nalgebra::Vector3<f64>) -> Self {
-        model.gravity = gravity;
+        model.set_gravity(gravity);
         let data = Data::new(&model);
         let free_flyer = model.base() == BaseKind::FreeFlyer;
-        let paths = (0..model.nv)
-            .map(|k| std::iter::successors(Some(k), |&j| model.v_parent[j]).collect())
+        let paths = (0..model.nv())
+            .map(|k| std::iter::successors(Some(k), |&j| model.v_parent()[j]).collect())
             .collect::<Vec<Vec<usize>>>();
-        let nv = model.nv;
+        let nv = model.nv();
         let mut shared = vec![0; nv * nv];
         for a in 0..nv {
             for b in 0..nv {
@@ -84,12 +84,12 @@ impl Robot {
 
     /// Size of q.
     pub fn nq(&self) -> usize {
-        self.model.nq
+        self.model.nq()
     }
 
     /// Size of v.
     pub fn nv(&self) -> usize {
-        self.model.nv
+        self.model.nv()
     }
 
     /// Whether the root is a free-flyer, at q[0..7] and v[0..6].
@@ -107,32 +107,32 @@ impl Robot {
         if body == 0 {
             "world"
         } else {
-            &self.model.joints[body].child_link
+            &self.model.joints()[body].child_link
         }
     }
 
     /// The joints with one degree of freedom, in model order.
     pub fn actuated_joints(&self) -> Vec<ActuatedJoint> {
         self.model
-            .joints
+            .joints()
             .iter()
             .filter(|j| !matches!(j.kind, JointKind::Universe | JointKind::FreeFlyer))
             .map(|j| ActuatedJoint {
                 name: j.name.clone(),
                 idx_q: j.idx_q,
                 idx_v: j.idx_v,
-                lower: self.model.lower_position_limit[j.idx_q],
-                upper: self.model.upper_position_limit[j.idx_q],
-                damping: self.model.damping[j.idx_v],
-                friction: self.model.friction[j.idx_v],
+                lower: self.model.lower_position_limit()[j.idx_q],
+                upper: self.model.upper_position_limit()[j.idx_q],
+                damping: self.model.damping()[j.idx_v],
+                friction: self.model.friction()[j.idx_v],
             })
             .collect()
     }
 
     /// Names of the entries of q: `base_x … base_qw` for a free-flyer, then joint names.
     pub fn q_names(&self) -> Vec<String> {
-        let mut names = Vec::with_capacity(self.model.nq);
-        for j in self.model.joints.iter().skip(1) {
+        let mut names = Vec::with_capacity(self.model.nq());
+        for j in self.model.joints().iter().skip(1) {
             match j.kind {
                 JointKind::FreeFlyer => {
                     let prefix = base_prefix(&j.name, names.is_empty());
@@ -148,8 +148,8 @@ impl Robot {
 
     /// Names of the entries of v: `base_vx … base_wz` for a free-flyer, then joint names.
     pub fn v_names(&self) -> Vec<String> {
-        let mut names = Vec::with_capacity(self.model.nv);
-        for j in self.model.joints.iter().skip(1) {
+        let mut names = Vec::with_capacity(self.model.nv());
+        for j in self.model.joints().iter().skip(1) {
             match j.kind {
                 JointKind::FreeFlyer => {
                     let prefix = base_prefix(&j.name, names.is_empty());
@@ -165,7 +165,7 @@ impl Robot {
 
     /// Names of every frame of the model.
     pub fn frame_names(&self) -> impl Iterator<Item = &str> {
-        self.model.frames.iter().map(|f| f.name.as_str())
+        self.model.frames().iter().map(|f| f.name.as_str())
     }
 
     /// The frame named `name` (a link, joint or fixed-joint frame) as a body and a placement.
@@ -181,7 +181,7 @@ impl Robot {
     /// The primitive collision shapes of the moving bodies (meshes are skipped).
     pub fn collision_shapes(&self) -> Vec<(usize, Isometry3<f64>, Shape)> {
         self.model
-            .collisions
+            .collisions()
             .iter()
             .filter(|g| g.joint.0 != 0)
             .filter_map(|g| {
@@ -274,7 +274,7 @@ impl Robot {
     /// The number of velocity indices the paths of `a` and `b` share: the paths, read from the
     /// root, agree on that many entries and then part.
     pub fn shared(&self, a: usize, b: usize) -> usize {
-        self.shared[a * self.model.nv + b]
+        self.shared[a * self.model.nv() + b]
     }
 
     /// Column `k` of the Jacobian in the world frame at the world origin (the motion subspace of
@@ -289,7 +289,7 @@ impl Robot {
     /// support. The Delassus matrix is then `J M̃⁻¹ Jᵀ = Zᵀ D⁻¹ Z` with `Z = L⁻ᵀ Jᵀ`
     /// (Featherstone, RBDA 2008, Table 6.4, first loop).
     pub fn solve_half(&self, x: &mut [f64], path: &[usize]) {
-        let nv = self.model.nv;
+        let nv = self.model.nv();
         let H = self.data.M_factor.as_slice();
         for (a, &k) in path.iter().enumerate() {
             let xk = x[k];
@@ -303,7 +303,7 @@ impl Robot {
 
     /// Replaces `x` (nv) by `L⁻ᵀ x` for a dense `x` (see [`Robot::solve_half`]).
     pub fn solve_half_full(&self, x: &mut [f64]) {
-        let nv = self.model.nv;
+        let nv = self.model.nv();
         let H = self.data.M_factor.as_slice();
         for k in (0..nv).rev() {
             let xk = x[k];
@@ -317,7 +317,7 @@ impl Robot {
 
     /// The last velocity index of the joint of body `body` (its deepest dof), for a moving body.
     pub fn last_dof(&self, body: usize) -> usize {
-        let joint = &self.model.joints[body];
+        let joint = &self.model.joints()[body];
         joint.idx_v + joint.nv - 1
     }
 
@@ -360,12 +360,12 @@ mod tests {
             "/../../models/humanoid30/humanoid30.urdf"
         );
         let (model, _) = Model::from_urdf_file(path, BaseKind::FreeFlyer).expect("humanoid loads");
-        let mut robot = Robot::new(model.clone(), model.gravity);
+        let mut robot = Robot::new(model.clone(), model.gravity());
         let mut reference = Data::new(&model);
         let mut sampler = StateSampler::new(7);
         for _ in 0..5 {
             let q = sampler.configuration(&model);
-            let v = sampler.vector(model.nv, 1.0);
+            let v = sampler.vector(model.nv(), 1.0);
             robot.nle(&q, &v);
             let M = robot.mass_matrix_after_nle().clone();
             assert_eq!(M, *dynamics::crba(&model, &mut reference, &q));

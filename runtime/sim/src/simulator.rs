@@ -527,7 +527,7 @@ impl Simulator {
 fn model_base_body(robot: &Robot) -> Option<usize> {
     robot
         .model()
-        .joints
+        .joints()
         .iter()
         .position(|j| j.nq == 7 && j.nv == 6)
 }

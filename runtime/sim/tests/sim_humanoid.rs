@@ -24,7 +24,7 @@ fn humanoid_with_zero_torque_falls_and_is_reported_fallen() {
         for &iq in sim.actuated_q_index() {
             let q = sim.q()[iq];
             let violation =
-                (model.lower_position_limit[iq] - q).max(q - model.upper_position_limit[iq]);
+                (model.lower_position_limit()[iq] - q).max(q - model.upper_position_limit()[iq]);
             worst_violation = worst_violation.max(violation);
         }
         if let Some(e) = sim
@@ -198,8 +198,16 @@ fn the_sensors_are_the_ones_the_urdf_declares() {
     let options = SimOptions::humanoid(&model);
     assert_eq!(options.force_sensors, ["l_ankle_ft", "r_ankle_ft"]);
     assert_eq!(options.imu.as_deref(), Some("imu"));
-    let mut bare = model.clone();
-    bare.sensors.clear();
+    // The same URDF without its `<gazebo>` sensor tags.
+    let urdf = std::fs::read_to_string(sot_testkit::repo_path("models/humanoid30/humanoid30.urdf"))
+        .expect("the humanoid's URDF");
+    let start = urdf.find("  <gazebo").expect("sensor tags");
+    let end = urdf.rfind("</gazebo>").expect("sensor tags") + "</gazebo>".len();
+    let bare_urdf = format!("{}{}", &urdf[..start], &urdf[end..]);
+    let (bare, _) =
+        sot_model::model::Model::from_urdf_str(&bare_urdf, sot_model::model::BaseKind::FreeFlyer)
+            .expect("loads");
+    assert!(bare.sensors().is_empty());
     let options = SimOptions::humanoid(&bare);
     assert_eq!(options.force_sensors, ["l_sole", "r_sole"]);
     assert_eq!(options.imu, None);

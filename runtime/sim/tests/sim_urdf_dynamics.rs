@@ -64,10 +64,10 @@ fn largest_difference(a: &[f64], b: &[f64]) -> f64 {
 #[test]
 fn urdf_damping_and_friction_act_as_the_same_options_and_can_be_turned_off() {
     let damped = pendulum_with("continuous", "<dynamics damping=\"0.7\" friction=\"0.2\"/>");
-    assert_eq!(damped.damping.as_slice(), &[0.7, 0.0]);
-    assert_eq!(damped.friction.as_slice(), &[0.2, 0.0]);
+    assert_eq!(damped.damping().as_slice(), &[0.7, 0.0]);
+    assert_eq!(damped.friction().as_slice(), &[0.2, 0.0]);
     let plain = pendulum_with("continuous", "");
-    assert_eq!(plain.damping.as_slice(), &[0.0, 0.0]);
+    assert_eq!(plain.damping().as_slice(), &[0.0, 0.0]);
 
     let from_urdf = swing(damped.clone(), SimOptions::default());
     let from_options = swing(
@@ -106,8 +106,8 @@ fn a_zero_range_limit_is_no_hard_stop() {
         "revolute",
         "<limit lower=\"0\" upper=\"0\" effort=\"10\" velocity=\"10\"/>",
     );
-    assert_eq!(model.lower_position_limit[0], f64::NEG_INFINITY);
-    assert_eq!(model.upper_position_limit[0], f64::INFINITY);
+    assert_eq!(model.lower_position_limit()[0], f64::NEG_INFINITY);
+    assert_eq!(model.upper_position_limit()[0], f64::INFINITY);
     let q = swing(model, SimOptions::default());
     let lowest = q.iter().copied().fold(f64::INFINITY, f64::min);
     // From 0.5 rad at rest, the swing goes through 0 to about -0.5 rad.

@@ -158,7 +158,7 @@ impl UdpBackend {
             return Err(error);
         }
         let base = model
-            .joints
+            .joints()
             .iter()
             .find(|j| j.nq == 7 && j.nv == 6)
             .map(|j| (j.idx_q, j.idx_v));
@@ -189,8 +189,8 @@ impl UdpBackend {
             .set_read_timeout(Some(options.state_timeout))
             .map_err(socket_error)?;
         let info = BackendInfo {
-            nq: model.nq,
-            nv: model.nv,
+            nq: model.nq(),
+            nv: model.nv(),
             actuated_joints: announce.joints.iter().map(|j| j.name.clone()).collect(),
             actuated_v_index: joint_v,
             period,
@@ -575,7 +575,7 @@ fn check_announce(
     mode: Mode,
 ) -> Result<(), UdpError> {
     let actuated: Vec<&str> = model
-        .joints
+        .joints()
         .iter()
         .filter(|j| j.nv == 1)
         .map(|j| j.name.as_str())
@@ -594,12 +594,12 @@ fn check_announce(
     if !missing.is_empty() || !extra.is_empty() {
         return Err(UdpError::JointMismatch { missing, extra });
     }
-    if announce.nq as usize != model.nq || announce.nv as usize != model.nv {
+    if announce.nq as usize != model.nq() || announce.nv as usize != model.nv() {
         return Err(UdpError::SizeMismatch {
             robot_nq: announce.nq as usize,
             robot_nv: announce.nv as usize,
-            nq: model.nq,
-            nv: model.nv,
+            nq: model.nq(),
+            nv: model.nv(),
         });
     }
     let robot_period = announce.period_ns as f64 * 1e-9;

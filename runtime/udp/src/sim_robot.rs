@@ -103,10 +103,10 @@ pub fn serve(
             let joint = model.joint(model.joint_id(name).expect("an actuated joint"));
             JointLimits {
                 name: name.clone(),
-                q_min: model.lower_position_limit[joint.idx_q],
-                q_max: model.upper_position_limit[joint.idx_q],
-                v_max: model.velocity_limit[iv],
-                tau_max: model.effort_limit[iv],
+                q_min: model.lower_position_limit()[joint.idx_q],
+                q_max: model.upper_position_limit()[joint.idx_q],
+                v_max: model.velocity_limit()[iv],
+                tau_max: model.effort_limit()[iv],
             }
         })
         .collect();
@@ -116,7 +116,7 @@ pub fn serve(
         .map(|name| model.joint(model.joint_id(name).expect("joint")).idx_q)
         .collect();
     let base = model
-        .joints
+        .joints()
         .iter()
         .find(|j| j.nq == 7)
         .map(|j| (j.idx_q, j.idx_v));

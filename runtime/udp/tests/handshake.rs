@@ -85,15 +85,15 @@ fn position_only_robot() -> (SocketAddr, JoinHandle<bool>) {
     let handle = std::thread::spawn(move || {
         let model = arm(BaseKind::Fixed);
         let joints: Vec<JointLimits> = model
-            .joints
+            .joints()
             .iter()
             .filter(|j| j.nv == 1)
             .map(|j| JointLimits {
                 name: j.name.clone(),
-                q_min: model.lower_position_limit[j.idx_q],
-                q_max: model.upper_position_limit[j.idx_q],
-                v_max: model.velocity_limit[j.idx_v],
-                tau_max: model.effort_limit[j.idx_v],
+                q_min: model.lower_position_limit()[j.idx_q],
+                q_max: model.upper_position_limit()[j.idx_q],
+                v_max: model.velocity_limit()[j.idx_v],
+                tau_max: model.effort_limit()[j.idx_v],
             })
             .collect();
         let n = joints.len();
@@ -102,8 +102,8 @@ fn position_only_robot() -> (SocketAddr, JoinHandle<bool>) {
             period_ns: (PERIOD * 1e9).round() as u64,
             model_hash: [0; 32],
             modes: MODE_POSITION,
-            nq: model.nq as u16,
-            nv: model.nv as u16,
+            nq: model.nq() as u16,
+            nv: model.nv() as u16,
             has_imu: false,
             base_estimated: true,
             imu_placement: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],

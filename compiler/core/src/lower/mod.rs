@@ -394,7 +394,7 @@ impl<'p> Lowerer<'p, '_> {
 
     /// The derived frames of the schedule, in index order.
     pub(crate) fn derived_frames(&self) -> Vec<sot_schedule::DerivedFrame> {
-        let first = self.robot.input.model.frames.len();
+        let first = self.robot.input.model.frames().len();
         self.robot
             .derived
             .iter()

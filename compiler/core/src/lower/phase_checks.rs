@@ -103,7 +103,7 @@ impl Lowerer<'_, '_> {
         spans: &[Span],
         transitions: &[Transition],
     ) {
-        let nv = self.robot.input.model.nv;
+        let nv = self.robot.input.model.nv();
         let mut warned = vec![false; spans.len()];
         for phase in phases {
             // The transitions whose window covers the phase: few, so the lookups below are cheap.

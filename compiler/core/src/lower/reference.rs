@@ -116,7 +116,7 @@ impl Lowerer<'_, '_> {
             Feature::Posture { joints } => joints
                 .iter()
                 .map(|joint| {
-                    let idx = self.robot.input.model.joints[joint.index as usize].idx_q;
+                    let idx = self.robot.input.model.joints()[joint.index as usize].idx_q;
                     self.robot.q_nominal[idx]
                 })
                 .collect(),

@@ -169,7 +169,7 @@ impl<'a> Robot<'a> {
         }
         let model = self.input.model;
         let derived = &self.derived;
-        let first = model.frames.len();
+        let first = model.frames().len();
         level_base_with(model, &mut self.data, &mut self.q_nominal, &|data| {
             flat.iter()
                 .map(|&frame| {
@@ -188,7 +188,7 @@ impl<'a> Robot<'a> {
             .iter()
             .map(|&frame| self.placement(frame).translation.z)
             .fold(f64::INFINITY, f64::min);
-        let idx = self.input.model.joints[1].idx_q;
+        let idx = self.input.model.joints()[1].idx_q;
         self.q_nominal[idx + 2] -= lowest;
         self.update();
     }
@@ -208,7 +208,7 @@ impl<'a> Robot<'a> {
 
     /// The derived frame of this id, if it is one.
     pub fn derived_frame(&self, frame: FrameId) -> Option<&(String, FrameId, Se3)> {
-        let first = self.input.model.frames.len();
+        let first = self.input.model.frames().len();
         frame.0.checked_sub(first).and_then(|k| self.derived.get(k))
     }
 
@@ -216,7 +216,7 @@ impl<'a> Robot<'a> {
     /// equal one exists.
     #[allow(non_snake_case)]
     pub fn derive_frame(&mut self, name: &str, parent: FrameId, X_PF: Se3) -> FrameId {
-        let first = self.input.model.frames.len();
+        let first = self.input.model.frames().len();
         if let Some(k) = self.derived.iter().position(|(_, p, offset)| {
             *p == parent
                 && offset.translation == X_PF.translation
@@ -250,7 +250,11 @@ impl<'a> Robot<'a> {
         if let Some(id) = model.frame_id(name) {
             return Ok(id);
         }
-        let names = model.frames.iter().skip(1).map(|frame| frame.name.as_str());
+        let names = model
+            .frames()
+            .iter()
+            .skip(1)
+            .map(|frame| frame.name.as_str());
         Err(match did_you_mean(name, names) {
             Some(best) => Unknown {
                 help: format!("did you mean `{best}`?"),
@@ -318,7 +322,7 @@ impl<'a> Robot<'a> {
     fn actuated_names(&self) -> impl Iterator<Item = &str> {
         let model = self.input.model;
         model
-            .joints
+            .joints()
             .iter()
             .skip(1)
             .filter(|joint| joint.nv > 0 && joint.kind != JointKind::FreeFlyer)
@@ -379,8 +383,8 @@ impl<'a> Robot<'a> {
         let model = self.input.model;
         let idx = model.joint(joint).idx_q;
         (
-            model.lower_position_limit[idx],
-            model.upper_position_limit[idx],
+            model.lower_position_limit()[idx],
+            model.upper_position_limit()[idx],
         )
     }
 
@@ -388,7 +392,7 @@ impl<'a> Robot<'a> {
     pub fn rate_limits(&self, joint: JointId) -> (f64, f64) {
         let model = self.input.model;
         let idx = model.joint(joint).idx_v;
-        (model.velocity_limit[idx], model.effort_limit[idx])
+        (model.velocity_limit()[idx], model.effort_limit()[idx])
     }
 
     /// Whether a frame moves (is not welded to the world).

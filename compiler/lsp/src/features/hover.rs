@@ -183,19 +183,23 @@ fn urdf_bounds(robot: &LoadedRobot, feature: &str) -> String {
     let mut lines = vec![format!("bounds from `{}`:", robot.display), String::new()];
     lines.push("| joint | lower | upper |".to_string());
     lines.push("| --- | --- | --- |".to_string());
-    for joint in model.joints.iter().skip(1) {
+    for joint in model.joints().iter().skip(1) {
         if joint.nv == 0 || joint.nq == 7 {
             continue;
         }
         let (q, v) = (joint.idx_q, joint.idx_v);
         let (lower, upper, unit) = match feature {
             "joint_position" => (
-                model.lower_position_limit[q],
-                model.upper_position_limit[q],
+                model.lower_position_limit()[q],
+                model.upper_position_limit()[q],
                 "rad",
             ),
-            "joint_velocity" => (-model.velocity_limit[v], model.velocity_limit[v], "rad/s"),
-            "torque" => (-model.effort_limit[v], model.effort_limit[v], "Nm"),
+            "joint_velocity" => (
+                -model.velocity_limit()[v],
+                model.velocity_limit()[v],
+                "rad/s",
+            ),
+            "torque" => (-model.effort_limit()[v], model.effort_limit()[v], "Nm"),
             _ => return format!("`{feature}` takes no bounds from the URDF"),
         };
         lines.push(format!(
@@ -224,8 +228,8 @@ pub fn urdf_element(robot: &LoadedRobot, method: &str, name: &str) -> String {
                     "joint `{name}`{line}: {}, moves the link `{}`, position {} .. {} rad",
                     joint.kind.name(),
                     joint.child_link,
-                    robot.model.lower_position_limit[q],
-                    robot.model.upper_position_limit[q]
+                    robot.model.lower_position_limit()[q],
+                    robot.model.upper_position_limit()[q]
                 )
             }
             None => format!("`{name}` is not a joint of `{}`", robot.display),

@@ -176,7 +176,7 @@ pub fn marker_motion(model: &Model, nframes: usize, dt: f64) -> Vec<DVector<f64>
     neutral[2] = -frame_placement(model, &data, sole).translation.z;
     let moving = known_motion(model, nframes, dt);
     let wrists: Vec<usize> = model
-        .joints
+        .joints()
         .iter()
         .filter(|j| j.nq == 1 && j.name.contains("wrist"))
         .map(|j| j.idx_q)

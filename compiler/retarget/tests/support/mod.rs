@@ -135,7 +135,7 @@ pub fn known_motion(model: &Model, nframes: usize, dt: f64) -> Vec<DVector<f64>>
         q[4] = r.j;
         q[5] = r.k;
         q[6] = r.w;
-        for (k, joint) in model.joints.iter().enumerate().skip(2) {
+        for (k, joint) in model.joints().iter().enumerate().skip(2) {
             if joint.nq != 1 || joint.name.contains("gripper") || joint.name.contains("wrist") {
                 continue;
             }
@@ -151,8 +151,8 @@ pub fn known_motion(model: &Model, nframes: usize, dt: f64) -> Vec<DVector<f64>>
             };
             let value = base + amplitude * (w * t + k as f64).sin();
             let (lo, hi) = (
-                model.lower_position_limit[joint.idx_q],
-                model.upper_position_limit[joint.idx_q],
+                model.lower_position_limit()[joint.idx_q],
+                model.upper_position_limit()[joint.idx_q],
             );
             q[joint.idx_q] = value.clamp(lo + 0.05, hi - 0.05);
         }
@@ -176,7 +176,7 @@ pub fn write_bvh(model: &Model, qs: &[DVector<f64>], dt: f64, style: Style) -> S
         Matrix3::identity()
     };
     let joints: Vec<usize> = (1..model.njoints())
-        .filter(|&j| !matches!(model.joints[j].kind, JointKind::Universe))
+        .filter(|&j| !matches!(model.joints()[j].kind, JointKind::Universe))
         .collect();
     let names = ["X", "Y", "Z"];
     let rotations = style
@@ -190,7 +190,7 @@ pub fn write_bvh(model: &Model, qs: &[DVector<f64>], dt: f64, style: Style) -> S
         joints
             .iter()
             .copied()
-            .filter(|&c| model.joints[c].parent.0 == j)
+            .filter(|&c| model.joints()[c].parent.0 == j)
             .collect()
     };
     fn emit(
@@ -206,7 +206,7 @@ pub fn write_bvh(model: &Model, qs: &[DVector<f64>], dt: f64, style: Style) -> S
     ) {
         let pad = "  ".repeat(depth);
         let keyword = if depth == 0 { "ROOT" } else { "JOINT" };
-        let parent = model.joints[j].parent.0;
+        let parent = model.joints()[j].parent.0;
         let offset = if depth == 0 {
             Vector3::zeros()
         } else {
@@ -216,7 +216,7 @@ pub fn write_bvh(model: &Model, qs: &[DVector<f64>], dt: f64, style: Style) -> S
             text,
             "{pad}{keyword} {}{}",
             style.prefix,
-            capture_name(&model.joints[j].name)
+            capture_name(&model.joints()[j].name)
         );
         let _ = writeln!(text, "{pad}{{");
         let _ = writeln!(text, "{pad}  OFFSET {} {} {}", offset.x, offset.y, offset.z);
@@ -271,14 +271,14 @@ pub fn write_bvh(model: &Model, qs: &[DVector<f64>], dt: f64, style: Style) -> S
             let R_local = if j == 1 {
                 rel(j)
             } else {
-                rel(model.joints[j].parent.0).transpose() * rel(j)
+                rel(model.joints()[j].parent.0).transpose() * rel(j)
             };
             let R_file = B * R_local * B.transpose();
             if j == 1 || style.six_channels {
                 let p = if j == 1 {
                     B * data.oMi[j].translation / style.unit
                 } else {
-                    B * (X_rest[j].translation - X_rest[model.joints[j].parent.0].translation)
+                    B * (X_rest[j].translation - X_rest[model.joints()[j].parent.0].translation)
                         / style.unit
                 };
                 values.extend([p.x, p.y, p.z]);
@@ -310,7 +310,7 @@ fn bump(t: f64, t0: f64, t1: f64, rise: f64) -> f64 {
 /// coming down where it lifted off.
 pub fn dance_motion(model: &Model, dt: f64) -> Vec<DVector<f64>> {
     let joint =
-        |name: &str| model.joints[model.joint_id(name).expect("a humanoid30 joint").0].idx_q;
+        |name: &str| model.joints()[model.joint_id(name).expect("a humanoid30 joint").0].idx_q;
     let mut stance = model.neutral();
     for (name, value) in [
         ("l_hip_pitch", -0.5),
@@ -368,7 +368,7 @@ pub fn dance_motion(model: &Model, dt: f64) -> Vec<DVector<f64>> {
 /// sole kept level by the ankle pitch (hip + knee + ankle = 0): Newton's method on the model's
 /// kinematics, from `q`.
 fn place_right_ankle(model: &Model, q: &mut DVector<f64>, target: [f64; 2]) {
-    let joint = |name: &str| model.joints[model.joint_id(name).expect("a joint").0].idx_q;
+    let joint = |name: &str| model.joints()[model.joint_id(name).expect("a joint").0].idx_q;
     let (hip, knee, ankle) = (
         joint("r_hip_pitch"),
         joint("r_knee"),
@@ -419,7 +419,7 @@ pub fn stepping_motion(model: &Model, dt: f64) -> Vec<DVector<f64>> {
     let home = data.oMi[ankle_joint.0].translation;
     place_right_ankle(model, &mut stance, [home.x, home.z]);
     let joint =
-        |name: &str| model.joints[model.joint_id(name).expect("a humanoid30 joint").0].idx_q;
+        |name: &str| model.joints()[model.joint_id(name).expect("a humanoid30 joint").0].idx_q;
     let nframes = (26.0 / dt).round() as usize + 1;
     let tau = std::f64::consts::TAU;
     let mut q = stance.clone();

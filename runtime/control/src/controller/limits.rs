@@ -151,14 +151,14 @@ impl LimitBlock {
         let ids: Vec<usize> = if joints.is_empty() {
             (1..model.njoints())
                 .filter(|&j| {
-                    model.joints[j].nv == 1 && model.joints[j].kind != JointKind::FreeFlyer
+                    model.joints()[j].nv == 1 && model.joints()[j].kind != JointKind::FreeFlyer
                 })
                 .collect()
         } else {
             let mut ids = Vec::with_capacity(joints.len());
             for joint in joints {
                 let id = joint.index as usize;
-                if model.joints.get(id).map(|j| j.nv) != Some(1) {
+                if model.joints().get(id).map(|j| j.nv) != Some(1) {
                     return Err(ControllerError::BadIndex {
                         item: limit.name.clone(),
                         name: joint.name.clone(),
@@ -178,20 +178,20 @@ impl LimitBlock {
             upper: Vec::new(),
         };
         for (k, &id) in ids.iter().enumerate() {
-            let joint = &model.joints[id];
+            let joint = &model.joints()[id];
             let (lower, upper) = match bounds {
                 JointBounds::Explicit { lower, upper } => (lower[k], upper[k]),
                 JointBounds::Urdf => match block.quantity {
                     LimitQuantity::Position => (
-                        model.lower_position_limit[joint.idx_q],
-                        model.upper_position_limit[joint.idx_q],
+                        model.lower_position_limit()[joint.idx_q],
+                        model.upper_position_limit()[joint.idx_q],
                     ),
                     LimitQuantity::Velocity => {
-                        let v = model.velocity_limit[joint.idx_v];
+                        let v = model.velocity_limit()[joint.idx_v];
                         (-v, v)
                     }
                     LimitQuantity::Torque => {
-                        let e = model.effort_limit[joint.idx_v];
+                        let e = model.effort_limit()[joint.idx_v];
                         (-e, e)
                     }
                     // A URDF has no torque rate (the schedule's validation refuses the pair).
@@ -255,7 +255,7 @@ impl LimitBlock {
                         item: limit.name.clone(),
                         name: contact.clone(),
                     })?;
-                TaskKernel::contact_force(&block.points, block.plane, block.offset - model.nv, nf)
+                TaskKernel::contact_force(&block.points, block.plane, block.offset - model.nv(), nf)
             }
             _ => TaskKernel::new(model, feature).map_err(|error| match error {
                 KernelError::Unsupported(kind) => unsupported(kind),
@@ -269,7 +269,7 @@ impl LimitBlock {
         };
         let dim = kernel.dim();
         let mut bound = FeatureBound {
-            space: kernel.new_space(model.nv),
+            space: kernel.new_space(model.nv()),
             zero: ReferenceSample::new(kernel.reference_dim()),
             kernel,
             rows: Vec::new(),

@@ -194,10 +194,15 @@ impl Controller {
             })
             .collect::<Result<Vec<PhaseStack>, _>>()?;
         let actuated_v: Vec<usize> = (1..model.njoints())
-            .filter(|&j| model.joints[j].kind != JointKind::FreeFlyer && model.joints[j].nv == 1)
-            .map(|j| model.joints[j].idx_v)
+            .filter(|&j| {
+                model.joints()[j].kind != JointKind::FreeFlyer && model.joints()[j].nv == 1
+            })
+            .map(|j| model.joints()[j].idx_v)
             .collect();
-        let effort = actuated_v.iter().map(|&i| model.effort_limit[i]).collect();
+        let effort = actuated_v
+            .iter()
+            .map(|&i| model.effort_limit()[i])
+            .collect();
         let max_points = phases
             .iter()
             .map(|p| p.contacts.iter().map(|c| c.points.len()).sum::<usize>())
@@ -223,7 +228,7 @@ impl Controller {
                 .position(|n| *n == slot.name)
                 .expect("every slot's task is in the schedule's phases");
         }
-        let nv = model.nv;
+        let nv = model.nv();
         let contact_loads = ContactLoads::new(phases.iter().map(|p| &p.contacts[..]));
         Ok(Controller {
             data: Data::new(&model),
@@ -408,7 +413,7 @@ impl Controller {
             if matches!(solution.status, Status::InvalidInput(_)) {
                 self.ddq_without.copy_from(&self.ddq_prev);
             } else {
-                for i in 0..self.model.nv {
+                for i in 0..self.model.nv() {
                     self.ddq_without[i] = solution.x[i];
                 }
             }
@@ -423,7 +428,7 @@ impl Controller {
             Status::IterationLimit { .. } => self.counters.iteration_limit += 1,
             Status::InvalidInput(_) => self.counters.invalid_input += 1,
         }
-        let nv = self.model.nv;
+        let nv = self.model.nv();
         if solved {
             for i in 0..nv {
                 self.output.ddq[i] = solution.x[i];
@@ -567,7 +572,7 @@ fn fill_problem(
         contact_loads,
         ..
     } = controller;
-    let nv = model.nv;
+    let nv = model.nv();
     let stack = &mut phases[phase];
     let PhaseStack {
         problem,

@@ -94,11 +94,11 @@ impl PhaseStack {
         sole_inset: f64,
         (task_damping, adaptive): (f64, Option<AdaptiveDamping>),
     ) -> Result<PhaseStack, ControllerError> {
-        let nv = model.nv;
+        let nv = model.nv();
         let mut contacts = Vec::with_capacity(phase.contacts.len());
         let mut nf = 0;
         for contact in &phase.contacts {
-            if contact.frame.index as usize >= model.frames.len() {
+            if contact.frame.index as usize >= model.frames().len() {
                 return Err(ControllerError::BadIndex {
                     item: contact.name.clone(),
                     name: contact.frame.name.clone(),

@@ -73,7 +73,7 @@ impl BaseEstimator {
     /// An estimator for `model`'s free-flyer base, or `None` for a fixed base. `contact_frames`
     /// are every frame a phase may hold in contact.
     pub fn new(model: &Model, mount: ImuMount, contact_frames: &[FrameId]) -> Option<Self> {
-        let base = model.joints.iter().find(|j| j.nq == 7 && j.nv == 6)?;
+        let base = model.joints().iter().find(|j| j.nq == 7 && j.nv == 6)?;
         let mut anchors = Vec::with_capacity(contact_frames.len());
         for &frame in contact_frames {
             if !anchors.iter().any(|a: &Anchor| a.frame == frame) {
@@ -89,8 +89,8 @@ impl BaseEstimator {
             base_q: base.idx_q,
             base_v: base.idx_v,
             data: Data::new(model),
-            q: DVector::zeros(model.nq),
-            jacobian: Matrix6xX::zeros(model.nv),
+            q: DVector::zeros(model.nq()),
+            jacobian: Matrix6xX::zeros(model.nv()),
             anchors,
             position: Vector3::zeros(),
             velocity_world: Vector3::zeros(),
@@ -201,7 +201,7 @@ impl BaseEstimator {
                 &mut self.jacobian,
             );
             let mut v_c = Vector3::zeros();
-            for c in iv + 3..model.nv {
+            for c in iv + 3..model.nv() {
                 let rate = if c < iv + 6 {
                     omega_B[c - iv - 3]
                 } else {

@@ -82,7 +82,7 @@ impl FootprintTracker {
         let mut support_before = Vec::with_capacity(schedule.footprints.len());
         for footprint in &schedule.footprints {
             let index = footprint.frame.index as usize;
-            frames.push((index < model.frames.len()).then_some(FrameId(index)));
+            frames.push((index < model.frames().len()).then_some(FrameId(index)));
             // Half a period early, so that rounding of the cycle times never skips a cycle.
             read_at.push(footprint.time + 0.5 * period);
             let support_until = schedule

@@ -186,7 +186,7 @@ where
         .iter()
         .map(|&iv| {
             model
-                .joints
+                .joints()
                 .iter()
                 .find(|j| j.idx_v == iv && j.nv == 1)
                 .map_or(0, |j| j.idx_q)
@@ -591,8 +591,8 @@ fn plan_slots(
 }
 
 fn q_names(model: &sot_model::model::Model) -> Vec<String> {
-    let mut names = vec![String::new(); model.nq];
-    for joint in model.joints.iter().skip(1) {
+    let mut names = vec![String::new(); model.nq()];
+    for joint in model.joints().iter().skip(1) {
         if joint.kind == sot_model::model::JointKind::FreeFlyer {
             for (k, suffix) in ["x", "y", "z", "qx", "qy", "qz", "qw"].iter().enumerate() {
                 names[joint.idx_q + k] = format!("base_{suffix}");
@@ -607,8 +607,8 @@ fn q_names(model: &sot_model::model::Model) -> Vec<String> {
 }
 
 fn v_names(model: &sot_model::model::Model) -> Vec<String> {
-    let mut names = vec![String::new(); model.nv];
-    for joint in model.joints.iter().skip(1) {
+    let mut names = vec![String::new(); model.nv()];
+    for joint in model.joints().iter().skip(1) {
         if joint.nv == 6 {
             for (k, suffix) in ["vx", "vy", "vz", "wx", "wy", "wz"].iter().enumerate() {
                 names[joint.idx_v + k] = format!("base_{suffix}");

@@ -41,7 +41,7 @@ pub fn stance(
 ) -> Result<(DVector<f64>, DVector<f64>), RunError> {
     let mut q = model.neutral();
     for &(joint, value) in joints {
-        let Some(j) = model.joints.get(joint.0) else {
+        let Some(j) = model.joints().get(joint.0) else {
             return Err(RunError::StartJoint {
                 joint: format!("#{}", joint.0),
                 reason: "the model has no joint with this index".to_string(),
@@ -61,10 +61,14 @@ pub fn stance(
         }
         q[j.idx_q] = value;
     }
-    if let Some(frame) = soles.iter().chain(flat).find(|f| f.0 >= model.frames.len()) {
+    if let Some(frame) = soles
+        .iter()
+        .chain(flat)
+        .find(|f| f.0 >= model.frames().len())
+    {
         return Err(RunError::StartFrame {
             index: frame.0,
-            frames: model.frames.len(),
+            frames: model.frames().len(),
         });
     }
     if model.base() == BaseKind::FreeFlyer && !soles.is_empty() {
@@ -90,9 +94,9 @@ pub fn stance(
             .iter()
             .map(|&frame| frame_placement(model, &data, frame).translation.z)
             .fold(f64::INFINITY, f64::min);
-        q[model.joints[1].idx_q + 2] -= lowest;
+        q[model.joints()[1].idx_q + 2] -= lowest;
     }
-    Ok((q, DVector::zeros(model.nv)))
+    Ok((q, DVector::zeros(model.nv())))
 }
 
 /// The state a run of `schedule` starts in: the schedule's start posture (`robot.start`; the

@@ -161,7 +161,7 @@ impl TaskKernel {
     pub fn new(model: &Model, feature: &Feature) -> Result<TaskKernel, KernelError> {
         let frame = |index: u32, name: &str| {
             let id = index as usize;
-            if id < model.frames.len() {
+            if id < model.frames().len() {
                 Ok(sot_model::model::FrameId(id))
             } else {
                 Err(KernelError::BadIndex(name.to_string()))
@@ -197,7 +197,7 @@ impl TaskKernel {
                 let mut v_index = Vec::with_capacity(joints.len());
                 for joint in joints {
                     let j = model
-                        .joints
+                        .joints()
                         .get(joint.index as usize)
                         .filter(|j| j.nv == 1)
                         .ok_or_else(|| KernelError::BadIndex(joint.name.clone()))?;

@@ -39,8 +39,8 @@ fn frame_ref(model: &Model, name: &str) -> String {
 
 fn joint_refs(model: &Model) -> Vec<(String, usize)> {
     (1..model.njoints())
-        .filter(|&j| model.joints[j].nv == 1)
-        .map(|j| (model.joints[j].name.clone(), j))
+        .filter(|&j| model.joints()[j].nv == 1)
+        .map(|j| (model.joints()[j].name.clone(), j))
         .collect()
 }
 
@@ -126,7 +126,8 @@ pub fn phased(model: &Model, phases: &[(f64, f64, Vec<String>)], transitions: &s
         .map(|&(joint, value)| {
             format!(
                 r#"{{"joint": {{"name": "{}", "index": {}}}, "value": {value:?}}}"#,
-                model.joints[joint.0].name, joint.0
+                model.joints()[joint.0].name,
+                joint.0
             )
         })
         .collect();

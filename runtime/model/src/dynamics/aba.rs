@@ -38,8 +38,8 @@ pub fn aba_with_forces<'d>(
     f_ext: &[Force],
 ) -> &'d DVector<f64> {
     debug_assert!(f_ext.is_empty() || f_ext.len() == model.njoints());
-    debug_assert_eq!(v.len(), model.nv);
-    debug_assert_eq!(tau.len(), model.nv);
+    debug_assert_eq!(v.len(), model.nv());
+    debug_assert_eq!(tau.len(), model.nv());
     positions_pass(model, data, q);
     let n = model.njoints();
     let (v, tau) = (v.as_slice(), tau.as_slice());
@@ -47,7 +47,7 @@ pub fn aba_with_forces<'d>(
     // Pass 1: V_i = V_p + S qd, c_i = V_i x S qd, IA_i = I_i, pA_i = V_i x* I_i V_i
     // (Featherstone, RBDA 2008, Table 7.1, first loop).
     for i in 1..n {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let p = joint.parent.0;
         let vJ = joint_motion(data, joint.idx_v, joint.nv, v);
         let ov = data.ov[p] + vJ;
@@ -66,7 +66,7 @@ pub fn aba_with_forces<'d>(
     // passed to the parent: IA_p += IA - U D^-1 U^T, pA_p += pA + Ia c + U D^-1 u
     // (Featherstone, RBDA 2008, Table 7.1, second loop).
     for i in (1..n).rev() {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let p = joint.parent.0;
         let (iv, nvj) = (joint.idx_v, joint.nv);
         let IA = data.Yaba[i];
@@ -126,9 +126,9 @@ pub fn aba_with_forces<'d>(
     }
     // Pass 3: A_i = A_p + c_i, qdd = D^-1 (u - U^T A_i), A_i += S qdd, with A_0 = -g
     // (Featherstone, RBDA 2008, Table 7.1, third loop).
-    data.oa[0] = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
+    data.oa[0] = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
     for i in 1..n {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let p = joint.parent.0;
         let (iv, nvj) = (joint.idx_v, joint.nv);
         let a = data.oa[p] + data.c[i];

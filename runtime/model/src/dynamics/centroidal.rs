@@ -16,7 +16,7 @@ pub fn com<'d>(model: &Model, data: &'d mut Data, q: &DVector<f64>) -> &'d Vecto
     positions_pass(model, data, q);
     let (mut m, mut h) = (0.0, Vector3::zeros());
     for i in 1..model.njoints() {
-        let inertia = &model.joints[i].inertia;
+        let inertia = &model.joints()[i].inertia;
         m += inertia.mass;
         h += data.oMi[i].act_point(&inertia.com) * inertia.mass;
     }
@@ -47,7 +47,7 @@ fn fill_centroidal_map(model: &Model, data: &mut Data) {
     let c = Y.com();
     data.com = c;
     let inv_m = if Y.mass > 0.0 { 1.0 / Y.mass } else { 0.0 };
-    for k in 0..model.nv {
+    for k in 0..model.nv() {
         let h = &data.Ag_W[k];
         // Shift the moment from the world origin to the CoM: n_G = n_O - c x f.
         let n = h.angular_at(&c);
@@ -75,7 +75,7 @@ pub fn com_jacobian<'d>(model: &Model, data: &'d mut Data, q: &DVector<f64>) -> 
     positions_pass(model, data, q);
     let n = model.njoints();
     for i in 1..n {
-        let inertia = &model.joints[i].inertia;
+        let inertia = &model.joints()[i].inertia;
         let Y = &mut data.oYcrb[i];
         Y.mass = inertia.mass;
         Y.first_moment = data.oMi[i].act_point(&inertia.com) * inertia.mass;
@@ -83,7 +83,7 @@ pub fn com_jacobian<'d>(model: &Model, data: &'d mut Data, q: &DVector<f64>) -> 
     data.oYcrb[0].mass = 0.0;
     data.oYcrb[0].first_moment = Vector3::zeros();
     for i in (1..n).rev() {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let (m, h) = (data.oYcrb[i].mass, data.oYcrb[i].first_moment);
         for k in joint.idx_v..joint.idx_v + joint.nv {
             let S = &data.J[k];
@@ -130,7 +130,7 @@ pub fn centroidal_momentum(
 /// Sums body momenta and their rates at zero joint acceleration without gravity, in W at the
 /// world origin, then shifts both to the CoM.
 fn momentum_pass(model: &Model, data: &mut Data, q: &DVector<f64>, v: &DVector<f64>) {
-    debug_assert_eq!(v.len(), model.nv);
+    debug_assert_eq!(v.len(), model.nv());
     positions_pass(model, data, q);
     let v = v.as_slice();
     data.ov[0] = Motion::zero();
@@ -140,7 +140,7 @@ fn momentum_pass(model: &Model, data: &mut Data, q: &DVector<f64>, v: &DVector<f
     // h = sum I_i V_i, dh = sum (I_i A_i + V_i x* I_i V_i) with A_i at qdd = 0
     // (Featherstone, RBDA 2008, Eq. 2.67 and 2.72).
     for i in 1..model.njoints() {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let p = joint.parent.0;
         let vJ = joint_motion(data, joint.idx_v, joint.nv, v);
         let ov = data.ov[p] + vJ;

@@ -26,10 +26,10 @@ pub fn integrate(
     dt: f64,
     q_out: &mut DVector<f64>,
 ) {
-    debug_assert_eq!(q.len(), model.nq);
-    debug_assert_eq!(v.len(), model.nv);
-    debug_assert_eq!(q_out.len(), model.nq);
-    for joint in model.joints.iter().skip(1) {
+    debug_assert_eq!(q.len(), model.nq());
+    debug_assert_eq!(v.len(), model.nv());
+    debug_assert_eq!(q_out.len(), model.nq());
+    for joint in model.joints().iter().skip(1) {
         let (iq, iv) = (joint.idx_q, joint.idx_v);
         match joint.kind {
             JointKind::FreeFlyer => {
@@ -61,10 +61,10 @@ pub fn integrate(
 ///
 /// For a free-flyer `v = log(X(q0)^-1 X(q1))`; a continuous joint takes the shortest angle.
 pub fn difference(model: &Model, q0: &DVector<f64>, q1: &DVector<f64>, v_out: &mut DVector<f64>) {
-    debug_assert_eq!(q0.len(), model.nq);
-    debug_assert_eq!(q1.len(), model.nq);
-    debug_assert_eq!(v_out.len(), model.nv);
-    for joint in model.joints.iter().skip(1) {
+    debug_assert_eq!(q0.len(), model.nq());
+    debug_assert_eq!(q1.len(), model.nq());
+    debug_assert_eq!(v_out.len(), model.nv());
+    for joint in model.joints().iter().skip(1) {
         let (iq, iv) = (joint.idx_q, joint.idx_v);
         match joint.kind {
             JointKind::FreeFlyer => {
@@ -88,7 +88,7 @@ pub fn difference(model: &Model, q0: &DVector<f64>, q1: &DVector<f64>, v_out: &m
 
 /// Normalises the quaternion of every free-flyer in q (nq) in place.
 pub fn normalize(model: &Model, q: &mut DVector<f64>) {
-    for joint in &model.joints {
+    for joint in model.joints() {
         if joint.kind == JointKind::FreeFlyer {
             let s = joint.idx_q + 3;
             let n = q.rows(s, 4).norm();

@@ -14,7 +14,7 @@ use super::Data;
 pub(crate) fn composite_pass(model: &Model, data: &mut Data, q: &DVector<f64>) {
     positions_pass(model, data, q);
     for i in 1..model.njoints() {
-        data.oY[i] = model.joints[i].inertia.spatial_in(&data.oMi[i]);
+        data.oY[i] = model.joints()[i].inertia.spatial_in(&data.oMi[i]);
     }
     composites(model, data);
 }
@@ -28,7 +28,7 @@ fn composites(model: &Model, data: &mut Data) {
         data.oYcrb[i] = data.oY[i];
     }
     for i in (1..n).rev() {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let Yc = data.oYcrb[i];
         for k in joint.idx_v..joint.idx_v + joint.nv {
             data.Ag_W[k] = Yc.mul_motion(&data.J[k]);
@@ -58,13 +58,13 @@ pub fn crba_after_rnea<'d>(model: &Model, data: &'d mut Data) -> &'d mut DMatrix
 
 /// Fills `data.M` from the momenta `Ag_W` of the composite pass.
 fn assemble<'d>(model: &Model, data: &'d mut Data) -> &'d DMatrix<f64> {
-    let nv = model.nv;
+    let nv = model.nv();
     let M = data.M.as_mut_slice();
     M.fill(0.0);
     for i in 1..model.njoints() {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let start = joint.idx_v;
-        let end = start + model.nv_subtree[i];
+        let end = start + model.nv_subtree()[i];
         for r in start..start + joint.nv {
             let S_r = data.J[r];
             // Column r and row r, entries r..end: the subtree of the joint of r.

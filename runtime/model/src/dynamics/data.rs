@@ -76,10 +76,10 @@ impl Data {
     /// Allocates every buffer for `model`.
     pub fn new(model: &Model) -> Self {
         let nj = model.njoints();
-        let nv = model.nv;
+        let nv = model.nv();
         Self {
             oMi: vec![Se3::identity(); nj],
-            oMf: vec![Se3::identity(); model.frames.len()],
+            oMf: vec![Se3::identity(); model.frames().len()],
             ov: vec![Motion::zero(); nj],
             oa: vec![Motion::zero(); nj],
             J: vec![Motion::zero(); nv],

@@ -26,7 +26,7 @@ pub fn frame_jacobian(
     jacobian_of_joint_at(
         model,
         data,
-        model.frames[frame.0].joint,
+        model.frames()[frame.0].joint,
         &X_WF,
         reference,
         out,
@@ -53,11 +53,11 @@ fn jacobian_of_joint_at(
     reference: ReferenceFrame,
     out: &mut Matrix6xX<f64>,
 ) {
-    debug_assert_eq!(out.ncols(), model.nv);
+    debug_assert_eq!(out.ncols(), model.nv());
     out.fill(0.0);
     let mut j = joint.0;
     while j > 0 {
-        let jm = &model.joints[j];
+        let jm = &model.joints()[j];
         for k in jm.idx_v..jm.idx_v + jm.nv {
             let col = express(X_WF, &data.J[k], reference);
             let mut c = out.column_mut(k);

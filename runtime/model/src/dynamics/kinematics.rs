@@ -40,10 +40,10 @@ pub(crate) fn quaternion_rotation(q: &[f64]) -> Matrix3<f64> {
 /// `Ad(X_WJ) S_J`.
 #[inline]
 pub(crate) fn positions_pass(model: &Model, data: &mut Data, q: &DVector<f64>) {
-    debug_assert_eq!(q.len(), model.nq);
+    debug_assert_eq!(q.len(), model.nq());
     let q = q.as_slice();
     for i in 1..model.njoints() {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let X_WP = data.oMi[joint.parent.0];
         let X_WPJ = X_WP.compose(&joint.placement);
         let iq = joint.idx_q;
@@ -106,14 +106,14 @@ pub fn forward_kinematics(
     v: &DVector<f64>,
     a: &DVector<f64>,
 ) {
-    debug_assert_eq!(v.len(), model.nv);
-    debug_assert_eq!(a.len(), model.nv);
+    debug_assert_eq!(v.len(), model.nv());
+    debug_assert_eq!(a.len(), model.nv());
     positions_pass(model, data, q);
     data.ov[0] = Motion::zero();
     data.oa[0] = Motion::zero();
     let (v, a) = (v.as_slice(), a.as_slice());
     for i in 1..model.njoints() {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let p = joint.parent.0;
         let vJ = joint_motion(data, joint.idx_v, joint.nv, v);
         let aJ = joint_motion(data, joint.idx_v, joint.nv, a);
@@ -125,14 +125,14 @@ pub fn forward_kinematics(
 
 /// Fills `oMf`, the world placement of every frame, from `oMi`.
 pub fn update_frame_placements(model: &Model, data: &mut Data) {
-    for (X_WF, frame) in data.oMf.iter_mut().zip(&model.frames) {
+    for (X_WF, frame) in data.oMf.iter_mut().zip(model.frames()) {
         *X_WF = data.oMi[frame.joint.0].compose(&frame.placement);
     }
 }
 
 /// `X_WF`: the world placement of one frame, from `oMi` (after forward kinematics).
 pub fn frame_placement(model: &Model, data: &Data, frame: FrameId) -> Se3 {
-    let frame = &model.frames[frame.0];
+    let frame = &model.frames()[frame.0];
     data.oMi[frame.joint.0].compose(&frame.placement)
 }
 
@@ -150,7 +150,7 @@ pub fn frame_velocity(
     reference: ReferenceFrame,
 ) -> Motion {
     let X_WF = frame_placement(model, data, frame);
-    let V = data.ov[model.frames[frame.0].joint.0];
+    let V = data.ov[model.frames()[frame.0].joint.0];
     express(&X_WF, &V, reference)
 }
 
@@ -176,7 +176,7 @@ pub fn frame_classical_acceleration(
     reference: ReferenceFrame,
 ) -> Motion {
     let X_WF = frame_placement(model, data, frame);
-    let joint = model.frames[frame.0].joint.0;
+    let joint = model.frames()[frame.0].joint.0;
     let V = express(&X_WF, &data.ov[joint], reference);
     let mut A = express(&X_WF, &data.oa[joint], reference);
     A.linear += V.angular.cross(&V.linear);
@@ -198,7 +198,7 @@ pub fn frame_drift(
     data.oa[0] = Motion::zero();
     let v = v.as_slice();
     for i in 1..model.njoints() {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let p = joint.parent.0;
         let vJ = joint_motion(data, joint.idx_v, joint.nv, v);
         let ov = data.ov[p] + vJ;

@@ -10,7 +10,7 @@ use super::Data;
 /// sparsity (Featherstone, RBDA 2008, Table 6.3, LTDL). Returns `false` and counts in
 /// `data.singular_count` when a pivot is not positive.
 pub fn mass_factor(model: &Model, data: &mut Data) -> bool {
-    let nv = model.nv;
+    let nv = model.nv();
     data.M_factor
         .as_mut_slice()
         .copy_from_slice(data.M.as_slice());
@@ -44,7 +44,7 @@ pub fn mass_factor(model: &Model, data: &mut Data) -> bool {
 ///
 /// `x = L^-1 D^-1 L^-T b` (Featherstone, RBDA 2008, Table 6.4).
 pub fn mass_solve(model: &Model, data: &Data, x: &mut DVector<f64>) {
-    let nv = model.nv;
+    let nv = model.nv();
     debug_assert_eq!(x.len(), nv);
     let H = data.M_factor.as_slice();
     let ancestors =

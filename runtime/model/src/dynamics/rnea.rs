@@ -32,13 +32,13 @@ fn rnea_pass(
 ) {
     positions_pass(model, data, q);
     data.ov[0] = Motion::zero();
-    data.oa[0] = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
+    data.oa[0] = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
     // Forward pass: V_i = V_p + S qd, A_i = A_p + S qdd + V_i x S qd,
     // f_i = I_i A_i + V_i x* I_i V_i (Featherstone, RBDA 2008, Eq. 5.9-5.11).
     for i in 1..model.njoints() {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let p = joint.parent.0;
-        let Y = model.joints[i].inertia.spatial_in(&data.oMi[i]);
+        let Y = model.joints()[i].inertia.spatial_in(&data.oMi[i]);
         data.oY[i] = Y;
         match input {
             Input::Full(v, a) => {
@@ -76,7 +76,7 @@ fn rnea_pass(
         Out::Gravity => &mut data.g,
     };
     for i in (1..model.njoints()).rev() {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let f = data.of[i];
         for k in joint.idx_v..joint.idx_v + joint.nv {
             tau[k] = data.J[k].dot(&f);
@@ -117,8 +117,8 @@ pub fn rnea_with_forces<'d>(
     a: &DVector<f64>,
     f_ext: &[Force],
 ) -> &'d DVector<f64> {
-    debug_assert_eq!(v.len(), model.nv);
-    debug_assert_eq!(a.len(), model.nv);
+    debug_assert_eq!(v.len(), model.nv());
+    debug_assert_eq!(a.len(), model.nv());
     debug_assert!(f_ext.is_empty() || f_ext.len() == model.njoints());
     let input = Input::Full(v.as_slice(), a.as_slice());
     rnea_pass(model, data, q, input, f_ext, Out::Tau);
@@ -133,7 +133,7 @@ pub fn nle<'d>(
     q: &DVector<f64>,
     v: &DVector<f64>,
 ) -> &'d DVector<f64> {
-    debug_assert_eq!(v.len(), model.nv);
+    debug_assert_eq!(v.len(), model.nv());
     rnea_pass(model, data, q, Input::Velocity(v.as_slice()), &[], Out::Nle);
     &data.nle
 }

@@ -34,8 +34,8 @@ impl StateSampler {
     /// A random configuration (nq): joint positions within their limits (or in [-pi, pi] when
     /// unbounded), base position in [-1, 1]^3 and a uniformly random unit quaternion.
     pub fn configuration(&mut self, model: &Model) -> DVector<f64> {
-        let mut q = DVector::zeros(model.nq);
-        for joint in model.joints.iter().skip(1) {
+        let mut q = DVector::zeros(model.nq());
+        for joint in model.joints().iter().skip(1) {
             let iq = joint.idx_q;
             match joint.kind {
                 JointKind::FreeFlyer => {
@@ -54,8 +54,8 @@ impl StateSampler {
                 JointKind::Universe => {}
                 _ => {
                     let (lo, hi) = (
-                        model.lower_position_limit[iq],
-                        model.upper_position_limit[iq],
+                        model.lower_position_limit()[iq],
+                        model.upper_position_limit()[iq],
                     );
                     let (lo, hi) = if lo.is_finite() && hi.is_finite() && lo < hi {
                         (lo, hi)

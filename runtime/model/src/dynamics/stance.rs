@@ -39,7 +39,7 @@ pub fn level_base_with(
         forward_kinematics_positions(model, data, q);
         return 0.0;
     }
-    let iq = model.joints[1].idx_q;
+    let iq = model.joints()[1].idx_q;
     q.fixed_rows_mut::<4>(iq + 3)
         .copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
     forward_kinematics_positions(model, data, q);

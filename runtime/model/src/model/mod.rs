@@ -88,54 +88,156 @@ pub struct LoadOptions {
 }
 
 /// An immutable robot model. Build it with [`Model::from_urdf_str`] or [`Model::from_urdf_file`];
-/// all fields are read-only by convention.
+/// its fields are private and read through the methods of the same names, so a model changes
+/// only through [`Model::add_frame`] (a schedule's derived frames) and [`Model::set_gravity`].
 #[derive(Clone, Debug)]
 pub struct Model {
     /// The robot name from the URDF.
-    pub name: String,
+    name: String,
     /// Size of the configuration vector q.
-    pub nq: usize,
+    nq: usize,
     /// Size of the velocity vector v.
-    pub nv: usize,
+    nv: usize,
     /// Joints in depth-first order, the universe first, (njoints).
-    pub joints: Vec<Joint>,
+    joints: Vec<Joint>,
     /// Frames: the universe, then each joint and link in depth-first order, (nframes).
-    pub frames: Vec<Frame>,
+    frames: Vec<Frame>,
     /// Collision shapes of the bodies.
-    pub collisions: Vec<Geometry>,
+    collisions: Vec<Geometry>,
     /// Visual shapes of the bodies.
-    pub visuals: Vec<Geometry>,
+    visuals: Vec<Geometry>,
     /// The force/torque sensors and IMUs the URDF declares, in document order.
-    pub sensors: Vec<Sensor>,
+    sensors: Vec<Sensor>,
     /// Lower position limit of each configuration entry, `-inf` when unbounded, (nq).
-    pub lower_position_limit: DVector<f64>,
+    lower_position_limit: DVector<f64>,
     /// Upper position limit of each configuration entry, `inf` when unbounded, (nq).
-    pub upper_position_limit: DVector<f64>,
+    upper_position_limit: DVector<f64>,
     /// Velocity limit (absolute value) of each velocity entry, `inf` when unbounded, (nv).
-    pub velocity_limit: DVector<f64>,
+    velocity_limit: DVector<f64>,
     /// Effort limit (absolute value) of each velocity entry, `inf` when unbounded, (nv).
-    pub effort_limit: DVector<f64>,
+    effort_limit: DVector<f64>,
     /// Viscous damping of each velocity entry from the URDF's `<dynamics damping>`
     /// (N·m·s/rad or N·s/m), 0 when absent, (nv). Pinocchio's `model.damping`.
-    pub damping: DVector<f64>,
+    damping: DVector<f64>,
     /// Dry (Coulomb) friction of each velocity entry from the URDF's `<dynamics friction>`
     /// (N·m or N), 0 when absent, (nv). Pinocchio's `model.friction`.
-    pub friction: DVector<f64>,
+    friction: DVector<f64>,
     /// Gravity `g_W` in the world frame, m/s^2.
-    pub gravity: Vector3<f64>,
+    gravity: Vector3<f64>,
     /// End (exclusive) of the subtree of each joint: the subtree of i is `i..subtree_end[i]`,
     /// (njoints).
-    pub subtree_end: Vec<usize>,
+    subtree_end: Vec<usize>,
     /// Number of velocity entries in the subtree of each joint, (njoints).
-    pub nv_subtree: Vec<usize>,
+    nv_subtree: Vec<usize>,
     /// Parent of each velocity index in the tree sparsity of the mass matrix, (nv).
-    pub v_parent: Vec<Option<usize>>,
+    v_parent: Vec<Option<usize>>,
     /// The ancestors of each velocity index in the tree sparsity, nearest first, flattened: those
     /// of k are `v_ancestors[v_ancestors_start[k]..v_ancestors_start[k + 1]]`.
     pub(crate) v_ancestors: Vec<usize>,
     /// Start of each velocity index's ancestors in `v_ancestors`, (nv + 1).
     pub(crate) v_ancestors_start: Vec<usize>,
     joint_places: Vec<Place>,
+}
+
+/// Read access to the model's fields.
+impl Model {
+    /// The robot name from the URDF.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Size of the configuration vector q.
+    pub fn nq(&self) -> usize {
+        self.nq
+    }
+
+    /// Size of the velocity vector v.
+    pub fn nv(&self) -> usize {
+        self.nv
+    }
+
+    /// Joints in depth-first order, the universe first, (njoints).
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// Frames: the universe, then each joint and link in depth-first order, (nframes).
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// Collision shapes of the bodies.
+    pub fn collisions(&self) -> &[Geometry] {
+        &self.collisions
+    }
+
+    /// Visual shapes of the bodies.
+    pub fn visuals(&self) -> &[Geometry] {
+        &self.visuals
+    }
+
+    /// The force/torque sensors and IMUs the URDF declares, in document order.
+    pub fn sensors(&self) -> &[Sensor] {
+        &self.sensors
+    }
+
+    /// Lower position limit of each configuration entry, `-inf` when unbounded, (nq).
+    pub fn lower_position_limit(&self) -> &DVector<f64> {
+        &self.lower_position_limit
+    }
+
+    /// Upper position limit of each configuration entry, `inf` when unbounded, (nq).
+    pub fn upper_position_limit(&self) -> &DVector<f64> {
+        &self.upper_position_limit
+    }
+
+    /// Velocity limit (absolute value) of each velocity entry, `inf` when unbounded, (nv).
+    pub fn velocity_limit(&self) -> &DVector<f64> {
+        &self.velocity_limit
+    }
+
+    /// Effort limit (absolute value) of each velocity entry, `inf` when unbounded, (nv).
+    pub fn effort_limit(&self) -> &DVector<f64> {
+        &self.effort_limit
+    }
+
+    /// Viscous damping of each velocity entry from the URDF's `<dynamics damping>`
+    /// (N·m·s/rad or N·s/m), 0 when absent, (nv). Pinocchio's `model.damping`.
+    pub fn damping(&self) -> &DVector<f64> {
+        &self.damping
+    }
+
+    /// Dry (Coulomb) friction of each velocity entry from the URDF's `<dynamics friction>`
+    /// (N·m or N), 0 when absent, (nv). Pinocchio's `model.friction`.
+    pub fn friction(&self) -> &DVector<f64> {
+        &self.friction
+    }
+
+    /// Gravity `g_W` in the world frame, m/s^2.
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+
+    /// End (exclusive) of the subtree of each joint: the subtree of i is `i..subtree_end[i]`,
+    /// (njoints).
+    pub fn subtree_end(&self) -> &[usize] {
+        &self.subtree_end
+    }
+
+    /// Number of velocity entries in the subtree of each joint, (njoints).
+    pub fn nv_subtree(&self) -> &[usize] {
+        &self.nv_subtree
+    }
+
+    /// Parent of each velocity index in the tree sparsity of the mass matrix, (nv).
+    pub fn v_parent(&self) -> &[Option<usize>] {
+        &self.v_parent
+    }
+
+    /// Sets gravity `g_W` (m/s²), e.g. to zero for a test of the dynamics without it.
+    pub fn set_gravity(&mut self, gravity: Vector3<f64>) {
+        self.gravity = gravity;
+    }
 }
 
 impl Model {
