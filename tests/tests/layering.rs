@@ -157,6 +157,36 @@ fn the_urdf_crate_is_used_by_its_one_adapter_only() {
     );
 }
 
+/// A URDF is parsed once, by the model: outside `sot-model`, XML is parsed only for SRDFs (the
+/// compiler core's `srdf.rs`, and the control tests' reader of the humanoid's states) and for
+/// the report's meshes (`runtime/report`), and the language server parses none.
+#[test]
+fn no_crate_but_the_model_parses_a_urdf() {
+    let needle = format!("{}::", "roxmltree");
+    let root = workspace_root();
+    let users: Vec<_> = files_ending_with(&root, ".rs")
+        .into_iter()
+        .filter(|path| std::fs::read_to_string(path).is_ok_and(|text| text.contains(&needle)))
+        .map(|path| {
+            path.strip_prefix(&root)
+                .expect("under the root")
+                .to_string_lossy()
+                .into_owned()
+        })
+        .filter(|path| !path.starts_with("runtime/model/"))
+        .collect();
+    assert_eq!(
+        users,
+        [
+            "compiler/core/src/lower/srdf.rs",
+            "runtime/control/tests/scenario_support/mod.rs",
+            "runtime/report/src/mesh.rs"
+        ],
+        "XML parsed outside the model"
+    );
+    assert!(!dependencies("compiler/lsp").contains("roxmltree"));
+}
+
 /// A package that builds its integration tests as one binary (`autotests = false`, one
 /// `[[test]]` at `tests/main.rs`) must name every file of its `tests/` folder as a module there:
 /// Cargo no longer finds them itself, so a forgotten file would never run.

@@ -1,14 +1,13 @@
 //! The robot of a piece as the server sees it: the URDF read from disk (or from the editor,
-//! when the URDF is open), loaded as a model, with the raw-XML index of where each link and
-//! joint is written. A loaded robot is kept while its text does not change.
+//! when the URDF is open), loaded as a model, whose raw-XML index (`Model::urdf_index`) says
+//! where each link and joint is written. A loaded robot is kept while its text does not change.
 
 use std::path::{Path, PathBuf};
 
-use sot_compiler::lower::robot::UrdfIndex;
 use sot_compiler::lower::RobotRequest;
 use sot_model::model::{BaseKind, Model};
 
-/// A URDF loaded as a model, with its text and index.
+/// A URDF loaded as a model, with its text.
 pub struct LoadedRobot {
     /// The absolute path of the URDF.
     pub path: PathBuf,
@@ -20,8 +19,6 @@ pub struct LoadedRobot {
     pub model: Model,
     /// How the base is attached.
     pub base: BaseKind,
-    /// Where the URDF writes each link and joint.
-    pub index: UrdfIndex,
 }
 
 /// Why a piece's robot could not be loaded: a message for the diagnostic at the URDF path.
@@ -70,7 +67,6 @@ impl LoadedRobot {
             }
         };
         Ok(LoadedRobot {
-            index: UrdfIndex::new(&text),
             display: request.urdf.clone(),
             path,
             text,
@@ -89,11 +85,12 @@ impl LoadedRobot {
     /// The byte range of the `name` value of the URDF element that defines `name`: a link, a
     /// joint, or the fixed joint `<name>_joint` of a frame.
     pub fn element(&self, name: &str) -> Option<(usize, usize)> {
-        self.index
+        let index = self.model.urdf_index();
+        index
             .link_names
             .get(name)
-            .or_else(|| self.index.joint_names.get(name))
-            .or_else(|| self.index.joint_names.get(&format!("{name}_joint")))
+            .or_else(|| index.joint_names.get(name))
+            .or_else(|| index.joint_names.get(&format!("{name}_joint")))
             .copied()
             .filter(|(start, end)| end > start)
     }

@@ -11,4 +11,5 @@ mod pinocchio_fixtures;
 mod planar2_closed_form;
 mod spatial_algebra;
 mod urdf_errors;
+mod urdf_index;
 mod urdf_sensors;

@@ -2,7 +2,6 @@
 //! each link and joint is defined, and which limits the XML really gives), name resolution with
 //! "did you mean", and the nominal configuration used to evaluate frames at compile time.
 
-use std::collections::HashMap;
 use std::sync::Arc;
 
 use nalgebra::{DVector, Vector3};
@@ -26,73 +25,7 @@ pub struct RobotInput<'a> {
     pub model: &'a Model,
 }
 
-/// Which limits a URDF `<joint>` element really writes (absent is not zero).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct WrittenLimits {
-    /// `lower` and `upper` are written.
-    pub position: bool,
-    /// `velocity` is written.
-    pub velocity: bool,
-    /// `effort` is written.
-    pub effort: bool,
-}
-
-/// Where the URDF defines its links and joints, from the raw XML.
-#[derive(Debug, Default)]
-pub struct UrdfIndex {
-    /// The 1-based line of each `<link>`.
-    pub link_lines: HashMap<String, u32>,
-    /// The 1-based line of each `<joint>` and the limits it writes.
-    pub joints: HashMap<String, (u32, WrittenLimits)>,
-    /// The byte range of the `name` value of each `<link>`.
-    pub link_names: HashMap<String, (usize, usize)>,
-    /// The byte range of the `name` value of each `<joint>`.
-    pub joint_names: HashMap<String, (usize, usize)>,
-}
-
-impl UrdfIndex {
-    /// Indexes URDF text; text that is not XML gives an empty index (the model loaded it, so
-    /// this does not happen in practice).
-    pub fn new(text: &str) -> UrdfIndex {
-        let mut index = UrdfIndex::default();
-        let Ok(document) = roxmltree::Document::parse(text) else {
-            return index;
-        };
-        for node in document
-            .root_element()
-            .children()
-            .filter(|n| n.is_element())
-        {
-            let Some(name) = node.attribute("name") else {
-                continue;
-            };
-            let line = document.text_pos_at(node.range().start).row;
-            let range = node
-                .attribute_node("name")
-                .map(|attribute| attribute.range_value())
-                .map_or((0, 0), |range| (range.start, range.end));
-            match node.tag_name().name() {
-                "link" => {
-                    index.link_lines.insert(name.to_string(), line);
-                    index.link_names.insert(name.to_string(), range);
-                }
-                "joint" => {
-                    let mut written = WrittenLimits::default();
-                    if let Some(limit) = node.children().find(|c| c.has_tag_name("limit")) {
-                        written.position =
-                            limit.has_attribute("lower") && limit.has_attribute("upper");
-                        written.velocity = limit.has_attribute("velocity");
-                        written.effort = limit.has_attribute("effort");
-                    }
-                    index.joints.insert(name.to_string(), (line, written));
-                    index.joint_names.insert(name.to_string(), range);
-                }
-                _ => {}
-            }
-        }
-        index
-    }
-}
+pub use sot_model::model::{UrdfIndex, WrittenLimits};
 
 /// The robot during lowering: the model, its URDF index and its nominal frame placements. The
 /// nominal configuration is the start posture (the SRDF state `start:` names, or neutral) with
@@ -100,8 +33,8 @@ impl UrdfIndex {
 pub struct Robot<'a> {
     /// The input.
     pub input: RobotInput<'a>,
-    /// The URDF index.
-    pub index: UrdfIndex,
+    /// The URDF index, the model's own (`Model::urdf_index`).
+    pub index: &'a UrdfIndex,
     /// Kinematic data at the nominal configuration.
     data: Data,
     /// The nominal configuration, (nq).
@@ -129,7 +62,7 @@ impl<'a> Robot<'a> {
     pub fn new(input: RobotInput<'a>) -> Robot<'a> {
         let model = input.model;
         let mut robot = Robot {
-            index: UrdfIndex::new(input.urdf_text),
+            index: input.model.urdf_index(),
             data: Data::new(model),
             q_nominal: model.neutral(),
             source: Arc::new(miette::NamedSource::new(

@@ -512,6 +512,7 @@ impl<'a> Builder<'a> {
             collisions: self.collisions,
             visuals: self.visuals,
             sensors,
+            urdf_index: self.description.index.clone(),
             lower_position_limit: lower,
             upper_position_limit: upper,
             velocity_limit: velocity,

@@ -20,6 +20,8 @@ pub(crate) struct Description {
     pub joints: Vec<JointDescription>,
     /// The force/torque sensors and IMUs the URDF declares, in document order.
     pub sensors: Vec<SensorDescription>,
+    /// Where the text defines each link and joint.
+    pub index: super::UrdfIndex,
 }
 
 /// A sensor the URDF declares: Gazebo's `<gazebo reference="…"><sensor type="…">` or the

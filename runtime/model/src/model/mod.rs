@@ -14,6 +14,7 @@ mod error;
 mod frame;
 mod geometry;
 mod joint;
+mod source;
 mod urdf;
 
 use std::path::Path;
@@ -24,6 +25,7 @@ pub use error::{ModelError, ModelWarning, Place};
 pub use frame::{Frame, FrameKind};
 pub use geometry::{resolve_mesh_uri, Geometry, Shape};
 pub use joint::{Joint, JointKind, Mimic};
+pub use source::{UrdfIndex, WrittenLimits};
 
 /// What a sensor measures.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -108,6 +110,8 @@ pub struct Model {
     visuals: Vec<Geometry>,
     /// The force/torque sensors and IMUs the URDF declares, in document order.
     sensors: Vec<Sensor>,
+    /// Where the URDF text defines each link and joint (lines, `name` ranges, written limits).
+    urdf_index: UrdfIndex,
     /// Lower position limit of each configuration entry, `-inf` when unbounded, (nq).
     lower_position_limit: DVector<f64>,
     /// Upper position limit of each configuration entry, `inf` when unbounded, (nq).
@@ -232,6 +236,12 @@ impl Model {
     /// Parent of each velocity index in the tree sparsity of the mass matrix, (nv).
     pub fn v_parent(&self) -> &[Option<usize>] {
         &self.v_parent
+    }
+
+    /// Where the URDF text defines each link and joint: built once, from the parse the model was
+    /// loaded from.
+    pub fn urdf_index(&self) -> &UrdfIndex {
+        &self.urdf_index
     }
 
     /// Sets gravity `g_W` (m/s²), e.g. to zero for a test of the dynamics without it.

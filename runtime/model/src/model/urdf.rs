@@ -69,6 +69,7 @@ pub(crate) fn parse(xml: &str) -> Result<Description, ModelError> {
         links: sorted_by_line(links, |l| l.at.line),
         joints: sorted_by_line(joints, |j| j.at.line),
         sensors: sensors(&doc),
+        index: super::UrdfIndex::of(&doc),
     })
 }
 
