@@ -15,7 +15,7 @@ use nalgebra::DVector;
 use serde::Deserialize;
 use sot_backend::{Backend, Command, FaultKind};
 use sot_model::model::{Model, ModelError};
-use sot_sim::{CsvLog, FallKind, Foot, Ground, SimError, SimOptions, Simulator, TorqueTable};
+use sot_sim::{CsvLog, FallKind, Ground, SimError, SimOptions, Simulator, TorqueTable};
 
 use crate::model::Base;
 
@@ -152,24 +152,18 @@ fn simulate(args: &Args) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The options for `model`: the humanoid's feet when its frames exist, and the sensors the
-/// URDF declares.
+/// The options for `model`: the soles and the sensors its URDF describes
+/// (`SimOptions::for_model`), with the command line's step and ground.
 fn options_for(model: &Model, args: &Args) -> SimOptions {
-    let has = |name: &str| model.frame_id(name).is_some();
-    let mut options = SimOptions {
+    SimOptions {
         dt: args.dt,
         period: args.dt,
         ground: (!args.no_ground).then_some(Ground {
             mu: args.mu,
             ..Ground::default()
         }),
-        ..SimOptions::default()
-    };
-    let humanoid = SimOptions::humanoid(model);
-    if humanoid.feet.iter().all(|f| has(&f.frame)) {
-        options.feet = humanoid.feet.iter().map(Foot::clone).collect();
+        ..SimOptions::for_model(model)
     }
-    options.with_sensors_of(model)
 }
 
 fn read_initial(path: &Path) -> Result<InitialState, Failure> {

@@ -605,7 +605,7 @@ fn a_run_stops_on_another_period_a_failing_log_and_a_stopped_backend() {
         model.clone(),
         SimOptions {
             period: 0.002,
-            ..SimOptions::humanoid(&model)
+            ..SimOptions::for_model(&model)
         },
     )
     .expect("the simulator builds");

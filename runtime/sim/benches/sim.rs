@@ -20,7 +20,7 @@ fn standing(period: f64) -> (Simulator, Command) {
     let (model, _) = Model::from_urdf_file(path, BaseKind::FreeFlyer).expect("humanoid loads");
     let options = SimOptions {
         period,
-        ..SimOptions::humanoid(&model)
+        ..SimOptions::for_model(&model)
     };
     let mut sim = Simulator::new(model, options).expect("simulator builds");
     let mut command = Command::new(sim.info());

@@ -7,7 +7,8 @@ use nalgebra::{Vector3, Vector6};
 
 use crate::error::SimError;
 use crate::solver::SolverSettings;
-use sot_model::model::{Model, SensorKind};
+use nalgebra::Matrix3;
+use sot_model::model::{FrameKind, Model, SensorKind, Shape};
 
 /// The ground: the plane `{p : n·p = offset}` with Coulomb friction, solid on the side `n·p < offset`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,6 +53,61 @@ pub struct Foot {
     pub length: f64,
     /// Width of the sole along the frame's y axis (m).
     pub width: f64,
+}
+
+/// How far (m, and rad) a frame may be from the centre of a box's bottom face, and turned from
+/// the box's axes, to be that box's sole.
+pub const SOLE_FIT: f64 = 1e-3;
+
+/// How much higher than the lowest sole (m, at the neutral configuration) another may be.
+pub const SOLE_LEVEL: f64 = 0.01;
+
+impl Foot {
+    /// The soles `model`'s URDF describes: the link frames at the centre of the bottom face of a
+    /// box collision of their own body, with the box's axes (within [`SOLE_FIT`]), that are the
+    /// lowest of them at the neutral configuration (within [`SOLE_LEVEL`]: a hand's box has such
+    /// a frame too, higher up). The sole is the box's length and width. humanoid30's `l_sole`
+    /// and `r_sole` are such frames, under their feet's 0.23 m × 0.13 m boxes.
+    #[allow(non_snake_case)] // monogram notation: X_JG
+    pub fn soles_of(model: &Model) -> Vec<Foot> {
+        let mut feet = Vec::new();
+        for geometry in model.collisions() {
+            let Shape::Box { size } = geometry.shape else {
+                continue;
+            };
+            let X_JG = &geometry.placement;
+            let centre = X_JG.translation + X_JG.rotation * Vector3::new(0.0, 0.0, -0.5 * size.z);
+            let sole = model.frames().iter().find(|frame| {
+                let turned = frame.placement.rotation.transpose() * X_JG.rotation;
+                frame.joint == geometry.joint
+                    && frame.kind == FrameKind::Body
+                    && (frame.placement.translation - centre).norm() < SOLE_FIT
+                    && (turned - Matrix3::identity()).amax() < SOLE_FIT
+            });
+            if let Some(frame) = sole {
+                if !feet.iter().any(|f: &Foot| f.frame == frame.name) {
+                    feet.push(Foot {
+                        frame: frame.name.clone(),
+                        length: size.x,
+                        width: size.y,
+                    });
+                }
+            }
+        }
+        // The lowest at the neutral configuration.
+        let mut data = sot_model::dynamics::Data::new(model);
+        sot_model::dynamics::forward_kinematics_positions(model, &mut data, &model.neutral());
+        let height = |foot: &Foot| {
+            model.frame_id(&foot.frame).map_or(f64::INFINITY, |f| {
+                sot_model::dynamics::frame_placement(model, &data, f)
+                    .translation
+                    .z
+            })
+        };
+        let lowest = feet.iter().map(height).fold(f64::INFINITY, f64::min);
+        feet.retain(|foot| height(foot) < lowest + SOLE_LEVEL);
+        feet
+    }
 }
 
 /// Parameters of the contact model.
@@ -254,19 +310,13 @@ impl Default for SimOptions {
 }
 
 impl SimOptions {
-    /// The options for the project's humanoid (`models/humanoid30/humanoid30.urdf`, loaded as
-    /// `model`): its two 0.23 m × 0.13 m soles, and the sensors its URDF declares
-    /// ([`SimOptions::with_sensors_of`]: the ankles' force/torque sensors and the IMU).
-    pub fn humanoid(model: &Model) -> Self {
+    /// The options for a robot as its URDF describes it, loaded as `model`: the soles of
+    /// [`Foot::soles_of`] and the sensors of [`SimOptions::with_sensors_of`]. For
+    /// `models/humanoid30/humanoid30.urdf`: its two 0.23 m × 0.13 m soles, its ankles'
+    /// force/torque sensors and its IMU.
+    pub fn for_model(model: &Model) -> Self {
         Self {
-            feet: ["l_sole", "r_sole"]
-                .iter()
-                .map(|frame| Foot {
-                    frame: frame.to_string(),
-                    length: 0.23,
-                    width: 0.13,
-                })
-                .collect(),
+            feet: Foot::soles_of(model),
             ..Self::default()
         }
         .with_sensors_of(model)

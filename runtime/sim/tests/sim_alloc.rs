@@ -19,7 +19,7 @@ fn control_periods_and_logging_do_not_allocate() {
         },
         latency_periods: 1,
         period: 2e-3,
-        ..SimOptions::humanoid(&sim_support::humanoid())
+        ..SimOptions::for_model(&sim_support::humanoid())
     };
     let mut sim = humanoid_sim(options);
     let mut state = RobotState::new(sim.info());

@@ -9,7 +9,7 @@ use sot_sim::{FallKind, SimOptions};
 
 #[test]
 fn humanoid_with_zero_torque_falls_and_is_reported_fallen() {
-    let mut sim = humanoid_sim(SimOptions::humanoid(&sim_support::humanoid()));
+    let mut sim = humanoid_sim(SimOptions::for_model(&sim_support::humanoid()));
     let command = Command::new(sim.info());
     let start_height = sim.base_height().unwrap();
     // The joints stay within their URDF limits (solved as constraints, with erp correction).
@@ -66,7 +66,7 @@ fn humanoid_with_zero_torque_falls_and_is_reported_fallen() {
 #[test]
 fn humanoid_held_by_a_stiff_servo_stands_ten_seconds_with_still_feet() {
     const MAX_FOOT_DRIFT: f64 = 1e-3;
-    let mut sim = humanoid_sim(SimOptions::humanoid(&sim_support::humanoid()));
+    let mut sim = humanoid_sim(SimOptions::for_model(&sim_support::humanoid()));
     let mut command = Command::new(sim.info());
     command.mode = CommandMode::PositionVelocity;
     for (k, &iq) in sim.actuated_q_index().iter().enumerate() {
@@ -106,7 +106,7 @@ fn a_noisy_falling_run_is_deterministic_for_its_seed() {
                 ..Default::default()
             },
             command_loss: 0.2,
-            ..SimOptions::humanoid(&sim_support::humanoid())
+            ..SimOptions::for_model(&sim_support::humanoid())
         };
         let mut sim = humanoid_sim(options);
         let mut log = sot_sim::CsvLog::new(Vec::new(), &sim).unwrap();
@@ -144,7 +144,7 @@ fn pushed(force: f64, mu: f64) -> sot_sim::Simulator {
             duration: 0.1,
             wrench,
         }],
-        ..SimOptions::humanoid(&sim_support::humanoid())
+        ..SimOptions::for_model(&sim_support::humanoid())
     };
     let mut sim = humanoid_sim(options);
     let mut command = Command::new(sim.info());
@@ -190,12 +190,19 @@ fn a_push_on_ice_makes_the_feet_slip_and_it_is_reported() {
     assert!(slips.iter().all(|e| e.t > 0.2));
 }
 
-/// The simulator's sensors come from the URDF: humanoid30 declares its ankles' force/torque
-/// sensors and its IMUs, and a model that declares none is measured at its soles.
+/// The simulator's soles and sensors come from the URDF: humanoid30's soles are the frames at
+/// the bottom of its feet's collision boxes, it declares its ankles' force/torque sensors and
+/// its IMUs, and a model that declares no sensor is measured at its soles.
 #[test]
-fn the_sensors_are_the_ones_the_urdf_declares() {
+fn the_soles_and_sensors_are_the_ones_the_urdf_describes() {
     let model = sim_support::humanoid();
-    let options = SimOptions::humanoid(&model);
+    let options = SimOptions::for_model(&model);
+    let feet: Vec<(&str, f64, f64)> = options
+        .feet
+        .iter()
+        .map(|f| (f.frame.as_str(), f.length, f.width))
+        .collect();
+    assert_eq!(feet, [("l_sole", 0.23, 0.13), ("r_sole", 0.23, 0.13)]);
     assert_eq!(options.force_sensors, ["l_ankle_ft", "r_ankle_ft"]);
     assert_eq!(options.imu.as_deref(), Some("imu"));
     // The same URDF without its `<gazebo>` sensor tags.
@@ -208,7 +215,14 @@ fn the_sensors_are_the_ones_the_urdf_declares() {
         sot_model::model::Model::from_urdf_str(&bare_urdf, sot_model::model::BaseKind::FreeFlyer)
             .expect("loads");
     assert!(bare.sensors().is_empty());
-    let options = SimOptions::humanoid(&bare);
+    let options = SimOptions::for_model(&bare);
     assert_eq!(options.force_sensors, ["l_sole", "r_sole"]);
     assert_eq!(options.imu, None);
+}
+
+/// A robot without boxes under frames has no soles: the arm stands on nothing.
+#[test]
+fn a_model_without_sole_boxes_has_no_feet() {
+    let arm = sot_testkit::load("models/arm7/arm7.urdf", sot_model::model::BaseKind::Fixed);
+    assert!(sot_sim::Foot::soles_of(&arm).is_empty());
 }

@@ -161,7 +161,7 @@ pub fn phased(model: &Model, phases: &[(f64, f64, Vec<String>)], transitions: &s
 pub fn simulator(model: &Model) -> Simulator {
     let options = SimOptions {
         period: 0.005,
-        ..SimOptions::humanoid(model)
+        ..SimOptions::for_model(model)
     };
     let mut sim = Simulator::new(model.clone(), options).expect("simulator builds");
     sim.place_on_ground();
