@@ -135,24 +135,29 @@ fn every_workspace_crate_is_placed_in_the_graph() {
     }
 }
 
-#[test]
-fn the_urdf_crate_is_used_by_its_one_adapter_only() {
-    let adapter = std::path::Path::new("runtime/model/src/model/urdf.rs");
-    // The needle is split so that this file does not match itself.
-    let needle = format!("{}_rs", "urdf");
+/// The Rust files of the workspace whose text contains `needle`, relative to the root.
+fn rust_files_containing(needle: &str) -> Vec<String> {
     let root = workspace_root();
-    let users: Vec<_> = files_ending_with(&root, ".rs")
+    files_ending_with(&root, ".rs")
         .into_iter()
-        .filter(|path| std::fs::read_to_string(path).is_ok_and(|text| text.contains(&needle)))
+        .filter(|path| std::fs::read_to_string(path).is_ok_and(|text| text.contains(needle)))
         .map(|path| {
             path.strip_prefix(&root)
                 .expect("under the root")
-                .to_path_buf()
+                .to_string_lossy()
+                .into_owned()
         })
-        .collect();
+        .collect()
+}
+
+#[test]
+fn the_urdf_crate_is_used_by_its_one_adapter_only() {
+    let adapter = "runtime/model/src/model/urdf.rs";
+    // The needle is split so that this file does not match itself.
+    let needle = format!("{}_rs", "urdf");
     assert_eq!(
-        users,
-        vec![adapter.to_path_buf()],
+        rust_files_containing(&needle),
+        [adapter],
         "urdf-rs used outside its adapter"
     );
 }
@@ -163,16 +168,8 @@ fn the_urdf_crate_is_used_by_its_one_adapter_only() {
 #[test]
 fn no_crate_but_the_model_parses_a_urdf() {
     let needle = format!("{}::", "roxmltree");
-    let root = workspace_root();
-    let users: Vec<_> = files_ending_with(&root, ".rs")
+    let users: Vec<String> = rust_files_containing(&needle)
         .into_iter()
-        .filter(|path| std::fs::read_to_string(path).is_ok_and(|text| text.contains(&needle)))
-        .map(|path| {
-            path.strip_prefix(&root)
-                .expect("under the root")
-                .to_string_lossy()
-                .into_owned()
-        })
         .filter(|path| !path.starts_with("runtime/model/"))
         .collect();
     assert_eq!(

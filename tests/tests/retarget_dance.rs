@@ -9,7 +9,7 @@ use crate::scenario_support;
 
 use std::path::Path;
 
-use scenario_support::{compile, run_piece};
+use scenario_support::{compile, cycle_at, frame_positions, run_piece, Piece, Run};
 use sot_compiler::lower::srdf::Srdf;
 use sot_control::controller::ControllerOptions;
 use sot_retarget::piece::RobotPaths;
@@ -76,6 +76,33 @@ fn write_motion(
     output
 }
 
+/// Checks the piece written into `target/<dir>` clean, then runs it in the simulator: the
+/// compiled piece and its run, which did not fall.
+fn checked_and_run(dir: &str) -> (Piece, Run) {
+    let path = workspace_root().join("target").join(dir).join("dance.sot");
+    let (checked, source) = sot_tests::compile_file(&path);
+    assert!(
+        checked.problems.is_empty(),
+        "the piece checks clean:\n{}",
+        sot_tests::rendered(&checked.problems, "dance.sot", &source)
+    );
+    let piece = compile(&format!("target/{dir}/dance.sot"));
+    let run = run_piece(&piece, ControllerOptions::default());
+    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    (piece, run)
+}
+
+/// The smallest ZMP margin of `run` to the soles themselves (m): the run's margin is to the
+/// soles inset by the controller's CoP inset.
+fn soles_margin(run: &Run) -> f64 {
+    let margin = run
+        .cycles
+        .iter()
+        .map(|c| c.zmp_margin)
+        .fold(f64::INFINITY, f64::min);
+    margin + ControllerOptions::default().sole_inset
+}
+
 #[test]
 fn a_retargeted_dance_checks_clean_and_is_danced_without_a_fall() {
     // The piece names the robot relative to itself, two directories below the root.
@@ -103,15 +130,7 @@ fn a_retargeted_dance_checks_clean_and_is_danced_without_a_fall() {
         e.orientation_max,
         output.quality.foot_sliding_mm
     );
-    let (checked, source) = sot_tests::compile_file(&dir.join("dance.sot"));
-    assert!(
-        checked.problems.is_empty(),
-        "the piece checks clean:\n{}",
-        sot_tests::rendered(&checked.problems, "dance.sot", &source)
-    );
-    let piece = compile("target/retarget-dance/dance.sot");
-    let run = run_piece(&piece, ControllerOptions::default());
-    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    let (_, run) = checked_and_run("retarget-dance");
     let duration = run.cycles.last().map_or(0.0, |c| c.t);
     assert!(
         duration > 33.0,
@@ -205,34 +224,21 @@ fn a_marker_take_retargeted_through_a_marker_mapping_is_danced_without_a_fall() 
     assert!(e.position_max < 1e-3, "position error {} m", e.position_max);
     let lifts: Vec<&str> = output.written.lifts.iter().map(|l| l.0.as_str()).collect();
     assert_eq!(lifts, ["right"], "the lift becomes a single support");
-    let (checked, source) = sot_tests::compile_file(&dir.join("dance.sot"));
-    assert!(
-        checked.problems.is_empty(),
-        "the piece checks clean:\n{}",
-        sot_tests::rendered(&checked.problems, "dance.sot", &source)
-    );
-    let piece = compile("target/retarget-markers/dance.sot");
-    let run = run_piece(&piece, ControllerOptions::default());
-    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
+    let (_, run) = checked_and_run("retarget-markers");
     let duration = run.cycles.last().map_or(0.0, |c| c.t);
     assert!(
         duration > 9.5,
         "the run lasts the whole take ({duration} s)"
     );
-    let margin = run
-        .cycles
-        .iter()
-        .map(|c| c.zmp_margin)
-        .fold(f64::INFINITY, f64::min);
-    let inset = ControllerOptions::default().sole_inset;
+    let margin = soles_margin(&run);
     println!(
         "marker take: ZMP margin {:.1} mm to the soles",
-        (margin + inset) * 1e3
+        margin * 1e3
     );
     assert!(
-        margin + inset > 0.0,
+        margin > 0.0,
         "the ZMP left the support polygon by {} m",
-        -(margin + inset)
+        -margin
     );
 }
 
@@ -262,54 +268,23 @@ fn captured_steps_are_walked_and_land_where_the_capture_put_them() {
         .collect();
     assert_eq!(feet, ["right", "right"], "forward, then back");
     assert!(output.written.kept.is_empty(), "{:?}", output.written.kept);
-    let (checked, source) = sot_tests::compile_file(&dir.join("dance.sot"));
-    assert!(
-        checked.problems.is_empty(),
-        "the piece checks clean:\n{}",
-        sot_tests::rendered(&checked.problems, "dance.sot", &source)
-    );
-    let piece = compile("target/retarget-steps/dance.sot");
-    let run = run_piece(&piece, ControllerOptions::default());
-    assert!(!run.summary.fell, "the robot fell: {:?}", run.summary.fall);
-    let inset = ControllerOptions::default().sole_inset;
-    let margin = run
-        .cycles
-        .iter()
-        .map(|c| c.zmp_margin)
-        .fold(f64::INFINITY, f64::min);
-    assert!(
-        margin + inset > 0.0,
-        "the ZMP left the soles by {} m",
-        -(margin + inset)
-    );
+    let (piece, run) = checked_and_run("retarget-steps");
+    let margin = soles_margin(&run);
+    assert!(margin > 0.0, "the ZMP left the soles by {} m", -margin);
     // In the simulator's state: the right sole relative to the left, before, on the step, after.
-    let sim_model = piece.session(ControllerOptions::default()).model().clone();
-    let mut data = sot_model::dynamics::Data::new(&sim_model);
-    let (l, r) = (
-        sim_model.frame_id("l_sole").expect("l_sole"),
-        sim_model.frame_id("r_sole").expect("r_sole"),
-    );
-    let mut ahead_at = |t: f64| {
-        let cycle = run
-            .cycles
-            .iter()
-            .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
-            .expect("cycles");
-        sot_model::dynamics::forward_kinematics_positions(&sim_model, &mut data, &cycle.q);
-        let p = |f| sot_model::dynamics::frame_placement(&sim_model, &data, f).translation;
-        (p(r) - p(l)).x
+    let model = piece.session(ControllerOptions::default()).model().clone();
+    let soles = frame_positions(&model, &run, &["l_sole", "r_sole"]);
+    let ahead_at = |t: f64| {
+        let p = &soles[cycle_at(&run, t).min(soles.len() - 1)];
+        (p[1] - p[0]).x
     };
-    let (before, on, after) = (
-        ahead_at(1.0),
-        ahead_at(2.0 + 16.0),
-        ahead_at(run.cycles.last().unwrap().t),
-    );
+    let (before, on, after) = (ahead_at(1.0), ahead_at(2.0 + 16.0), ahead_at(f64::INFINITY));
     println!(
         "the right sole ahead of the left: {:.1} mm before, {:.1} mm on the step, {:.1} mm after; ZMP margin {:.1} mm to the soles",
         before * 1e3,
         on * 1e3,
         after * 1e3,
-        (margin + inset) * 1e3
+        margin * 1e3
     );
     assert!(
         (on - before - capture_support::STEP_LENGTH).abs() < STEP_LANDING_TOLERANCE,

@@ -380,6 +380,17 @@ fn the_log_holds_the_planned_com_and_zmp_beside_the_measured_ones() {
     );
 }
 
+/// Each cycle from the third on that allocated, as (time, allocations), from the count its
+/// observer read (the counts of the first two include the run's setup).
+fn allocating_cycles(counts: &[(f64, usize)]) -> Vec<(f64, usize)> {
+    counts
+        .windows(2)
+        .skip(1)
+        .filter(|w| w[1].1 != w[0].1)
+        .map(|w| (w[1].0, w[1].1 - w[0].1))
+        .collect()
+}
+
 /// The whole run loop of a walk, every cycle after the first: the backend's state read, the
 /// controller's cycle, the command sent, the measurements (ZMP, support, footprints, slip), the
 /// summary's accumulation and the simulator's step. Counted between consecutive calls of the
@@ -402,12 +413,7 @@ fn the_run_loop_of_a_walk_allocates_nothing_per_cycle() {
         )
         .expect("the run completes");
     assert_eq!(counts.len(), cycles, "every cycle observed");
-    let allocating: Vec<(f64, usize)> = counts
-        .windows(2)
-        .skip(1)
-        .filter(|w| w[1].1 != w[0].1)
-        .map(|w| (w[1].0, w[1].1 - w[0].1))
-        .collect();
+    let allocating = allocating_cycles(&counts);
     assert!(
         allocating.is_empty(),
         "cycles that allocated (time, allocations): {allocating:?}"
@@ -555,12 +561,7 @@ fn a_walk_on_a_robot_that_reports_only_an_imu_is_estimated_and_lands_its_steps()
         .filter(|f| f.landed.is_some())
         .count();
     assert_eq!(landed, summary.footprints.len(), "every footprint lands");
-    let allocating: Vec<(f64, usize)> = counts
-        .windows(2)
-        .skip(1)
-        .filter(|w| w[1].1 != w[0].1)
-        .map(|w| (w[1].0, w[1].1 - w[0].1))
-        .collect();
+    let allocating = allocating_cycles(&counts);
     assert!(
         allocating.is_empty(),
         "cycles that allocated (time, allocations): {allocating:?}"

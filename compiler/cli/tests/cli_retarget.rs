@@ -24,6 +24,23 @@ fn sotc(args: &[&str], dir: &Path) -> Output {
         .expect("sotc runs")
 }
 
+/// The standard output of a run that must have succeeded (else its standard error is shown).
+fn succeeded(output: &Output) -> String {
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+/// The `retarget.json` a run wrote into `dir/dance`.
+fn report(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("dance/retarget.json")).unwrap())
+        .expect("retarget.json is JSON")
+}
+
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("sotc-retarget-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a scratch directory");
@@ -62,18 +79,10 @@ fn retarget_writes_a_piece_that_checks_clean() {
         ],
         &dir,
     );
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert_eq!(
-        output.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    let stdout = succeeded(&output);
     assert!(stdout.contains("retargeted 91 frames"), "{stdout}");
     assert!(stdout.contains("in with y up"), "{stdout}");
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("dance/retarget.json")).unwrap())
-            .expect("retarget.json is JSON");
+    let report = report(&dir);
     assert_eq!(report["frames"], 91);
     assert_eq!(report["unit"], "inch");
     let error = report["error"]["position_max"].as_f64().expect("a number");
@@ -193,18 +202,10 @@ fn retarget_of_a_c3d_marker_capture_writes_a_piece_that_checks_clean() {
         "dance",
     ];
     let output = sotc(&args, &dir);
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert_eq!(
-        output.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    let stdout = succeeded(&output);
     assert!(stdout.contains("retargeted 150 frames"), "{stdout}");
     assert!(stdout.contains("mm with z up"), "{stdout}");
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("dance/retarget.json")).unwrap())
-            .expect("retarget.json is JSON");
+    let report = report(&dir);
     assert_eq!(report["unit"], "millimetre");
     assert_eq!(report["filled_gaps"], serde_json::json!([]));
     let error = report["error"]["position_max"].as_f64().expect("a number");
@@ -265,17 +266,9 @@ fn retarget_of_a_plug_in_gait_take_needs_no_mapping() {
         ],
         &dir,
     );
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert_eq!(
-        output.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    let stdout = succeeded(&output);
     assert!(stdout.contains("retargeted 120 frames"), "{stdout}");
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("dance/retarget.json")).unwrap())
-            .expect("retarget.json is JSON");
+    let report = report(&dir);
     assert_eq!(report["mapping"], "built-in:humanoid30-plug-in-gait");
     let error = report["error"]["position_max"].as_f64().expect("a number");
     assert!(error < POSITION_ERROR_MAX, "position error {error} m");

@@ -122,36 +122,42 @@ fn line_of(text: &str, span: Option<Range<usize>>) -> usize {
 impl MappingSpec {
     /// The built-in mapping of a robot, by the URDF's robot name.
     pub fn built_in(robot: &str) -> Result<MappingSpec, RetargetError> {
-        let Some((name, text)) = BUILT_IN.iter().find(|(name, _)| *name == robot) else {
-            let names: Vec<&str> = BUILT_IN.iter().map(|(name, _)| *name).collect();
-            return Err(RetargetError::Mapping {
-                file: "built-in".to_string(),
-                line: 0,
-                reason: format!("no built-in mapping for the robot `{robot}`"),
-                help: format!(
-                    "write a mapping file and pass it with `--map` (`docs/retarget.md`); built-in mappings exist for `{}`",
-                    names.join("`, `")
-                ),
-            });
-        };
-        MappingSpec::parse(text, &format!("built-in:{name}"))
+        Self::built_in_from(BUILT_IN, robot, "mapping", " file", "")
     }
 
     /// The built-in mapping of a Plug-in Gait marker take onto a robot, by the URDF's robot name.
     pub fn built_in_markers(robot: &str) -> Result<MappingSpec, RetargetError> {
-        let Some((name, text)) = BUILT_IN_MARKERS.iter().find(|(name, _)| *name == robot) else {
-            let names: Vec<&str> = BUILT_IN_MARKERS.iter().map(|(name, _)| *name).collect();
+        Self::built_in_from(
+            BUILT_IN_MARKERS,
+            robot,
+            "marker mapping",
+            " of the markers",
+            "-plug-in-gait",
+        )
+    }
+
+    /// The mapping of `robot` in `table`; the error names the `kind` of mapping and the robots
+    /// that have one. `suffix` follows the robot in the mapping's file name.
+    fn built_in_from(
+        table: &[(&str, &str)],
+        robot: &str,
+        kind: &str,
+        of_what: &str,
+        suffix: &str,
+    ) -> Result<MappingSpec, RetargetError> {
+        let Some((name, text)) = table.iter().find(|(name, _)| *name == robot) else {
+            let names: Vec<&str> = table.iter().map(|(name, _)| *name).collect();
             return Err(RetargetError::Mapping {
                 file: "built-in".to_string(),
                 line: 0,
-                reason: format!("no built-in marker mapping for the robot `{robot}`"),
+                reason: format!("no built-in {kind} for the robot `{robot}`"),
                 help: format!(
-                    "write a mapping of the markers and pass it with `--map` (`docs/retarget.md`); built-in Plug-in Gait mappings exist for `{}`",
+                    "write a mapping{of_what} and pass it with `--map` (`docs/retarget.md`); built-in {kind}s exist for `{}`",
                     names.join("`, `")
                 ),
             });
         };
-        MappingSpec::parse(text, &format!("built-in:{name}-plug-in-gait"))
+        MappingSpec::parse(text, &format!("built-in:{name}{suffix}"))
     }
 
     /// Reads a mapping file's text; errors name `file` and the line.

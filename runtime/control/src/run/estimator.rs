@@ -200,6 +200,8 @@ impl BaseEstimator {
                 ReferenceFrame::LocalWorldAligned,
                 &mut self.jacobian,
             );
+            // The contact's velocity from everything but the base's linear velocity: the base's
+            // rate from the IMU, the joints' from the state (the free-flyer root leads v).
             let mut v_c = Vector3::zeros();
             for c in iv + 3..model.nv() {
                 let rate = if c < iv + 6 {
@@ -207,15 +209,7 @@ impl BaseEstimator {
                 } else {
                     state.v[c]
                 };
-                for r in 0..3 {
-                    v_c[r] += self.jacobian[(r, c)] * rate;
-                }
-            }
-            // Joints before the base in v (none for a free-flyer root) move the contact too.
-            for c in 0..iv {
-                for r in 0..3 {
-                    v_c[r] += self.jacobian[(r, c)] * state.v[c];
-                }
+                v_c += self.jacobian.fixed_view::<3, 1>(0, c) * rate;
             }
             velocity -= anchor.weight * v_c;
             weight += anchor.weight;
