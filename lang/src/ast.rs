@@ -277,6 +277,19 @@ pub struct Expr {
     pub kind: ExprKind,
     /// Where it is written.
     pub span: Span,
+    /// Which expression of its piece it is: the key of what the checks find about it.
+    pub id: ExprId,
+}
+
+/// The identity of an expression in its piece, numbered in the order of the text by
+/// [`Piece::number_expressions`]; the checks key the type, the value and the meaning they find
+/// for each expression by it, and the lowering reads them back.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ExprId(pub u32);
+
+impl ExprId {
+    /// The id of an expression not numbered yet (the parser numbers a piece when it is done).
+    pub const UNSET: ExprId = ExprId(u32::MAX);
 }
 
 /// The kinds of expressions.

@@ -293,30 +293,36 @@ impl Lowerer {
             Rule::string => {
                 let literal = self.string(pair);
                 Expr {
+                    id: ExprId::UNSET,
                     kind: ExprKind::String(literal.value),
                     span,
                 }
             }
             Rule::kw_initial => Expr {
+                id: ExprId::UNSET,
                 kind: ExprKind::Initial,
                 span,
             },
             Rule::tuple => Expr {
+                id: ExprId::UNSET,
                 kind: ExprKind::Tuple(children(pair).map(|p| self.expr(p)).collect()),
                 span,
             },
             Rule::list => Expr {
+                id: ExprId::UNSET,
                 kind: ExprKind::List(children(pair).map(|p| self.expr(p)).collect()),
                 span,
             },
             Rule::paren => {
                 let inner = self.expr(children(pair).next().expect("parenthesised expression"));
                 Expr {
+                    id: ExprId::UNSET,
                     kind: ExprKind::Paren(Box::new(inner)),
                     span,
                 }
             }
             Rule::path => Expr {
+                id: ExprId::UNSET,
                 kind: ExprKind::Path(children(pair).map(|p| self.ident(p)).collect()),
                 span,
             },
@@ -334,6 +340,7 @@ impl Lowerer {
                     }
                 }
                 Expr {
+                    id: ExprId::UNSET,
                     kind: ExprKind::Spline {
                         interpolation,
                         keys,
@@ -386,6 +393,7 @@ impl Lowerer {
                         ExprKind::Call(Box::new(base), arguments)
                     };
                     current = Some(Expr {
+                        id: ExprId::UNSET,
                         kind,
                         span: suffix_span,
                     });
@@ -399,6 +407,7 @@ impl Lowerer {
             let hi = sides.pop().expect("upper bound");
             let lo = sides.pop().expect("lower bound");
             return Expr {
+                id: ExprId::UNSET,
                 kind: ExprKind::Range(Box::new(lo), Box::new(hi)),
                 span,
             };
@@ -445,6 +454,7 @@ impl Lowerer {
             });
         }
         Expr {
+            id: ExprId::UNSET,
             kind: ExprKind::Quantity {
                 text: number_text.to_string(),
                 value,
@@ -508,6 +518,7 @@ fn negated(operand: Option<Expr>, negations: &mut Vec<usize>) -> Expr {
     for start in negations.drain(..).rev() {
         let span = Span::new(start, expr.span.end);
         expr = Expr {
+            id: ExprId::UNSET,
             kind: ExprKind::Neg(Box::new(expr)),
             span,
         };
@@ -551,6 +562,7 @@ fn group_by_precedence(operands: Vec<Expr>, operators: Vec<BinaryOp>, sizes: Vec
     }
     let span = parts[0].span.to(parts[parts.len() - 1].span);
     Expr {
+        id: ExprId::UNSET,
         kind: ExprKind::Size(parts),
         span,
     }
@@ -569,6 +581,7 @@ fn fold_terms(terms: Vec<(Option<BinaryOp>, Expr)>) -> Expr {
 fn binary(lhs: Expr, op: BinaryOp, rhs: Expr) -> Expr {
     let span = lhs.span.to(rhs.span);
     Expr {
+        id: ExprId::UNSET,
         kind: ExprKind::Binary(Box::new(lhs), op, Box::new(rhs)),
         span,
     }

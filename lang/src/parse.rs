@@ -64,11 +64,13 @@ pub fn parse(source: &str) -> Parsed {
     errors.append(&mut lowerer.errors);
     errors.sort_by_key(|error| error.span());
     let comments = attach_docs(source, &mut items);
+    let mut piece = Piece {
+        items,
+        span: Span::new(0, source.len()),
+    };
+    piece.number_expressions();
     Parsed {
-        piece: Piece {
-            items,
-            span: Span::new(0, source.len()),
-        },
+        piece,
         comments,
         errors,
     }
@@ -113,11 +115,13 @@ pub fn parse_reusing(source: &str, cache: &mut ItemCache) -> Parsed {
     }
     cache.items = kept;
     let comments = attach_docs(source, &mut items);
+    let mut piece = Piece {
+        items,
+        span: Span::new(0, source.len()),
+    };
+    piece.number_expressions();
     Parsed {
-        piece: Piece {
-            items,
-            span: Span::new(0, source.len()),
-        },
+        piece,
         comments,
         errors: Vec::new(),
     }

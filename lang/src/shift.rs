@@ -1,9 +1,10 @@
-//! Moving every span of an item by a number of bytes: an item parsed alone, at offset 0, is
-//! placed where its text now starts in the piece (the incremental parse reuses items this way).
+//! Visiting every span and every expression of an item in the order of the text: an item
+//! parsed alone, at offset 0, is moved to where its text now starts in the piece (the
+//! incremental parse reuses items this way), and a piece's expressions are numbered.
 
 use crate::ast::{
-    Action, ActionKind, Argument, Binding, Constraint, Entry, Expr, ExprKind, Item, ItemKind,
-    Keyframe, Level, LevelEntry, Position, Property, StringLit,
+    Action, ActionKind, Argument, Binding, Constraint, Entry, Expr, ExprId, ExprKind, Item,
+    ItemKind, Keyframe, Level, LevelEntry, Piece, Position, Property, StringLit,
 };
 use crate::span::{Ident, Span};
 
@@ -13,18 +14,43 @@ impl Item {
         if offset == 0 {
             return;
         }
-        let mut shift = Shift(offset);
+        let mut shift = Rewrite {
+            span: |span: &mut Span| *span = span.shifted(offset),
+            expr: |_: &mut Expr| {},
+        };
         shift.span(&mut self.span);
         shift.item_kind(&mut self.kind);
     }
 }
 
-/// The visitor that adds `.0` to every span it meets.
-struct Shift(usize);
+impl Piece {
+    /// Numbers the piece's expressions 0, 1, 2, ... in the order of the text, an expression
+    /// before the ones inside it. The parser numbers each piece; a piece whose items change
+    /// afterwards (a `use` expanded) is numbered again, so that no two expressions share an id.
+    pub fn number_expressions(&mut self) {
+        let mut next = 0;
+        let mut number = Rewrite {
+            span: |_: &mut Span| {},
+            expr: |expr: &mut Expr| {
+                expr.id = ExprId(next);
+                next += 1;
+            },
+        };
+        for item in &mut self.items {
+            number.item_kind(&mut item.kind);
+        }
+    }
+}
 
-impl Shift {
+/// The visitor that calls `span` on every span and `expr` on every expression it meets.
+struct Rewrite<S: FnMut(&mut Span), E: FnMut(&mut Expr)> {
+    span: S,
+    expr: E,
+}
+
+impl<S: FnMut(&mut Span), E: FnMut(&mut Expr)> Rewrite<S, E> {
     fn span(&mut self, span: &mut Span) {
-        *span = span.shifted(self.0);
+        (self.span)(span);
     }
 
     fn ident(&mut self, ident: &mut Ident) {
@@ -183,6 +209,7 @@ impl Shift {
     }
 
     fn expr(&mut self, expr: &mut Expr) {
+        (self.expr)(expr);
         self.span(&mut expr.span);
         match &mut expr.kind {
             ExprKind::Quantity { unit, .. } => {

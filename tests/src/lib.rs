@@ -146,7 +146,7 @@ pub fn compile_file(path: &Path) -> (sot_compiler::Compiled, String) {
 pub fn compile_source_at(source: &str, dir: &Path) -> sot_compiler::Compiled {
     let checked = sot_compiler::check_source(source);
     let piece_path = dir.join("piece.sot");
-    match sot_cli::load::load_shown_from(&piece_path, &checked.piece, dir, &workspace_root()) {
+    match sot_cli::load::load_shown_from(&piece_path, &checked, dir, &workspace_root()) {
         Ok(Some(loaded)) => sot_compiler::compile_checked(checked, loaded.inputs()),
         // Nothing to compile against: the checks' diagnostics are the outcome.
         Ok(None) => sot_compiler::Compiled {

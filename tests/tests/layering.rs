@@ -234,3 +234,55 @@ fn every_test_file_of_a_one_binary_package_is_a_module_of_it() {
     }
     assert!(checked >= 7, "only {checked} one-binary packages found");
 }
+
+/// The checks resolve every built-in name once (`sot_compiler::check::typed::Meaning`), and
+/// the lowering reads what they resolved: no file of the lowering compares a name of the
+/// language's built-ins with its text. The exceptions are the same words in other roles: a BVH
+/// channel and a URDF limit (`position`), the feature kinds of a converted motion capture, the
+/// time column of a trajectory file (`t`), a walk's `com:` and a task's `ref:` properties.
+#[test]
+fn the_lowering_matches_no_builtin_name_as_text() {
+    let root = workspace_root();
+    let mut names: Vec<String> = sot_compiler::check::BUILTINS
+        .iter()
+        .map(|builtin| builtin.0.to_string())
+        .collect();
+    names.extend(["t", "pi", "ref", "joints", "link", "frame"].map(String::from));
+    let allowed: &[(&str, &str)] = &[
+        ("bvh.rs", "position"),
+        ("items.rs", "position"),
+        ("mocap.rs", "orientation"),
+        ("mocap.rs", "posture"),
+        ("mocap.rs", "t"),
+        ("reference.rs", "t"),
+        ("walk.rs", "com"),
+    ];
+    let mut found = Vec::new();
+    for folder in ["compiler/core/src/lower", "compiler/core/src/walk"] {
+        for path in files_ending_with(&root.join(folder), ".rs") {
+            let file = path
+                .file_name()
+                .expect("a file")
+                .to_string_lossy()
+                .into_owned();
+            let text = std::fs::read_to_string(&path).expect("a source file");
+            for (number, line) in text.lines().enumerate() {
+                let code = line.split("//").next().unwrap_or("");
+                if code.contains("key.name") {
+                    continue;
+                }
+                for name in &names {
+                    let literal = format!("\"{name}\"");
+                    if code.contains(&literal) && !allowed.contains(&(file.as_str(), name.as_str()))
+                    {
+                        found.push(format!("{folder}/{file}:{}: {literal}", number + 1));
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "built-in names matched as text in the lowering: {found:#?}"
+    );
+}

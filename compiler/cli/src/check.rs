@@ -53,7 +53,7 @@ pub fn run(args: Args) -> ExitCode {
         } else {
             // Without errors, check the piece against its robot, as `sotc compile` would.
             let piece_dir = path.parent().unwrap_or(std::path::Path::new("."));
-            match super::load::load(path, &checked.piece, piece_dir) {
+            match super::load::load(path, &checked, piece_dir) {
                 Ok(Some(loaded)) => {
                     sot_compiler::compile_checked(checked, loaded.inputs()).problems
                 }

@@ -93,7 +93,7 @@ pub fn compile_file(file: &Path, period: f64, schedule_dir: &Path) -> Result<Sch
         eprint!("{}", render_human(&checked.problems, &name, &source, style));
         return Err(1);
     }
-    let loaded = match load::load(file, &checked.piece, schedule_dir) {
+    let loaded = match load::load(file, &checked, schedule_dir) {
         Ok(Some(loaded)) => loaded,
         Ok(None) => {
             eprintln!(

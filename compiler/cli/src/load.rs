@@ -6,8 +6,7 @@ use std::path::{Path, PathBuf};
 
 use sot_compiler::lower::{files_named, robot_request};
 use sot_compiler::paths::relative_path;
-use sot_compiler::{FileInput, Inputs, RobotInput};
-use sot_lang::ast::Piece;
+use sot_compiler::{Checked, FileInput, Inputs, RobotInput};
 use sot_model::model::Model;
 
 /// The robot and files of one piece, owned, to lend to the core as [`Inputs`].
@@ -61,21 +60,21 @@ pub fn relative(base: &Path, target: &Path) -> String {
 /// the piece declares no robot.
 pub fn load(
     piece_path: &Path,
-    piece: &Piece,
+    checked: &Checked,
     schedule_dir: &Path,
 ) -> Result<Option<Loaded>, LoadFailure> {
-    load_shown_from(piece_path, piece, schedule_dir, Path::new("."))
+    load_shown_from(piece_path, checked, schedule_dir, Path::new("."))
 }
 
 /// [`load`], naming files in messages relative to `shown_from` instead of the current
 /// directory (the tests name them from the workspace root, whatever directory they run in).
 pub fn load_shown_from(
     piece_path: &Path,
-    piece: &Piece,
+    checked: &Checked,
     schedule_dir: &Path,
     shown_from: &Path,
 ) -> Result<Option<Loaded>, LoadFailure> {
-    let Some(request) = robot_request(piece) else {
+    let Some(request) = robot_request(&checked.piece) else {
         return Ok(None);
     };
     let piece_dir = piece_path.parent().unwrap_or(Path::new("."));
@@ -97,7 +96,7 @@ pub fn load_shown_from(
         }
     })?;
     let mut files = BTreeMap::new();
-    for name in files_named(piece) {
+    for name in files_named(checked) {
         let path = piece_dir.join(&name);
         let bytes = std::fs::read(&path)
             .map_err(|error| format!("cannot read `{}`: {error}", relative(shown_from, &path)));

@@ -17,6 +17,7 @@ use sot_lang::{Span, SyntaxError};
 use thiserror::Error;
 
 pub use check::error::CheckError;
+pub use check::typed::Typed;
 pub use lower::{FileInput, Inputs, LowerError, RobotInput};
 use sot_schedule::Schedule;
 
@@ -63,6 +64,9 @@ pub struct Checked {
     pub piece: Piece,
     /// The problems, sorted by place. The checks run only when the piece has no syntax error.
     pub problems: Vec<Problem>,
+    /// What the checks found of each expression of `piece`: its type, its value and what its
+    /// names mean. The lowering reads it instead of evaluating the piece again.
+    pub typed: Typed,
 }
 
 impl Checked {
@@ -80,6 +84,7 @@ pub fn check_source(source: &str) -> Checked {
 /// Checks a parsed piece, as [`check_source`] does after its parse (an editor parses with
 /// [`sot_lang::parse_reusing`]).
 pub fn check_parsed(mut parsed: sot_lang::Parsed) -> Checked {
+    let mut typed = Typed::default();
     let problems: Vec<Problem> = if parsed.errors.is_empty() {
         let qualifiers = check::qualified::qualifiers(&parsed.piece);
         let (use_spans, unknown_modules) = stdlib::expand(&mut parsed.piece);
@@ -87,9 +92,13 @@ pub fn check_parsed(mut parsed: sot_lang::Parsed) -> Checked {
         let (unknown_members, qualifier_spans) =
             check::qualified::resolve(&mut parsed.piece, &qualifiers);
         problems.extend(unknown_members.into_iter().map(Problem::from));
+        // The modules' items came from parses of their own: number the whole piece again.
+        parsed.piece.number_expressions();
+        let (checked, found) = check::check_piece(&parsed.piece);
+        typed = found;
         // What a module declares and the piece does not use is not worth a warning.
         problems.extend(
-            check::check_piece(&parsed.piece)
+            checked
                 .into_iter()
                 .filter(|problem| {
                     !(matches!(problem, CheckError::Unused { .. })
@@ -109,6 +118,7 @@ pub fn check_parsed(mut parsed: sot_lang::Parsed) -> Checked {
     Checked {
         piece: parsed.piece,
         problems,
+        typed,
     }
 }
 
@@ -139,6 +149,7 @@ pub fn compile_checked(checked: Checked, inputs: Inputs<'_>) -> Compiled {
     let Checked {
         piece,
         mut problems,
+        typed,
     } = checked;
     if problems.iter().any(Problem::is_error) {
         return Compiled {
@@ -148,7 +159,7 @@ pub fn compile_checked(checked: Checked, inputs: Inputs<'_>) -> Compiled {
             generated: Default::default(),
         };
     }
-    let (schedule, lowered, generated) = lower::lower_with_generated(&piece, inputs);
+    let (schedule, lowered, generated) = lower::lower_with_generated(&piece, &typed, inputs);
     problems.extend(lowered.into_iter().map(Problem::from));
     problems.sort_by_key(Problem::span);
     Compiled {
@@ -165,11 +176,16 @@ pub fn check_against_robot(checked: Checked, inputs: Inputs<'_>) -> Checked {
     let Checked {
         piece,
         mut problems,
+        typed,
     } = checked;
     if !problems.iter().any(Problem::is_error) {
-        let lowered = lower::lower_problems(&piece, inputs);
+        let lowered = lower::lower_problems(&piece, &typed, inputs);
         problems.extend(lowered.into_iter().map(Problem::from));
         problems.sort_by_key(Problem::span);
     }
-    Checked { piece, problems }
+    Checked {
+        piece,
+        problems,
+        typed,
+    }
 }

@@ -72,7 +72,7 @@ pub fn analyze(
     let problems = match &robot {
         Some(robot) if !checked.has_errors() => {
             let mut named = BTreeMap::new();
-            for name in files_named(&checked.piece) {
+            for name in files_named(&checked) {
                 let file = piece_dir.join(&name);
                 let bytes =
                     std::fs::read(&file).map_err(|error| format!("cannot read `{name}`: {error}"));

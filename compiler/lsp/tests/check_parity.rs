@@ -37,7 +37,7 @@ fn sotc_check(path: &Path, source: &str) -> Option<Vec<String>> {
                 let text = std::fs::read_to_string(dir.join(&request.urdf)).ok()?;
                 let (model, _) = Model::from_urdf_str(&text, request.base).ok()?;
                 let mut named = BTreeMap::new();
-                for name in files_named(&checked.piece) {
+                for name in files_named(&checked) {
                     let bytes = std::fs::read(dir.join(&name))
                         .map_err(|error| format!("cannot read `{name}`: {error}"));
                     named.insert(

@@ -3,10 +3,20 @@
 use sot_lang::ast::{Argument, Expr, ExprKind};
 use sot_lang::suggest::did_you_mean;
 use sot_lang::units::Dimension;
+use std::f64::consts::{FRAC_PI_2, TAU};
+
 use sot_lang::{Ident, Span};
 
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use sot_model::spatial::Se3;
+use sot_schedule::reference::RampLaw;
+use sot_schedule::TimeExpr;
+
+use super::builtin::{Builtin, RobotMethod};
 use super::error::CheckError;
-use super::types::{Shape, TaskKind, Ty, Value};
+use super::scalar::{affine, number, rpy};
+use super::typed::Meaning;
+use super::types::{Known, Shape, TaskKind, Ty, Value};
 use super::Checker;
 
 /// Each built-in function: name, signature and what it takes, for help texts and suggestions.
@@ -105,10 +115,10 @@ struct Arguments<'e> {
 
 impl Checker<'_> {
     /// Infers a call, either a robot method `rb.link("x")` or a built-in function.
-    pub(crate) fn call(&mut self, callee: &Expr, arguments: &[Argument], span: Span) -> Value {
+    pub(crate) fn call(&mut self, call: &Expr, callee: &Expr, arguments: &[Argument]) -> Value {
         match &callee.kind {
-            ExprKind::Field(base, method) => self.method(base, method, arguments, span),
-            ExprKind::Path(path) if path.len() == 1 => self.builtin(&path[0], arguments, span),
+            ExprKind::Field(base, method) => self.method(call, base, method, arguments),
+            ExprKind::Path(path) if path.len() == 1 => self.builtin(call, &path[0], arguments),
             _ => {
                 let callee_value = self.infer(callee);
                 self.wrong_type("a function name", &callee_value.ty, callee.span, None)
@@ -116,7 +126,14 @@ impl Checker<'_> {
         }
     }
 
-    fn method(&mut self, base: &Expr, method: &Ident, arguments: &[Argument], span: Span) -> Value {
+    fn method(
+        &mut self,
+        call: &Expr,
+        base: &Expr,
+        method: &Ident,
+        arguments: &[Argument],
+    ) -> Value {
+        let span = call.span;
         let base_value = self.infer(base);
         if base_value.ty == Ty::Unknown {
             return Value::unknown();
@@ -133,6 +150,12 @@ impl Checker<'_> {
                     return Value::unknown();
                 };
                 self.expect_text(args.positional[0]);
+                let method = if method.name == "link" {
+                    RobotMethod::Link
+                } else {
+                    RobotMethod::Frame
+                };
+                self.typed.set_meaning(call, Meaning::Method(method));
                 Value::of(Ty::Frame)
             }
             "joints" => {
@@ -149,6 +172,8 @@ impl Checker<'_> {
                 for argument in args.positional {
                     self.expect_text(argument);
                 }
+                self.typed
+                    .set_meaning(call, Meaning::Method(RobotMethod::Joints));
                 Value::of(Ty::Joints)
             }
             other => {
@@ -279,9 +304,12 @@ impl Checker<'_> {
             .unwrap_or_else(|| "rb".to_string())
     }
 
-    fn builtin(&mut self, name: &Ident, arguments: &[Argument], span: Span) -> Value {
-        let Some((_, signature, takes)) = BUILTINS.iter().find(|builtin| builtin.0 == name.name)
-        else {
+    fn builtin(&mut self, call: &Expr, name: &Ident, arguments: &[Argument]) -> Value {
+        let span = call.span;
+        let (Some(builtin), Some((_, signature, takes))) = (
+            Builtin::from_name(&name.name),
+            BUILTINS.iter().find(|builtin| builtin.0 == name.name),
+        ) else {
             let help = match did_you_mean(&name.name, BUILTINS.iter().map(|builtin| builtin.0)) {
                 Some(best) => format!("did you mean `{best}`?"),
                 None => "see `docs/language.md` for the functions of sot".to_string(),
@@ -297,52 +325,77 @@ impl Checker<'_> {
             return Value::unknown();
         };
         let signature = format!("`{signature}` with {takes}");
-        let function = name.name.as_str();
-        let (positional, named): (std::ops::RangeInclusive<usize>, &[&str]) = match function {
-            "translate" | "rpy" => (3..=3, &[]),
-            "quat" => (4..=4, &[]),
-            "com" => (0..=0, &["axes"]),
-            "gaze" => (1..=1, &["at"]),
-            "angular_momentum" => (0..=0, &[]),
-            "ramp" | "distance" => (2..=2, &[]),
-            "above" => (1..=usize::MAX, &[]),
-            "track" => (1..=1, &["columns", "time"]),
-            "mocap" => (1..=1, &["joint", "marker"]),
-            "joint_position" | "joint_velocity" | "torque" | "torque_rate" => (0..=1, &[]),
+        let function = builtin.name();
+        let (positional, named): (std::ops::RangeInclusive<usize>, &[&str]) = match builtin {
+            Builtin::Translate | Builtin::Rpy => (3..=3, &[]),
+            Builtin::Quat => (4..=4, &[]),
+            Builtin::Task(TaskKind::Com) => (0..=0, &["axes"]),
+            Builtin::Task(TaskKind::Gaze) => (1..=1, &["at"]),
+            Builtin::Task(TaskKind::AngularMomentum) => (0..=0, &[]),
+            Builtin::Ramp | Builtin::Distance => (2..=2, &[]),
+            Builtin::Above => (1..=usize::MAX, &[]),
+            Builtin::Track => (1..=1, &["columns", "time"]),
+            Builtin::Mocap => (1..=1, &["joint", "marker"]),
+            Builtin::Joint(_) => (0..=1, &[]),
             _ => (1..=1, &[]),
         };
+        self.typed.set_meaning(call, Meaning::Builtin(builtin));
         let Some(args) = self.arguments(function, arguments, positional, named, span, &signature)
         else {
             return Value::unknown();
         };
         let frame = |ty: &Ty| *ty == Ty::Frame;
-        let ty = match function {
-            "translate" | "rpy" | "quat" => {
-                let dimension = match function {
-                    "translate" => Dimension::LENGTH,
-                    "rpy" => Dimension::ANGLE,
+        let ty = match builtin {
+            Builtin::Translate | Builtin::Rpy | Builtin::Quat => {
+                let dimension = match builtin {
+                    Builtin::Translate => Dimension::LENGTH,
+                    Builtin::Rpy => Dimension::ANGLE,
                     _ => Dimension::NONE,
                 };
+                let mut constants = Some(Vec::with_capacity(4));
                 for argument in &args.positional {
-                    self.expect_dimension(argument, dimension);
+                    let value = self.expect_dimension(argument, dimension);
+                    constants = constants.and_then(|mut known: Vec<f64>| {
+                        known.push(value.constant()?);
+                        Some(known)
+                    });
                 }
-                Ty::Offset
+                let known = constants.map(|c| {
+                    Known::Offset(match builtin {
+                        Builtin::Translate => {
+                            Se3::new(Matrix3::identity(), Vector3::new(c[0], c[1], c[2]))
+                        }
+                        Builtin::Rpy => Se3::new(rpy(c[0], c[1], c[2]), Vector3::zeros()),
+                        _ => {
+                            let q = UnitQuaternion::from_quaternion(Quaternion::new(
+                                c[0], c[1], c[2], c[3],
+                            ));
+                            Se3::new(*q.to_rotation_matrix().matrix(), Vector3::zeros())
+                        }
+                    })
+                });
+                return Value {
+                    ty: Ty::Offset,
+                    known,
+                };
             }
-            "plane" | "point" => {
+            Builtin::Plane | Builtin::Point => {
                 self.expect(args.positional[0], frame, "a frame");
                 Ty::ContactShape
             }
-            "com" => {
+            Builtin::Task(TaskKind::Com) => {
                 if let Some((_, axes)) = args.named.first() {
                     self.axes(axes);
                 }
                 Ty::TaskKind(TaskKind::Com)
             }
-            "placement" | "position" | "orientation" => {
+            Builtin::Task(
+                kind @ (TaskKind::Placement | TaskKind::Position | TaskKind::Orientation),
+            ) => {
                 self.expect(args.positional[0], frame, "a frame");
-                Ty::TaskKind(TaskKind::from_function(function).expect("a task function"))
+                Ty::TaskKind(kind)
             }
-            "posture" => {
+            Builtin::Task(TaskKind::Posture) => {
                 self.expect(
                     args.positional[0],
                     |ty| *ty == Ty::Joints,
@@ -350,7 +403,7 @@ impl Checker<'_> {
                 );
                 Ty::TaskKind(TaskKind::Posture)
             }
-            "gaze" => {
+            Builtin::Task(TaskKind::Gaze) => {
                 self.expect(args.positional[0], frame, "a frame");
                 match args.named.first() {
                     Some((_, target)) => {
@@ -369,33 +422,59 @@ impl Checker<'_> {
                 }
                 Ty::TaskKind(TaskKind::Gaze)
             }
-            "angular_momentum" => Ty::TaskKind(TaskKind::AngularMomentum),
-            "force" => {
+            Builtin::Task(TaskKind::AngularMomentum) => Ty::TaskKind(TaskKind::AngularMomentum),
+            Builtin::Task(TaskKind::Force) => {
                 self.expect(args.positional[0], |ty| *ty == Ty::Contact, "a contact");
                 Ty::TaskKind(TaskKind::Force)
             }
-            "sin" | "cos" => {
+            Builtin::Sin | Builtin::Cos => {
                 let value = self.expect(
                     args.positional[0],
                     |ty| matches!(ty, Ty::Quantity(Dimension::NONE | Dimension::ANGLE)),
                     "a plain number or an angle",
                 );
-                let constant =
-                    value
-                        .constant
-                        .map(|x| if function == "sin" { x.sin() } else { x.cos() });
+                // `cos x` is `sin(x + π/2)`. An argument that is not affine in `t` has no
+                // closed form in a schedule: the lowering reports it where it needs the value.
+                let shift = if builtin == Builtin::Cos {
+                    FRAC_PI_2
+                } else {
+                    0.0
+                };
+                let known = match value.scalar().and_then(affine) {
+                    Some((0.0, b)) => Some(number((b + shift).sin())),
+                    Some((a, b)) => Some(TimeExpr::Sin {
+                        amplitude: 1.0,
+                        frequency: a / TAU,
+                        phase: b + shift,
+                    }),
+                    None => None,
+                };
                 return Value {
                     ty: Ty::Quantity(Dimension::NONE),
-                    constant,
+                    known: known.map(Known::Scalar),
                 };
             }
-            "ramp" => {
+            Builtin::Ramp => {
+                let mut constants = Vec::with_capacity(2);
                 for argument in &args.positional {
-                    self.expect_dimension(argument, Dimension::TIME);
+                    let value = self.expect_dimension(argument, Dimension::TIME);
+                    constants.extend(value.constant());
                 }
-                Ty::Quantity(Dimension::NONE)
+                let known = match constants[..] {
+                    [_, duration] if duration <= 0.0 => Some(number(0.0)),
+                    [start, duration] => Some(TimeExpr::Ramp {
+                        start,
+                        duration,
+                        law: RampLaw::MinJerk,
+                    }),
+                    _ => None,
+                };
+                return Value {
+                    ty: Ty::Quantity(Dimension::NONE),
+                    known: known.map(Known::Scalar),
+                };
             }
-            "track" | "mocap" => {
+            Builtin::Track | Builtin::Mocap => {
                 self.expect_text(args.positional[0]);
                 for (key, value) in &args.named {
                     if key.name == "columns" {
@@ -413,7 +492,9 @@ impl Checker<'_> {
                         self.expect_text(value);
                     }
                 }
-                if function == "track" && !args.named.iter().any(|(key, _)| key.name == "columns") {
+                if builtin == Builtin::Track
+                    && !args.named.iter().any(|(key, _)| key.name == "columns")
+                {
                     self.bad_arguments(
                         function,
                         "needs `columns: [...]`".to_string(),
@@ -421,7 +502,7 @@ impl Checker<'_> {
                         format!("write {signature}"),
                     );
                 }
-                if function == "mocap" && args.named.is_empty() {
+                if builtin == Builtin::Mocap && args.named.is_empty() {
                     self.bad_arguments(
                         function,
                         "needs `joint:` or `marker:`".to_string(),
@@ -431,19 +512,19 @@ impl Checker<'_> {
                 }
                 Ty::Reference(Shape::Any)
             }
-            "above" => {
+            Builtin::Above => {
                 for contact in &args.positional {
                     self.expect(contact, |ty| *ty == Ty::Contact, "a contact");
                 }
                 Ty::Reference(Shape::Point)
             }
-            "distance" => {
+            Builtin::Distance => {
                 for argument in &args.positional {
                     self.expect(argument, frame, "a frame");
                 }
                 Ty::Feature(Dimension::LENGTH)
             }
-            _ => {
+            Builtin::Joint(feature) => {
                 if let Some(joints) = args.positional.first() {
                     self.expect(
                         joints,
@@ -451,11 +532,7 @@ impl Checker<'_> {
                         "a set of joints like `rb.joints`",
                     );
                 }
-                let dimension = super::infer::JOINT_FEATURES
-                    .iter()
-                    .find(|feature| feature.0 == function)
-                    .map_or(Dimension::NONE, |feature| feature.1);
-                Ty::Feature(dimension)
+                Ty::Feature(feature.dimension())
             }
         };
         Value::of(ty)

@@ -4,44 +4,47 @@ use sot_lang::ast::{BinaryOp, Expr, ExprKind, Keyframe};
 use sot_lang::suggest::did_you_mean;
 use sot_lang::units::Dimension;
 use sot_lang::{Ident, Span};
+use sot_schedule::TimeExpr;
 
+use super::builtin::Builtin;
 use super::error::CheckError;
+use super::scalar::{add, mul, number};
 use super::scope::DeclKind;
-use super::types::{si_text, Shape, Ty, Value};
+use super::typed::Meaning;
+use super::types::{si_text, Known, Shape, Ty, Value};
 use super::{Checker, LetState};
 
 /// Names every piece can use without declaring them: `t` (the time) and `pi`.
 pub const BUILTIN_NAMES: &[&str] = &["t", "pi"];
 
-/// The joint features a limit can bound, and their dimensions.
-pub const JOINT_FEATURES: &[(&str, Dimension)] = &[
-    ("joint_position", Dimension::ANGLE),
-    ("joint_velocity", Dimension::ANGULAR_VELOCITY),
-    ("torque", Dimension::TORQUE),
-    ("torque_rate", Dimension::TORQUE_RATE),
-];
-
 /// The interpolation kinds of a spline.
 pub const INTERPOLATIONS: &[&str] = &["linear", "cubic", "min_jerk", "step"];
 
 impl Checker<'_> {
-    /// Infers the type of `expr`, reporting the problems found inside it.
+    /// Infers the type of `expr` and computes its value where it needs no robot, reporting
+    /// the problems found inside it; records both for the lowering.
     pub(crate) fn infer(&mut self, expr: &Expr) -> Value {
+        let value = self.infer_kind(expr);
+        self.typed.set_value(expr, &value);
+        value
+    }
+
+    fn infer_kind(&mut self, expr: &Expr) -> Value {
         match &expr.kind {
             ExprKind::Quantity { value, unit, .. } => {
                 let (scale, dimension) = unit
                     .as_ref()
                     .map_or((1.0, Dimension::NONE), |unit| (unit.scale, unit.dimension));
-                Value {
-                    ty: Ty::Quantity(dimension),
-                    constant: Some(value * scale),
-                }
+                Value::known(
+                    Ty::Quantity(dimension),
+                    Known::Scalar(number(value * scale)),
+                )
             }
             ExprKind::String(_) => Value::of(Ty::Text),
             ExprKind::Initial => Value::of(Ty::Reference(Shape::Any)),
-            ExprKind::Path(path) => self.path(path),
-            ExprKind::Field(base, name) => self.field(base, name),
-            ExprKind::Call(callee, arguments) => self.call(callee, arguments, expr.span),
+            ExprKind::Path(path) => self.path(expr, path),
+            ExprKind::Field(base, name) => self.field(expr, base, name),
+            ExprKind::Call(callee, arguments) => self.call(expr, callee, arguments),
             ExprKind::Tuple(items) => self.tuple(items),
             ExprKind::List(items) => {
                 let values: Vec<Value> = items.iter().map(|item| self.infer(item)).collect();
@@ -51,10 +54,17 @@ impl Checker<'_> {
             ExprKind::Paren(inner) => self.infer(inner),
             ExprKind::Neg(inner) => {
                 let value = self.infer(inner);
+                let negated = |x: &TimeExpr| mul(number(-1.0), x.clone());
                 match value.ty {
                     Ty::Quantity(_) | Ty::Vector(..) | Ty::Unknown => Value {
+                        known: match &value.known {
+                            Some(Known::Scalar(x)) => Some(Known::Scalar(negated(x))),
+                            Some(Known::Vector(xs)) => {
+                                Some(Known::Vector(xs.iter().map(negated).collect()))
+                            }
+                            _ => None,
+                        },
                         ty: value.ty,
-                        constant: value.constant.map(|v| -v),
                     },
                     other => self.wrong_type("a number", &other, inner.span, None),
                 }
@@ -81,7 +91,10 @@ impl Checker<'_> {
                 // the size is written (`size:` itself, or a `let` that a stdlib contact uses).
                 let value = self.tuple_checked(parts, true);
                 match value.ty {
-                    Ty::Vector(dimension, count) => Value::of(Ty::Size(dimension, count)),
+                    Ty::Vector(dimension, count) => Value {
+                        ty: Ty::Size(dimension, count),
+                        known: value.known,
+                    },
                     other => Value::of(other),
                 }
             }
@@ -107,7 +120,7 @@ impl Checker<'_> {
         upper_span: Span,
         dimension: Dimension,
     ) {
-        if let (Some(lo), Some(hi)) = (lower.constant, upper.constant) {
+        if let (Some(lo), Some(hi)) = (lower.constant(), upper.constant()) {
             if lo > hi {
                 self.problems.push(CheckError::InvertedBounds {
                     lower_span,
@@ -166,13 +179,13 @@ impl Checker<'_> {
         if value.ty != Ty::Quantity(Dimension::TIME) {
             return None;
         }
-        if value.constant.is_none() {
+        if value.constant().is_none() {
             self.problems.push(CheckError::NotConstant {
                 what,
                 span: expr.span,
             });
         }
-        value.constant
+        value.constant()
     }
 
     /// Infers `expr` and reports it unless it is a quantity of `dimension`.
@@ -251,8 +264,13 @@ impl Checker<'_> {
     /// [`Self::tuple`], reporting each constant item that is not positive when `positive`.
     fn tuple_checked(&mut self, items: &[Expr], positive: bool) -> Value {
         let mut dimension = None;
+        let mut components = Some(Vec::with_capacity(items.len()));
         for item in items {
             let value = self.infer(item);
+            components = components.and_then(|mut known: Vec<TimeExpr>| {
+                known.push(value.scalar()?.clone());
+                Some(known)
+            });
             if positive {
                 self.positive(&value, item.span, "a size's dimension", "13 cm", false);
             }
@@ -269,17 +287,25 @@ impl Checker<'_> {
             }
         }
         let dimension = dimension.map_or(Dimension::NONE, |(dimension, _)| dimension);
-        Value::of(Ty::Vector(dimension, items.len()))
+        Value {
+            ty: Ty::Vector(dimension, items.len()),
+            known: components.map(Known::Vector),
+        }
     }
 
-    fn path(&mut self, path: &[Ident]) -> Value {
+    fn path(&mut self, expr: &Expr, path: &[Ident]) -> Value {
         let first = &path[0];
         if path.len() == 1 {
-            if let Some((_, dimension)) = JOINT_FEATURES.iter().find(|f| f.0 == first.name) {
-                return Value::of(Ty::Feature(*dimension));
+            if let Some(Builtin::Joint(feature)) = Builtin::from_name(&first.name) {
+                self.typed
+                    .set_meaning(expr, Meaning::Builtin(Builtin::Joint(feature)));
+                return Value::of(Ty::Feature(feature.dimension()));
             }
         }
         if let Some(decl) = self.scope.use_name(&first.name) {
+            if path.len() == 1 {
+                self.typed.set_meaning(expr, Meaning::Decl(decl.kind));
+            }
             if path.len() > 1 {
                 return match decl.kind {
                     DeclKind::Import => Value::unknown(),
@@ -304,12 +330,19 @@ impl Checker<'_> {
         }
         if path.len() == 1 {
             match first.name.as_str() {
-                "t" => return Value::of(Ty::Quantity(Dimension::TIME)),
+                "t" => {
+                    self.typed.set_meaning(expr, Meaning::Time);
+                    return Value::known(
+                        Ty::Quantity(Dimension::TIME),
+                        Known::Scalar(TimeExpr::Time),
+                    );
+                }
                 "pi" => {
-                    return Value {
-                        ty: Ty::Quantity(Dimension::NONE),
-                        constant: Some(std::f64::consts::PI),
-                    }
+                    self.typed.set_meaning(expr, Meaning::Pi);
+                    return Value::known(
+                        Ty::Quantity(Dimension::NONE),
+                        Known::Scalar(number(std::f64::consts::PI)),
+                    );
                 }
                 _ => {}
             }
@@ -373,10 +406,13 @@ impl Checker<'_> {
         value
     }
 
-    fn field(&mut self, base: &Expr, name: &Ident) -> Value {
+    fn field(&mut self, expr: &Expr, base: &Expr, name: &Ident) -> Value {
         let base_value = self.infer(base);
         match (&base_value.ty, name.name.as_str()) {
-            (Ty::Robot, "joints") => Value::of(Ty::Joints),
+            (Ty::Robot, "joints") => {
+                self.typed.set_meaning(expr, Meaning::AllJoints);
+                Value::of(Ty::Joints)
+            }
             (Ty::Robot, "link" | "frame") => self.wrong_type(
                 "a frame",
                 &Ty::Robot,
@@ -386,7 +422,10 @@ impl Checker<'_> {
                     name.name, name.name
                 )),
             ),
-            (Ty::Task(kind), "ref") => Value::of(Ty::Reference(super::reference_shape(*kind))),
+            (Ty::Task(kind), "ref") => {
+                self.typed.set_meaning(expr, Meaning::TaskRef);
+                Value::of(Ty::Reference(super::reference_shape(*kind)))
+            }
             (Ty::Task(_), "x" | "y" | "z") => Value::of(Ty::Feature(Dimension::LENGTH)),
             (Ty::Unknown, _) => Value::unknown(),
             (other, _) => {
@@ -414,15 +453,6 @@ impl Checker<'_> {
     fn binary(&mut self, lhs: &Expr, op: BinaryOp, rhs: &Expr) -> Value {
         let left = self.infer(lhs);
         let right = self.infer(rhs);
-        let constant = match (left.constant, right.constant) {
-            (Some(a), Some(b)) => Some(match op {
-                BinaryOp::Add => a + b,
-                BinaryOp::Sub => a - b,
-                BinaryOp::Mul => a * b,
-                BinaryOp::Div => a / b,
-            }),
-            _ => None,
-        };
         let verb = match op {
             BinaryOp::Add => "add",
             BinaryOp::Sub => "subtract",
@@ -480,11 +510,40 @@ impl Checker<'_> {
                 return Value::unknown();
             }
         };
-        let constant = if matches!(ty, Ty::Quantity(_)) {
-            constant
-        } else {
-            None
+        let known = match (left.known, right.known) {
+            (Some(a), Some(b)) => combine(a, op, b),
+            _ => None,
         };
-        Value { ty, constant }
+        Value { ty, known }
     }
+}
+
+/// `a op b` of two known values, as the language defines it on scalars (functions of `t`
+/// included), vectors and offsets; `None` where the value needs more than the checks know (a
+/// quotient by a function of `t`).
+fn combine(a: Known, op: BinaryOp, b: Known) -> Option<Known> {
+    use BinaryOp::*;
+    Some(match (a, op, b) {
+        (Known::Scalar(x), Add, Known::Scalar(y)) => Known::Scalar(add(x, y)),
+        (Known::Scalar(x), Sub, Known::Scalar(y)) => Known::Scalar(add(x, mul(number(-1.0), y))),
+        (Known::Scalar(x), Mul, Known::Scalar(y)) => Known::Scalar(mul(x, y)),
+        (Known::Scalar(x), Div, Known::Scalar(y)) => {
+            let divisor = super::scalar::constant(&y)?;
+            Known::Scalar(mul(x, number(1.0 / divisor)))
+        }
+        (Known::Vector(xs), Add | Sub, Known::Vector(ys)) if xs.len() == ys.len() => {
+            let sign = if op == Add { 1.0 } else { -1.0 };
+            Known::Vector(
+                xs.into_iter()
+                    .zip(ys)
+                    .map(|(x, y)| add(x, mul(number(sign), y)))
+                    .collect(),
+            )
+        }
+        (Known::Scalar(s), Mul, Known::Vector(xs)) | (Known::Vector(xs), Mul, Known::Scalar(s)) => {
+            Known::Vector(xs.into_iter().map(|x| mul(s.clone(), x)).collect())
+        }
+        (Known::Offset(first), Add, Known::Offset(second)) => Known::Offset(first.compose(&second)),
+        _ => return None,
+    })
 }

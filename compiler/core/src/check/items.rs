@@ -10,9 +10,10 @@ use sot_lang::suggest::did_you_mean;
 use sot_lang::units::Dimension;
 use sot_lang::Span;
 
+use super::builtin::Builtin;
 use super::error::CheckError;
 use super::scope::DeclKind;
-use super::types::{si_text, TaskKind, Ty, Value};
+use super::types::{si_text, Known, TaskKind, Ty, Value};
 use super::Checker;
 
 /// The arguments of a `start: joints(...)` posture, if the value is one.
@@ -187,7 +188,7 @@ impl Checker<'_> {
         example: &str,
         gain: bool,
     ) {
-        let Some(constant) = value.constant else {
+        let Some(constant) = value.constant() else {
             return;
         };
         if constant > 0.0 {
@@ -223,8 +224,7 @@ impl Checker<'_> {
             |ty| *ty == Ty::ContactShape,
             "a contact shape like `plane(frame)`",
         );
-        let is_plane = matches!(&binding.value.kind,
-            ExprKind::Call(callee, _) if matches!(&callee.kind, ExprKind::Path(path) if path[0].name == "plane"));
+        let is_plane = self.typed.calls(&binding.value, Builtin::Plane);
         if value.ty == Ty::Unknown && !is_plane {
             return;
         }
@@ -246,10 +246,20 @@ impl Checker<'_> {
         if let Some(size) = properties.get("size") {
             match &size.value.kind {
                 ExprKind::Size(parts) if parts.len() == 2 => {
+                    let mut known = Some(Vec::with_capacity(2));
                     for part in parts {
                         let value = self.expect_dimension(part, Dimension::LENGTH);
                         self.positive(&value, part.span, "a sole dimension", "13 cm", false);
+                        known = known.and_then(|mut known: Vec<_>| {
+                            known.push(value.scalar()?.clone());
+                            Some(known)
+                        });
                     }
+                    let value = Value {
+                        ty: Ty::Size(Dimension::LENGTH, 2),
+                        known: known.map(Known::Vector),
+                    };
+                    self.typed.set_value(&size.value, &value);
                 }
                 _ => {
                     let value = self.infer(&size.value);
@@ -287,7 +297,7 @@ impl Checker<'_> {
         }
         if let Some(points) = properties.get("points") {
             let value = self.expect_dimension(&points.value, Dimension::NONE);
-            let count = value.constant.unwrap_or(1.0);
+            let count = value.constant().unwrap_or(1.0);
             if count < 1.0 {
                 self.problems.push(CheckError::NonPositiveParameter {
                     what: "the number of contact points".to_string(),
@@ -351,7 +361,9 @@ impl Checker<'_> {
         if let Some(tolerance) = properties.get("tolerance") {
             match kind {
                 Some(kind) => {
-                    self.tolerance(kind, &tolerance.value);
+                    if let Some(stated) = self.tolerance(kind, &tolerance.value) {
+                        self.typed.set_tolerance(&binding.name.name, stated);
+                    }
                 }
                 None => {
                     self.infer(&tolerance.value);
@@ -385,7 +397,7 @@ impl Checker<'_> {
                     // `torque_rate within 1500 Nm/s`: a rate is bounded symmetrically by a
                     // magnitude, since a torque may fall as fast as it rises.
                     (Some(Dimension::TORQUE_RATE), Ty::Quantity(Dimension::TORQUE_RATE)) => {
-                        if let Some(rate) = value.constant.filter(|rate| *rate <= 0.0) {
+                        if let Some(rate) = value.constant().filter(|rate| *rate <= 0.0) {
                             self.problems.push(CheckError::NonPositiveParameter {
                                 what: "a torque-rate bound".to_string(),
                                 span: range.span,

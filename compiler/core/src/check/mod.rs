@@ -1,14 +1,17 @@
 //! The checks of a parsed piece that need no robot model: names, types and units, property
 //! blocks, bounds and gains, stacks and the timeline. They collect every problem found.
 
+pub mod builtin;
 mod calls;
 pub mod error;
 mod infer;
 pub(crate) mod items;
 pub(crate) mod qualified;
+pub(crate) mod scalar;
 pub mod scope;
 mod timeline;
 pub(crate) mod tolerance;
+pub mod typed;
 pub mod types;
 pub mod walk;
 
@@ -18,6 +21,7 @@ use sot_lang::ast::{Expr, ExprKind, ItemKind, Piece};
 
 use error::CheckError;
 use scope::{DeclKind, Scope};
+use typed::Typed;
 use types::{Shape, TaskKind, Ty, Value};
 
 pub use calls::BUILTINS;
@@ -40,10 +44,13 @@ pub(crate) struct Checker<'a> {
     pub lets: HashMap<String, LetState>,
     /// The problems found so far.
     pub problems: Vec<CheckError>,
+    /// What the checks found of each expression, for the lowering.
+    pub typed: Typed,
 }
 
-/// Checks a parsed piece; returns its errors and warnings sorted by place.
-pub fn check_piece(piece: &Piece) -> Vec<CheckError> {
+/// Checks a parsed piece; returns its errors and warnings sorted by place, and what the checks
+/// found of each expression (its type, its value and what its names mean).
+pub fn check_piece(piece: &Piece) -> (Vec<CheckError>, Typed) {
     let mut problems = Vec::new();
     let scope = Scope::collect(piece, &mut problems);
     let mut checker = Checker {
@@ -51,6 +58,7 @@ pub fn check_piece(piece: &Piece) -> Vec<CheckError> {
         scope,
         lets: HashMap::new(),
         problems,
+        typed: Typed::default(),
     };
     for item in &piece.items {
         checker.item(item);
@@ -63,7 +71,7 @@ pub fn check_piece(piece: &Piece) -> Vec<CheckError> {
     }
     let mut problems = checker.problems;
     problems.sort_by_key(CheckError::span);
-    problems
+    (problems, checker.typed)
 }
 
 /// The shape of a task's reference.

@@ -209,7 +209,7 @@ impl Checker<'_> {
             }
             Position::AtLevel(index) => {
                 let value = self.expect_dimension(index, Dimension::NONE);
-                if let Some(level) = value.constant {
+                if let Some(level) = value.constant() {
                     if level.fract() != 0.0 {
                         self.problems.push(CheckError::WrongType {
                             expected: "a whole level number".to_string(),

@@ -1,13 +1,10 @@
 //! Checks of a task's `tolerance:`: a distance, an angle or both, by the task's feature.
 
-use std::collections::HashMap;
-
-use sot_lang::ast::{Expr, ExprKind, ItemKind, Piece};
+use sot_lang::ast::{Expr, ExprKind};
 use sot_lang::units::Dimension;
 use sot_schedule::Tolerance;
 
 use super::error::CheckError;
-use super::scope::Scope;
 use super::types::{TaskKind, Ty};
 use super::Checker;
 
@@ -56,20 +53,6 @@ impl Measures {
     }
 }
 
-/// The task kind as written in a piece.
-fn kind_name(kind: TaskKind) -> &'static str {
-    match kind {
-        TaskKind::Com => "com",
-        TaskKind::Placement => "placement",
-        TaskKind::Position => "position",
-        TaskKind::Orientation => "orientation",
-        TaskKind::Posture => "posture",
-        TaskKind::Gaze => "gaze",
-        TaskKind::AngularMomentum => "angular_momentum",
-        TaskKind::Force => "force",
-    }
-}
-
 impl Checker<'_> {
     /// Checks the `tolerance:` of a task of `kind` and returns it in SI units; `None` after an
     /// error (reported) or when a value is not known.
@@ -80,7 +63,7 @@ impl Checker<'_> {
             _ => vec![expr],
         };
         let mismatch = |found: String| CheckError::ToleranceMismatch {
-            kind: kind_name(kind).to_string(),
+            kind: kind.name().to_string(),
             expected: measures.expected().to_string(),
             found,
             span: expr.span,
@@ -88,7 +71,7 @@ impl Checker<'_> {
         };
         if measures == Measures::None {
             self.problems.push(CheckError::ToleranceWithoutMeasure {
-                kind: kind_name(kind).to_string(),
+                kind: kind.name().to_string(),
                 span: expr.span,
             });
             return None;
@@ -141,7 +124,7 @@ impl Checker<'_> {
             } else {
                 "tolerance: 2 deg"
             };
-            match value.constant {
+            match value.constant() {
                 Some(constant) if constant > 0.0 => *slot = Some(constant),
                 Some(_) => {
                     self.positive(&value, item.span, "a tolerance", example, false);
@@ -165,38 +148,4 @@ impl Checker<'_> {
             _ => "this value".to_string(),
         }
     }
-}
-
-/// The tolerance of each task of a checked piece, by task name, in SI units: what the lowering
-/// writes into the schedule. The piece has no check errors, so nothing is reported here.
-pub(crate) fn task_tolerances(piece: &Piece) -> HashMap<String, Tolerance> {
-    let mut ignored = Vec::new();
-    let scope = Scope::collect(piece, &mut ignored);
-    let mut checker = Checker {
-        piece,
-        scope,
-        lets: HashMap::new(),
-        problems: ignored,
-    };
-    let mut tolerances = HashMap::new();
-    for item in &piece.items {
-        let ItemKind::Task(binding) = &item.kind else {
-            continue;
-        };
-        let Some(property) = binding
-            .properties
-            .iter()
-            .find(|p| p.key.name == "tolerance")
-        else {
-            continue;
-        };
-        let value = checker.infer(&binding.value);
-        let Ty::TaskKind(kind) = value.ty else {
-            continue;
-        };
-        if let Some(tolerance) = checker.tolerance(kind, &property.value) {
-            tolerances.insert(binding.name.name.clone(), tolerance);
-        }
-    }
-    tolerances
 }

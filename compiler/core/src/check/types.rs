@@ -1,6 +1,8 @@
 //! The types of values in a piece, and their descriptions for messages.
 
 use sot_lang::units::Dimension;
+use sot_model::spatial::Se3;
+use sot_schedule::TimeExpr;
 
 /// The kinds of tasks, named by the function that declares them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -166,24 +168,61 @@ fn strip_article(phrase: &str) -> String {
         .to_string()
 }
 
-/// A typed value, with its value in SI units when it is a constant scalar.
+/// A typed value, with what the checks computed of it: every value that needs no robot model
+/// (numbers in SI units, functions of the time `t`, vectors, rigid offsets). The lowering reads
+/// it back and resolves only the robot's names.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Value {
     /// The type.
     pub ty: Ty,
-    /// The value in SI units (rad for angles), when known before the piece runs.
-    pub constant: Option<f64>,
+    /// The value, when the checks can compute it before the piece runs.
+    pub known: Option<Known>,
+}
+
+/// A value computed by the checks.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Known {
+    /// A scalar in SI units (rad for angles), possibly a function of `t`.
+    Scalar(TimeExpr),
+    /// A tuple of scalars.
+    Vector(Vec<TimeExpr>),
+    /// A rigid offset, `translate(...)`, `rpy(...)`, `quat(...)` and their sums.
+    Offset(Se3),
 }
 
 impl Value {
-    /// A value of type `ty` that is not a known constant.
+    /// A value of type `ty` that is not known before the piece runs.
     pub fn of(ty: Ty) -> Value {
-        Value { ty, constant: None }
+        Value { ty, known: None }
+    }
+
+    /// A value of type `ty` known as `known`.
+    pub fn known(ty: Ty, known: Known) -> Value {
+        Value {
+            ty,
+            known: Some(known),
+        }
     }
 
     /// The value after an error: unknown, so that no further error follows from it.
     pub fn unknown() -> Value {
         Value::of(Ty::Unknown)
+    }
+
+    /// The value in SI units (rad for angles) when it is a constant scalar.
+    pub fn constant(&self) -> Option<f64> {
+        match &self.known {
+            Some(Known::Scalar(scalar)) => super::scalar::constant(scalar),
+            _ => None,
+        }
+    }
+
+    /// The scalar, possibly a function of `t`, when it is known.
+    pub fn scalar(&self) -> Option<&TimeExpr> {
+        match &self.known {
+            Some(Known::Scalar(scalar)) => Some(scalar),
+            _ => None,
+        }
     }
 }
 

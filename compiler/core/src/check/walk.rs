@@ -159,7 +159,7 @@ impl Checker<'_> {
     /// A positive constant of a dimension.
     fn walk_positive(&mut self, value: &Expr, dimension: Dimension, what: &str) {
         let found = self.expect_dimension(value, dimension);
-        if let Some(number) = found.constant {
+        if let Some(number) = found.constant() {
             if number <= 0.0 {
                 self.problems.push(CheckError::NonPositiveParameter {
                     what: format!("the walk's `{what}`"),
@@ -219,7 +219,7 @@ impl Checker<'_> {
             for (argument, dimension) in arguments.iter().zip(dimensions.iter()) {
                 let found = self.expect_dimension(&argument.value, *dimension);
                 if *dimension == Dimension::NONE {
-                    if let Some(number) = found.constant {
+                    if let Some(number) = found.constant() {
                         if number.fract() != 0.0 {
                             self.problems.push(CheckError::WrongType {
                                 expected: "a whole number of steps".to_string(),

@@ -9,9 +9,9 @@ use sot_model::spatial::{log3, Se3};
 use sot_schedule::{Anchor, Feature, RigidOffset, TimeExpr};
 
 use super::error::LowerError;
-use super::items::call_parts;
 use super::values::{mul, number, Val};
 use super::Lowerer;
+use crate::check::builtin::Builtin;
 
 /// What an expression is as a reference.
 pub(crate) enum Form {
@@ -90,7 +90,7 @@ impl Lowerer<'_, '_> {
             let leaf = strip(leaf);
             let base = if matches!(leaf.kind, ExprKind::Initial) {
                 Some(Anchor::Initial)
-            } else if matches!(call_parts(leaf), Some(("above", _))) {
+            } else if self.typed.calls(leaf, Builtin::Above) {
                 match self.above(leaf) {
                     Some(anchor) => Some(anchor),
                     None => return Form::Failed,
@@ -106,7 +106,7 @@ impl Lowerer<'_, '_> {
                 return self.plus(feature, shape, dim, base, value, span, expr);
             }
         }
-        if matches!(call_parts(expr), Some(("above", _))) {
+        if self.typed.calls(expr, Builtin::Above) {
             return match self.above(expr) {
                 Some(anchor) if shape == Shape::Point => Form::Anchor(anchor, zeros()),
                 Some(_) => self.not_fitting(feature, expr),
@@ -249,7 +249,7 @@ impl Lowerer<'_, '_> {
 
     /// `above(c1, c2, ...)`: the contacts' frames.
     fn above(&mut self, expr: &Expr) -> Option<Anchor> {
-        let (_, arguments) = call_parts(expr)?;
+        let (_, arguments) = self.typed.builtin_call(expr)?;
         let mut frames = Vec::new();
         for argument in arguments {
             if let ExprKind::Path(path) = &argument.value.kind {

@@ -10,30 +10,15 @@ use sot_schedule::{Axis, Contact, Feature, Gains, JointBounds, Limit, LimitKind}
 use super::error::LowerError;
 use super::values::Val;
 use super::{Lowerer, TaskDecl};
+use crate::check::builtin::{Builtin, JointFeature};
+use crate::check::scope::DeclKind;
+use crate::check::typed::Meaning;
+use crate::check::types::TaskKind;
 
 /// Standard gravity, m/s², for the default normal-force bound.
 const GRAVITY: f64 = 9.81;
 
-/// The joint features a limit can bound.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum JointFeature {
-    Position,
-    Velocity,
-    Torque,
-    TorqueRate,
-}
-
 impl JointFeature {
-    fn from_name(name: &str) -> Option<JointFeature> {
-        Some(match name {
-            "joint_position" => JointFeature::Position,
-            "joint_velocity" => JointFeature::Velocity,
-            "torque" => JointFeature::Torque,
-            "torque_rate" => JointFeature::TorqueRate,
-            _ => return None,
-        })
-    }
-
     fn limit_word(self) -> &'static str {
         match self {
             JointFeature::Position => "position",
@@ -50,18 +35,6 @@ impl JointFeature {
             JointFeature::Torque => "Nm",
             JointFeature::TorqueRate => "Nm/s",
         }
-    }
-}
-
-/// The function name and arguments of a call `f(...)`.
-pub(crate) fn call_parts(expr: &Expr) -> Option<(&str, &[sot_lang::ast::Argument])> {
-    match &expr.kind {
-        ExprKind::Call(callee, arguments) => match &callee.kind {
-            ExprKind::Path(path) if path.len() == 1 => Some((path[0].name.as_str(), arguments)),
-            _ => None,
-        },
-        ExprKind::Paren(inner) => call_parts(inner),
-        _ => None,
     }
 }
 
@@ -131,7 +104,7 @@ impl<'p> Lowerer<'p, '_> {
     }
 
     pub(super) fn contact(&mut self, binding: &Binding, order: usize) {
-        let Some((shape_name, arguments)) = call_parts(&binding.value) else {
+        let Some((shape, arguments)) = self.typed.builtin_call(&binding.value) else {
             return;
         };
         let Some(frame_expr) = positional(arguments).next() else {
@@ -151,7 +124,7 @@ impl<'p> Lowerer<'p, '_> {
             });
             return;
         }
-        let shape = if shape_name == "plane" {
+        let shape = if shape == Builtin::Plane {
             let size = match Self::property(binding, "size").and_then(|size| self.eval(size)) {
                 Some(Val::Vector(parts)) if parts.len() == 2 => {
                     let a = super::values::constant(&parts[0]).unwrap_or(0.0);
@@ -210,21 +183,23 @@ impl<'p> Lowerer<'p, '_> {
 
     /// Lowers a feature expression of a task kind, e.g. `com(axes: xy)`.
     pub(crate) fn feature(&mut self, expr: &Expr) -> Option<Feature> {
-        let (function, arguments) = call_parts(expr)?;
+        let (function, arguments) = self.typed.builtin_call(expr)?;
         let first = positional(arguments).next();
         Some(match function {
-            "com" => Feature::Com {
+            Builtin::Task(TaskKind::Com) => Feature::Com {
                 axes: com_axes(arguments),
             },
-            "placement" | "position" | "orientation" => {
+            Builtin::Task(
+                kind @ (TaskKind::Placement | TaskKind::Position | TaskKind::Orientation),
+            ) => {
                 let frame = self.task_frame(first?)?;
                 let frame = self.frame_ref(frame);
-                match function {
-                    "placement" => Feature::Placement {
+                match kind {
+                    TaskKind::Placement => Feature::Placement {
                         frame,
                         axes: vec![Axis::X, Axis::Y, Axis::Z, Axis::Rx, Axis::Ry, Axis::Rz],
                     },
-                    "position" => Feature::Position {
+                    TaskKind::Position => Feature::Position {
                         frame,
                         axes: vec![Axis::X, Axis::Y, Axis::Z],
                     },
@@ -234,7 +209,7 @@ impl<'p> Lowerer<'p, '_> {
                     },
                 }
             }
-            "posture" => {
+            Builtin::Task(TaskKind::Posture) => {
                 let Val::Joints(joints) = self.eval(first?)? else {
                     return None;
                 };
@@ -242,17 +217,17 @@ impl<'p> Lowerer<'p, '_> {
                     joints: joints.into_iter().map(|id| self.joint_ref(id)).collect(),
                 }
             }
-            "gaze" => {
+            Builtin::Task(TaskKind::Gaze) => {
                 let frame = self.task_frame(first?)?;
                 Feature::Gaze {
                     frame: self.frame_ref(frame),
                     axis: [0.0, 0.0, 1.0],
                 }
             }
-            "angular_momentum" => Feature::AngularMomentum {
+            Builtin::Task(TaskKind::AngularMomentum) => Feature::AngularMomentum {
                 axes: vec![Axis::X, Axis::Y, Axis::Z],
             },
-            "force" => {
+            Builtin::Task(TaskKind::Force) => {
                 let ExprKind::Path(path) = &first?.kind else {
                     return None;
                 };
@@ -260,7 +235,7 @@ impl<'p> Lowerer<'p, '_> {
                     contact: path[0].name.clone(),
                 }
             }
-            "distance" => {
+            Builtin::Distance => {
                 let mut frames = positional(arguments);
                 let a = self.task_frame(frames.next()?)?;
                 let b = self.task_frame(frames.next()?)?;
@@ -288,7 +263,7 @@ impl<'p> Lowerer<'p, '_> {
                 binding,
                 feature,
                 gains,
-                tolerance: self.tolerances.get(&binding.name.name).copied(),
+                tolerance: self.typed.tolerance(&binding.name.name),
                 order,
             },
         );
@@ -297,13 +272,18 @@ impl<'p> Lowerer<'p, '_> {
     /// The joints of `joint_position(joints)` (all actuated joints when none are given).
     fn joint_feature(&mut self, expr: &Expr) -> Option<(JointFeature, Vec<JointId>, bool)> {
         let (function, arguments, explicit) = match &expr.kind {
-            ExprKind::Path(path) if path.len() == 1 => (path[0].name.as_str(), &[][..], false),
+            ExprKind::Path(_) => match self.typed.meaning(expr)? {
+                Meaning::Builtin(function) => (function, &[][..], false),
+                _ => return None,
+            },
             _ => {
-                let (function, arguments) = call_parts(expr)?;
+                let (function, arguments) = self.typed.builtin_call(expr)?;
                 (function, arguments, true)
             }
         };
-        let kind = JointFeature::from_name(function)?;
+        let Builtin::Joint(kind) = function else {
+            return None;
+        };
         let joints = match positional(arguments).next() {
             Some(joints) => match self.eval(joints)? {
                 Val::Joints(joints) => joints,
@@ -426,22 +406,16 @@ impl<'p> Lowerer<'p, '_> {
 
     fn is_feature(&self, expr: &Expr) -> bool {
         match &expr.kind {
-            ExprKind::Path(path) => {
-                JointFeature::from_name(&path[0].name).is_some()
-                    || self.tasks_declared(&path[0].name)
-            }
-            ExprKind::Call(..) => call_parts(expr).is_some_and(|(function, _)| {
-                JointFeature::from_name(function).is_some() || function == "distance"
+            ExprKind::Path(_) => matches!(
+                self.typed.meaning(expr),
+                Some(Meaning::Builtin(Builtin::Joint(_)) | Meaning::Decl(DeclKind::Task(_)))
+            ),
+            ExprKind::Call(..) => self.typed.builtin_call(expr).is_some_and(|(function, _)| {
+                matches!(function, Builtin::Joint(_) | Builtin::Distance)
             }),
             ExprKind::Paren(inner) => self.is_feature(inner),
             _ => false,
         }
-    }
-
-    fn tasks_declared(&self, name: &str) -> bool {
-        self.piece.items.iter().any(
-            |item| matches!(&item.kind, sot_lang::ast::ItemKind::Task(b) if b.name.name == name),
-        )
     }
 
     /// A limit with explicit bounds on a feature.

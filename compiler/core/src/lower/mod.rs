@@ -29,6 +29,8 @@ use sot_schedule::{
     DEFAULT_CONTROL_PERIOD, SCHEMA_VERSION,
 };
 
+use crate::check::builtin::Builtin;
+use crate::check::typed::Typed;
 pub use error::LowerError;
 use robot::Robot;
 pub use robot::RobotInput;
@@ -94,39 +96,42 @@ pub fn robot_request(piece: &Piece) -> Option<RobotRequest> {
     })
 }
 
-/// The files a piece names besides the URDF, in order: the robot's SRDF (`srdf: "..."`), then
-/// the trajectory files (the first argument of each `track(...)`).
-pub fn files_named(piece: &Piece) -> Vec<String> {
-    fn visit(expr: &Expr, out: &mut Vec<String>) {
+/// The files a checked piece names besides the URDF, in order: the robot's SRDF
+/// (`srdf: "..."`), then the trajectory files (the first argument of each `track(...)` and
+/// `mocap(...)`).
+pub fn files_named(checked: &crate::Checked) -> Vec<String> {
+    fn visit(typed: &Typed, expr: &Expr, out: &mut Vec<String>) {
         match &expr.kind {
             ExprKind::Call(callee, arguments) => {
-                if matches!(&callee.kind, ExprKind::Path(p) if p.len() == 1 && matches!(p[0].name.as_str(), "track" | "mocap"))
-                {
+                if typed.calls(expr, Builtin::Track) || typed.calls(expr, Builtin::Mocap) {
                     if let Some(ExprKind::String(path)) = arguments.first().map(|a| &a.value.kind) {
                         if !out.contains(path) {
                             out.push(path.clone());
                         }
                     }
                 }
-                visit(callee, out);
+                visit(typed, callee, out);
                 for argument in arguments {
-                    visit(&argument.value, out);
+                    visit(typed, &argument.value, out);
                 }
             }
             ExprKind::Field(inner, _) | ExprKind::Paren(inner) | ExprKind::Neg(inner) => {
-                visit(inner, out)
+                visit(typed, inner, out)
             }
             ExprKind::Tuple(items) | ExprKind::List(items) | ExprKind::Size(items) => {
-                items.iter().for_each(|item| visit(item, out))
+                items.iter().for_each(|item| visit(typed, item, out))
             }
             ExprKind::Binary(a, _, b) | ExprKind::Range(a, b) => {
-                visit(a, out);
-                visit(b, out);
+                visit(typed, a, out);
+                visit(typed, b, out);
             }
-            ExprKind::Spline { keys, .. } => keys.iter().for_each(|key| visit(&key.value, out)),
+            ExprKind::Spline { keys, .. } => {
+                keys.iter().for_each(|key| visit(typed, &key.value, out))
+            }
             _ => {}
         }
     }
+    let (piece, typed) = (&checked.piece, &checked.typed);
     let mut out = Vec::new();
     for item in &piece.items {
         match &item.kind {
@@ -141,14 +146,14 @@ pub fn files_named(piece: &Piece) -> Vec<String> {
                 binding
                     .properties
                     .iter()
-                    .for_each(|p| visit(&p.value, &mut out));
-                visit(&binding.value, &mut out);
+                    .for_each(|p| visit(typed, &p.value, &mut out));
+                visit(typed, &binding.value, &mut out);
             }
             ItemKind::Timeline(timeline) => {
                 for entry in &timeline.entries {
                     for action in &entry.actions {
                         if let sot_lang::ast::ActionKind::Follow { reference, .. } = &action.kind {
-                            visit(reference, &mut out);
+                            visit(typed, reference, &mut out);
                         }
                     }
                 }
@@ -179,6 +184,8 @@ pub(crate) struct Lowerer<'p, 'r> {
     pub schedule: bool,
     /// The piece.
     pub piece: &'p Piece,
+    /// What the checks found of its expressions.
+    pub typed: &'p Typed,
     /// The robot.
     pub robot: Robot<'r>,
     /// The loaded files.
@@ -191,8 +198,6 @@ pub(crate) struct Lowerer<'p, 'r> {
     pub contacts: BTreeMap<String, (Contact, Span, usize)>,
     /// The tasks, by name.
     pub tasks: HashMap<String, TaskDecl<'p>>,
-    /// The tolerances of the tasks that state one, by name, as the checks evaluated them.
-    pub tolerances: HashMap<String, sot_schedule::Tolerance>,
     /// The lowered limits with their spans and order, by name.
     pub limits: HashMap<String, (Limit, usize)>,
     /// The stacks, by name.
@@ -213,8 +218,12 @@ pub(crate) struct Lowerer<'p, 'r> {
 
 /// Checks a piece against its robot and lowers it. The piece must have passed the checks
 /// without errors. Returns the schedule when no error was found, and every problem found.
-pub fn lower(piece: &Piece, inputs: Inputs<'_>) -> (Option<Schedule>, Vec<LowerError>) {
-    let (schedule, problems, _) = lower_with_generated(piece, inputs);
+pub fn lower(
+    piece: &Piece,
+    typed: &Typed,
+    inputs: Inputs<'_>,
+) -> (Option<Schedule>, Vec<LowerError>) {
+    let (schedule, problems, _) = lower_with_generated(piece, typed, inputs);
     (schedule, problems)
 }
 
@@ -223,33 +232,35 @@ pub fn lower(piece: &Piece, inputs: Inputs<'_>) -> (Option<Schedule>, Vec<LowerE
 /// writes them beside the schedule.
 pub fn lower_with_generated(
     piece: &Piece,
+    typed: &Typed,
     inputs: Inputs<'_>,
 ) -> (Option<Schedule>, Vec<LowerError>, BTreeMap<String, Vec<u8>>) {
-    lower_inner(piece, inputs, true)
+    lower_inner(piece, typed, inputs, true)
 }
 
 /// The problems of [`lower_with_generated`], the same ones, without building the schedule:
 /// the checks against the robot, for editors.
-pub fn lower_problems(piece: &Piece, inputs: Inputs<'_>) -> Vec<LowerError> {
-    lower_inner(piece, inputs, false).1
+pub fn lower_problems(piece: &Piece, typed: &Typed, inputs: Inputs<'_>) -> Vec<LowerError> {
+    lower_inner(piece, typed, inputs, false).1
 }
 
 /// The lowering, building the schedule when `schedule` is set.
 fn lower_inner(
     piece: &Piece,
+    typed: &Typed,
     inputs: Inputs<'_>,
     schedule: bool,
 ) -> (Option<Schedule>, Vec<LowerError>, BTreeMap<String, Vec<u8>>) {
     let mut lowerer = Lowerer {
         schedule,
         piece,
+        typed,
         robot: Robot::new(inputs.robot),
         files: inputs.files,
         lets: HashMap::new(),
         frames: HashMap::new(),
         contacts: BTreeMap::new(),
         tasks: HashMap::new(),
-        tolerances: crate::check::tolerance::task_tolerances(piece),
         limits: HashMap::new(),
         stacks: HashMap::new(),
         frame_table: BTreeMap::new(),

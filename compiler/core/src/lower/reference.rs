@@ -18,9 +18,10 @@ use sot_schedule::{AnchoredKnot, Feature, Generator, Interpolation, Knot, KnotVa
 
 use super::anchor::Form;
 use super::error::LowerError;
-use super::items::call_parts;
 use super::values::{add, constant, number, Val};
 use super::Lowerer;
+use crate::check::builtin::Builtin;
+use crate::check::typed::{Meaning, Typed};
 
 /// A reference value in the feature's full space.
 type Components = Vec<TimeExpr>;
@@ -245,11 +246,10 @@ impl Lowerer<'_, '_> {
             }
             _ => {}
         }
-        if let Some(("track", arguments)) = call_parts(expr) {
-            return self.track(feature, expr, arguments, span);
-        }
-        if let Some(("mocap", arguments)) = call_parts(expr) {
-            return self.mocap(feature, expr, arguments, span);
+        match self.typed.builtin_call(expr) {
+            Some((Builtin::Track, arguments)) => return self.track(feature, expr, arguments, span),
+            Some((Builtin::Mocap, arguments)) => return self.mocap(feature, expr, arguments, span),
+            _ => {}
         }
         let dim = selection(feature).map_or(self.space_len(feature), |axes| axes.len());
         match self.anchor_form(feature, dim, expr) {
@@ -396,11 +396,11 @@ impl Lowerer<'_, '_> {
         match &expr.kind {
             ExprKind::Initial => return Some(constants(&self.nominal(feature))),
             ExprKind::Paren(inner) => return self.reference_value(feature, inner),
-            ExprKind::Field(base, field) if field.name == "ref" => {
+            ExprKind::Field(base, _) if self.typed.meaning(expr) == Some(Meaning::TaskRef) => {
                 return self.task_reference(feature, base, expr)
             }
             ExprKind::Binary(lhs, op @ (BinaryOp::Add | BinaryOp::Sub), rhs)
-                if contains_reference(lhs) =>
+                if contains_reference(self.typed, lhs) =>
             {
                 let base = self.reference_value(feature, lhs)?;
                 let sign = if *op == BinaryOp::Add { 1.0 } else { -1.0 };
@@ -432,7 +432,7 @@ impl Lowerer<'_, '_> {
             }
             _ => {}
         }
-        if let Some(("above", arguments)) = call_parts(expr) {
+        if let Some((Builtin::Above, arguments)) = self.typed.builtin_call(expr) {
             let mut sum = Vector3::zeros();
             let mut count: f64 = 0.0;
             for argument in arguments {
@@ -662,13 +662,13 @@ impl Lowerer<'_, '_> {
 
 /// Whether an expression holds a reference term (`initial`, a frame, a task's point) to which
 /// an offset is added.
-fn contains_reference(expr: &Expr) -> bool {
+fn contains_reference(typed: &Typed, expr: &Expr) -> bool {
     match &expr.kind {
         ExprKind::Initial => true,
-        ExprKind::Paren(inner) => contains_reference(inner),
-        ExprKind::Binary(lhs, _, _) => contains_reference(lhs),
-        ExprKind::Call(..) => call_parts(expr).is_some_and(|(f, _)| f == "above"),
-        ExprKind::Field(_, field) => field.name == "ref",
+        ExprKind::Paren(inner) => contains_reference(typed, inner),
+        ExprKind::Binary(lhs, _, _) => contains_reference(typed, lhs),
+        ExprKind::Call(..) => typed.calls(expr, Builtin::Above),
+        ExprKind::Field(..) => typed.meaning(expr) == Some(Meaning::TaskRef),
         _ => false,
     }
 }

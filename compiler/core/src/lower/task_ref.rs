@@ -10,8 +10,9 @@ use sot_lang::ast::{Expr, ExprKind};
 use sot_schedule::{Feature, TimeExpr};
 
 use super::error::LowerError;
-use super::items::call_parts;
 use super::Lowerer;
+use crate::check::builtin::Builtin;
+use crate::check::typed::{Meaning, Typed};
 
 /// A reference value in a feature's full space.
 type Components = Vec<TimeExpr>;
@@ -65,7 +66,7 @@ impl Lowerer<'_, '_> {
                 }
                 _ => self.nominal_components(&other_feature),
             },
-            Some(reference) if has_no_closed_form(reference) => {
+            Some(reference) if has_no_closed_form(self.typed, reference) => {
                 self.report(LowerError::Unsupported {
                     what: format!("`{name}.ref`, a spline or a recorded trajectory,"),
                     span: expr.span,
@@ -112,7 +113,7 @@ impl Lowerer<'_, '_> {
     pub(super) fn in_reported_cycle(&self, expr: &Expr) -> bool {
         match &expr.kind {
             ExprKind::Paren(inner) | ExprKind::Binary(inner, _, _) => self.in_reported_cycle(inner),
-            ExprKind::Field(base, field) if field.name == "ref" => {
+            ExprKind::Field(base, _) if self.typed.meaning(expr) == Some(Meaning::TaskRef) => {
                 let ExprKind::Path(path) = &base.kind else {
                     return false;
                 };
@@ -131,10 +132,10 @@ fn is_rotation(feature: &Feature) -> bool {
 }
 
 /// Whether a reference is a spline, a trajectory file or motion capture.
-fn has_no_closed_form(expr: &Expr) -> bool {
+fn has_no_closed_form(typed: &Typed, expr: &Expr) -> bool {
     match &expr.kind {
         ExprKind::Spline { .. } => true,
-        ExprKind::Paren(inner) => has_no_closed_form(inner),
-        _ => call_parts(expr).is_some_and(|(function, _)| matches!(function, "track" | "mocap")),
+        ExprKind::Paren(inner) => has_no_closed_form(typed, inner),
+        _ => typed.calls(expr, Builtin::Track) || typed.calls(expr, Builtin::Mocap),
     }
 }

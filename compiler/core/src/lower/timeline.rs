@@ -17,6 +17,9 @@ use sot_schedule::{BaseKind, Change, Feature, Generator, Limit, Reference, Task,
 
 use super::error::LowerError;
 use super::{Lowered, Lowerer};
+use crate::check::builtin::Builtin;
+use crate::check::typed::Typed;
+use crate::check::types::TaskKind;
 
 mod walk;
 
@@ -774,7 +777,7 @@ impl<'p> Lowerer<'p, '_> {
         let generator = match segment.source {
             Source::Declared => match binding.properties.iter().find(|p| p.key.name == "ref") {
                 Some(reference) => self.generator(&feature, &reference.value, span),
-                None => match gaze_target(&binding.value) {
+                None => match gaze_target(self.typed, &binding.value) {
                     // A gaze without `ref` looks at its `at:` point.
                     Some(target) => self.generator(&feature, target, span),
                     None => Some(self.default_generator(&feature)),
@@ -966,13 +969,10 @@ impl<'p> Lowerer<'p, '_> {
 }
 
 /// The `at:` argument of `gaze(frame, at: point)`.
-fn gaze_target(value: &Expr) -> Option<&Expr> {
-    let ExprKind::Call(callee, arguments) = &value.kind else {
+fn gaze_target<'e>(typed: &Typed, value: &'e Expr) -> Option<&'e Expr> {
+    let (Builtin::Task(TaskKind::Gaze), arguments) = typed.builtin_call(value)? else {
         return None;
     };
-    if !matches!(&callee.kind, ExprKind::Path(path) if path[0].name == "gaze") {
-        return None;
-    }
     arguments
         .iter()
         .find(|argument| argument.name.as_ref().is_some_and(|name| name.name == "at"))
