@@ -451,18 +451,6 @@ fn a_hand_above_the_head_and_across_the_shoulders_singular_line_keeps_the_torque
 /// The least angle off its target the gaze reports when the target is right behind the head
 /// (rad): the true angle, up to 180°, not the saturated image-plane error's 60°.
 const BEHIND_THE_HEAD_MIN: f64 = 170.0 * std::f64::consts::PI / 180.0;
-/// FIXME(issue 14): the gaze scenario's figure that misses the issue's criteria, which this test
-/// guards while its mechanism is not fixed: the smallest ZMP margin to the controller's contact
-/// points (m; the soles reach 1 cm beyond them). With the target behind the head, out of the
-/// neck's and the chest's reach, the gaze level is infeasible for about a second and its least
-/// squares use the whole body to turn the camera: at 4.0 s the hips pitch at 3.7 rad/s and the
-/// arms swing near their velocity limits, and the ZMP comes to the front contact points
-/// (−0.1 mm from them, 9.9 mm inside the soles) for 0.14 s. Before the velocity bounds
-/// approached their limits smoothly (`VELOCITY_BOUND_APPROACH_RATE`), the top level itself was
-/// infeasible in 108 cycles: 1764 torque-rate violations, |Δτ| up to 44.6 N m, the CoM 37 mm
-/// off and 190 contact-solver cap hits; before the saturated error faded at the back axis
-/// (`GAZE_BACK_FADE`), 39 cap hits remained.
-const GAZE_ZMP_MARGIN_MIN: f64 = -5e-4;
 
 #[test]
 fn a_gaze_target_past_the_camera_and_behind_the_head_is_reported_while_the_robot_stands() {
@@ -493,7 +481,8 @@ fn a_gaze_target_past_the_camera_and_behind_the_head_is_reported_while_the_robot
         "the gaze reports {} rad off a target behind the head",
         look.max
     );
-    // Once, by name, for the whole time the target is out of the neck's reach.
+    // Once, by name, for the whole time the target is out of the neck's and the chest's reach,
+    // until the gaze has caught up with it.
     let reported: Vec<_> = run
         .summary
         .episodes
@@ -517,7 +506,10 @@ fn a_gaze_target_past_the_camera_and_behind_the_head_is_reported_while_the_robot
             .expect("a balance task");
         assert_eq!(task.within_tolerance, Some(true), "`{name}`: {task:?}");
     }
-    assert!(margin >= GAZE_ZMP_MARGIN_MIN, "ZMP margin {margin} m");
+    // Out of the camera's cone the gaze turns the head on the trunk, not the whole body
+    // (`GAZE_MAX_ANGLE`), and closes its error at `GAZE_MAX_RATE` at most, so the ZMP stays
+    // where standing keeps it.
+    assert!(margin >= ZMP_MARGIN_MIN, "ZMP margin {margin} m");
     assert_eq!(contact_solver, 0, "contact-solver cap hits");
 }
 

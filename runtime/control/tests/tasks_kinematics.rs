@@ -393,7 +393,7 @@ fn gaze_follows_a_moving_target_to_second_order() {
 }
 
 /// Outside the cone (beside or behind the camera) the error saturates at the cone's
-/// magnitude, faded to zero at the back axis so that it is continuous across it, with no NaN, the evaluation is counted, and the rows are turning rates whose
+/// magnitude, faded to zero at the back axis so that it is continuous across it, with no NaN, the evaluation is counted, and the rows are turning rates on the base whose
 /// drift is consistent: `J a + drift` is the time derivative of the error rate.
 #[test]
 fn gaze_outside_its_cone_saturates_and_counts() {
@@ -435,6 +435,12 @@ fn gaze_outside_its_cone_saturates_and_counts() {
         );
         assert!(space.jacobian.iter().all(|x| x.is_finite()));
         assert!(space.drift.iter().all(|x| x.is_finite()));
+        // Out of reach, the rows turn the head on the trunk: nothing on the free-flyer's
+        // velocities, so the finite difference below checks the rate relative to the base.
+        assert!(
+            (0..6).all(|col| space.jacobian.column(col).iter().all(|x| *x == 0.0)),
+            "state {state}: the rows move the base"
+        );
         let predicted = &space.jacobian * &a + &space.drift;
         let at = |t: f64| shifted(&model, &q, &(&v * t + &a * (0.5 * t * t)));
         let v_at = |t: f64| &v + &a * t;

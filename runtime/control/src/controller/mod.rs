@@ -662,14 +662,16 @@ fn fill_problem(
             // levels below, which jump when the task leaves (docs/controller.md, "Blends").
             let scale = task.weight.sqrt();
             let space = &task.space;
+            let nu = rate_saturation(task.gains.kp, task.gains.kv, space);
             for r in 0..space.dim() {
-                // ẍ* = ẍ_ref − kp e − kv ė (seed paper, section II-A); a first-order feature
-                // uses ẋ_ref − kp e, a force its reference. Blend: ẍ_d = α ẍ* + (1 − α) ẍ₀
-                // with ẍ₀ = J q̈_prev + J̇ q̇ (+ W f_prev for forces).
+                // ẍ* = ẍ_ref − ν kp e − kv ė (seed paper, section II-A, with the velocity
+                // saturation ν of `rate_saturation`); a first-order feature uses ẋ_ref − kp e, a
+                // force its reference. Blend: ẍ_d = α ẍ* + (1 − α) ẍ₀ with
+                // ẍ₀ = J q̈_prev + J̇ q̇ (+ W f_prev for forces).
                 let desired = match space.order {
                     FeatureOrder::Acceleration => {
                         space.feedforward[r]
-                            - task.gains.kp * space.error[r]
+                            - nu * task.gains.kp * space.error[r]
                             - task.gains.kv * space.error_rate[r]
                     }
                     FeatureOrder::Rate => space.feedforward[r] - task.gains.kp * space.error[r],
@@ -705,6 +707,26 @@ fn fill_problem(
             }
         }
         hqp.equalities.set_rows(row);
+    }
+}
+
+/// The velocity saturation of an acceleration task (Khatib 1987, "A unified approach for motion
+/// and force control of robot manipulators: the operational space formulation", section 5):
+/// written `ẍ* = ẍ_ref − kv (ė − ν ė_d)` with the desired rate `ė_d = −(kp / kv) e`, the
+/// factor `ν = min(1, V / ‖ė_d‖)` keeps the rate the feedback asks for within the feature's
+/// [`TaskSpace::rate_bound`] `V`, so a large error (a target that was out of reach) is closed
+/// at a bounded rate instead of accelerating the whole body as hard as the error is large.
+/// Exactly 1 for features without a bound and for errors within it, so their law is unchanged
+/// bit for bit; continuous in `e`.
+fn rate_saturation(kp: f64, kv: f64, space: &crate::tasks::TaskSpace) -> f64 {
+    if space.order != FeatureOrder::Acceleration || !space.rate_bound.is_finite() || kv <= 0.0 {
+        return 1.0;
+    }
+    let wanted = kp / kv * space.error.norm();
+    if wanted > space.rate_bound {
+        space.rate_bound / wanted
+    } else {
+        1.0
     }
 }
 

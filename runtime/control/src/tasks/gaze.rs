@@ -3,7 +3,7 @@
 use nalgebra::{DVector, Matrix3, Matrix6xX, Vector3};
 
 use sot_model::dynamics::{frame_placement, Data};
-use sot_model::model::{FrameId, Model};
+use sot_model::model::{FrameId, JointKind, Model};
 use sot_schedule::eval::ReferenceSample;
 
 use super::TaskSpace;
@@ -22,6 +22,15 @@ pub const GAZE_MAX_ANGLE: f64 = std::f64::consts::FRAC_PI_3;
 /// full magnitude, none with the fade). Faded, the error is continuous across the axis; the
 /// task's measure stays the true angle.
 pub const GAZE_BACK_FADE: f64 = std::f64::consts::FRAC_PI_6;
+
+/// The fastest the gaze's feedback may ask the camera to turn (rad/s, in image-plane units
+/// inside the cone): `kp e` is scaled so that `kp ‖e‖ / kv` stays within it (the task-space
+/// velocity saturation of Khatib 1987). A head turns at about this rate; without the bound a
+/// gaze that has fallen behind its target (after it was out of reach) asks for `kp ‖e‖ / kv`,
+/// 3.9 rad/s at the cone's edge with kp 20, and the whole body rushes to catch up
+/// (`tests/scenarios/gaze_past_the_camera.sot`: 82 contact-solver cap hits as the pelvis twists
+/// back towards the target at 6.1 s, none with the bound).
+pub const GAZE_MAX_RATE: f64 = 1.0;
 
 /// Below this distance (m) between the camera and its target the direction is undefined: the
 /// rows are zero and the evaluation is counted singular.
@@ -70,6 +79,7 @@ impl GazeTask {
         &self,
         model: &Model,
         data: &mut Data,
+        v: &DVector<f64>,
         sample: &ReferenceSample,
         jacobian: &mut Matrix6xX<f64>,
         space: &mut TaskSpace,
@@ -124,8 +134,15 @@ impl GazeTask {
             }
         } else {
             // Outside the cone: the error keeps its direction on the image plane at the cone's
-            // magnitude (faded to zero at the back axis), and the rows are the camera's turning rates (−a₂·ω, a₁·ω), which
-            // move the image point like ė near the axis; their drift is (−a₂·α_ω, a₁·α_ω).
+            // magnitude (faded to zero at the back axis), and the rows are the camera's turning
+            // rates on the robot's base, (−a₂·ω_r, a₁·ω_r) with ω_r = ω − ω_B, which move the
+            // image point like ė near the axis. The target is out of the gaze's reach there:
+            // the rows turn the head on the trunk (the joints between the base and the camera)
+            // and leave the base's orientation, hence the legs, to the balance levels; with the
+            // base's columns, a target behind the head pitched the whole body back at 3.7 rad/s
+            // (`tests/scenarios/gaze_past_the_camera.sot`). With ȧ = ω × a and a free-flyer
+            // root, whose angular acceleration at q̈ = 0 is zero, the drift is
+            // c_k·(α_ω + ω × ω_B).
             space.singular_evaluations += 1;
             let rho = s.x.hypot(s.y);
             let direction = if rho > 1e-12 * distance {
@@ -138,16 +155,39 @@ impl GazeTask {
             space.error[0] = magnitude * direction.0;
             space.error[1] = magnitude * direction.1;
             let c = [-axes.column(1).into_owned(), axes.column(0).into_owned()];
+            // The base's velocity columns, and its angular velocity in W (the base's share of
+            // the camera's, J_ω on those columns times v).
+            let base = base_columns(model);
+            let mut omega_base = Vector3::zeros();
+            for col in base.clone() {
+                omega_base +=
+                    Vector3::new(jacobian[(3, col)], jacobian[(4, col)], jacobian[(5, col)])
+                        * v[col];
+            }
+            let omega_r = omega - omega_base;
+            let alpha_r = A.angular + omega.cross(&omega_base);
             for (k, c_k) in c.iter().enumerate() {
-                space.error_rate[k] = c_k.dot(&omega);
-                space.drift[k] = c_k.dot(&A.angular);
+                space.error_rate[k] = c_k.dot(&omega_r);
+                space.drift[k] = c_k.dot(&alpha_r);
             }
             for col in 0..jacobian.ncols() {
                 let jw = Vector3::new(jacobian[(3, col)], jacobian[(4, col)], jacobian[(5, col)]);
                 for (k, c_k) in c.iter().enumerate() {
-                    space.jacobian[(k, col)] = c_k.dot(&jw);
+                    space.jacobian[(k, col)] = if base.contains(&col) {
+                        0.0
+                    } else {
+                        c_k.dot(&jw)
+                    };
                 }
             }
         }
+    }
+}
+
+/// The velocity entries of the model's free-flyer root (empty for a fixed base).
+fn base_columns(model: &Model) -> std::ops::Range<usize> {
+    match model.joints().get(1) {
+        Some(joint) if joint.kind == JointKind::FreeFlyer => joint.idx_v..joint.idx_v + joint.nv,
+        _ => 0..0,
     }
 }

@@ -28,7 +28,7 @@ use sot_schedule::task::{Axis, Feature};
 pub use com::ComTask;
 pub use distance::{DistanceTask, DISTANCE_MIN};
 pub use force::ContactForceTask;
-pub use gaze::{GazeTask, GAZE_BACK_FADE, GAZE_MAX_ANGLE, GAZE_TARGET_MIN};
+pub use gaze::{GazeTask, GAZE_BACK_FADE, GAZE_MAX_ANGLE, GAZE_MAX_RATE, GAZE_TARGET_MIN};
 pub use measure::Measures;
 pub use momentum::AngularMomentumTask;
 pub use placement::PlacementTask;
@@ -73,6 +73,10 @@ pub struct TaskSpace {
     /// optical axis and the target, whose error saturates outside the camera's cone. NaN for
     /// the other features.
     pub angle: f64,
+    /// The largest rate of the feature that its feedback may ask for, in the norm over its rows
+    /// (the task-space velocity saturation of Khatib 1987): the controller scales `kp e` so that
+    /// `kp ‖e‖ / kv` stays within it. Infinite for features without a bound.
+    pub rate_bound: f64,
 }
 
 impl TaskSpace {
@@ -93,6 +97,7 @@ impl TaskSpace {
             force_jacobian: DMatrix::zeros(dim, nf),
             singular_evaluations: 0,
             angle: f64::NAN,
+            rate_bound: f64::INFINITY,
         }
     }
 
@@ -242,6 +247,10 @@ impl TaskKernel {
     pub fn new_space(&self, nv: usize) -> TaskSpace {
         match self {
             TaskKernel::ContactForce(t) => TaskSpace::with_forces(self.dim(), nv, t.nf),
+            TaskKernel::Gaze(_) => TaskSpace {
+                rate_bound: GAZE_MAX_RATE,
+                ..TaskSpace::new(self.dim(), nv)
+            },
             _ => TaskSpace::new(self.dim(), nv),
         }
     }
@@ -331,7 +340,7 @@ impl TaskKernel {
             TaskKernel::AngularMomentum(t) => {
                 t.evaluate(model, data, q, v, reference, reference_rate, space)
             }
-            TaskKernel::Gaze(t) => t.evaluate(model, data, sample, frame_jacobian, space),
+            TaskKernel::Gaze(t) => t.evaluate(model, data, v, sample, frame_jacobian, space),
             TaskKernel::Distance(t) => t.evaluate(
                 model,
                 data,
