@@ -516,13 +516,16 @@ fn a_gaze_target_past_the_camera_and_behind_the_head_is_reported_while_the_robot
 /// The endurance figure's period (s): `period` of `tests/scenarios/endurance.sot`.
 const ENDURANCE_PERIOD: f64 = 2.5;
 /// Largest change of any coordinate of `q` (m or rad) between the first and the last minute of
-/// the endurance run, at the same point of the figure. FIXME(issue 14): measured 4.8e-3 rad, on
-/// `l_ankle_pitch` (`q[11]`), 530 s apart: a linear drift (7.9e-6 rad/s) of a sagittal mode
-/// that only the lowest (posture) level watches, the base pitching back by 2.6 mrad while
-/// `chest_pitch` and both ankles turn the other way, with every task error and the ZMP margin
-/// unchanged. The level's adaptive damping is not its cause (the same rate with the damping
-/// overridden). This bound guards the measured figure; the mechanism is not fixed.
-const ENDURANCE_DRIFT_MAX: f64 = 1e-2;
+/// the endurance run, at the same point of the figure: the figure repeats. Measured 9.7e-10
+/// over 530 s. Before the simulator's contacts kept friction anchors, `l_ankle_pitch` drifted
+/// linearly (7.9e-6 rad/s, 4.8e-3 rad over 530 s): both soles crept forward at 4 µm/s, the
+/// tangential velocity the contact solver's tolerance leaves, and the legs leaned back under the
+/// CoM and the hands, which hold their places in the world.
+const ENDURANCE_DRIFT_MAX: f64 = 1e-6;
+/// How far a sole may move along the ground over the ten minutes (m): twice the simulator's
+/// contact slop (10 µm), the creep a friction anchor lets be before it pulls back. Measured
+/// 10.0 µm; 0.76 mm in the first 185 s before the anchors.
+const ENDURANCE_SOLE_CREEP_MAX: f64 = 2e-5;
 /// How much smaller the ZMP margin of the last minute may be than the first's (m).
 const ENDURANCE_MARGIN_LOSS_MAX: f64 = 1e-3;
 
@@ -551,13 +554,17 @@ fn ten_minutes_of_one_figure_end_as_well_as_they_start() {
             }
         }
     }
+    let soles = frame_positions(&piece.model, &run, &["l_sole", "r_sole"]);
+    let creep = (0..2)
+        .map(|foot| largest_slip(&soles, 0, n, foot))
+        .fold(0.0, f64::max);
     let margin_first = smallest_margin(&run, first, first + minute);
     let margin_last = smallest_margin(&run, last, n);
     let step = largest_torque_step(&run, 1, n);
     let contact_solver = contact_solver_cap_hits(&run);
     println!(
         "endurance: largest change of q between the first and the last minute {drift:.2e} \
-         (q[{drift_at}]); \
+         (q[{drift_at}]); soles crept {creep:.1e} m; \
          ZMP margin {:.1} mm then {:.1} mm; max |Δτ| {step:.3} N m; contact-solver cap hits \
          {contact_solver}; torque saturations {}",
         margin_first * 1e3,
@@ -565,6 +572,10 @@ fn ten_minutes_of_one_figure_end_as_well_as_they_start() {
         run.summary.torque_saturations
     );
     assert!(drift < ENDURANCE_DRIFT_MAX, "q drifted by {drift}");
+    assert!(
+        creep < ENDURANCE_SOLE_CREEP_MAX,
+        "the soles crept {creep} m"
+    );
     assert!(margin_last >= ZMP_MARGIN_MIN, "ZMP margin {margin_last} m");
     assert!(
         margin_last >= margin_first - ENDURANCE_MARGIN_LOSS_MAX,

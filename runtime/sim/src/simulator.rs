@@ -95,6 +95,16 @@ pub(crate) struct Workspace {
     pub distance: Vec<f64>,
     /// Last impulse of each candidate in its contact frame, for warm starting (N·s).
     pub warm: Vec<[f64; 3]>,
+    /// The pose at which each body's contacts stuck to the ground, while they stick: its
+    /// friction anchor (`docs/simulator.md`, "Contact"), by body.
+    pub anchor: Vec<Option<Isometry3<f64>>>,
+    /// The tangential velocity (m/s, along the two tangents) that pulls each sticking candidate
+    /// back to its anchor in this step.
+    pub anchor_pull: Vec<[f64; 2]>,
+    /// Whether any contact of each body pressed in this step, by body.
+    pub body_sticks: Vec<bool>,
+    /// Whether any contact of each body reached its friction cone in this step, by body.
+    pub body_slides: Vec<bool>,
     /// Last dry-friction impulse of each actuated joint, for warm starting (N·m·s).
     pub warm_joint: Vec<f64>,
     /// Actuated joint of each limit row of the current problem.
@@ -332,6 +342,10 @@ impl Simulator {
                 active: Vec::with_capacity(candidates.len()),
                 distance: vec![0.0; candidates.len()],
                 warm: vec![[0.0; 3]; candidates.len()],
+                anchor: vec![None; n_bodies],
+                anchor_pull: vec![[0.0; 2]; candidates.len()],
+                body_sticks: vec![false; n_bodies],
+                body_slides: vec![false; n_bodies],
                 warm_joint: vec![0.0; info.actuated_joints.len()],
                 limited: Vec::with_capacity(info.actuated_joints.len()),
                 warm_limit: vec![0.0; info.actuated_joints.len()],
@@ -381,6 +395,8 @@ impl Simulator {
         }
         self.q.copy_from(q);
         self.v.copy_from(v);
+        // A state set from outside is a new placement: no contact remembers where it stuck.
+        self.ws.anchor.iter_mut().for_each(|anchor| *anchor = None);
         self.restart_fall_detection();
         Ok(())
     }

@@ -48,6 +48,10 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// A joint closer than this to a position limit gets a limit row (rad or m).
 const LIMIT_MARGIN: f64 = 0.05;
 
+/// The fraction of the friction cone's radius within which a contact's friction counts as at the
+/// cone: the point slides, and its friction anchor is dropped.
+const ANCHOR_CONE_SLACK: f64 = 1e-6;
+
 impl Simulator {
     /// Integrates one step of `dt` with the command being applied.
     pub fn step(&mut self) {
@@ -147,8 +151,12 @@ impl Simulator {
                 if far > c.margin {
                     ws.distance[range.clone()].fill(far);
                     ws.warm[range.clone()].fill([0.0; 3]);
+                    ws.anchor[*body] = None;
                     continue;
                 }
+                let X_WB = self.robot.body_pose(*body);
+                let X_anchor = *ws.anchor[*body].get_or_insert(X_WB);
+                let (first_active, mut creep_max) = (ws.active.len(), 0.0_f64);
                 for i in range.clone() {
                     let cand = &self.candidates[i];
                     let p_WC = self.robot.body_point(cand.body, &cand.p_BC) - n * cand.radius;
@@ -184,10 +192,34 @@ impl Simulator {
                         mu: ground.mu,
                         target,
                     });
+                    // Friction anchor: a body whose contacts stick does not creep. A
+                    // velocity-level solve leaves a tangential velocity within its tolerance,
+                    // which integrates into a slow slide of a standing sole (µm/s, always the
+                    // same way under a repeated motion); each point's creep from where the
+                    // body's anchored pose puts it, beyond the slop, is pulled back at the rate
+                    // erp per step, as a penetration is pushed out. One pose per body keeps
+                    // the pulls of its points those of one rigid motion.
+                    let creep = X_WB * nalgebra::Point3::from(cand.p_BC)
+                        - X_anchor * nalgebra::Point3::from(cand.p_BC);
+                    let (e1, e2) = (t1.dot(&creep), t2.dot(&creep));
+                    ws.anchor_pull[i] = [e1, e2];
+                    creep_max = creep_max.max(e1.hypot(e2));
                     ws.lambda[rows..rows + 3].copy_from_slice(&ws.warm[i]);
                     ws.active.push(i);
                     ws.row_dof[rows..rows + 3].fill(dof);
                     rows += 3;
+                }
+                // The body's largest creep beyond the slop sets one rate for all its points, so
+                // that their pulls are those of one rigid motion (a point pulled alone while
+                // the others hold would ask the foot for a motion no rigid body has).
+                let rate = if creep_max > c.slop {
+                    c.erp * (creep_max - c.slop) / (h * creep_max)
+                } else {
+                    0.0
+                };
+                for &i in &ws.active[first_active..] {
+                    let [e1, e2] = ws.anchor_pull[i];
+                    ws.anchor_pull[i] = [-rate * e1, -rate * e2];
                 }
             }
         }
@@ -283,6 +315,13 @@ impl Simulator {
                 W[i * rows + j] = w;
             }
         }
+        // A sticking contact's tangential rows aim at its anchor's pull instead of zero:
+        // `u − pull = W λ + (b − pull)`.
+        for (k, &i) in ws.active.iter().enumerate() {
+            let [p1, p2] = ws.anchor_pull[i];
+            ws.b[3 * k + 1] -= p1;
+            ws.b[3 * k + 2] -= p2;
+        }
         let report = solver::solve(
             &ws.W,
             &ws.b[..m],
@@ -316,10 +355,29 @@ impl Simulator {
             })
             .normalize();
         let t2 = n.cross(&t1);
+        let mu = self.options.ground.map_or(0.0, |g| g.mu);
+        for (body, _, _) in &self.body_groups {
+            ws.body_sticks[*body] = false;
+        }
         for (k, &i) in ws.active.iter().enumerate() {
             let l = &ws.lambda[3 * k..3 * k + 3];
             ws.warm[i] = [l[0], l[1], l[2]];
             self.contact_force[i] = (n * l[0] + t1 * l[1] + t2 * l[2]) / h;
+            let body = self.candidates[i].body;
+            if l[0] > 0.0 {
+                ws.body_sticks[body] = true;
+            }
+            // A point whose friction is at the cone slides, and its body with it.
+            if l[0] > 0.0 && l[1].hypot(l[2]) >= mu * l[0] * (1.0 - ANCHOR_CONE_SLACK) {
+                ws.body_slides[body] = true;
+            }
+        }
+        // A body that no longer presses, or that slides, is anchored again where the next step
+        // finds it.
+        for (body, _, _) in &self.body_groups {
+            if !ws.body_sticks[*body] || std::mem::take(&mut ws.body_slides[*body]) {
+                ws.anchor[*body] = None;
+            }
         }
         let mut row = 3 * ws.active.len();
         for &k in &ws.limited {
@@ -350,6 +408,7 @@ impl Simulator {
             self.faults.record(FaultKind::NonFinite);
             self.v.fill(0.0);
             ws.warm.iter_mut().for_each(|w| *w = [0.0; 3]);
+            ws.anchor.iter_mut().for_each(|a| *a = None);
         }
         self.detect_fall();
         self.advance_clock(h);

@@ -118,6 +118,30 @@ fn box_on_a_twenty_degree_slope_sticks_with_enough_friction() {
     assert_eq!(sim.fault_counts().total(), 0);
 }
 
+/// A box standing on flat ground, moved along it by `set_state` while in contact, stays where it
+/// is put: the contacts' friction anchors (`docs/simulator.md`, "Contact") are dropped with the
+/// old placement instead of pulling the box back to it.
+#[test]
+fn a_state_set_from_outside_forgets_where_the_contacts_stuck() {
+    const SHIFT: f64 = 0.01;
+    const HELD: f64 = 1e-6;
+    let mut sim = box_sim(SimOptions::default());
+    sim.place_on_ground();
+    for _ in 0..200 {
+        sim.step();
+    }
+    let mut q = sim.q().clone();
+    q[0] += SHIFT;
+    let put = q[0];
+    sim.set_state(&q, &DVector::zeros(6)).unwrap();
+    for _ in 0..500 {
+        sim.step();
+    }
+    let moved = (sim.q()[0] - put).abs();
+    println!("moved {moved:e} m after being put {SHIFT} m along");
+    assert!(moved < HELD, "pulled back by {moved} m");
+}
+
 #[test]
 fn box_on_a_twenty_degree_slope_slides_with_the_analytic_acceleration() {
     const RELATIVE: f64 = 1e-3;

@@ -18,8 +18,8 @@ pub const GAZE_MAX_ANGLE: f64 = std::f64::consts::FRAC_PI_3;
 /// behind the camera the error's direction on the image plane is undefined, and a target
 /// crossing the back axis flips it: at the cone's full magnitude the task's command would flip
 /// from turning one way at `kp tan 60°` to the other within one cycle, and a whole body turns
-/// with it (`tests/scenarios/gaze_past_the_camera.sot`: 39 contact-solver cap hits with the
-/// full magnitude, none with the fade). Faded, the error is continuous across the axis; the
+/// with it (`tests/scenarios/gaze_past_the_camera.sot`, measured when the saturated rows still
+/// turned the base: 39 contact-solver cap hits with the full magnitude, none with the fade). Faded, the error is continuous across the axis; the
 /// task's measure stays the true angle.
 pub const GAZE_BACK_FADE: f64 = std::f64::consts::FRAC_PI_6;
 
