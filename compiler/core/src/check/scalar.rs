@@ -1,6 +1,7 @@
 //! The arithmetic of scalars that may be functions of the time `t`, as schedule time
 //! expressions, folded where the operands are constants: the one evaluator of the language's
-//! numbers, used by the checks.
+//! numbers. The checks compute every number of a piece with it; the lowering uses the same
+//! functions to add those numbers to the references it resolves against the robot.
 
 use nalgebra::{Matrix3, Rotation3};
 use sot_schedule::TimeExpr;
