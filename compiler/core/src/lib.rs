@@ -84,8 +84,7 @@ pub fn check_source(source: &str) -> Checked {
 /// Checks a parsed piece, as [`check_source`] does after its parse (an editor parses with
 /// [`sot_lang::parse_reusing`]).
 pub fn check_parsed(mut parsed: sot_lang::Parsed) -> Checked {
-    let mut typed = Typed::default();
-    let problems: Vec<Problem> = if parsed.errors.is_empty() {
+    let (problems, typed) = if parsed.errors.is_empty() {
         let qualifiers = check::qualified::qualifiers(&parsed.piece);
         let (use_spans, unknown_modules) = stdlib::expand(&mut parsed.piece);
         let mut problems: Vec<Problem> = unknown_modules.into_iter().map(Problem::from).collect();
@@ -94,8 +93,7 @@ pub fn check_parsed(mut parsed: sot_lang::Parsed) -> Checked {
         problems.extend(unknown_members.into_iter().map(Problem::from));
         // The modules' items came from parses of their own: number the whole piece again.
         parsed.piece.number_expressions();
-        let (checked, found) = check::check_piece(&parsed.piece);
-        typed = found;
+        let (checked, typed) = check::check_piece(&parsed.piece);
         // What a module declares and the piece does not use is not worth a warning.
         problems.extend(
             checked
@@ -111,9 +109,10 @@ pub fn check_parsed(mut parsed: sot_lang::Parsed) -> Checked {
                 .map(Problem::from),
         );
         problems.sort_by_key(Problem::span);
-        problems
+        (problems, typed)
     } else {
-        parsed.errors.into_iter().map(Problem::from).collect()
+        let errors = parsed.errors.into_iter().map(Problem::from).collect();
+        (errors, Typed::default())
     };
     Checked {
         piece: parsed.piece,

@@ -85,13 +85,9 @@ impl LoadedRobot {
     /// The byte range of the `name` value of the URDF element that defines `name`: a link, a
     /// joint, or the fixed joint `<name>_joint` of a frame.
     pub fn element(&self, name: &str) -> Option<(usize, usize)> {
-        let index = self.model.urdf_index();
-        index
-            .link_names
-            .get(name)
-            .or_else(|| index.joint_names.get(name))
-            .or_else(|| index.joint_names.get(&format!("{name}_joint")))
-            .copied()
+        self.model
+            .urdf_index()
+            .name_range(name)
             .filter(|(start, end)| end > start)
     }
 

@@ -102,9 +102,7 @@ pub(crate) struct Workspace {
     /// back to its anchor in this step.
     pub anchor_pull: Vec<[f64; 2]>,
     /// Whether any contact of each body pressed in this step, by body.
-    pub body_sticks: Vec<bool>,
-    /// Whether any contact of each body reached its friction cone in this step, by body.
-    pub body_slides: Vec<bool>,
+    pub body_presses: Vec<bool>,
     /// Last dry-friction impulse of each actuated joint, for warm starting (N·m·s).
     pub warm_joint: Vec<f64>,
     /// Actuated joint of each limit row of the current problem.
@@ -292,9 +290,10 @@ impl Simulator {
             period: options.period,
             wrench_frames: options.force_sensors.clone(),
             imu_frame: options.imu.clone(),
-            // The IMU's placement on the base link, when it is on the base link.
+            // The IMU's placement on the base link (body 1, the free flyer's child), when it is
+            // on it.
             imu_mount: imu
-                .filter(|i| i.body != 0 && model_base_body(&robot) == Some(i.body))
+                .filter(|i| robot.model().free_flyer().is_some() && i.body == 1)
                 .map(|i| sot_backend::ImuMount {
                     position: i.X_BF.translation.vector,
                     rotation: i.X_BF.rotation,
@@ -344,8 +343,7 @@ impl Simulator {
                 warm: vec![[0.0; 3]; candidates.len()],
                 anchor: vec![None; n_bodies],
                 anchor_pull: vec![[0.0; 2]; candidates.len()],
-                body_sticks: vec![false; n_bodies],
-                body_slides: vec![false; n_bodies],
+                body_presses: vec![false; n_bodies],
                 warm_joint: vec![0.0; info.actuated_joints.len()],
                 limited: Vec::with_capacity(info.actuated_joints.len()),
                 warm_limit: vec![0.0; info.actuated_joints.len()],
@@ -537,13 +535,4 @@ impl Simulator {
         let f = self.feet[foot];
         (self.robot.body_pose(f.body) * f.X_BF).translation.vector
     }
-}
-
-/// The body of the free-flyer base (the child of its joint), if the model has one.
-fn model_base_body(robot: &Robot) -> Option<usize> {
-    robot
-        .model()
-        .joints()
-        .iter()
-        .position(|j| j.nq == 7 && j.nv == 6)
 }

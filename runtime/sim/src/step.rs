@@ -357,7 +357,7 @@ impl Simulator {
         let t2 = n.cross(&t1);
         let mu = self.options.ground.map_or(0.0, |g| g.mu);
         for (body, _, _) in &self.body_groups {
-            ws.body_sticks[*body] = false;
+            ws.body_presses[*body] = false;
         }
         for (k, &i) in ws.active.iter().enumerate() {
             let l = &ws.lambda[3 * k..3 * k + 3];
@@ -365,17 +365,17 @@ impl Simulator {
             self.contact_force[i] = (n * l[0] + t1 * l[1] + t2 * l[2]) / h;
             let body = self.candidates[i].body;
             if l[0] > 0.0 {
-                ws.body_sticks[body] = true;
-            }
-            // A point whose friction is at the cone slides, and its body with it.
-            if l[0] > 0.0 && l[1].hypot(l[2]) >= mu * l[0] * (1.0 - ANCHOR_CONE_SLACK) {
-                ws.body_slides[body] = true;
+                ws.body_presses[body] = true;
+                // A point whose friction is at the cone slides, and its body with it: it is
+                // anchored again where the next step finds it.
+                if l[1].hypot(l[2]) >= mu * l[0] * (1.0 - ANCHOR_CONE_SLACK) {
+                    ws.anchor[body] = None;
+                }
             }
         }
-        // A body that no longer presses, or that slides, is anchored again where the next step
-        // finds it.
+        // So is a body that no longer presses.
         for (body, _, _) in &self.body_groups {
-            if !ws.body_sticks[*body] || std::mem::take(&mut ws.body_slides[*body]) {
+            if !ws.body_presses[*body] {
                 ws.anchor[*body] = None;
             }
         }

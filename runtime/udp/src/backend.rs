@@ -157,11 +157,7 @@ impl UdpBackend {
             let _ = socket.send(&tx[..n]);
             return Err(error);
         }
-        let base = model
-            .joints()
-            .iter()
-            .find(|j| j.nq == 7 && j.nv == 6)
-            .map(|j| (j.idx_q, j.idx_v));
+        let base = model.free_flyer().map(|j| (j.idx_q, j.idx_v));
         let mut joint_q = Vec::with_capacity(announce.joints.len());
         let mut joint_v = Vec::with_capacity(announce.joints.len());
         for limits in &announce.joints {

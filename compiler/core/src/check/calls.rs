@@ -352,14 +352,14 @@ impl Checker<'_> {
                     Builtin::Rpy => Dimension::ANGLE,
                     _ => Dimension::NONE,
                 };
-                let mut constants = Some(Vec::with_capacity(4));
                 for argument in &args.positional {
-                    let value = self.expect_dimension(argument, dimension);
-                    constants = constants.and_then(|mut known: Vec<f64>| {
-                        known.push(value.constant()?);
-                        Some(known)
-                    });
+                    self.expect_dimension(argument, dimension);
                 }
+                let constants: Option<Vec<f64>> = args
+                    .positional
+                    .iter()
+                    .map(|argument| self.typed.constant(argument))
+                    .collect();
                 let known = constants.map(|c| {
                     Known::Offset(match builtin {
                         Builtin::Translate => {
@@ -455,14 +455,17 @@ impl Checker<'_> {
                 };
             }
             Builtin::Ramp => {
-                let mut constants = Vec::with_capacity(2);
                 for argument in &args.positional {
-                    let value = self.expect_dimension(argument, Dimension::TIME);
-                    constants.extend(value.constant());
+                    self.expect_dimension(argument, Dimension::TIME);
                 }
-                let known = match constants[..] {
-                    [_, duration] if duration <= 0.0 => Some(number(0.0)),
-                    [start, duration] => Some(TimeExpr::Ramp {
+                let constants: Option<Vec<f64>> = args
+                    .positional
+                    .iter()
+                    .map(|argument| self.typed.constant(argument))
+                    .collect();
+                let known = match constants.as_deref() {
+                    Some(&[_, duration]) if duration <= 0.0 => Some(number(0.0)),
+                    Some(&[start, duration]) => Some(TimeExpr::Ramp {
                         start,
                         duration,
                         law: RampLaw::MinJerk,

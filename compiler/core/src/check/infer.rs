@@ -264,13 +264,8 @@ impl Checker<'_> {
     /// [`Self::tuple`], reporting each constant item that is not positive when `positive`.
     fn tuple_checked(&mut self, items: &[Expr], positive: bool) -> Value {
         let mut dimension = None;
-        let mut components = Some(Vec::with_capacity(items.len()));
         for item in items {
             let value = self.infer(item);
-            components = components.and_then(|mut known: Vec<TimeExpr>| {
-                known.push(value.scalar()?.clone());
-                Some(known)
-            });
             if positive {
                 self.positive(&value, item.span, "a size's dimension", "13 cm", false);
             }
@@ -289,7 +284,7 @@ impl Checker<'_> {
         let dimension = dimension.map_or(Dimension::NONE, |(dimension, _)| dimension);
         Value {
             ty: Ty::Vector(dimension, items.len()),
-            known: components.map(Known::Vector),
+            known: self.typed.scalars(items).map(Known::Vector),
         }
     }
 

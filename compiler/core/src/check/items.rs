@@ -246,18 +246,13 @@ impl Checker<'_> {
         if let Some(size) = properties.get("size") {
             match &size.value.kind {
                 ExprKind::Size(parts) if parts.len() == 2 => {
-                    let mut known = Some(Vec::with_capacity(2));
                     for part in parts {
                         let value = self.expect_dimension(part, Dimension::LENGTH);
                         self.positive(&value, part.span, "a sole dimension", "13 cm", false);
-                        known = known.and_then(|mut known: Vec<_>| {
-                            known.push(value.scalar()?.clone());
-                            Some(known)
-                        });
                     }
                     let value = Value {
                         ty: Ty::Size(Dimension::LENGTH, 2),
-                        known: known.map(Known::Vector),
+                        known: self.typed.scalars(parts).map(Known::Vector),
                     };
                     self.typed.set_value(&size.value, &value);
                 }

@@ -72,6 +72,14 @@ impl Typed {
         self.value(expr)?.scalar()
     }
 
+    /// The values of `exprs` when each is a known scalar, as the components of a vector.
+    pub fn scalars(&self, exprs: &[Expr]) -> Option<Vec<TimeExpr>> {
+        exprs
+            .iter()
+            .map(|expr| self.scalar(expr).cloned())
+            .collect()
+    }
+
     /// The expression's value when it is a constant scalar, in SI units.
     pub fn constant(&self, expr: &Expr) -> Option<f64> {
         self.value(expr)?.constant()
@@ -104,10 +112,5 @@ impl Typed {
     /// The tolerance a task states, in SI units.
     pub fn tolerance(&self, task: &str) -> Option<Tolerance> {
         self.tolerances.get(task).copied()
-    }
-
-    /// The tolerances of the tasks that state one, by name.
-    pub fn tolerances(&self) -> &HashMap<String, Tolerance> {
-        &self.tolerances
     }
 }

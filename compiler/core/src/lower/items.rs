@@ -138,13 +138,13 @@ impl<'p> Lowerer<'p, '_> {
             ContactShape::Point
         };
         let friction = Self::property(binding, "friction")
-            .and_then(|friction| self.eval_constant(friction))
+            .and_then(|friction| self.typed.constant(friction))
             .unwrap_or(0.0);
         let weight = self.robot.input.model.total_mass() * GRAVITY;
         let normal_force = match Self::property(binding, "normal_force").map(|f| &f.kind) {
             Some(ExprKind::Range(lo, hi)) => {
-                let min = self.eval_constant(lo).unwrap_or(0.0);
-                let max = self.eval_constant(hi).unwrap_or(0.0);
+                let min = self.typed.constant(lo).unwrap_or(0.0);
+                let max = self.typed.constant(hi).unwrap_or(0.0);
                 if min < 0.0 {
                     self.report(LowerError::Unsupported {
                         what: "a negative normal force".to_string(),
@@ -162,7 +162,7 @@ impl<'p> Lowerer<'p, '_> {
         };
         let points = match shape {
             ContactShape::Plane { .. } => Self::property(binding, "points")
-                .and_then(|points| self.eval_constant(points))
+                .and_then(|points| self.typed.constant(points))
                 .map_or(4, |points| points as u32),
             ContactShape::Point => 1,
         };
@@ -251,9 +251,9 @@ impl<'p> Lowerer<'p, '_> {
     pub(super) fn task(&mut self, binding: &'p Binding, order: usize) {
         let feature = self.feature(&binding.value);
         let kp = Self::property(binding, "kp")
-            .and_then(|kp| self.eval_constant(kp))
+            .and_then(|kp| self.typed.constant(kp))
             .unwrap_or(1.0);
-        let gains = match Self::property(binding, "kv").and_then(|kv| self.eval_constant(kv)) {
+        let gains = match Self::property(binding, "kv").and_then(|kv| self.typed.constant(kv)) {
             Some(kv) => Gains { kp, kv },
             None => Gains::critically_damped(kp),
         };
@@ -346,7 +346,7 @@ impl<'p> Lowerer<'p, '_> {
                 let ExprKind::Range(lo, hi) = &range.kind else {
                     // `torque_rate within 1500 Nm/s`: `-r .. r` (the checks allow a magnitude
                     // for torque rates only).
-                    let Some(rate) = self.eval_constant(range) else {
+                    let Some(rate) = self.typed.constant(range) else {
                         return;
                     };
                     let Some((JointFeature::TorqueRate, joints, _)) = self.joint_feature(feature)
@@ -426,11 +426,11 @@ impl<'p> Lowerer<'p, '_> {
         upper: Option<&Expr>,
     ) -> Option<LimitKind> {
         let lower_value = match lower {
-            Some(expr) => Some((self.eval_constant(expr)?, expr.span)),
+            Some(expr) => Some((self.typed.constant(expr)?, expr.span)),
             None => None,
         };
         let upper_value = match upper {
-            Some(expr) => Some((self.eval_constant(expr)?, expr.span)),
+            Some(expr) => Some((self.typed.constant(expr)?, expr.span)),
             None => None,
         };
         if let Some((kind, joints, _)) = self.joint_feature(feature) {

@@ -210,7 +210,7 @@ impl Lowerer<'_, '_> {
                 let mut knots = Vec::with_capacity(keys.len() + 1);
                 let mut ok = true;
                 for key in keys {
-                    let t = self.eval_constant(&key.time)?;
+                    let t = self.typed.constant(&key.time)?;
                     let value = if matches!(key.value.kind, ExprKind::Initial) {
                         KnotValue::Initial(InitialMarker::Initial)
                     } else {

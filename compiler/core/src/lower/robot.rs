@@ -265,29 +265,13 @@ impl<'a> Robot<'a> {
     /// Where the URDF defines a link, a joint or a fixed joint's frame (`<name>_joint`): the
     /// `name` value of its element, with a heading and a label for the diagnostic.
     pub fn site(&self, name: &str, message: String, label: &str) -> Option<UrdfSite> {
-        let &(start, end) = self
-            .index
-            .link_names
-            .get(name)
-            .or_else(|| self.index.joint_names.get(name))
-            .or_else(|| self.index.joint_names.get(&format!("{name}_joint")))?;
+        let (start, end) = self.index.name_range(name)?;
         (end > start).then(|| UrdfSite::new(self.source.clone(), start, end, message, label))
     }
 
     /// `file:line` of a link or joint, for help texts that point into the URDF.
     pub fn place_of(&self, name: &str) -> String {
-        let line = self
-            .index
-            .link_lines
-            .get(name)
-            .or_else(|| self.index.joints.get(name).map(|(line, _)| line))
-            .or_else(|| {
-                self.index
-                    .joints
-                    .get(&format!("{name}_joint"))
-                    .map(|(line, _)| line)
-            });
-        match line {
+        match self.index.line(name) {
             Some(line) => format!("{}:{line}", self.input.display_path),
             None => self.input.display_path.to_string(),
         }

@@ -120,7 +120,7 @@ impl Lowerer<'_, '_> {
                 continue;
             }
             seen.push((id, name.span));
-            let Some(value) = self.eval_constant(&argument.value) else {
+            let Some(value) = self.typed.constant(&argument.value) else {
                 failed = true;
                 continue;
             };

@@ -212,7 +212,7 @@ impl<'p> Lowerer<'p, '_> {
                 let blend = action
                     .blend
                     .as_ref()
-                    .and_then(|blend| self.eval_constant(blend))
+                    .and_then(|blend| self.typed.constant(blend))
                     .unwrap_or(0.0)
                     .max(0.0);
                 // A contact made beside others ramps its share of the load in, by default over
@@ -249,9 +249,9 @@ impl<'p> Lowerer<'p, '_> {
 
     fn entry_times(&mut self, entry: &Entry) -> Option<(f64, Option<f64>)> {
         match &entry.when {
-            When::At(time) => Some((self.eval_constant(time)?, None)),
+            When::At(time) => Some((self.typed.constant(time)?, None)),
             When::During(from, to) => {
-                Some((self.eval_constant(from)?, Some(self.eval_constant(to)?)))
+                Some((self.typed.constant(from)?, Some(self.typed.constant(to)?)))
             }
         }
     }
@@ -503,7 +503,7 @@ impl<'p> Lowerer<'p, '_> {
                 Some(slot)
             }
             Position::AtLevel(index) => {
-                let level = self.eval_constant(index)? as usize;
+                let level = self.typed.constant(index)? as usize;
                 match state.current.get(level.saturating_sub(1)) {
                     Some(slot) => Some(*slot),
                     None => {
@@ -650,7 +650,7 @@ impl<'p> Lowerer<'p, '_> {
                 let weight = entry
                     .weight
                     .as_ref()
-                    .and_then(|weight| self.eval_constant(weight))
+                    .and_then(|weight| self.typed.constant(weight))
                     .unwrap_or(1.0);
                 wanted.insert(entry.name.name.clone(), (*slot, weight, &entry.name));
             }
@@ -681,7 +681,7 @@ impl<'p> Lowerer<'p, '_> {
         }
         state.close_damping(start);
         for (level, slot) in stack.levels.iter().zip(&slots) {
-            if let Some(damping) = level.damping.as_ref().and_then(|d| self.eval_constant(d)) {
+            if let Some(damping) = level.damping.as_ref().and_then(|d| self.typed.constant(d)) {
                 state.open_damping.push((*slot, damping, start));
             }
         }

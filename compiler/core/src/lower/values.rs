@@ -91,11 +91,6 @@ impl Lowerer<'_, '_> {
         }
     }
 
-    /// Evaluates a constant scalar.
-    pub(crate) fn eval_constant(&mut self, expr: &Expr) -> Option<f64> {
-        self.typed.constant(expr)
-    }
-
     fn call_value(&mut self, call: &Expr, arguments: &[sot_lang::ast::Argument]) -> Option<Val> {
         let names = || {
             arguments

@@ -212,11 +212,10 @@ fn urdf_bounds(robot: &LoadedRobot, feature: &str) -> String {
 
 /// The hover of a URDF element named by a robot call.
 pub fn urdf_element(robot: &LoadedRobot, method: &str, name: &str) -> String {
-    let index = robot.model.urdf_index();
-    let line = index
-        .link_lines
-        .get(name)
-        .or_else(|| index.joints.get(name).map(|(line, _)| line))
+    let line = robot
+        .model
+        .urdf_index()
+        .line(name)
         .map(|line| format!(" (`{}:{line}`)", robot.display))
         .unwrap_or_default();
     if method == "joints" {

@@ -73,7 +73,7 @@ impl BaseEstimator {
     /// An estimator for `model`'s free-flyer base, or `None` for a fixed base. `contact_frames`
     /// are every frame a phase may hold in contact.
     pub fn new(model: &Model, mount: ImuMount, contact_frames: &[FrameId]) -> Option<Self> {
-        let base = model.joints().iter().find(|j| j.nq == 7 && j.nv == 6)?;
+        let base = model.free_flyer()?;
         let mut anchors = Vec::with_capacity(contact_frames.len());
         for &frame in contact_frames {
             if !anchors.iter().any(|a: &Anchor| a.frame == frame) {

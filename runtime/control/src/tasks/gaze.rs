@@ -3,7 +3,7 @@
 use nalgebra::{DVector, Matrix3, Matrix6xX, Vector3};
 
 use sot_model::dynamics::{frame_placement, Data};
-use sot_model::model::{FrameId, JointKind, Model};
+use sot_model::model::{FrameId, Model};
 use sot_schedule::eval::ReferenceSample;
 
 use super::TaskSpace;
@@ -157,7 +157,9 @@ impl GazeTask {
             let c = [-axes.column(1).into_owned(), axes.column(0).into_owned()];
             // The base's velocity columns, and its angular velocity in W (the base's share of
             // the camera's, J_ω on those columns times v).
-            let base = base_columns(model);
+            let base = model
+                .free_flyer()
+                .map_or(0..0, |joint| joint.idx_v..joint.idx_v + joint.nv);
             let mut omega_base = Vector3::zeros();
             for col in base.clone() {
                 omega_base +=
@@ -181,13 +183,5 @@ impl GazeTask {
                 }
             }
         }
-    }
-}
-
-/// The velocity entries of the model's free-flyer root (empty for a fixed base).
-fn base_columns(model: &Model) -> std::ops::Range<usize> {
-    match model.joints().get(1) {
-        Some(joint) if joint.kind == JointKind::FreeFlyer => joint.idx_v..joint.idx_v + joint.nv,
-        _ => 0..0,
     }
 }

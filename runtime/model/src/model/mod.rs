@@ -305,10 +305,18 @@ impl Model {
     /// is one (the `root_joint` added for [`BaseKind::FreeFlyer`], or the URDF's own `floating`
     /// root joint), fixed otherwise.
     pub fn base(&self) -> BaseKind {
-        match self.joints.get(1).map(|joint| joint.kind) {
-            Some(JointKind::FreeFlyer) => BaseKind::FreeFlyer,
-            _ => BaseKind::Fixed,
+        match self.free_flyer() {
+            Some(_) => BaseKind::FreeFlyer,
+            None => BaseKind::Fixed,
         }
+    }
+
+    /// The free-flyer root joint (joint 1) when [`Model::base`] is [`BaseKind::FreeFlyer`]: its
+    /// `idx_q..idx_q + 7` and `idx_v..idx_v + 6` entries are the base's placement and velocity.
+    pub fn free_flyer(&self) -> Option<&Joint> {
+        self.joints
+            .get(1)
+            .filter(|joint| joint.kind == JointKind::FreeFlyer)
     }
 
     /// Number of joints, the universe included.

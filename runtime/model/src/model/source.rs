@@ -30,6 +30,30 @@ pub struct UrdfIndex {
 }
 
 impl UrdfIndex {
+    /// The byte range of the `name` value of the element that defines `name`: a link, a joint,
+    /// or the fixed joint `<name>_joint` that a frame of that name comes from.
+    pub fn name_range(&self, name: &str) -> Option<(usize, usize)> {
+        self.link_names
+            .get(name)
+            .or_else(|| self.joint_names.get(name))
+            .or_else(|| self.joint_names.get(&format!("{name}_joint")))
+            .copied()
+    }
+
+    /// The 1-based line of the element that defines `name`, as [`UrdfIndex::name_range`] finds
+    /// it.
+    pub fn line(&self, name: &str) -> Option<u32> {
+        self.link_lines
+            .get(name)
+            .or_else(|| self.joints.get(name).map(|(line, _)| line))
+            .or_else(|| {
+                self.joints
+                    .get(&format!("{name}_joint"))
+                    .map(|(line, _)| line)
+            })
+            .copied()
+    }
+
     /// Indexes the `<link>` and `<joint>` children of the document's `<robot>`.
     pub(crate) fn of(document: &roxmltree::Document) -> UrdfIndex {
         let mut index = UrdfIndex::default();

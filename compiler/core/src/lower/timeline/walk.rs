@@ -99,7 +99,7 @@ impl<'p> Lowerer<'p, '_> {
             };
             let mut values = Vec::new();
             for argument in arguments {
-                values.push(self.eval_constant(&argument.value)?);
+                values.push(self.typed.constant(&argument.value)?);
             }
             let at = |i: usize| values.get(i).copied().unwrap_or(0.0);
             let count = |i: usize| at(i).round().max(0.0) as usize;
@@ -131,9 +131,10 @@ impl<'p> Lowerer<'p, '_> {
             };
             groups.push((group, item.span));
         }
-        let mut duration = |key: &str, default: f64| match get(key) {
+        let duration = |key: &str, default: f64| match get(key) {
             Some(property) => self
-                .eval_constant(&property.value)
+                .typed
+                .constant(&property.value)
                 .map(|value| (value, Some(property.value.span))),
             None => Some((default, None)),
         };
